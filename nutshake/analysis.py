@@ -1,0 +1,161 @@
+"""Analysis of a settled bed and of a tracer series.
+
+Heights are measured from the container's floor, whatever the engine's frame: the floor moves
+with the wall, so every height in a tracer table is ``z - wall_z``.
+
+Bed surface
+    Settled bed (a snapshot): the cross-section is cut into square cells of two mean diameters;
+    the surface height is the mean over the cells of the highest grain top in the cell.
+    Shaken bed (the series): the engine writes the bed's centre of mass z_cm at every output;
+    the surface is taken as h(t) = h_rest + 2 (z_cm(t) - z_cm,rest), the settled surface moved by
+    the dilation of a uniform column.
+
+Rise time
+    The series is sampled once a period, at a fixed phase of the cycle, so that the flight phase
+    cannot fake an arrival: of the output phases of a period, the one at which the bed is most
+    compact (the lowest median surface height over the run, i.e. the bed resting on the floor)
+    is chosen; the table marks those rows ``phase_sample`` and the rise table gives the phase. The tracer is at the surface when its top is within ``surface_tolerance`` of the
+    surface. The rise time is the first sampled time at which it is; the tracer stays when it is
+    at the surface in at least ``stay_fraction`` of the remaining samples. A tracer that never
+    arrives is reported as "not within N periods", never as a number.
+"""
+from __future__ import annotations
+
+import math
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+
+from .readers import Frame
+
+
+def bed_summary(frame: Frame, scene: Mapping) -> dict:
+    """Settled-bed figures from a snapshot: counts, heights, packing fractions, size stats."""
+    bed_type, tracer_type = scene["types"]["bed"], scene["types"]["tracer"]
+    radius_c = scene["container"]["radius"]
+    types, r = frame["type"], frame["radius"]
+    x, y, z = frame["x"], frame["y"], frame["z"]
+    bed = types == bed_type
+    rr = np.hypot(x, y)
+    volume = 4.0 / 3.0 * math.pi * r ** 3
+
+    # Surface: mean of the highest grain top over 2 d x 2 d cells of the cross-section.
+    cell = 2.0 * scene["bed"]["mean_diameter"]
+    ix = np.floor((x[bed] + radius_c) / cell).astype(int)
+    iy = np.floor((y[bed] + radius_c) / cell).astype(int)
+    tops = z[bed] + r[bed]
+    cells: dict[tuple[int, int], float] = {}
+    for a, b, t in zip(ix, iy, tops):
+        cells[(a, b)] = max(cells.get((a, b), -np.inf), t)
+    # Only cells whose centre is well inside the cylinder (full columns of grains).
+    inner = [v for (a, b), v in cells.items()
+             if math.hypot((a + 0.5) * cell - radius_c, (b + 0.5) * cell - radius_c)
+             < radius_c - cell]
+    height = float(np.mean(inner if inner else list(cells.values())))
+
+    area = math.pi * radius_c ** 2
+    solid = float(volume.sum())
+    phi_global = solid / (area * height)
+    # Bulk: grain centres in a core away from the wall, the floor and the surface.
+    margin = 1.5 * scene["bed"]["mean_diameter"]
+    core = (rr < radius_c - margin) & (z > margin) & (z < height - margin)
+    core_volume = math.pi * (radius_c - margin) ** 2 * max(height - 2 * margin, 0.0)
+    phi_bulk = float(volume[core].sum() / core_volume) if core_volume > 0 else float("nan")
+
+    tracer = types == tracer_type
+    out = {
+        "step": frame.step,
+        "n_atoms": int(len(types)),
+        "n_bed": int(bed.sum()),
+        "n_tracer": int(tracer.sum()),
+        "bed_height": height,
+        "packing_fraction": phi_global,
+        "packing_fraction_bulk": phi_bulk,
+        "bed_zcm": float(np.average(z[bed], weights=volume[bed])),
+        "radius_mean": float(r[bed].mean()),
+        "radius_std": float(r[bed].std()),
+        "radius_min": float(r[bed].min()),
+        "radius_max": float(r[bed].max()),
+        "max_radial_extent": float((rr + r).max()),
+        "min_bottom": float((z - r).min()),
+        "max_top": float((z + r).max()),
+        "speed_max": float(np.sqrt(frame["vx"] ** 2 + frame["vy"] ** 2 + frame["vz"] ** 2).max())
+        if "vx" in frame.columns else float("nan"),
+    }
+    if tracer.any():
+        i = np.flatnonzero(tracer)[0]
+        out.update(tracer_x=float(x[i]), tracer_y=float(y[i]), tracer_z=float(z[i]))
+    return out
+
+
+def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataFrame:
+    """The tracer series in the study's units, heights from the floor, with the surface."""
+    period = scene["vibration"]["period"]
+    d = scene["bed"]["mean_diameter"]
+    g = scene["units"]["g"]
+    r_t = scene["tracer"]["radius"]
+    tol = scene["analysis"]["surface_tolerance"]
+    t = series["time"].to_numpy()
+    floor = series["wall_z"].to_numpy()
+    zcm = series["bed_zcm"].to_numpy() - floor
+    surface = bed["bed_height"] + 2.0 * (zcm - bed["bed_zcm"])
+    z = series["z"].to_numpy() - floor
+    cycles = t / period
+    per = scene["shake"]["outputs_per_period"]
+    slot = np.round(cycles * per).astype(int) % per
+    medians = [np.median(surface[slot == k]) if np.any(slot == k) else np.inf for k in range(per)]
+    compact = int(np.argmin(medians))
+    phase_sample = slot == compact
+    table = pd.DataFrame({
+        "time": t,
+        "time_periods": cycles,
+        "time_reduced": t * math.sqrt(g / d),
+        "x": series["x"], "y": series["y"], "z": z,
+        "vx": series["vx"], "vy": series["vy"], "vz": series["vz"],
+        "wall_z": floor,
+        "bed_zcm": zcm,
+        "surface_height": surface,
+        "tracer_top": z + r_t,
+        "at_surface": (z + r_t) >= surface - tol,
+        "phase_sample": phase_sample,
+        "sample_phase": compact / per,
+    })
+    return table
+
+
+def rise_time(table: pd.DataFrame, scene: Mapping) -> dict:
+    """First arrival of the tracer at the surface, from the once-a-period samples."""
+    period = scene["vibration"]["period"]
+    periods_run = scene["shake"]["periods"]
+    stay_fraction = scene["analysis"]["stay_fraction"]
+    samples = table[table["phase_sample"]].reset_index(drop=True)
+    row = {
+        "run": scene["name"],
+        "tracer_diameter": scene["tracer"]["diameter"],
+        "gamma": scene["vibration"]["gamma"],
+        "amplitude": scene["vibration"]["amplitude"],
+        "frequency": scene["vibration"]["frequency"],
+        "periods_run": periods_run,
+        "samples": int(len(samples)),
+        "sample_phase": float(table["sample_phase"].iloc[0]) if len(table) else float("nan"),
+        "start_height": float(samples["z"].iloc[0]) if len(samples) else float("nan"),
+        "final_height": float(samples["z"].iloc[-1]) if len(samples) else float("nan"),
+        "final_surface": float(samples["surface_height"].iloc[-1]) if len(samples)
+        else float("nan"),
+    }
+    hits = np.flatnonzero(samples["at_surface"].to_numpy())
+    if len(hits) == 0:
+        row.update(arrived=False, rise_time_periods=float("nan"), rise_time=float("nan"),
+                   stays=False, fraction_at_surface_after=float("nan"),
+                   result=f"not within {periods_run} periods")
+        return row
+    first = hits[0]
+    after = samples["at_surface"].to_numpy()[first:]
+    frac = float(after.mean())
+    tp = float(samples["time_periods"].iloc[first])
+    row.update(arrived=True, rise_time_periods=tp, rise_time=tp * period,
+               stays=bool(frac >= stay_fraction), fraction_at_surface_after=frac,
+               result=f"rose in {tp:.0f} periods" + ("" if frac >= stay_fraction
+                                                      else " (does not stay)"))
+    return row

@@ -1,0 +1,214 @@
+"""Running a simulator deck: the command line, progress reporting, atomic outputs.
+
+A stage's deck writes its outputs under temporary names (``<name>.part``); only when the engine
+exits cleanly and its log has no ERROR are they renamed to their final names. A failed or killed
+run therefore never leaves a plausible-looking output behind, and never overwrites one.
+
+While the engine runs, :func:`run_deck` follows its log file and reports progress (steps, and
+periods for the shake stage) with an estimate of the time left, both to the Python logger (the
+rule's log) and to ``progress.json`` beside the outputs, which ``python -m nutshake status``
+reads.
+"""
+from __future__ import annotations
+
+import json
+import logging
+import os
+import shutil
+import signal
+import subprocess
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable
+
+log = logging.getLogger("nutshake.engine")
+
+ENGINE_BINARIES = {"liggghts": "NUTSHAKE_LIGGGHTS"}
+PART = ".part"
+
+
+class EngineError(RuntimeError):
+    """The simulator failed; the message says how, with the lines of its log that tell why."""
+
+
+def engine_binary(engine: str) -> str:
+    env = ENGINE_BINARIES.get(engine)
+    if env is None:
+        raise ValueError(f"unknown engine {engine!r}")
+    exe = os.environ.get(env, engine)
+    path = shutil.which(exe)
+    if path is None:
+        raise EngineError(f"the {engine} executable '{exe}' is not on PATH "
+                          f"(install it with `bash scripts/setup.sh`, or set {env})")
+    return path
+
+
+def command_line(engine: str, deck: str, log_file: str, ranks: int = 1) -> list[str]:
+    """The engine's command line; ``ranks > 1`` runs it under ``mpirun -np ranks``."""
+    # -screen none crashes LIGGGHTS 3.8 when it reads a mesh (it prints to a NULL screen).
+    cmd = [engine_binary(engine), "-in", deck, "-log", log_file, "-screen", "/dev/null"]
+    if ranks > 1:
+        mpirun = shutil.which("mpirun")
+        if mpirun is None:
+            raise EngineError("mpirun is not on PATH (Debian package openmpi-bin)")
+        extra = ["--allow-run-as-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
+        cmd = [mpirun, "-np", str(ranks), "--bind-to", "none", *extra, *cmd]
+    return cmd
+
+
+def last_thermo_step(log_text: str) -> int | None:
+    """The step of the last thermo line (a line whose first two fields are integers)."""
+    for line in reversed(log_text.splitlines()):
+        parts = line.split()
+        if len(parts) >= 2 and parts[0].isdigit() and parts[1].isdigit():
+            return int(parts[0])
+    return None
+
+
+def error_lines(log_text: str) -> list[str]:
+    return [ln.strip() for ln in log_text.splitlines() if ln.lstrip().startswith("ERROR")]
+
+
+def warning_lines(log_text: str) -> list[str]:
+    return [ln.strip() for ln in log_text.splitlines() if ln.lstrip().startswith("WARNING")]
+
+
+def _fmt_duration(seconds: float | None) -> str:
+    if seconds is None:
+        return "?"
+    seconds = int(round(seconds))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}h{m:02d}m{s:02d}s" if h else (f"{m}m{s:02d}s" if m else f"{s}s")
+
+
+@dataclass
+class Progress:
+    """What a running stage reports; written as JSON to ``progress.json``."""
+    stage: str
+    run: str
+    total_steps: int
+    steps_per_period: int | None = None
+    status: str = "running"
+    step: int = 0
+    started: float = field(default_factory=time.time)
+    updated: float = 0.0
+    pid: int | None = None
+    message: str = ""
+
+    @property
+    def elapsed(self) -> float:
+        return (self.updated or time.time()) - self.started
+
+    @property
+    def fraction(self) -> float:
+        return min(1.0, self.step / self.total_steps) if self.total_steps else 0.0
+
+    @property
+    def eta(self) -> float | None:
+        if self.status != "running" or self.step <= 0:
+            return None
+        return self.elapsed * (self.total_steps - self.step) / self.step
+
+    def line(self) -> str:
+        text = f"{self.stage}: step {self.step}/{self.total_steps} ({100 * self.fraction:.1f} %)"
+        if self.steps_per_period:
+            text += (f", {self.step / self.steps_per_period:.2f}/"
+                     f"{self.total_steps / self.steps_per_period:.0f} periods")
+        text += f", elapsed {_fmt_duration(self.elapsed)}, time left {_fmt_duration(self.eta)}"
+        return text
+
+    def to_dict(self) -> dict:
+        d = {k: getattr(self, k) for k in ("stage", "run", "total_steps", "steps_per_period",
+                                           "status", "step", "started", "updated", "pid",
+                                           "message")}
+        d["elapsed"] = self.elapsed
+        d["eta"] = self.eta
+        return d
+
+    def write(self, path: Path) -> None:
+        self.updated = time.time()
+        tmp = path.with_name(path.name + PART)
+        tmp.write_text(json.dumps(self.to_dict(), indent=1))
+        os.replace(tmp, path)
+
+
+def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, run: str,
+             outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
+             ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
+             report_every: float = 30.0) -> dict:
+    """Write ``deck_text`` to ``workdir`` and run it; rename each ``<output>.part`` it writes to
+    ``<output>`` on success. Returns a summary (wall time, steps, warnings)."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    deck_name = deck_name or f"in.{stage}"
+    (workdir / deck_name).write_text(deck_text)
+    engine_log = workdir / f"{engine}.log"
+    progress_path = workdir / "progress.json"
+    outputs = list(outputs)
+    for name in outputs:  # stale partial outputs of an earlier, interrupted run
+        (workdir / (name + PART)).unlink(missing_ok=True)
+
+    cmd = command_line(engine, deck_name, engine_log.name, ranks)
+    log.info("running %s in %s: %s", stage, workdir, " ".join(cmd))
+    progress = Progress(stage=stage, run=run, total_steps=total_steps,
+                        steps_per_period=steps_per_period)
+    start = time.time()
+    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+    progress.pid = proc.pid
+    progress.write(progress_path)
+    last_report = start
+    try:
+        while True:
+            try:
+                proc.wait(timeout=poll)
+                break
+            except subprocess.TimeoutExpired:
+                pass
+            text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
+            step = last_thermo_step(text)
+            if step is not None:
+                progress.step = step
+            progress.write(progress_path)
+            if time.time() - last_report >= report_every:
+                log.info("%s", progress.line())
+                last_report = time.time()
+    except BaseException:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait()
+        progress.status, progress.message = "failed", "interrupted"
+        progress.write(progress_path)
+        raise
+    stdout = proc.stdout.read().decode(errors="replace") if proc.stdout else ""
+    wall = time.time() - start
+    text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
+    errors = error_lines(text) + error_lines(stdout)
+    warnings = warning_lines(text)
+    step = last_thermo_step(text)
+    if step is not None:
+        progress.step = step
+    missing = [n for n in outputs if not (workdir / (n + PART)).exists()]
+    if proc.returncode != 0 or errors or missing:
+        for name in outputs:
+            (workdir / (name + PART)).unlink(missing_ok=True)
+        progress.status = "failed"
+        why = errors[:5] or [ln for ln in (stdout.strip().splitlines()[-10:])] or []
+        reason = (f"{engine} {stage} failed (exit code {proc.returncode})"
+                  + (f", missing outputs {missing}" if missing and proc.returncode == 0
+                     and not errors else ""))
+        progress.message = "; ".join([reason] + why)[:2000]
+        progress.write(progress_path)
+        raise EngineError(reason + (":\n  " + "\n  ".join(why) if why else "")
+                          + f"\n  (engine log: {engine_log})")
+    for name in outputs:
+        os.replace(workdir / (name + PART), workdir / name)
+    progress.status, progress.step = "done", max(progress.step, 0)
+    progress.message = f"finished in {_fmt_duration(wall)}"
+    progress.write(progress_path)
+    for w in warnings:
+        log.warning("%s: %s", engine, w)
+    log.info("%s finished in %.1f s", stage, wall)
+    return {"wall_time": wall, "step": progress.step, "warnings": warnings,
+            "command": cmd}

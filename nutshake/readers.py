@@ -1,0 +1,158 @@
+"""Readers for the files the engines write.
+
+:class:`DumpReader` reads LAMMPS/LIGGGHTS ``dump custom`` text files (plain or gzip) in the
+manner of MDAnalysis's ``LAMMPSDUMP`` reader: the columns are mapped from each frame's
+``ITEM: ATOMS`` header, frame offsets are found lazily on first use, and malformed files give a
+``ValueError`` that says where. Unlike MDAnalysis it keeps positions in the box's own
+coordinates (MDAnalysis shifts them by the box's lower corner) and accepts a changing atom count
+between frames.
+
+:func:`read_series` reads the tracer series the shake stage writes with ``fix print``.
+"""
+from __future__ import annotations
+
+import gzip
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+
+@dataclass
+class Frame:
+    step: int
+    box: np.ndarray          # (3, 2) lower and upper bounds
+    columns: dict            # name -> 1D array, rows sorted by id when an id column exists
+
+    @property
+    def n_atoms(self) -> int:
+        return len(next(iter(self.columns.values()))) if self.columns else 0
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.columns[name]
+        except KeyError:
+            raise KeyError(f"dump frame at step {self.step} has no column {name!r}; "
+                           f"columns are {', '.join(self.columns)}") from None
+
+    def positions(self) -> np.ndarray:
+        return np.stack([self["x"], self["y"], self["z"]], axis=1)
+
+
+def _open(path: Path):
+    with open(path, "rb") as fh:
+        magic = fh.read(2)
+    if magic == b"\x1f\x8b":
+        return gzip.open(path, "rb")
+    return open(path, "rb")
+
+
+class DumpReader:
+    """Frames of a LAMMPS/LIGGGHTS text dump, read on demand.
+
+    >>> reader = DumpReader("bed.dump")          # doctest: +SKIP
+    >>> len(reader), reader[-1]["radius"].mean()  # doctest: +SKIP
+    """
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        if not self.path.exists():
+            raise FileNotFoundError(self.path)
+        self._offsets: list[int] | None = None
+
+    # Offsets are byte positions of each "ITEM: TIMESTEP" line in the (decompressed) stream.
+    @property
+    def offsets(self) -> list[int]:
+        if self._offsets is None:
+            offsets, pos = [], 0
+            with _open(self.path) as fh:
+                for line in fh:
+                    if line.startswith(b"ITEM: TIMESTEP"):
+                        offsets.append(pos)
+                    pos += len(line)
+            if not offsets:
+                raise ValueError(f"{self.path}: no 'ITEM: TIMESTEP' line; not a LAMMPS dump")
+            self._offsets = offsets
+        return self._offsets
+
+    def __len__(self) -> int:
+        return len(self.offsets)
+
+    def __iter__(self):
+        for i in range(len(self)):
+            yield self[i]
+
+    def __getitem__(self, index: int) -> Frame:
+        n = len(self)
+        if index < 0:
+            index += n
+        if not 0 <= index < n:
+            raise IndexError(f"frame {index} out of range for {n} frames in {self.path}")
+        with _open(self.path) as fh:
+            fh.seek(self.offsets[index])
+            return self._read_frame(fh, index)
+
+    def _read_frame(self, fh, index: int) -> Frame:
+        where = f"{self.path}, frame {index}"
+
+        def expect(prefix: bytes) -> bytes:
+            line = fh.readline()
+            if not line.startswith(prefix):
+                raise ValueError(f"{where}: expected {prefix.decode()!r}, got {line[:60]!r}")
+            return line
+
+        expect(b"ITEM: TIMESTEP")
+        try:
+            step = int(fh.readline())
+            expect(b"ITEM: NUMBER OF ATOMS")
+            n_atoms = int(fh.readline())
+        except ValueError as exc:
+            raise ValueError(f"{where}: bad timestep or atom count ({exc})") from None
+        expect(b"ITEM: BOX BOUNDS")
+        box = np.array([[float(v) for v in fh.readline().split()[:2]] for _ in range(3)])
+        header = expect(b"ITEM: ATOMS").decode().split()[2:]
+        if not header:
+            raise ValueError(f"{where}: 'ITEM: ATOMS' names no column")
+        if len(set(header)) != len(header):
+            raise ValueError(f"{where}: repeated column names in {header}")
+        body = b"".join(fh.readline() for _ in range(n_atoms))
+        data = np.loadtxt(io.BytesIO(body), ndmin=2) if n_atoms else np.empty((0, len(header)))
+        if data.shape != (n_atoms, len(header)):
+            raise ValueError(f"{where}: expected {n_atoms} rows of {len(header)} columns, "
+                             f"got {data.shape[0]} rows of {data.shape[1] if data.ndim == 2 else 0}")
+        columns = {name: data[:, i] for i, name in enumerate(header)}
+        if "id" in columns:
+            order = np.argsort(columns["id"], kind="stable")
+            columns = {k: v[order] for k, v in columns.items()}
+            columns["id"] = columns["id"].astype(int)
+        if "type" in columns:
+            columns["type"] = columns["type"].astype(int)
+        return Frame(step=step, box=box, columns=columns)
+
+
+SERIES_COLUMNS = ["time", "x", "y", "z", "vx", "vy", "vz", "bed_zcm", "wall_z"]
+
+
+def read_series(path: str | Path) -> pd.DataFrame:
+    """The tracer series of a shake stage: one row per output, columns :data:`SERIES_COLUMNS`.
+
+    Rows are sorted by time; a restarted run's repeated rows (same time) keep the last copy."""
+    path = Path(path)
+    rows = []
+    with open(path) as fh:
+        for lineno, line in enumerate(fh, 1):
+            if not line.strip() or line.startswith("#"):
+                continue
+            parts = line.split()
+            if len(parts) != len(SERIES_COLUMNS):
+                raise ValueError(f"{path}:{lineno}: expected {len(SERIES_COLUMNS)} values "
+                                 f"({' '.join(SERIES_COLUMNS)}), got {len(parts)}")
+            try:
+                rows.append([float(p) for p in parts])
+            except ValueError:
+                raise ValueError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
+    df = pd.DataFrame(rows, columns=SERIES_COLUMNS)
+    df = df.drop_duplicates("time", keep="last").sort_values("time").reset_index(drop=True)
+    return df

@@ -1,0 +1,310 @@
+"""The one place where a config becomes numbers: the scene derivation.
+
+:func:`derive_scene` takes a resolved config (see :mod:`nutshake.config`) and returns a plain,
+JSON-serialisable dict with everything the decks print and the analysis needs: angular
+frequency, period, time step, steps per period and per output, the bed's size classes and grain
+count, collision time and restitution of every pair type present, the simulation box, the
+insertion region, and the prime seeds LIGGGHTS requires. Physics that cannot work is refused
+here, with a :class:`~nutshake.config.ConfigError` naming the key, before any simulation starts.
+
+Atom types: 1 = bed grain, 2 = tracer, 3 = container wall (the mesh's material).
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping
+
+from .config import ConfigError, resolve_config
+from .contact import collision, reduced_mass, stiffness_from_restitution
+
+BED, TRACER, WALL = 1, 2, 3
+N_TYPES = 3
+GRAVITY = 1.0   # reduced units: g = 1
+
+
+def sphere_mass(diameter: float, density: float) -> float:
+    return density * math.pi * diameter ** 3 / 6.0
+
+
+def sphere_volume(diameter: float) -> float:
+    return math.pi * diameter ** 3 / 6.0
+
+
+def is_prime(n: int) -> bool:
+    if n < 2:
+        return False
+    if n % 2 == 0:
+        return n == 2
+    f = 3
+    while f * f <= n:
+        if n % f == 0:
+            return False
+        f += 2
+    return True
+
+
+def prime_seeds(seed: int, count: int) -> list[int]:
+    """``count`` distinct primes above 10000 for the run seed ``seed`` (LIGGGHTS needs primes
+    above 10000; a non-prime seed makes it abort without a message)."""
+    n = 10000 + 1000 * int(seed)
+    out: list[int] = []
+    while len(out) < count:
+        n += 1
+        if is_prime(n):
+            out.append(n)
+    return out
+
+
+def size_classes(mean_diameter: float, spread: float, n_classes: int) -> list[dict]:
+    """Discrete diameters approximating radii uniform in [r(1-s), r(1+s)], equal number weights.
+
+    Class i takes the centre of the i-th of ``n`` equal-width bins, so the class mean equals the
+    distribution mean and the class variance tends to the uniform one as n grows."""
+    if spread == 0.0:
+        n_classes = 1
+    lo = mean_diameter * (1.0 - spread)
+    width = 2.0 * spread * mean_diameter / n_classes
+    return [{"diameter": lo + (i + 0.5) * width, "number_fraction": 1.0 / n_classes}
+            for i in range(n_classes)]
+
+
+def _pair(name: str, types: tuple[int, int], m1: float, m2: float | None, contact: Mapping,
+          absolute: bool, limit: bool) -> dict:
+    m_eff = reduced_mass(m1, m2)
+    try:
+        c = collision(contact["kn_value"], contact["gamma_n_value"], m_eff,
+                      absolute=absolute, limit_force=limit)
+    except ValueError as exc:
+        raise ConfigError("contact.gamma_n", contact["gamma_n_value"],
+                          f"the {name} contact is {exc}") from None
+    return {"name": name, "types": list(types), "m_eff": m_eff, "zeta": c.zeta,
+            "damping_abs": c.damping_abs, "collision_time": c.collision_time,
+            "restitution": c.restitution}
+
+
+def _matrix(value_of: Mapping[tuple[int, int], float]) -> list[float]:
+    """Row-major N_TYPES x N_TYPES values for ``fix property/global ... peratomtypepair``."""
+    return [value_of[(min(i, j), max(i, j))] for i in range(1, N_TYPES + 1)
+            for j in range(1, N_TYPES + 1)]
+
+
+def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
+    cfg = dict(config) if resolved else resolve_config(config)
+    cont, bed, tr, con = cfg["container"], cfg["bed"], cfg["tracer"], cfg["contact"]
+    vib, num, run, ana = cfg["vibration"], cfg["numerics"], cfg["run"], cfg["analysis"]
+
+    # --- container and grains ------------------------------------------------------------
+    radius = 0.5 * cont["diameter"]
+    d_mean = bed["grain_diameter"]
+    classes = size_classes(d_mean, bed["size_spread"], bed["size_classes"])
+    for c in classes:
+        c["radius"] = 0.5 * c["diameter"]
+        c["mass"] = sphere_mass(c["diameter"], bed["density"])
+    d_min = min(c["diameter"] for c in classes)
+    d_max = max(c["diameter"] for c in classes)
+    mean_volume = sum(sphere_volume(c["diameter"]) * c["number_fraction"] for c in classes)
+    m_mean = sphere_mass(d_mean, bed["density"])
+    m_min = sphere_mass(d_min, bed["density"])
+
+    d_t = tr["diameter"]
+    m_t = sphere_mass(d_t, tr["density"])
+    v_t = sphere_volume(d_t)
+    if d_t >= cont["diameter"] - d_max:
+        raise ConfigError("tracer.diameter", d_t,
+                          f"the tracer does not fit the container: it must be smaller than the "
+                          f"container diameter minus a grain ({cont['diameter'] - d_max:g} d)")
+    if d_max >= radius:
+        raise ConfigError("bed.grain_diameter", d_mean,
+                          f"grains up to {d_max:g} d do not fit a {cont['diameter']:g} d container")
+
+    area = math.pi * radius ** 2
+    phi = bed["packing_fraction"]
+    if bed["grain_count"] is not None:
+        n_grains = int(bed["grain_count"])
+    else:
+        n_grains = int(round((phi * area * bed["fill_height"] - v_t) / mean_volume))
+        if n_grains < 1:
+            raise ConfigError("bed.fill_height", bed["fill_height"],
+                              "the fill height holds no grain once the tracer is in")
+    bed_height_estimate = (n_grains * mean_volume + v_t) / (phi * area)
+    if bed_height_estimate >= cont["height"]:
+        raise ConfigError("bed.grain_count" if bed["grain_count"] is not None else
+                          "bed.fill_height", n_grains,
+                          f"a settled bed of {n_grains} grains would be about "
+                          f"{bed_height_estimate:.1f} d tall, not below the container height "
+                          f"{cont['height']:g} d")
+
+    # --- contact law ---------------------------------------------------------------------
+    absolute = con["damping"] == "absolute"
+    limit = bool(con["limit_force"])
+    m_ref = reduced_mass(m_mean, m_mean)
+    if con["specify"] == "restitution":
+        try:
+            kn, c_abs = stiffness_from_restitution(con["restitution"], con["collision_time"],
+                                                   m_ref, limit_force=limit)
+        except ValueError as exc:
+            raise ConfigError("contact.restitution", con["restitution"], str(exc)) from None
+        kt = kn * con["kt_over_kn"]
+        gamma_n = c_abs if absolute else c_abs / m_ref
+        gamma_t = gamma_n * con["gammat_over_gamman"]
+    else:
+        kn, kt, gamma_n, gamma_t = con["kn"], con["kt"], con["gamma_n"], con["gamma_t"]
+    values = {"kn_value": kn, "gamma_n_value": gamma_n}
+
+    pairs = [
+        _pair("grain-grain", (BED, BED), m_mean, m_mean, values, absolute, limit),
+        _pair("grain-wall", (BED, WALL), m_mean, None, values, absolute, limit),
+        _pair("tracer-grain", (BED, TRACER), m_t, m_mean, values, absolute, limit),
+        _pair("tracer-wall", (TRACER, WALL), m_t, None, values, absolute, limit),
+        # The stiffest case, which bounds the time step: two grains of the smallest class.
+        _pair("smallest grain-grain", (BED, BED), m_min, m_min, values, absolute, limit),
+    ]
+    t_c_min = min(p["collision_time"] for p in pairs)
+
+    mu_gg, mu_gw = con["friction_grain_grain"], con["friction_grain_wall"]
+    friction = {(1, 1): mu_gg, (1, 2): mu_gg, (2, 2): mu_gg,
+                (1, 3): mu_gw, (2, 3): mu_gw, (3, 3): mu_gw}
+    same = lambda v: {k: v for k in friction}  # noqa: E731  (one spring for every pair type)
+    contact = {
+        "model": "hooke/stiffness",
+        "damping": con["damping"],
+        "absolute_damping": absolute,
+        "limit_force": limit,
+        "kn": kn, "kt": kt, "gamma_n": gamma_n, "gamma_t": gamma_t,
+        "friction_grain_grain": mu_gg, "friction_grain_wall": mu_gw,
+        "matrix": {"kn": _matrix(same(kn)), "kt": _matrix(same(kt)),
+                   "gamman": _matrix(same(gamma_n)), "gammat": _matrix(same(gamma_t)),
+                   "friction": _matrix(friction)},
+        "pairs": pairs,
+        "min_collision_time": t_c_min,
+    }
+
+    # --- vibration -----------------------------------------------------------------------
+    g = GRAVITY
+    gamma, amp, freq = vib["gamma"], vib["amplitude"], vib["frequency"]
+    if freq is None:
+        omega = math.sqrt(gamma * g / amp)
+    elif amp is None:
+        omega = 2.0 * math.pi * freq
+        amp = gamma * g / omega ** 2
+    else:
+        omega = 2.0 * math.pi * freq
+    gamma = amp * omega ** 2 / g
+    period = 2.0 * math.pi / omega
+    phase = float(vib["phase"])
+    if vib["law"] == "sine":
+        if phase != 0.0:
+            raise ConfigError("vibration.phase", phase,
+                              "the 'sine' law (LIGGGHTS wiggle) has no phase; use law 'cosine'")
+        disp_min, disp_max = -amp, amp
+    else:
+        disp_min = amp * (-1.0 - math.cos(phase))
+        disp_max = amp * (1.0 - math.cos(phase))
+
+    # --- time step and cadence -------------------------------------------------------------
+    per_output = run["output_interval"]
+    outputs_per_period = round(1.0 / per_output)
+    if abs(outputs_per_period * per_output - 1.0) > 1e-9:
+        raise ConfigError("run.output_interval", per_output,
+                          "1 / output_interval must be a whole number of outputs per period")
+    if num["timestep"] is not None:
+        dt_wanted, dt_key = num["timestep"], "numerics.timestep"
+    else:
+        dt_wanted, dt_key = num["timestep_fraction"] * t_c_min, "numerics.timestep_fraction"
+    # The period is a whole number of steps and of outputs: samples fall at fixed phases.
+    steps_per_output = max(1, math.ceil(period / dt_wanted / outputs_per_period))
+    steps_per_period = steps_per_output * outputs_per_period
+    dt = period / steps_per_period
+    if dt > num["max_timestep_fraction"] * t_c_min * (1 + 1e-12):
+        raise ConfigError(dt_key, num["timestep"] if num["timestep"] is not None
+                          else num["timestep_fraction"],
+                          f"time step {dt:.4g} is {dt / t_c_min:.3g} of the smallest collision "
+                          f"time {t_c_min:.4g} (smallest grain-grain pair); the limit "
+                          f"numerics.max_timestep_fraction is {num['max_timestep_fraction']:g}")
+    if steps_per_output < 4:
+        raise ConfigError("run.output_interval", per_output,
+                          f"an output every {steps_per_output} steps cannot resolve a period of "
+                          f"{period:.4g}; use a longer period or a smaller time step")
+    mesh_every = None
+    if run["mesh_dump_interval"] is not None:
+        mesh_every = max(1, round(run["mesh_dump_interval"] * steps_per_period))
+
+    # --- box, insertion, stage lengths -----------------------------------------------------
+    margin = 1.0
+    box = {"xlo": -radius - margin, "xhi": radius + margin,
+           "ylo": -radius - margin, "yhi": radius + margin,
+           "zlo": disp_min - margin,
+           "zhi": cont["height"] + max(disp_max, 0.0) + cont["headroom"]}
+    tracer_z = tr["start_height"] + 0.5 * d_t
+    ins_radius = radius - 0.5 * d_max - 0.05
+    ins_zlo = tr["start_height"] + d_t + 0.05
+    ins_height = n_grains * mean_volume / (run["insertion_fraction"] * math.pi * ins_radius ** 2)
+    ins_zhi = ins_zlo + ins_height
+    # The cloud may reach above the rim (it falls inside), not out of the box.
+    if ins_zhi > box["zhi"] - d_max:
+        raise ConfigError("bed.grain_count" if bed["grain_count"] is not None else
+                          "bed.fill_height", n_grains,
+                          f"too many grains for the fill region: {n_grains} grains at insertion "
+                          f"fraction {run['insertion_fraction']:g} need a cloud up to "
+                          f"{ins_zhi:.1f} d, above the top of the simulation box {box['zhi'] - d_max:.1f} d "
+                          f"(raise container.height, container.headroom or "
+                          f"run.insertion_fraction)")
+    fall_time = math.sqrt(2.0 * ins_zhi / g) + 2.0
+    relax_check_steps = math.ceil(run["relax_check_interval"] / dt)
+    relax_max_checks = max(1, math.ceil(run["relax_max_time"] / run["relax_check_interval"]))
+
+    n_seeds = 2 + len(classes)
+    seeds = prime_seeds(cfg["seed"], n_seeds)
+
+    scene = {
+        "name": cfg["name"],
+        "engine": cfg["engine"],
+        "units": {"length": "d (bed mean diameter = %g)" % d_mean, "time": "sqrt(d/g)",
+                  "mass": "m", "g": g},
+        "types": {"bed": BED, "tracer": TRACER, "wall": WALL, "count": N_TYPES},
+        "container": {"diameter": cont["diameter"], "radius": radius, "height": cont["height"],
+                      "mesh_segments": cont["mesh_segments"], "headroom": cont["headroom"]},
+        "box": box,
+        "bed": {"grain_count": n_grains, "mean_diameter": d_mean, "size_spread": bed["size_spread"],
+                "density": bed["density"], "classes": classes, "min_diameter": d_min,
+                "max_diameter": d_max, "mean_volume": mean_volume, "grain_mass": m_mean,
+                "packing_fraction_assumed": phi, "height_estimate": bed_height_estimate},
+        "tracer": {"diameter": d_t, "radius": 0.5 * d_t, "density": tr["density"], "mass": m_t,
+                   "x": 0.0, "y": 0.0, "z": tracer_z, "size_ratio": d_t / d_mean},
+        "contact": contact,
+        "vibration": {"gamma": gamma, "amplitude": amp, "omega": omega,
+                      "frequency": omega / (2.0 * math.pi), "period": period, "phase": phase,
+                      "law": vib["law"], "displacement_min": disp_min,
+                      "displacement_max": disp_max},
+        "numerics": {"timestep": dt, "timestep_over_min_collision_time": dt / t_c_min,
+                     "skin": num["skin"], "mpi_ranks": num["mpi_ranks"],
+                     "processors": "* * 1"},
+        "pack": {"insertion_region": {"radius": ins_radius, "zlo": ins_zlo, "zhi": ins_zhi},
+                 "insertion_fraction": run["insertion_fraction"], "time": fall_time,
+                 "steps": math.ceil(fall_time / dt)},
+        "relax": {"check_steps": relax_check_steps, "max_checks": relax_max_checks,
+                  "ke_threshold": run["relax_ke_threshold"],
+                  "max_steps": relax_check_steps * relax_max_checks},
+        "shake": {"periods": run["periods"], "steps_per_period": steps_per_period,
+                  "outputs_per_period": outputs_per_period, "steps_per_output": steps_per_output,
+                  "steps": steps_per_period * run["periods"],
+                  "duration": period * run["periods"], "mesh_dump_every": mesh_every},
+        "analysis": dict(ana),
+        "seeds": {"run": cfg["seed"], "insertion": seeds[0], "distribution": seeds[1],
+                  "templates": seeds[2:]},
+    }
+    return scene
+
+
+def stage_view(scene: Mapping, stage: str) -> dict:
+    """The part of the scene a stage uses: what goes into a rule's ``params``, so that a config
+    edit re-runs exactly the stages it affects."""
+    common = ("name", "engine", "units", "types", "container", "box", "contact", "numerics")
+    keys = {
+        "pack": common + ("bed", "tracer", "pack", "seeds"),
+        "relax": common + ("bed", "relax"),
+        "shake": common + ("vibration", "shake"),
+        "post": ("name", "units", "types", "container", "bed", "tracer", "vibration", "shake",
+                 "analysis"),
+    }[stage]
+    return {k: scene[k] for k in keys}

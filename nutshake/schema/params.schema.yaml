@@ -1,0 +1,394 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+$id: "https://nutshake.invalid/schema/params.schema.yaml"
+title: nutshake scene configuration
+description: >
+  One vibrated-bed scene (container, bed, tracer, contact law, vibration, numerics, run lengths,
+  seeds). Reduced units throughout: lengths in units of the small-grain mean diameter d, masses
+  in units of the grain mass m (density 1.91 gives m = 1 for d = 1), accelerations in units of g,
+  time in units of sqrt(d/g). Every leaf key carries a description, a unit and a default.
+  Keys marked "one of" are alternatives: give exactly one of them, leave the others null.
+type: object
+additionalProperties: false
+properties:
+  name:
+    description: Name of the run; its results go to results/<name>/.
+    unit: "-"
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    default: default
+  engine:
+    description: Simulator that runs the decks.
+    unit: "-"
+    type: string
+    enum: [liggghts]
+    default: liggghts
+
+  container:
+    description: Vertical cylinder with a closed bottom and an open top, rendered as an STL mesh.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      diameter:
+        description: Inner diameter of the cylinder.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 10.0
+      height:
+        description: Height of the cylinder wall above its floor.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 40.0
+      mesh_segments:
+        description: Number of flat facets around the cylinder wall (the floor is a fan of as many triangles).
+        unit: "-"
+        type: integer
+        minimum: 8
+        maximum: 1024
+        default: 32
+      headroom:
+        description: >
+          Height of the simulation box above the rim of the cylinder, so that grains thrown above
+          the rim stay in the box (a grain that leaves the box stops the run with "Lost atoms").
+        unit: d
+        type: number
+        minimum: 0
+        default: 20.0
+
+  bed:
+    description: Polydisperse bed of small grains, radii uniform in [r (1 - spread), r (1 + spread)] by number.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      grain_diameter:
+        description: Mean diameter of the bed grains (the length unit d of the study is 1).
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+      size_spread:
+        description: Relative half-width of the uniform radius distribution (0.2 gives radii in [0.4, 0.6] for d = 1).
+        unit: "-"
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.2
+      size_classes:
+        description: >
+          Number of discrete radius classes that approximate the uniform distribution (equal
+          numbers of grains per class, class radii at the bin centres). Forced to 1 when
+          size_spread is 0.
+        unit: "-"
+        type: integer
+        minimum: 1
+        maximum: 20
+        default: 5
+      density:
+        description: Density of the bed grains.
+        unit: m / d^3
+        type: number
+        exclusiveMinimum: 0
+        default: 1.91
+      grain_count:
+        description: "Number of bed grains (one of: grain_count, fill_height)."
+        unit: "-"
+        type: [integer, "null"]
+        minimum: 1
+        default: 1200
+      fill_height:
+        description: "Settled bed height to fill, from which the grain count is derived with packing_fraction (one of: grain_count, fill_height)."
+        unit: d
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      packing_fraction:
+        description: Packing fraction assumed for the settled bed when the grain count is derived from fill_height.
+        unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.74
+        default: 0.57
+
+  tracer:
+    description: One large grain, on the axis, placed before the bed settles on it.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      diameter:
+        description: Tracer diameter.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 3.0
+      density:
+        description: Tracer density.
+        unit: m / d^3
+        type: number
+        exclusiveMinimum: 0
+        default: 1.91
+      start_height:
+        description: Gap between the tracer's bottom and the floor when it is placed (0 = on the bottom).
+        unit: d
+        type: number
+        minimum: 0
+        default: 0.0
+
+  contact:
+    description: >
+      Hooke spring-dashpot contact with Coulomb friction (LIGGGHTS hooke/stiffness, tangential
+      history), the same spring and dashpot for every pair type. Either the stiffnesses and
+      dampings are given (specify = stiffness), or the restitution and collision time of the
+      reference pair (two mean bed grains) are given and the stiffness and damping are derived
+      (specify = restitution).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      specify:
+        description: "How the contact is given: 'stiffness' (kn, kt, gamma_n, gamma_t) or 'restitution' (restitution, collision_time)."
+        unit: "-"
+        type: string
+        enum: [stiffness, restitution]
+        default: stiffness
+      damping:
+        description: >
+          Damping convention of gamma_n and gamma_t. 'absolute': the dashpot force is
+          gamma * v (YADE ViscElMat cn/cs; LIGGGHTS absolute_damping on, gamman_abs).
+          'mass_scaled': the dashpot force is gamma * m_eff * v (LIGGGHTS default, gamman).
+        unit: "-"
+        type: string
+        enum: [absolute, mass_scaled]
+        default: absolute
+      kn:
+        description: Normal spring stiffness (specify = stiffness).
+        unit: m g / d
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e5
+      kt:
+        description: Tangential spring stiffness (specify = stiffness).
+        unit: m g / d
+        type: number
+        exclusiveMinimum: 0
+        default: 5.0e4
+      gamma_n:
+        description: "Normal damping (specify = stiffness): m sqrt(g/d) when absolute, sqrt(g/d) when mass_scaled."
+        unit: m sqrt(g/d) | sqrt(g/d)
+        type: number
+        minimum: 0
+        default: 16.75
+      gamma_t:
+        description: "Tangential damping (specify = stiffness): same unit as gamma_n."
+        unit: m sqrt(g/d) | sqrt(g/d)
+        type: number
+        minimum: 0
+        default: 8.375
+      restitution:
+        description: Normal coefficient of restitution of the reference pair (specify = restitution).
+        unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.89
+      collision_time:
+        description: Duration of a normal collision of the reference pair (specify = restitution).
+        unit: sqrt(d/g)
+        type: number
+        exclusiveMinimum: 0
+        default: 7.03e-3
+      kt_over_kn:
+        description: Ratio kt / kn used with specify = restitution.
+        unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        default: 0.5
+      gammat_over_gamman:
+        description: Ratio gamma_t / gamma_n used with specify = restitution.
+        unit: "-"
+        type: number
+        minimum: 0
+        default: 0.5
+      friction_grain_grain:
+        description: Coulomb friction coefficient between grains (bed-bed and tracer-bed).
+        unit: "-"
+        type: number
+        minimum: 0
+        default: 0.5
+      friction_grain_wall:
+        description: Coulomb friction coefficient between any grain (bed or tracer) and the container.
+        unit: "-"
+        type: number
+        minimum: 0
+        default: 0.5
+      limit_force:
+        description: Remove the attractive normal force at the end of a contact (LIGGGHTS limitForce).
+        unit: "-"
+        type: boolean
+        default: true
+
+  vibration:
+    description: >
+      Sinusoidal vertical motion of the whole container. Give exactly two of gamma, amplitude and
+      frequency; leave the third null.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      gamma:
+        description: "Reduced peak acceleration Gamma = A omega^2 / g (two of: gamma, amplitude, frequency)."
+        unit: "-"
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: 3.0
+      amplitude:
+        description: "Displacement amplitude A (two of: gamma, amplitude, frequency)."
+        unit: d
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: 2.0
+      frequency:
+        description: "Frequency f = omega / (2 pi) (two of: gamma, amplitude, frequency)."
+        unit: 1 / sqrt(d/g)
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      phase:
+        description: Phase phi of the motion at the start of shaking.
+        unit: rad
+        type: number
+        default: 0.0
+      law:
+        description: >
+          'cosine': z(t) = A (cos(omega t + phi) - cos phi), starting at rest (LIGGGHTS viblin;
+          the law of the seed's YADE HarmonicMotionEngine). 'sine': z(t) = A sin(omega t)
+          (LIGGGHTS wiggle; starts with a velocity jump, phase must be 0).
+        unit: "-"
+        type: string
+        enum: [cosine, sine]
+        default: cosine
+
+  numerics:
+    description: Integration settings.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      timestep:
+        description: "Absolute time step (one of: timestep, timestep_fraction)."
+        unit: sqrt(d/g)
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      timestep_fraction:
+        description: "Time step as a fraction of the smallest collision time of any pair type present (one of: timestep, timestep_fraction)."
+        unit: "-"
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: 0.02
+      max_timestep_fraction:
+        description: >
+          Largest time step allowed, as a fraction of the smallest collision time; a config whose
+          time step exceeds it is refused before any simulation starts.
+        unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.1
+      skin:
+        description: Neighbour-list skin distance.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 0.2
+      mpi_ranks:
+        description: MPI ranks per simulation (1 runs the engine without mpirun); also the Snakemake threads of the job.
+        unit: "-"
+        type: integer
+        minimum: 1
+        maximum: 256
+        default: 1
+
+  run:
+    description: Run lengths and output cadence.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      insertion_fraction:
+        description: Volume fraction of the loose cloud the bed grains are inserted as, above the tracer.
+        unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.4
+        default: 0.3
+      relax_check_interval:
+        description: Time between two kinetic-energy checks while the bed relaxes.
+        unit: sqrt(d/g)
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+      relax_max_time:
+        description: Longest relaxation; a bed not at rest by then fails the relax stage.
+        unit: sqrt(d/g)
+        type: number
+        exclusiveMinimum: 0
+        default: 200.0
+      relax_ke_threshold:
+        description: The bed is at rest when its kinetic energy (translation and rotation) per grain falls below this.
+        unit: m g d
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-4
+      periods:
+        description: Number of vibration periods to shake.
+        unit: periods
+        type: integer
+        minimum: 1
+        default: 40
+      output_interval:
+        description: Time between two tracer outputs, as a fraction of a period (1/8 = eight outputs a period); 1 / output_interval must be a whole number.
+        unit: periods
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.125
+      mesh_dump_interval:
+        description: Time between two dumps of the container mesh as STL, in periods (null = no mesh dump).
+        unit: periods
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+
+  analysis:
+    description: Rise-time analysis of the tracer series.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      surface_tolerance:
+        description: The tracer has reached the surface when its top is within this distance of the bed surface.
+        unit: d
+        type: number
+        minimum: 0
+        default: 0.5
+      stay_fraction:
+        description: Fraction of the remaining once-a-period samples at the surface for the tracer to count as staying there.
+        unit: "-"
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.8
+
+  seed:
+    description: >
+      Integer seed of the run; the prime seeds LIGGGHTS requires (primes above 10000) are derived
+      from it, one per random process.
+    unit: "-"
+    type: integer
+    minimum: 0
+    maximum: 100000
+    default: 1

@@ -1,0 +1,169 @@
+"""The pipeline's stages as plain functions (the Snakemake scripts only call these).
+
+Every stage takes the stage's view of the scene (``nutshake.scene.stage_view``) and explicit
+paths, so pytest can run it without Snakemake. Outputs are written atomically: a failed or
+interrupted stage leaves nothing that looks finished.
+"""
+from __future__ import annotations
+
+import json
+import logging
+import os
+import re
+from pathlib import Path
+from typing import Mapping
+
+from . import analysis, mesh, plot, readers
+from .engine import EngineError, run_deck
+from .render import render_deck
+
+log = logging.getLogger("nutshake.stages")
+
+
+class PhysicsError(RuntimeError):
+    """A run finished but its physics is wrong (grains missing, bed not at rest, ...)."""
+
+
+def _rel(path: str | Path, start: Path) -> str:
+    return os.path.relpath(Path(path).resolve(), start.resolve())
+
+
+def _write_json(path: Path, data: Mapping) -> None:
+    tmp = path.with_name(path.name + ".part")
+    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    os.replace(tmp, path)
+
+
+def _ranks(scene: Mapping, ranks: int | None) -> int:
+    """MPI ranks of a run: the configured ranks, capped by the job's threads when given."""
+    wanted = int(scene["numerics"]["mpi_ranks"])
+    return max(1, min(wanted, int(ranks))) if ranks else wanted
+
+
+def write_mesh(scene: Mapping, out: str | Path) -> None:
+    c = scene["container"]
+    tmp = Path(str(out) + ".part")
+    mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"])
+    os.replace(tmp, out)
+
+
+def write_scene(scene: Mapping, out: str | Path) -> None:
+    _write_json(Path(out), scene)
+
+
+def pack(scene: Mapping, mesh_file: str | Path, restart_out: str | Path,
+         ranks: int | None = None) -> dict:
+    """Place the tracer, pour the bed onto it, write a restart file."""
+    workdir = Path(restart_out).parent
+    name = Path(restart_out).name
+    deck = render_deck(scene["engine"], "pack", scene, mesh_file=_rel(mesh_file, workdir),
+                       restart_out=name + ".part")
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="pack", run=scene["name"],
+                      outputs=[name], total_steps=scene["pack"]["steps"],
+                      ranks=_ranks(scene, ranks))
+    text = (workdir / f"{scene['engine']}.log").read_text()
+    m = re.findall(r"^NUTSHAKE pack bed_grains (\d+) expected (\d+)", text, re.M)
+    if not m or m[-1][0] != m[-1][1]:
+        Path(restart_out).unlink(missing_ok=True)
+        got = m[-1][0] if m else "?"
+        raise PhysicsError(f"pack inserted {got} bed grains instead of "
+                           f"{scene['bed']['grain_count']}: the insertion region is too crowded "
+                           f"(lower run.insertion_fraction or widen the container)")
+    return result
+
+
+def relax(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
+          restart_out: str | Path, bed_dump: str | Path, summary_out: str | Path,
+          ranks: int | None = None) -> dict:
+    """Let the bed settle until its kinetic energy per grain falls below the threshold."""
+    workdir = Path(restart_out).parent
+    names = [Path(restart_out).name, Path(bed_dump).name]
+    deck = render_deck(scene["engine"], "relax", scene, mesh_file=_rel(mesh_file, workdir),
+                       restart_in=_rel(restart_in, workdir), restart_out=names[0] + ".part",
+                       bed_dump=names[1] + ".part")
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="relax", run=scene["name"],
+                      outputs=names, total_steps=scene["relax"]["max_steps"],
+                      ranks=_ranks(scene, ranks))
+    text = (workdir / f"{scene['engine']}.log").read_text()
+    checks = re.findall(r"^NUTSHAKE relax check (\d+) ke_per_grain (\S+)", text, re.M)
+    final = re.findall(r"^NUTSHAKE relax final ke_per_grain (\S+)", text, re.M)
+    threshold = scene["relax"]["ke_threshold"]
+    if not final or float(final[-1]) >= threshold:
+        for p in (restart_out, bed_dump):
+            Path(p).unlink(missing_ok=True)
+        raise PhysicsError(f"the bed is not at rest after {len(checks)} checks "
+                           f"(kinetic energy per grain {final[-1] if final else '?'} >= "
+                           f"{threshold:g}); raise run.relax_max_time")
+    frame = readers.DumpReader(bed_dump)[-1]
+    summary = analysis.bed_summary(frame, scene)
+    summary.update(ke_per_grain=float(final[-1]), ke_threshold=threshold,
+                   relax_checks=len(checks),
+                   relax_time=len(checks) * scene["relax"]["check_steps"]
+                   * scene["numerics"]["timestep"],
+                   wall_time=result["wall_time"])
+    if summary["n_bed"] != scene["bed"]["grain_count"] or summary["n_tracer"] != 1:
+        raise PhysicsError(f"the settled bed holds {summary['n_bed']} grains and "
+                           f"{summary['n_tracer']} tracer, expected "
+                           f"{scene['bed']['grain_count']} and 1")
+    _write_json(Path(summary_out), summary)
+    log.info("settled bed: height %.2f d, packing fraction %.3f (bulk %.3f), KE/grain %.2e",
+             summary["bed_height"], summary["packing_fraction"],
+             summary["packing_fraction_bulk"], summary["ke_per_grain"])
+    return summary
+
+
+def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
+          series_out: str | Path, restart_out: str | Path,
+          ranks: int | None = None, mesh_dump_dir: str | Path | None = None) -> dict:
+    """Shake the container for the configured number of periods; write the tracer series."""
+    workdir = Path(series_out).parent
+    names = [Path(series_out).name, Path(restart_out).name]
+    files = dict(mesh_file=_rel(mesh_file, workdir), restart_in=_rel(restart_in, workdir),
+                 series_out=names[0] + ".part", restart_out=names[1] + ".part")
+    if scene["shake"]["mesh_dump_every"]:
+        mdir = Path(mesh_dump_dir or workdir / "mesh")
+        mdir.mkdir(parents=True, exist_ok=True)
+        files["mesh_dump"] = _rel(mdir, workdir) + "/container_*.stl"
+    deck = render_deck(scene["engine"], "shake", scene, **files)
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
+                      outputs=names, total_steps=scene["shake"]["steps"],
+                      steps_per_period=scene["shake"]["steps_per_period"],
+                      ranks=_ranks(scene, ranks))
+    series = readers.read_series(series_out)
+    expected = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
+    if len(series) != expected:
+        raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
+    return result
+
+
+def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
+         table_out: str | Path, rise_out: str | Path) -> dict:
+    """Tracer table (heights from the floor, with the surface) and the rise-time table."""
+    series = readers.read_series(series_file)
+    bed = json.loads(Path(bed_file).read_text())
+    table = analysis.tracer_table(series, scene, bed)
+    rise = analysis.rise_time(table, scene)
+    for df, out in ((table, table_out), (None, rise_out)):
+        tmp = Path(str(out) + ".part")
+        if df is not None:
+            df.to_csv(tmp, index=False, float_format="%.6g")
+        else:
+            import pandas as pd
+            pd.DataFrame([rise]).to_csv(tmp, index=False, float_format="%.6g")
+        os.replace(tmp, out)
+    log.info("rise: %s", rise["result"])
+    return rise
+
+
+def figure(scene: Mapping, table_file: str | Path, rise_file: str | Path,
+           out: str | Path) -> None:
+    import pandas as pd
+    table = pd.read_csv(table_file)
+    rise = pd.read_csv(rise_file).iloc[0].to_dict()
+    tmp = Path(out).with_name(Path(out).stem + ".part" + Path(out).suffix)
+    plot.tracer_height(table, rise, scene, tmp)
+    os.replace(tmp, out)
+
+
+__all__ = ["EngineError", "PhysicsError", "write_mesh", "write_scene", "pack", "relax",
+           "shake", "post", "figure"]

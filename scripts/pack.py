@@ -1,0 +1,6 @@
+from nutshake import stages
+from nutshake.workflow import rule_logging
+
+with rule_logging(snakemake.log[0]):
+    stages.pack(snakemake.params.scene, snakemake.input.mesh, snakemake.output.restart,
+                ranks=snakemake.threads)

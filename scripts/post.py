@@ -1,0 +1,6 @@
+from nutshake import stages
+from nutshake.workflow import rule_logging
+
+with rule_logging(snakemake.log[0]):
+    stages.post(snakemake.params.scene, snakemake.input.series, snakemake.input.bed,
+                snakemake.output.table, snakemake.output.rise)
