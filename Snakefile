@@ -4,7 +4,11 @@ from snakemake.utils import min_version
 
 min_version("9.0")
 
-configfile: "config/params.yaml"
+# The default scene, unless configs are given with --configfile (they replace it, not merge).
+if not workflow.overwrite_configfiles:
+
+    configfile: "config/params.yaml"
+
 
 include: "rules/common.smk"
 include: "rules/pack.smk"

@@ -44,7 +44,7 @@ numerics:
   mpi_ranks: 1
 
 run:
-  periods: 40
+  periods: 80                # the 3 d tracer reaches the surface near period 55
   output_interval: 0.125    # 8 tracer samples per period
   relax_max_time: 200.0
 

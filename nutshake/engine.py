@@ -25,6 +25,11 @@ from typing import Iterable
 log = logging.getLogger("nutshake.engine")
 
 ENGINE_BINARIES = {"liggghts": "NUTSHAKE_LIGGGHTS"}
+# Warnings the engine prints that say nothing about the run (checked by hand, see README).
+SPURIOUS_WARNINGS = (
+    # LIGGGHTS 3.8 counts viblin's arguments with wiggle's rule; the motion is right (tested).
+    "Movement type wiggle requires only",
+)
 PART = ".part"
 
 
@@ -208,7 +213,10 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     progress.message = f"finished in {_fmt_duration(wall)}"
     progress.write(progress_path)
     for w in warnings:
-        log.warning("%s: %s", engine, w)
+        if any(k in w for k in SPURIOUS_WARNINGS):
+            log.info("%s (known spurious): %s", engine, w)
+        else:
+            log.warning("%s: %s", engine, w)
     log.info("%s finished in %.1f s", stage, wall)
     return {"wall_time": wall, "step": progress.step, "warnings": warnings,
             "command": cmd}

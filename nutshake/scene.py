@@ -211,10 +211,13 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
         dt_wanted, dt_key = num["timestep"], "numerics.timestep"
     else:
         dt_wanted, dt_key = num["timestep_fraction"] * t_c_min, "numerics.timestep_fraction"
-    # The period is a whole number of steps and of outputs: samples fall at fixed phases.
+    # Settling (pack, relax) runs at the nominal time step, which does not depend on the
+    # vibration; shaking runs at the largest step not above it that divides the period into a
+    # whole number of steps and of outputs, so that samples fall at fixed phases.
+    dt = dt_wanted
     steps_per_output = max(1, math.ceil(period / dt_wanted / outputs_per_period))
     steps_per_period = steps_per_output * outputs_per_period
-    dt = period / steps_per_period
+    dt_shake = period / steps_per_period
     if dt > num["max_timestep_fraction"] * t_c_min * (1 + 1e-12):
         raise ConfigError(dt_key, num["timestep"] if num["timestep"] is not None
                           else num["timestep_fraction"],
@@ -285,7 +288,8 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
         "relax": {"check_steps": relax_check_steps, "max_checks": relax_max_checks,
                   "ke_threshold": run["relax_ke_threshold"],
                   "max_steps": relax_check_steps * relax_max_checks},
-        "shake": {"periods": run["periods"], "steps_per_period": steps_per_period,
+        "shake": {"timestep": dt_shake, "periods": run["periods"],
+                  "steps_per_period": steps_per_period,
                   "outputs_per_period": outputs_per_period, "steps_per_output": steps_per_output,
                   "steps": steps_per_period * run["periods"],
                   "duration": period * run["periods"], "mesh_dump_every": mesh_every},

@@ -113,13 +113,15 @@ def relax(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
 
 
 def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
-          series_out: str | Path, restart_out: str | Path,
+          series_out: str | Path, final_dump: str | Path, restart_out: str | Path,
           ranks: int | None = None, mesh_dump_dir: str | Path | None = None) -> dict:
-    """Shake the container for the configured number of periods; write the tracer series."""
+    """Shake the container for the configured number of periods; write the tracer series and
+    a snapshot of the bed at the end."""
     workdir = Path(series_out).parent
-    names = [Path(series_out).name, Path(restart_out).name]
+    names = [Path(series_out).name, Path(final_dump).name, Path(restart_out).name]
     files = dict(mesh_file=_rel(mesh_file, workdir), restart_in=_rel(restart_in, workdir),
-                 series_out=names[0] + ".part", restart_out=names[1] + ".part")
+                 series_out=names[0] + ".part", final_dump=names[1] + ".part",
+                 restart_out=names[2] + ".part")
     if scene["shake"]["mesh_dump_every"]:
         mdir = Path(mesh_dump_dir or workdir / "mesh")
         mdir.mkdir(parents=True, exist_ok=True)

@@ -8,6 +8,7 @@ rule shake:
         templates=templates("shake"),
     output:
         series=f"{RESULTS}/{{run}}/shake/tracer.dat",
+        final_dump=f"{RESULTS}/{{run}}/shake/final.dump",
         restart=f"{RESULTS}/{{run}}/shake/shake.restart",
     params:
         scene=stage_params("shake"),

@@ -1,0 +1,59 @@
+# The reference study's full-size tracer scene (shared/REFERENCE.md; the thesis annex script
+# "oscillat_tracer_4D_G5_A2"): a 20 d x 60 d cylinder with 64 wall facets, 6400 grains of radii
+# uniform in [0.4, 0.6], a 4 d tracer on the bottom, Gamma 5 at A = 2, 512 periods, dt = 1e-4,
+# the tracer saved every T/8.
+#
+# Contact: the seed's YADE ViscElMat materials (kn 2e5, ks 1e5, cn 33.5, cs 16.75 for grains and
+# walls alike) are combined in series by YADE, so every real contact has kn 1e5, ks 5e4,
+# cn 16.75, cs 8.375, with absolute damping (force = c v). These are the values below; they give
+# two unit grains a collision time of 7.0e-3 and a restitution of 0.89.
+# Cost: about 30 hours of one core per run with LIGGGHTS (see README).
+name: thesis
+
+container:
+  diameter: 20.0
+  height: 60.0
+  mesh_segments: 64
+  headroom: 30.0
+
+bed:
+  grain_diameter: 1.0
+  size_spread: 0.2
+  size_classes: 5
+  density: 1.91
+  grain_count: 6400
+
+tracer:
+  diameter: 4.0
+  density: 1.91
+  start_height: 0.0
+
+contact:
+  specify: stiffness
+  damping: absolute
+  kn: 1.0e+5
+  kt: 5.0e+4
+  gamma_n: 16.75
+  gamma_t: 8.375
+  friction_grain_grain: 0.5      # tan(0.4637 rad)
+  friction_grain_wall: 0.5
+  limit_force: true
+
+vibration:
+  gamma: 5.0
+  amplitude: 2.0
+  phase: 0.0
+  law: cosine                    # YADE HarmonicMotionEngine: z = A (cos wt - 1)
+
+numerics:
+  timestep: 1.0e-4               # the seed's O.dt (rounded down so that a period is whole steps)
+  skin: 0.2
+  mpi_ranks: 2
+
+run:
+  insertion_fraction: 0.3
+  relax_max_time: 400.0
+  periods: 512
+  output_interval: 0.125
+
+seed: 1

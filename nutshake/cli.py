@@ -1,0 +1,133 @@
+"""Command line: ``python -m nutshake status|scene|render|schema``."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+from .config import ConfigError, iter_leaves, load_config, load_schema
+from .render import STAGES, render_deck
+from .scene import derive_scene, stage_view
+
+STAGE_ORDER = ("pack", "relax", "shake")
+
+
+def _bar(fraction: float, width: int = 24) -> str:
+    n = int(round(max(0.0, min(1.0, fraction)) * width))
+    return "[" + "#" * n + "." * (width - n) + "]"
+
+
+def _alive(pid) -> bool:
+    if not pid:
+        return False
+    try:
+        os.kill(int(pid), 0)
+    except (OSError, ValueError):
+        return False
+    return True
+
+
+def _duration(seconds) -> str:
+    if seconds is None:
+        return "-"
+    seconds = int(round(seconds))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}h{m:02d}m" if h else f"{m}m{s:02d}s"
+
+
+def simulation_status(results: str | Path = "results") -> list[dict]:
+    """One row per simulation stage found under ``results`` (its ``progress.json``)."""
+    rows = []
+    for progress in sorted(Path(results).glob("**/progress.json")):
+        try:
+            p = json.loads(progress.read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        status = p.get("status", "?")
+        if status == "running" and not _alive(p.get("pid")):
+            status = "failed"  # the process is gone without saying so: killed
+            p["message"] = p.get("message") or "process no longer running (killed?)"
+        if status == "running" and time.time() - p.get("updated", 0) > 120:
+            status = "stalled"
+        total = p.get("total_steps") or 0
+        step = p.get("step") or 0
+        frac = 1.0 if status == "done" else (step / total if total else 0.0)
+        spp = p.get("steps_per_period")
+        rows.append({
+            "path": str(progress.parent), "stage": p.get("stage"), "status": status,
+            "fraction": frac,
+            "periods": (f"{step / spp:.1f}/{total / spp:.0f}" if spp else "-"),
+            "elapsed": p.get("elapsed"), "eta": p.get("eta") if status == "running" else None,
+            "message": p.get("message", ""),
+        })
+    return rows
+
+
+def cmd_status(args) -> int:
+    rows = simulation_status(args.results)
+    if not rows:
+        print(f"no simulation under {args.results}/")
+        return 0
+    width = max(len(r["path"]) for r in rows)
+    print(f"{'simulation':<{width}}  {'status':<8} {'progress':<26} {'periods':>9} "
+          f"{'elapsed':>8} {'left':>8}")
+    for r in rows:
+        print(f"{r['path']:<{width}}  {r['status']:<8} {_bar(r['fraction'])} {r['periods']:>9} "
+              f"{_duration(r['elapsed']):>8} {_duration(r['eta']):>8}")
+        if r["status"] == "failed" and r["message"]:
+            print(f"{'':<{width}}    {r['message'][:200]}")
+    return 0
+
+
+def cmd_scene(args) -> int:
+    scene = derive_scene(load_config(args.config))
+    print(json.dumps(scene, indent=1))
+    return 0
+
+
+def cmd_render(args) -> int:
+    scene = derive_scene(load_config(args.config))
+    files = {"mesh_file": "../container.stl", "restart_in": "in.restart",
+             "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "tracer.dat", "final_dump": "final.dump",
+             "mesh_dump": "mesh/container_*.stl"}
+    sys.stdout.write(render_deck(scene["engine"], args.stage, stage_view(scene, args.stage),
+                                 **files))
+    return 0
+
+
+def cmd_schema(args) -> int:
+    for key, node in iter_leaves(load_schema()):
+        print(f"{key:<34} default {json.dumps(node.get('default')):<10} "
+              f"[{node.get('unit', '')}] {node.get('description', '').strip()}")
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="nutshake", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("status", help="list every simulation under results/ with its progress")
+    p.add_argument("--results", default="results")
+    p.set_defaults(func=cmd_status)
+    p = sub.add_parser("scene", help="print the derived scene of a config as JSON")
+    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.set_defaults(func=cmd_scene)
+    p = sub.add_parser("render", help="print one stage's deck for a config")
+    p.add_argument("stage", choices=STAGES)
+    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.set_defaults(func=cmd_render)
+    p = sub.add_parser("schema", help="list every config key with its default, unit and meaning")
+    p.set_defaults(func=cmd_schema)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f"nutshake: invalid config: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

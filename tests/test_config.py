@@ -1,0 +1,117 @@
+"""Schema and validation: every key documented, bad configs refused with the key named."""
+from pathlib import Path
+
+import pytest
+import yaml
+
+from nutshake.config import ConfigError, iter_leaves, load_config, load_schema, resolve_config
+from nutshake.scene import derive_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_every_leaf_key_has_description_unit_and_default():
+    leaves = list(iter_leaves(load_schema()))
+    assert len(leaves) > 40
+    for key, node in leaves:
+        assert node.get("description", "").strip(), f"{key} has no description"
+        assert "unit" in node and str(node["unit"]).strip(), f"{key} has no unit"
+        assert "default" in node, f"{key} has no default"
+
+
+def test_defaults_alone_make_a_valid_scene():
+    cfg = resolve_config({})
+    assert cfg["bed"]["grain_count"] == 1200 and cfg["bed"]["fill_height"] is None
+    scene = derive_scene(cfg, resolved=True)
+    assert scene["bed"]["grain_count"] == 1200
+
+
+def test_shipped_configs_validate():
+    for name in ("params.yaml", "thesis.yaml"):
+        cfg = load_config(ROOT / "config" / name)
+        derive_scene(cfg, resolved=True)
+
+
+def test_naming_one_alternative_clears_the_others():
+    cfg = resolve_config({"bed": {"fill_height": 12.0}})
+    assert cfg["bed"]["grain_count"] is None
+    cfg = resolve_config({"vibration": {"gamma": 2.0, "frequency": 0.3}})
+    assert cfg["vibration"]["amplitude"] is None
+    cfg = resolve_config({"numerics": {"timestep": 1e-4}})
+    assert cfg["numerics"]["timestep_fraction"] is None
+
+
+def test_yaml_1_1_exponents_are_numbers(tmp_path):
+    # PyYAML (YAML 1.1) reads 1.0e5 as a string; nutshake accepts it where a number is due.
+    path = tmp_path / "c.yaml"
+    path.write_text("contact: {kn: 2.0e5, kt: 1e5}\nnumerics: {timestep: 1e-4}\n")
+    cfg = load_config(path)
+    assert cfg["contact"]["kn"] == 2.0e5 and cfg["contact"]["kt"] == 1.0e5
+    assert cfg["numerics"]["timestep"] == 1e-4
+    assert resolve_config({"contact": {"kn": "3.0e5"}})["contact"]["kn"] == 3.0e5
+
+
+# (config, key the message must name, words the reason must contain)
+INVALID = [
+    ({"container": {"diameter": -1}}, "container.diameter", "minimum"),
+    ({"container": {"diameter": "wide"}}, "container.diameter", "not of type"),
+    ({"container": {"mesh_segments": 4}}, "container.mesh_segments", "minimum"),
+    ({"container": {"radius": 5}}, "container.radius", "unknown key"),
+    ({"colour": "red"}, "colour", "unknown key"),
+    ({"bed": {"size_spread": 1.0}}, "bed.size_spread", "maximum"),
+    ({"bed": {"grain_count": 0}}, "bed.grain_count", "minimum"),
+    ({"bed": {"grain_count": 100, "fill_height": 10.0}}, "bed.fill_height", "exactly one"),
+    ({"bed": {"grain_count": None}}, "bed.grain_count", "exactly one"),
+    ({"bed": {"packing_fraction": 0.9}}, "bed.packing_fraction", "maximum"),
+    ({"tracer": {"diameter": 0}}, "tracer.diameter", "minimum"),
+    ({"tracer": {"diameter": 9.5}}, "tracer.diameter", "does not fit"),
+    ({"contact": {"damping": "viscous"}}, "contact.damping", "is not one of"),
+    ({"contact": {"friction_grain_wall": -0.1}}, "contact.friction_grain_wall", "minimum"),
+    ({"contact": {"gamma_n": 1.0e4}}, "contact.gamma_n", "not underdamped"),
+    ({"contact": {"specify": "restitution", "restitution": 1.5}}, "contact.restitution",
+     "maximum"),
+    ({"vibration": {"gamma": 0}}, "vibration.gamma", "minimum"),
+    ({"vibration": {"gamma": 3.0, "amplitude": 2.0, "frequency": 0.2}}, "vibration.frequency",
+     "exactly 2"),
+    ({"vibration": {"amplitude": 2.0}}, "vibration.gamma", "exactly 2"),
+    ({"vibration": {"law": "sine", "phase": 0.5}}, "vibration.phase", "no phase"),
+    ({"numerics": {"timestep": 1e-3}}, "numerics.timestep", "smallest collision time"),
+    ({"numerics": {"timestep_fraction": 0.3}}, "numerics.timestep_fraction", "limit"),
+    ({"numerics": {"mpi_ranks": 0}}, "numerics.mpi_ranks", "minimum"),
+    ({"run": {"output_interval": 0.3}}, "run.output_interval", "whole number"),
+    ({"run": {"periods": 2.5}}, "run.periods", "not of type"),
+    ({"bed": {"grain_count": 20000}}, "bed.grain_count", "container height"),
+    ({"seed": -3}, "seed", "minimum"),
+    ({"name": "my run"}, "name", "does not match"),
+]
+
+
+@pytest.mark.parametrize("raw,key,reason", INVALID, ids=[k for _, k, _ in INVALID])
+def test_invalid_config_is_refused_naming_the_key(raw, key, reason):
+    with pytest.raises(ConfigError) as info:
+        derive_scene(raw)
+    err = info.value
+    assert err.key == key, str(err)
+    assert f"'{key}'" in str(err)
+    assert reason in str(err), str(err)
+
+
+def test_distinct_messages():
+    messages = set()
+    for raw, _, _ in INVALID:
+        with pytest.raises(ConfigError) as info:
+            derive_scene(raw)
+        messages.add(str(info.value))
+    assert len(messages) == len(INVALID)
+
+
+def test_non_mapping_file_is_refused(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text("- a\n- b\n")
+    with pytest.raises(ConfigError, match="mapping"):
+        load_config(path)
+
+
+def test_schema_file_is_draft_2020_12():
+    schema = yaml.safe_load((ROOT / "nutshake" / "schema" / "params.schema.yaml").read_text())
+    assert schema["$schema"].endswith("2020-12/schema")
