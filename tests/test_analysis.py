@@ -1,0 +1,97 @@
+"""Rise-time analysis on short synthetic series with known answers, and the mesh writer."""
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+from nutshake.analysis import rise_time, tracer_table
+from nutshake.mesh import cylinder_facets, read_stl, write_stl
+from nutshake.scene import derive_scene
+
+BED = {"bed_height": 12.0, "bed_zcm": 6.0}
+
+
+def scene(periods=10):
+    return derive_scene({"run": {"periods": periods, "output_interval": 0.25},
+                         "tracer": {"diameter": 2.0}})
+
+
+def series(s, z_of_period, flight=3.0):
+    """A shaken-bed series: 4 outputs a period; the bed and tracer are in flight at phases 0, 1
+    and 2 and rest on the floor at phase 3 (the compact phase, 0.75 T). In flight the tracer is
+    lifted by ``flight`` and the bed's centre of mass by a quarter of it (the bed dilates)."""
+    T = s["vibration"]["period"]
+    n = s["shake"]["periods"] * 4
+    t = T * np.arange(1, n + 1) / 4
+    slot = np.arange(1, n + 1) % 4
+    lift = flight * np.select([slot == 0, slot == 1, slot == 2], [0.3, 1.0, 0.6], 0.0)
+    wall = s["vibration"]["amplitude"] * (np.cos(s["vibration"]["omega"] * t) - 1)
+    z = np.array([z_of_period(x) for x in t / T]) + lift + wall
+    zcm = BED["bed_zcm"] + lift / 4 + wall
+    return pd.DataFrame({"time": t, "x": 0.0, "y": 0.0, "z": z, "vx": 0.0, "vy": 0.0,
+                         "vz": 0.0, "bed_zcm": zcm, "wall_z": wall})
+
+
+def test_rising_tracer_arrives_at_the_first_compact_sample():
+    s = scene()
+    # Centre at 1 + 1.2 per period; its top (r = 1) reaches 12 - 0.5 when the centre is 10.5.
+    table = tracer_table(series(s, lambda p: 1.0 + 1.2 * p), s, BED)
+    assert_allclose(table["sample_phase"].iloc[0], 0.75)
+    assert table["phase_sample"].sum() == 10
+    assert_allclose(table["surface_height"][table["phase_sample"]], 12.0)
+    row = rise_time(table, s)
+    # First compact sample with 1 + 1.2 p + 1 >= 11.5: p >= 7.92 -> the sample at p = 7.75 is
+    # not yet, the one at 8.75 is.
+    assert row["arrived"] and row["stays"]
+    assert_allclose(row["rise_time_periods"], 8.75)
+    assert_allclose(row["rise_time"], 8.75 * s["vibration"]["period"])
+    assert row["result"] == "rose in 9 periods"
+
+
+def test_flight_phase_does_not_fake_an_arrival():
+    s = scene()
+    # The tracer sits at 8 d; it is thrown 5 d up in flight (above the surface then) but never
+    # reaches the surface at the compact phase.
+    table = tracer_table(series(s, lambda p: 8.0, flight=5.0), s, BED)
+    assert table["at_surface"].any()
+    row = rise_time(table, s)
+    assert not row["arrived"]
+    assert math.isnan(row["rise_time_periods"])
+    assert row["result"] == "not within 10 periods"
+
+
+def test_tracer_that_sinks_back_does_not_stay():
+    s = scene()
+    table = tracer_table(series(s, lambda p: 10.8 if 3 < p < 5 else 4.0), s, BED)
+    row = rise_time(table, s)
+    assert row["arrived"] and not row["stays"]
+    assert_allclose(row["rise_time_periods"], 3.75)
+    assert row["fraction_at_surface_after"] < 0.5
+    assert row["result"].endswith("(does not stay)")
+
+
+def test_heights_are_from_the_floor():
+    s = scene(2)
+    table = tracer_table(series(s, lambda p: 2.0, flight=0.0), s, BED)
+    assert_allclose(table["z"], 2.0)
+    assert_allclose(table["bed_zcm"], 6.0)
+
+
+def test_cylinder_mesh(tmp_path):
+    tris = cylinder_facets(10.0, 30.0, 16)
+    assert tris.shape == (48, 3, 3)
+    path = tmp_path / "c.stl"
+    write_stl(path, tris)
+    back = read_stl(path)
+    assert_allclose(back, tris, atol=1e-8)
+    # Normals point into the container: up for the floor, to the axis for the wall.
+    n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    centroid = tris.mean(axis=1)
+    floor = np.ptp(tris[:, :, 2], axis=1) == 0
+    assert np.all(n[floor][:, 2] > 0)
+    radial = np.einsum("ij,ij->i", n[~floor][:, :2], centroid[~floor][:, :2])
+    assert np.all(radial < 0)
+    r = np.hypot(tris[..., 0], tris[..., 1])
+    assert_allclose(r[~floor], 5.0)

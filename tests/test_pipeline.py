@@ -1,0 +1,193 @@
+"""End to end: the real Snakemake pipeline on real LIGGGHTS, on a tiny scene.
+
+One pipeline run (a module fixture, about half a minute) is checked for physical facts: grains
+conserved and inside the cylinder, a plausible settled packing, the configured radius
+distribution, the wall moving with the configured amplitude and period, and well-formed tracer
+and rise-time tables.
+"""
+import json
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from numpy.testing import assert_allclose
+
+from nutshake.config import load_config
+from nutshake.mesh import read_stl
+from nutshake.readers import DumpReader
+from nutshake.scene import derive_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+TINY = ROOT / "tests" / "configs" / "tiny.yaml"
+
+pytestmark = pytest.mark.engine
+
+
+def snakemake(workdir, *args):
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
+           *args]
+    return subprocess.run(cmd, capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def pipeline(tmp_path_factory):
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    work = tmp_path_factory.mktemp("pipeline")
+    (work / "config").mkdir()
+    shutil.copy(TINY, work / "config" / "params.yaml")
+    proc = snakemake(work, "-j2", "all")
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    scene = derive_scene(load_config(TINY))
+    return work, work / "results" / scene["name"], scene
+
+
+def test_outputs_logs_and_benchmarks_exist(pipeline):
+    work, res, scene = pipeline
+    for f in ["scene.json", "container.stl", "pack/pack.restart", "relax/relax.restart",
+              "relax/bed.json", "relax/bed.dump", "shake/tracer.dat", "shake/final.dump",
+              "post/tracer.csv", "post/rise_time.csv", "plots/tracer_z.png"]:
+        assert (res / f).stat().st_size > 0, f
+    for stage in ("pack", "relax", "shake"):
+        assert (res / stage / "rule.log").exists()
+        bench = pd.read_csv(res / stage / "benchmark.tsv", sep="\t")
+        assert bench["s"].iloc[0] > 0
+        progress = json.loads((res / stage / "progress.json").read_text())
+        assert progress["status"] == "done"
+    assert not list(res.glob("**/*.part")), "partial outputs left behind"
+    shake_log = (res / "shake" / "rule.log").read_text()
+    assert "shake finished" in shake_log
+
+
+def test_grain_count_conserved_and_grains_inside_cylinder(pipeline):
+    _, res, scene = pipeline
+    n = scene["bed"]["grain_count"]
+    bed = json.loads((res / "relax" / "bed.json").read_text())
+    assert bed["n_bed"] == n and bed["n_tracer"] == 1
+    frame = DumpReader(res / "shake" / "final.dump")[-1]
+    assert frame.n_atoms == n + 1
+    assert np.sum(frame["type"] == 1) == n and np.sum(frame["type"] == 2) == 1
+    R = scene["container"]["radius"]
+    rr = np.hypot(frame["x"], frame["y"])
+    # After a whole number of periods the floor is back at z = 0.
+    assert np.all(rr + frame["radius"] <= R + 0.02), (rr + frame["radius"]).max()
+    assert np.all(frame["z"] - frame["radius"] >= -0.02), (frame["z"] - frame["radius"]).min()
+    assert np.all(frame["z"] < scene["container"]["height"])
+
+
+def test_settled_packing_fraction_is_plausible(pipeline):
+    _, res, scene = pipeline
+    bed = json.loads((res / "relax" / "bed.json").read_text())
+    assert bed["ke_per_grain"] < scene["relax"]["ke_threshold"]
+    # Random packings of frictional spheres: loose 0.55 to close 0.64 in the bulk; the whole
+    # bed of a 6 d cylinder is looser near the wall.
+    assert 0.52 < bed["packing_fraction_bulk"] < 0.65, bed
+    assert 0.45 < bed["packing_fraction"] < 0.64, bed
+    assert 0.5 * scene["bed"]["height_estimate"] < bed["bed_height"] < \
+        1.5 * scene["bed"]["height_estimate"]
+
+
+def test_bed_radius_distribution_matches_config(pipeline):
+    _, res, scene = pipeline
+    frame = DumpReader(res / "relax" / "bed.dump")[-1]
+    radii = frame["radius"][frame["type"] == 1]
+    classes = np.array([c["radius"] for c in scene["bed"]["classes"]])
+    # Every grain is of one of the configured classes...
+    assert np.all(np.min(np.abs(radii[:, None] - classes[None, :]), axis=1) < 1e-6)
+    # ...in equal numbers (a number distribution, not LIGGGHTS's default mass weighting): each
+    # class count within 4 binomial standard deviations of n / k.
+    n, k = len(radii), len(classes)
+    counts = np.array([np.sum(np.isclose(radii, c)) for c in classes])
+    sigma = math.sqrt(n * (1 / k) * (1 - 1 / k))
+    assert np.all(np.abs(counts - n / k) < 4 * sigma), counts
+    # A mass-weighted draw would put about 2.6 times more small grains than large ones by
+    # number; the number-based one puts about as many.
+    assert 0.6 < counts[0] / counts[-1] < 1.6, counts
+    assert_allclose(radii.mean(), 0.5 * scene["bed"]["mean_diameter"], rtol=0.02)
+    assert_allclose(radii.std(), classes.std(), rtol=0.15)
+    tracer = frame["radius"][frame["type"] == 2]
+    assert_allclose(tracer, [scene["tracer"]["radius"]])
+
+
+def test_wall_moves_with_configured_amplitude_and_period(pipeline):
+    _, res, scene = pipeline
+    v, sh = scene["vibration"], scene["shake"]
+    frames = sorted((res / "shake" / "mesh").glob("container_*.stl"),
+                    key=lambda p: int(re.findall(r"(\d+)", p.stem)[-1]))
+    assert len(frames) >= sh["periods"] * 8
+    t, floor = [], []
+    for p in frames:
+        step = int(re.findall(r"(\d+)", p.stem)[-1])
+        tris = read_stl(p)
+        # The floor: triangles whose three vertices share one z.
+        flat = np.ptp(tris[:, :, 2], axis=1) < 1e-9
+        t.append(step * sh["timestep"])
+        floor.append(tris[flat][:, :, 2].mean())
+    t, floor = np.array(t), np.array(floor)
+    expected = v["amplitude"] * (np.cos(v["omega"] * t + v["phase"]) - math.cos(v["phase"]))
+    assert_allclose(floor, expected, atol=1e-3 * v["amplitude"])
+    assert_allclose((floor.max() - floor.min()) / 2, v["amplitude"], rtol=0.01)
+    # Period: the floor is back at its starting height after each whole period.
+    whole = np.isclose(t / v["period"], np.round(t / v["period"]), atol=1e-6)
+    assert whole.sum() >= sh["periods"]
+    assert_allclose(floor[whole], 0.0, atol=1e-6)
+    # The tracer series carries the same wall height at its output times.
+    series = pd.read_csv(res / "post" / "tracer.csv")
+    assert_allclose(series["wall_z"], v["amplitude"] * (np.cos(v["omega"] * series["time"])
+                                                       - 1.0), atol=1e-4)
+
+
+def test_tracer_and_rise_tables_are_well_formed(pipeline):
+    _, res, scene = pipeline
+    table = pd.read_csv(res / "post" / "tracer.csv")
+    expected_cols = {"time", "time_periods", "time_reduced", "x", "y", "z", "vx", "vy", "vz",
+                     "wall_z", "bed_zcm", "surface_height", "tracer_top", "at_surface",
+                     "phase_sample"}
+    assert expected_cols <= set(table.columns)
+    n = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
+    assert len(table) == n
+    assert np.all(np.diff(table["time"]) > 0)
+    assert_allclose(table["time_periods"].iloc[-1], scene["shake"]["periods"], rtol=1e-9)
+    assert_allclose(np.diff(table["time_periods"]), scene["run"]["output_interval"]
+                    if "run" in scene else 1 / scene["shake"]["outputs_per_period"], rtol=1e-6)
+    assert table["phase_sample"].sum() == scene["shake"]["periods"]
+    assert np.all(table["z"] > 0) and np.all(table["surface_height"] > 0)
+    assert np.all(np.hypot(table["x"], table["y"]) < scene["container"]["radius"])
+    rise = pd.read_csv(res / "post" / "rise_time.csv")
+    assert len(rise) == 1
+    row = rise.iloc[0]
+    assert row["periods_run"] == scene["shake"]["periods"]
+    if row["arrived"]:
+        assert 0 < row["rise_time_periods"] <= scene["shake"]["periods"]
+    else:
+        assert math.isnan(row["rise_time_periods"])
+        assert row["result"] == f"not within {scene['shake']['periods']} periods"
+
+
+def test_status_lists_finished_simulations(pipeline):
+    work, res, _ = pipeline
+    out = subprocess.run([sys.executable, "-m", "nutshake", "status", "--results",
+                          str(work / "results")], capture_output=True, text=True, check=True)
+    lines = [ln for ln in out.stdout.splitlines() if "/tiny/" in ln]
+    assert len(lines) == 3 and all(" done " in ln for ln in lines), out.stdout
+
+
+def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
+    work, _, _ = pipeline
+    proc = snakemake(work, "-n", "all")
+    assert proc.returncode == 0 and "Nothing to be done" in proc.stdout + proc.stderr
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg["vibration"]["gamma"] = 2.5           # same amplitude: only shaking changes
+    edited = work / "edited.yaml"
+    edited.write_text(yaml.safe_dump(cfg))
+    proc = snakemake(work, "all", "-n", "--configfile", str(edited))
+    assert proc.returncode == 0, proc.stderr
+    jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
+    assert jobs == {"shake", "post", "plot_tracer", "scene", "all"}, proc.stdout[-2000:]
