@@ -1,0 +1,104 @@
+"""The Snakemake workflow without simulating: dry runs, refusal of bad configs, atomic outputs."""
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from nutshake.engine import EngineError, command_line, run_deck
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def snakemake(workdir, *args):
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
+           *args]
+    return subprocess.run(cmd, capture_output=True, text=True)
+
+
+def jobs_of(dry_run_stdout):
+    table = re.search(r"Job stats:\n(.*?)\n\n", dry_run_stdout, re.S).group(1)
+    return {m[0]: int(m[1]) for m in re.findall(r"^(\w+)\s+(\d+)$", table, re.M)}
+
+
+def test_default_config_dry_run(tmp_path):
+    proc = snakemake(tmp_path, "all", "-n", "--configfile", str(ROOT / "config" / "params.yaml"))
+    assert proc.returncode == 0, proc.stderr
+    jobs = jobs_of(proc.stdout)
+    assert jobs == {"scene": 1, "container_mesh": 1, "pack": 1, "relax": 1, "shake": 1,
+                    "post": 1, "plot_tracer": 1, "all": 1, "total": 8}
+
+
+def test_thesis_config_dry_run(tmp_path):
+    proc = snakemake(tmp_path, "all", "-n", "-j2", "--configfile", str(ROOT / "config" / "thesis.yaml"))
+    assert proc.returncode == 0, proc.stderr
+    jobs = jobs_of(proc.stdout)
+    assert jobs["pack"] == jobs["relax"] == jobs["shake"] == 1
+    assert "results/thesis/shake/tracer.dat" in proc.stdout
+    # Two MPI ranks per simulation, as configured.
+    assert re.search(r"rule shake:.*?mpi=2", proc.stdout, re.S)
+
+
+@pytest.mark.parametrize("edit,key", [
+    ({"container": {"diameter": -3.0}}, "container.diameter"),
+    ({"vibration": {"gama": 3.0}}, "vibration.gama"),
+    ({"numerics": {"timestep": 0.01, "timestep_fraction": None}}, "numerics.timestep"),
+])
+def test_bad_config_is_refused_before_anything_runs(tmp_path, edit, key):
+    cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
+    for section, values in edit.items():
+        cfg[section].update(values)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    (tmp_path / "results").mkdir()
+    sentinel = tmp_path / "results" / "earlier.csv"
+    sentinel.write_text("kept\n")
+    proc = snakemake(tmp_path, "all", "-j1", "--configfile", str(bad))
+    assert proc.returncode != 0
+    out = proc.stdout + proc.stderr
+    assert f"config key '{key}'" in out, out[-2000:]
+    assert sorted(p.name for p in (tmp_path / "results").iterdir()) == ["earlier.csv"]
+    assert sentinel.read_text() == "kept\n"
+
+
+def test_failed_engine_run_leaves_no_output(tmp_path):
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    (tmp_path / "result.dat").write_text("an earlier result\n")
+    deck = "units lj\nprint \"start\"\nthis_is_not_a_command 1 2\nprint \"x\" file result.dat.part\n"
+    with pytest.raises(EngineError, match="Unknown command"):
+        run_deck(deck, tmp_path, engine="liggghts", stage="pack", run="t",
+                 outputs=["result.dat"], total_steps=1, poll=0.2)
+    assert not (tmp_path / "result.dat.part").exists()
+    assert (tmp_path / "result.dat").read_text() == "an earlier result\n"
+    assert '"status": "failed"' in (tmp_path / "progress.json").read_text()
+
+
+def test_engine_run_renames_outputs_on_success(tmp_path):
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    deck = "units lj\nprint \"hello\" file result.dat.part\n"
+    run_deck(deck, tmp_path, engine="liggghts", stage="pack", run="t", outputs=["result.dat"],
+             total_steps=1, poll=0.2)
+    assert (tmp_path / "result.dat").read_text().strip() == "hello"
+
+
+def test_missing_output_is_a_failure(tmp_path):
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    with pytest.raises(EngineError, match="missing outputs"):
+        run_deck("units lj\n", tmp_path, engine="liggghts", stage="pack", run="t",
+                 outputs=["result.dat"], total_steps=1, poll=0.2)
+
+
+def test_mpi_command_line():
+    if shutil.which("liggghts") is None or shutil.which("mpirun") is None:
+        pytest.fail("LIGGGHTS or Open MPI is not installed: run `bash scripts/setup.sh`")
+    one = command_line("liggghts", "in.shake", "liggghts.log", 1)
+    assert one[1:] == ["-in", "in.shake", "-log", "liggghts.log", "-screen", "/dev/null"]
+    two = command_line("liggghts", "in.shake", "liggghts.log", 2)
+    assert two[1:3] == ["-np", "2"] and two[0].endswith("mpirun")
+    assert two[-6:] == one[-6:]
