@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import logging
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -60,6 +61,34 @@ def command_line(engine: str, deck: str, log_file: str, ranks: int = 1) -> list[
         extra = ["--allow-run-as-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
         cmd = [mpirun, "-np", str(ranks), "--bind-to", "none", *extra, *cmd]
     return cmd
+
+
+def _die_with_parent() -> None:
+    """In the engine's process: get SIGTERM when the Python parent dies, even by SIGKILL, so that
+    a killed pipeline leaves no simulation running on its own (Linux prctl PR_SET_PDEATHSIG)."""
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass
+
+
+class Terminated(BaseException):
+    """SIGTERM reached the stage (Snakemake cancelling the job): the engine is stopped."""
+
+
+def _raise_on_sigterm():
+    def handler(signum, frame):
+        raise Terminated(f"signal {signum}")
+    try:
+        return signal.signal(signal.SIGTERM, handler)
+    except ValueError:      # not the main thread
+        return None
+
+
+def _restore_sigterm(previous) -> None:
+    if previous is not None:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def last_thermo_step(log_text: str) -> int | None:
@@ -142,9 +171,12 @@ class Progress:
 def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, run: str,
              outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
              ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
-             report_every: float = 30.0) -> dict:
+             report_every: float = 30.0, keep_partial: Iterable[str] = ()) -> dict:
     """Write ``deck_text`` to ``workdir`` and run it; rename each ``<output>.part`` it writes to
-    ``<output>`` on success. Returns a summary (wall time, steps, warnings)."""
+    ``<output>`` on success. Returns a summary (wall time, steps, warnings).
+
+    ``keep_partial`` names outputs whose partial file is kept when the run fails (a resumable
+    stage's series), instead of being removed."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     deck_name = deck_name or f"in.{stage}"
@@ -152,8 +184,10 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     engine_log = workdir / f"{engine}.log"
     progress_path = workdir / "progress.json"
     outputs = list(outputs)
+    keep_partial = set(keep_partial)
     for name in outputs:  # stale partial outputs of an earlier, interrupted run
-        (workdir / (name + PART)).unlink(missing_ok=True)
+        if name not in keep_partial:
+            (workdir / (name + PART)).unlink(missing_ok=True)
 
     cmd = command_line(engine, deck_name, engine_log.name, ranks)
     log.info("running %s in %s: %s", stage, workdir, " ".join(cmd))
@@ -161,7 +195,8 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
                         steps_per_period=steps_per_period)
     start = time.time()
     proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            start_new_session=True)
+                            preexec_fn=_die_with_parent)
+    previous = _raise_on_sigterm()
     progress.pid = proc.pid
     progress.write(progress_path)
     last_report = start
@@ -181,11 +216,17 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
                 log.info("%s", progress.line())
                 last_report = time.time()
     except BaseException:
-        os.killpg(proc.pid, signal.SIGTERM)
-        proc.wait()
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
         progress.status, progress.message = "failed", "interrupted"
         progress.write(progress_path)
         raise
+    finally:
+        _restore_sigterm(previous)
     stdout = proc.stdout.read().decode(errors="replace") if proc.stdout else ""
     wall = time.time() - start
     text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
@@ -195,9 +236,15 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     if step is not None:
         progress.step = step
     missing = [n for n in outputs if not (workdir / (n + PART)).exists()]
+    dangerous = [int(n) for n in re.findall(r"^Dangerous builds = (\d+)", text, re.M)]
+    if any(dangerous) and not errors:
+        errors = [f"ERROR (nutshake): {sum(dangerous)} dangerous neighbour-list builds: grains "
+                  f"moved more than half the skin between two checks, contacts may be missed "
+                  f"(raise numerics.skin or lower the time step)"]
     if proc.returncode != 0 or errors or missing:
         for name in outputs:
-            (workdir / (name + PART)).unlink(missing_ok=True)
+            if name not in keep_partial:
+                (workdir / (name + PART)).unlink(missing_ok=True)
         progress.status = "failed"
         why = errors[:5] or [ln for ln in (stdout.strip().splitlines()[-10:])] or []
         reason = (f"{engine} {stage} failed (exit code {proc.returncode})"

@@ -136,23 +136,31 @@ SERIES_COLUMNS = ["time", "x", "y", "z", "vx", "vy", "vz", "bed_zcm", "wall_z"]
 
 
 def read_series(path: str | Path) -> pd.DataFrame:
-    """The tracer series of a shake stage: one row per output, columns :data:`SERIES_COLUMNS`.
+    """A series written by ``fix print``: one row per output.
 
-    Rows are sorted by time; a restarted run's repeated rows (same time) keep the last copy."""
+    The columns are mapped from the title line (``# time x y z ...``) when the file has one,
+    else they are :data:`SERIES_COLUMNS`. Rows are sorted by time; rows repeated by a resumed
+    run (same time) keep the last copy."""
     path = Path(path)
-    rows = []
+    rows, columns = [], None
     with open(path) as fh:
         for lineno, line in enumerate(fh, 1):
-            if not line.strip() or line.startswith("#"):
+            if not line.strip():
                 continue
+            if line.startswith("#"):
+                names = line[1:].split()
+                if columns is None and names and names[0] == "time":
+                    columns = names
+                continue
+            cols = columns or SERIES_COLUMNS
             parts = line.split()
-            if len(parts) != len(SERIES_COLUMNS):
-                raise ValueError(f"{path}:{lineno}: expected {len(SERIES_COLUMNS)} values "
-                                 f"({' '.join(SERIES_COLUMNS)}), got {len(parts)}")
+            if len(parts) != len(cols):
+                raise ValueError(f"{path}:{lineno}: expected {len(cols)} values "
+                                 f"({' '.join(cols)}), got {len(parts)}")
             try:
                 rows.append([float(p) for p in parts])
             except ValueError:
                 raise ValueError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
-    df = pd.DataFrame(rows, columns=SERIES_COLUMNS)
+    df = pd.DataFrame(rows, columns=columns or SERIES_COLUMNS)
     df = df.drop_duplicates("time", keep="last").sort_values("time").reset_index(drop=True)
     return df

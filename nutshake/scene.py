@@ -92,6 +92,7 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
     cfg = dict(config) if resolved else resolve_config(config)
     cont, bed, tr, con = cfg["container"], cfg["bed"], cfg["tracer"], cfg["contact"]
     vib, num, run, ana = cfg["vibration"], cfg["numerics"], cfg["run"], cfg["analysis"]
+    chk = cfg["checks"]
 
     # --- container and grains ------------------------------------------------------------
     radius = 0.5 * cont["diameter"]
@@ -292,8 +293,13 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
                   "steps_per_period": steps_per_period,
                   "outputs_per_period": outputs_per_period, "steps_per_output": steps_per_output,
                   "steps": steps_per_period * run["periods"],
-                  "duration": period * run["periods"], "mesh_dump_every": mesh_every},
+                  "duration": period * run["periods"], "mesh_dump_every": mesh_every,
+                  "checkpoint_every": run["checkpoint_interval"] * steps_per_period},
         "analysis": dict(ana),
+        "checks": {"max_overlap": chk["max_overlap"] * d_mean,
+                   "max_kinetic_energy": chk["max_kinetic_energy"] * 0.5 * m_mean
+                   * (amp * omega) ** 2,
+                   "escape_radius": radius},
         "seeds": {"run": cfg["seed"], "insertion": seeds[0], "distribution": seeds[1],
                   "templates": seeds[2:]},
     }
@@ -307,7 +313,7 @@ def stage_view(scene: Mapping, stage: str) -> dict:
     keys = {
         "pack": common + ("bed", "tracer", "pack", "seeds"),
         "relax": common + ("bed", "relax"),
-        "shake": common + ("vibration", "shake"),
+        "shake": common + ("vibration", "shake", "checks"),
         "post": ("name", "units", "types", "container", "bed", "tracer", "vibration", "shake",
                  "analysis"),
     }[stage]

@@ -6,6 +6,7 @@ interrupted stage leaves nothing that looks finished.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import os
@@ -14,7 +15,9 @@ from pathlib import Path
 from typing import Mapping
 
 from . import analysis, mesh, plot, readers
-from .engine import EngineError, run_deck
+import numpy as np
+
+from .engine import PART, EngineError, run_deck
 from .render import render_deck
 
 log = logging.getLogger("nutshake.stages")
@@ -112,16 +115,130 @@ def relax(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
     return summary
 
 
+CHECKPOINT = "checkpoint.*.restart"
+
+
+def _checkpoint_key(scene: Mapping, restart_in: str | Path) -> str:
+    """What a checkpoint belongs to: the shake stage's scene and the restart it started from."""
+    st = Path(restart_in).stat()
+    blob = json.dumps({"scene": scene, "restart_in": [st.st_size, st.st_mtime_ns]},
+                      sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def _checkpoints(workdir: Path) -> dict[int, Path]:
+    found = {}
+    for p in workdir.glob(CHECKPOINT):
+        m = re.fullmatch(r"checkpoint\.(\d+)\.restart", p.name)
+        if m:
+            found[int(m.group(1))] = p
+    return found
+
+
+def _clear_checkpoints(workdir: Path) -> None:
+    for p in _checkpoints(workdir).values():
+        p.unlink(missing_ok=True)
+    (workdir / "checkpoint.json").unlink(missing_ok=True)
+
+
+def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
+                 series_part: Path) -> int | None:
+    """The step to resume a killed shake from, or None to start over.
+
+    A checkpoint counts only if it belongs to this scene and restart, and the series written
+    after it proves the engine went past it (so the file was written whole)."""
+    manifest = workdir / "checkpoint.json"
+    if not manifest.exists() or not series_part.exists():
+        return None
+    try:
+        if json.loads(manifest.read_text()).get("key") != _checkpoint_key(scene, restart_in):
+            return None
+        series = readers.read_series(series_part)
+    except (ValueError, OSError, json.JSONDecodeError):
+        return None
+    if series.empty:
+        return None
+    dt = scene["shake"]["timestep"]
+    last_step = round(series["time"].iloc[-1] / dt)
+    good = [step for step in _checkpoints(workdir) if step < last_step]
+    return max(good) if good else None
+
+
+def _truncate_series(path: Path, upto_time: float, dt: float) -> None:
+    """Keep the header and the rows up to ``upto_time``: a resumed run writes the rest."""
+    keep = []
+    for line in path.read_text().splitlines(keepends=True):
+        if line.startswith("#") or not line.strip():
+            keep.append(line)
+        elif float(line.split()[0]) <= upto_time + 0.5 * dt:
+            keep.append(line)
+    path.write_text("".join(keep))
+
+
+def check_series(series, scene: Mapping) -> None:
+    """Fail a shaken run whose physics went wrong, with the first output where it did."""
+    chk = scene["checks"]
+    t_per = series["time"] / scene["vibration"]["period"]
+
+    def first(mask):
+        i = int(mask.to_numpy().argmax())
+        return f"at t = {series['time'].iloc[i]:.4g} ({t_per.iloc[i]:.2f} periods)"
+
+    if "n_outside" in series and (series["n_outside"] > 0).any():
+        bad = series["n_outside"] > 0
+        raise PhysicsError(f"{int(series['n_outside'].max())} grains left the container "
+                           f"through its wall {first(bad)} (centre beyond the wall's radius "
+                           f"{chk['escape_radius']:g} d): thrown over the rim or through the mesh")
+    if "z_lowest" in series:
+        below = series["z_lowest"] < series["wall_z"] - 1e-9
+        if below.any():
+            raise PhysicsError(f"a grain fell through the floor {first(below)}: lowest centre "
+                               f"{series['z_lowest'][below].iloc[0]:.4g}, floor "
+                               f"{series['wall_z'][below].iloc[0]:.4g}")
+    for col, what in (("pair_overlap", "grain-grain"), ("wall_overlap", "grain-wall")):
+        if col in series and (series[col] > chk["max_overlap"]).any():
+            bad = series[col] > chk["max_overlap"]
+            raise PhysicsError(f"{what} overlap {series[col].max():.4g} d exceeds "
+                               f"checks.max_overlap ({chk['max_overlap']:.4g} d) {first(bad)}: "
+                               f"contacts too soft for this shaking, or the time step too large")
+    if "ke_per_grain" in series:
+        ke = series["ke_per_grain"]
+        if (~np.isfinite(ke)).any() or (ke > chk["max_kinetic_energy"]).any():
+            bad = (~np.isfinite(ke)) | (ke > chk["max_kinetic_energy"])
+            raise PhysicsError(f"kinetic energy per grain {ke.max():.4g} exceeds the bound "
+                               f"{chk['max_kinetic_energy']:.4g} {first(bad)}: the integration "
+                               f"is unstable (time step too large?)")
+
+
 def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
           series_out: str | Path, final_dump: str | Path, restart_out: str | Path,
           ranks: int | None = None, mesh_dump_dir: str | Path | None = None) -> dict:
     """Shake the container for the configured number of periods; write the tracer series and
-    a snapshot of the bed at the end."""
+    a snapshot of the bed at the end. A restart file is written every
+    ``run.checkpoint_interval`` periods; a shake that was killed resumes from the last one."""
     workdir = Path(series_out).parent
+    workdir.mkdir(parents=True, exist_ok=True)
     names = [Path(series_out).name, Path(final_dump).name, Path(restart_out).name]
-    files = dict(mesh_file=_rel(mesh_file, workdir), restart_in=_rel(restart_in, workdir),
-                 series_out=names[0] + ".part", final_dump=names[1] + ".part",
-                 restart_out=names[2] + ".part")
+    series_part = workdir / (names[0] + PART)
+    resume = resume_point(scene, workdir, restart_in, series_part)
+    if resume is None:
+        _clear_checkpoints(workdir)
+        series_part.unlink(missing_ok=True)
+        (workdir / "checkpoint.json").write_text(
+            json.dumps({"key": _checkpoint_key(scene, restart_in)}) + "\n")
+        start_file = _rel(restart_in, workdir)
+    else:
+        dt = scene["shake"]["timestep"]
+        _truncate_series(series_part, resume * dt, dt)
+        for step, p in _checkpoints(workdir).items():
+            if step > resume:
+                p.unlink()
+        start_file = f"checkpoint.{resume}.restart"
+        log.info("resuming the shake from its checkpoint at step %d (%.2f periods)", resume,
+                 resume / scene["shake"]["steps_per_period"])
+    files = dict(mesh_file=_rel(mesh_file, workdir), restart_in=start_file,
+                 series_out=names[0] + PART, final_dump=names[1] + PART,
+                 restart_out=names[2] + PART, checkpoint=CHECKPOINT, resume_step=resume)
     if scene["shake"]["mesh_dump_every"]:
         mdir = Path(mesh_dump_dir or workdir / "mesh")
         mdir.mkdir(parents=True, exist_ok=True)
@@ -130,11 +247,19 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
     result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
                       outputs=names, total_steps=scene["shake"]["steps"],
                       steps_per_period=scene["shake"]["steps_per_period"],
-                      ranks=_ranks(scene, ranks))
-    series = readers.read_series(series_out)
-    expected = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
-    if len(series) != expected:
-        raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
+                      ranks=_ranks(scene, ranks), keep_partial=[names[0]])
+    try:
+        series = readers.read_series(series_out)
+        expected = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
+        if len(series) != expected:
+            raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
+        check_series(series, scene)
+    except Exception:
+        for name in names:
+            (workdir / name).unlink(missing_ok=True)
+        raise
+    _clear_checkpoints(workdir)
+    result["resumed_from"] = resume
     return result
 
 

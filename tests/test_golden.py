@@ -20,7 +20,8 @@ CONFIGS = ["golden_reference", "golden_restitution"]
 FILES = {"mesh_file": "../container.stl", "restart_in": "in.restart",
          "restart_out": "out.restart.part", "bed_dump": "bed.dump.part",
          "series_out": "tracer.dat.part", "final_dump": "final.dump.part",
-         "mesh_dump": "mesh/container_*.stl"}
+         "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
+         "resume_step": None}
 NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
@@ -51,6 +52,17 @@ def test_deck_matches_golden(name, stage):
         golden.write_text(deck)
     assert golden.exists(), f"missing golden file {golden}"
     assert_same_deck(deck, golden.read_text())
+
+
+def test_resumed_shake_deck_matches_golden():
+    scene = derive_scene(load_config(HERE / "configs" / "golden_reference.yaml"))
+    files = dict(FILES, restart_in="checkpoint.397440.restart", resume_step=397440)
+    deck = render_deck("liggghts", "shake", stage_view(scene, "shake"), **files)
+    golden = HERE / "golden" / "golden_reference.shake-resumed.in"
+    if os.environ.get("NUTSHAKE_UPDATE_GOLDEN"):
+        golden.write_text(deck)
+    assert_same_deck(deck, golden.read_text())
+    assert "reset_timestep" not in deck and " append tracer.dat.part" in deck
 
 
 def test_comparison_catches_a_changed_value():

@@ -356,12 +356,42 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.125
+      checkpoint_interval:
+        description: Periods between two restart files written while shaking; a killed shake resumes from the last one.
+        unit: periods
+        type: integer
+        minimum: 1
+        default: 10
       mesh_dump_interval:
         description: Time between two dumps of the container mesh as STL, in periods (null = no mesh dump).
         unit: periods
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
+
+  checks:
+    description: >
+      Health checks of a shaken run, made on the series the engine writes at every output; a run
+      that fails one stops its rule with a message instead of writing a plausible table.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_overlap:
+        description: Largest grain-grain or grain-wall overlap allowed at an output, as a fraction of the bed's mean grain diameter.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.05
+      max_kinetic_energy:
+        description: >
+          Largest mean kinetic energy per grain allowed at an output, in units of the kinetic
+          energy of a mean grain moving at the wall's peak speed, m (A omega)^2 / 2.
+        unit: m (A omega)^2 / 2
+        type: number
+        exclusiveMinimum: 0
+        default: 10.0
 
   analysis:
     description: Rise-time analysis of the tracer series.
