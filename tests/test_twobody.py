@@ -1,0 +1,33 @@
+"""Two-body checks: restitution and contact duration measured in LIGGGHTS within 1 % of the
+closed forms, for both damping conventions, with and without limitForce."""
+import shutil
+
+import pytest
+
+from nutshake.scene import derive_scene
+from nutshake.twobody import measure
+
+pytestmark = pytest.mark.engine
+
+CONTACTS = {
+    "absolute (seed)": {"damping": "absolute", "kn": 1.0e5, "kt": 5.0e4, "gamma_n": 16.75,
+                        "gamma_t": 8.375},
+    "absolute, no limitForce": {"damping": "absolute", "limit_force": False},
+    "mass_scaled": {"damping": "mass_scaled", "kn": 1.0e5, "kt": 5.0e4, "gamma_n": 60.0,
+                    "gamma_t": 30.0},
+    "restitution 0.5, mass_scaled": {"specify": "restitution", "restitution": 0.5,
+                                     "collision_time": 0.01, "damping": "mass_scaled"},
+}
+
+
+@pytest.mark.parametrize("pair", ["grain-grain", "grain-wall"])
+@pytest.mark.parametrize("name", list(CONTACTS))
+def test_collision_matches_prediction(tmp_path, name, pair):
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    # With mass-scaled damping the damping ratio grows as sqrt(m_eff): a 3 d tracer on the wall
+    # would be overdamped at e = 0.5 (refused), so these scenes use a 1.5 d tracer.
+    scene = derive_scene({"contact": CONTACTS[name], "tracer": {"diameter": 1.5}})
+    m = measure(scene, pair, tmp_path)
+    assert abs(m["restitution_error"]) < 0.01, m
+    assert abs(m["collision_time_error"]) < 0.01, m
