@@ -107,6 +107,34 @@ def cmd_schema(args) -> int:
     return 0
 
 
+def cmd_extremes(args) -> int:
+    import tempfile
+    from .extremes import CASES, run_case, table
+    rows = []
+    for name in CASES:
+        with tempfile.TemporaryDirectory() as tmp:
+            rows.append(run_case(name, tmp))
+            print(f"{name}: {rows[-1]['outcome']}", file=sys.stderr)
+    print(table(rows))
+    return 0
+
+
+def cmd_twobody(args) -> int:
+    import tempfile
+    from .twobody import PAIRS, measure
+    scene = derive_scene(load_config(args.config))
+    print("| pair | damping | restitution predicted | measured | collision time predicted | "
+          "measured |\n|---|---|---|---|---|---|")
+    for pair in PAIRS:
+        with tempfile.TemporaryDirectory() as tmp:
+            m = measure(scene, pair, tmp)
+        print(f"| {pair} | {m['damping']} | {m['predicted_restitution']:.5f} | "
+              f"{m['restitution']:.5f} ({100 * m['restitution_error']:+.2f} %) | "
+              f"{m['predicted_collision_time']:.5g} | {m['collision_time']:.5g} "
+              f"({100 * m['collision_time_error']:+.2f} %) |")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="nutshake", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -122,6 +150,11 @@ def main(argv=None) -> int:
     p.set_defaults(func=cmd_render)
     p = sub.add_parser("schema", help="list every config key with its default, unit and meaning")
     p.set_defaults(func=cmd_schema)
+    p = sub.add_parser("extremes", help="run the extremes matrix and print its table")
+    p.set_defaults(func=cmd_extremes)
+    p = sub.add_parser("twobody", help="measure a collision in the engine against the derivation")
+    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.set_defaults(func=cmd_twobody)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -7,8 +7,10 @@ from pathlib import Path
 import numpy as np
 
 
-def cylinder_facets(diameter: float, height: float, segments: int) -> np.ndarray:
-    """Triangles (n, 3, 3) of a cylinder of the given inner diameter, floor at z = 0.
+def cylinder_facets(diameter: float, height: float, segments: int,
+                    lid: bool = False) -> np.ndarray:
+    """Triangles (n, 3, 3) of a cylinder of the given inner diameter, floor at z = 0, and a lid
+    at z = height when ``lid``.
 
     The wall's vertices lie on the circle (the facets' flat faces sit slightly inside it, by
     r (1 - cos(pi / segments))); every normal points into the container."""
@@ -25,6 +27,8 @@ def cylinder_facets(diameter: float, height: float, segments: int) -> np.ndarray
         tris.append((p0, q0, q1))
         # Floor fan, normal +z.
         tris.append((centre, p0, p1))
+        if lid:   # lid fan, normal -z
+            tris.append((centre + np.array([0.0, 0.0, height]), q1, q0))
     return np.array(tris, dtype=float)
 
 
@@ -56,5 +60,6 @@ def read_stl(path: str | Path) -> np.ndarray:
     return np.array(verts).reshape(-1, 3, 3)
 
 
-def write_container(path: str | Path, diameter: float, height: float, segments: int) -> None:
-    write_stl(path, cylinder_facets(diameter, height, segments))
+def write_container(path: str | Path, diameter: float, height: float, segments: int,
+                    lid: bool = False) -> None:
+    write_stl(path, cylinder_facets(diameter, height, segments, lid))

@@ -244,13 +244,16 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
     ins_zlo = tr["start_height"] + d_t + 0.05
     ins_height = n_grains * mean_volume / (run["insertion_fraction"] * math.pi * ins_radius ** 2)
     ins_zhi = ins_zlo + ins_height
-    # The cloud may reach above the rim (it falls inside), not out of the box.
-    if ins_zhi > box["zhi"] - d_max:
+    # The cloud may reach above the rim of an open cylinder (it falls inside), not out of the
+    # box; under a lid it must stay below the lid.
+    ceiling = cont["height"] - d_max if cont["lid"] else box["zhi"] - d_max
+    if ins_zhi > ceiling:
         raise ConfigError("bed.grain_count" if bed["grain_count"] is not None else
                           "bed.fill_height", n_grains,
                           f"too many grains for the fill region: {n_grains} grains at insertion "
                           f"fraction {run['insertion_fraction']:g} need a cloud up to "
-                          f"{ins_zhi:.1f} d, above the top of the simulation box {box['zhi'] - d_max:.1f} d "
+                          f"{ins_zhi:.1f} d, above {'the lid' if cont['lid'] else 'the top of the box'} "
+                          f"({ceiling:.1f} d) "
                           f"(raise container.height, container.headroom or "
                           f"run.insertion_fraction)")
     fall_time = math.sqrt(2.0 * ins_zhi / g) + 2.0
@@ -267,7 +270,8 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
                   "mass": "m", "g": g},
         "types": {"bed": BED, "tracer": TRACER, "wall": WALL, "count": N_TYPES},
         "container": {"diameter": cont["diameter"], "radius": radius, "height": cont["height"],
-                      "mesh_segments": cont["mesh_segments"], "headroom": cont["headroom"]},
+                      "mesh_segments": cont["mesh_segments"], "headroom": cont["headroom"],
+                      "lid": cont["lid"]},
         "box": box,
         "bed": {"grain_count": n_grains, "mean_diameter": d_mean, "size_spread": bed["size_spread"],
                 "density": bed["density"], "classes": classes, "min_diameter": d_min,

@@ -46,7 +46,7 @@ def _ranks(scene: Mapping, ranks: int | None) -> int:
 def write_mesh(scene: Mapping, out: str | Path) -> None:
     c = scene["container"]
     tmp = Path(str(out) + ".part")
-    mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"])
+    mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"], c["lid"])
     os.replace(tmp, out)
 
 
@@ -294,3 +294,25 @@ def figure(scene: Mapping, table_file: str | Path, rise_file: str | Path,
 
 __all__ = ["EngineError", "PhysicsError", "write_mesh", "write_scene", "pack", "relax",
            "shake", "post", "figure"]
+
+
+def run_scene(scene: Mapping, root: str | Path, *, ranks: int | None = None) -> dict:
+    """Every stage of one scene in ``root`` (``results/<run>`` layout), without Snakemake: for
+    tools and tests that run many small scenes. Returns the settled bed and the rise row."""
+    from .scene import stage_view
+    root = Path(root)
+    for sub in ("pack", "relax", "shake", "post"):
+        (root / sub).mkdir(parents=True, exist_ok=True)
+    write_mesh(scene, root / "container.stl")
+    pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart",
+         ranks=ranks)
+    bed = relax(stage_view(scene, "relax"), root / "container.stl", root / "pack" / "pack.restart",
+                root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                root / "relax" / "bed.json", ranks=ranks)
+    shaken = shake(stage_view(scene, "shake"), root / "container.stl",
+                   root / "relax" / "relax.restart", root / "shake" / "tracer.dat",
+                   root / "shake" / "final.dump", root / "shake" / "shake.restart", ranks=ranks)
+    rise = post(stage_view(scene, "post"), root / "shake" / "tracer.dat",
+                root / "relax" / "bed.json", root / "post" / "tracer.csv",
+                root / "post" / "rise_time.csv")
+    return {"bed": bed, "rise": rise, "shake": shaken}

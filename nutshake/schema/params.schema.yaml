@@ -48,6 +48,13 @@ properties:
         minimum: 8
         maximum: 1024
         default: 32
+      lid:
+        description: >
+          Close the top of the cylinder with a lid that moves with it (the study's container is
+          open; a lid keeps grains in at violent shaking, e.g. Gamma 9 at A = 6).
+        unit: "-"
+        type: boolean
+        default: false
       headroom:
         description: >
           Height of the simulation box above the rim of the cylinder, so that grains thrown above

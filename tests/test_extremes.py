@@ -1,0 +1,22 @@
+"""The extremes matrix on small real scenes: each case runs clean or is refused up front."""
+import shutil
+
+import pytest
+
+from nutshake.extremes import CASES, run_case
+
+pytestmark = pytest.mark.engine
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_extreme_case(tmp_path, name):
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    row = run_case(name, tmp_path)
+    assert row["outcome"] == row["expected"], row
+    if row["outcome"] == "clean":
+        assert row["escaped"] == 0
+        assert row["max_overlap"] < (0.1 if "10 %" in name else 0.05)
+        assert row["max_ke"] < 10
+    if row["outcome"] == "stopped":
+        assert "checks.max_overlap" in row["detail"] or "left the container" in row["detail"]
