@@ -1,4 +1,4 @@
-# The reference study's full-size tracer scene (shared/REFERENCE.md; the thesis annex script
+# The reference study at full size: the base scene below is its tracer scene (shared/REFERENCE.md; the thesis annex script
 # "oscillat_tracer_4D_G5_A2"): a 20 d x 60 d cylinder with 64 wall facets, 6400 grains of radii
 # uniform in [0.4, 0.6], a 4 d tracer on the bottom, Gamma 5 at A = 2, 512 periods, dt = 1e-4,
 # the tracer saved every T/8.
@@ -57,3 +57,48 @@ run:
   output_interval: 0.125
 
 seed: 1
+
+# The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ
+# only in their shaking (Gamma, amplitude) shake the same settled bed.
+experiments:
+  tracer_gamma:
+    description: "Tracer 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
+    sweep:
+      tracer.diameter: [2.0, 3.0, 4.0]
+      vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
+  tracer_amplitude:
+    description: "Tracer 2, 3, 4 d; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
+    set: {vibration: {gamma: 3.0}}
+    sweep:
+      tracer.diameter: [2.0, 3.0, 4.0]
+      vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
+  tracer_wall_friction:
+    description: "Tracer 2, 3, 4 d; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
+    set: {vibration: {gamma: 3.0}}
+    sweep:
+      tracer.diameter: [2.0, 3.0, 4.0]
+      contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
+  bidisperse_gamma:
+    description: "Bidisperse, large 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
+    set: &bidisperse {scene: bidisperse, bed: {grain_count: 3200}}
+    sweep:
+      large.grain_diameter: [2.0, 3.0, 4.0]
+      vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
+  bidisperse_amplitude:
+    description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
+    set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          vibration: {gamma: 3.0}}
+    sweep:
+      vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
+  bidisperse_wall_friction:
+    description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
+    set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          vibration: {gamma: 3.0}}
+    sweep:
+      contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
+  bidisperse_grain_friction:
+    description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-grain friction 0.1 to 0.9, wall 0.5"
+    set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          vibration: {gamma: 3.0}}
+    sweep:
+      contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]

@@ -30,6 +30,35 @@ import pandas as pd
 from .readers import Frame
 
 
+def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, zlo: float,
+                   zhi: float, spacing: float = 0.1) -> float:
+    """Fraction of a cylinder r < core_radius, zlo < z < zhi inside the spheres, on a grid of
+    points ``spacing`` apart (NaN when the core is empty)."""
+    if core_radius <= 0 or zhi <= zlo:
+        return float("nan")
+    axis = np.arange(-core_radius, core_radius + 1e-12, spacing)
+    gx, gy = np.meshgrid(axis, axis)
+    inside = np.hypot(gx, gy) < core_radius
+    gx, gy = gx[inside], gy[inside]
+    hits = total = 0
+    for zc in np.arange(zlo + 0.5 * spacing, zhi, spacing):
+        near = np.abs(centres[:, 2] - zc) < radii
+        if not near.any():
+            total += gx.size
+            continue
+        c, rr = centres[near], radii[near]
+        # Radius of each sphere's cut by the plane z = zc.
+        cut2 = rr ** 2 - (c[:, 2] - zc) ** 2
+        covered = np.zeros(gx.size, dtype=bool)
+        for start in range(0, len(c), 512):
+            sl = slice(start, start + 512)
+            d2 = (gx[:, None] - c[sl, 0]) ** 2 + (gy[:, None] - c[sl, 1]) ** 2
+            covered |= (d2 < cut2[sl]).any(axis=1)
+        hits += int(covered.sum())
+        total += gx.size
+    return hits / total if total else float("nan")
+
+
 def bed_summary(frame: Frame, scene: Mapping) -> dict:
     """Settled-bed figures from a snapshot: counts, heights, packing fractions, size stats."""
     bed_type, tracer_type = scene["types"]["bed"], scene["types"]["tracer"]
@@ -41,10 +70,11 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
     volume = 4.0 / 3.0 * math.pi * r ** 3
 
     # Surface: mean of the highest grain top over 2 d x 2 d cells of the cross-section.
+    grains = bed if scene["scene"] == "tracer" else np.ones_like(bed)
     cell = 2.0 * scene["bed"]["mean_diameter"]
-    ix = np.floor((x[bed] + radius_c) / cell).astype(int)
-    iy = np.floor((y[bed] + radius_c) / cell).astype(int)
-    tops = z[bed] + r[bed]
+    ix = np.floor((x[grains] + radius_c) / cell).astype(int)
+    iy = np.floor((y[grains] + radius_c) / cell).astype(int)
+    tops = z[grains] + r[grains]
     cells: dict[tuple[int, int], float] = {}
     for a, b, t in zip(ix, iy, tops):
         cells[(a, b)] = max(cells.get((a, b), -np.inf), t)
@@ -57,18 +87,17 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
     area = math.pi * radius_c ** 2
     solid = float(volume.sum())
     phi_global = solid / (area * height)
-    # Bulk: grain centres in a core away from the wall, the floor and the surface.
-    margin = 1.5 * scene["bed"]["mean_diameter"]
-    core = (rr < radius_c - margin) & (z > margin) & (z < height - margin)
-    core_volume = math.pi * (radius_c - margin) ** 2 * max(height - 2 * margin, 0.0)
-    phi_bulk = float(volume[core].sum() / core_volume) if core_volume > 0 else float("nan")
-
+    # Bulk: the solid fraction of a core away from the wall, the floor and the surface, by
+    # testing a regular grid of points against every sphere.
+    margin = max(1.5 * scene["bed"]["mean_diameter"], 2.0 * float(r.max()))
+    phi_bulk = solid_fraction(np.stack([x, y, z], axis=1), r, radius_c - margin, margin,
+                              height - margin)
     tracer = types == tracer_type
     out = {
         "step": frame.step,
         "n_atoms": int(len(types)),
         "n_bed": int(bed.sum()),
-        "n_tracer": int(tracer.sum()),
+        "n_large": int(tracer.sum()),
         "bed_height": height,
         "packing_fraction": phi_global,
         "packing_fraction_bulk": phi_bulk,
@@ -83,9 +112,11 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
         "speed_max": float(np.sqrt(frame["vx"] ** 2 + frame["vy"] ** 2 + frame["vz"] ** 2).max())
         if "vx" in frame.columns else float("nan"),
     }
-    if tracer.any():
+    if scene["scene"] == "tracer" and tracer.any():
         i = np.flatnonzero(tracer)[0]
         out.update(tracer_x=float(x[i]), tracer_y=float(y[i]), tracer_z=float(z[i]))
+    elif tracer.any():
+        out.update(large_zcm=float(np.average(z[tracer], weights=volume[tracer])))
     return out
 
 
@@ -158,4 +189,69 @@ def rise_time(table: pd.DataFrame, scene: Mapping) -> dict:
                stays=bool(frac >= stay_fraction), fraction_at_surface_after=frac,
                result=f"rose in {tp:.0f} periods" + ("" if frac >= stay_fraction
                                                       else " (does not stay)"))
+    return row
+
+
+def _compact_phase_samples(surface: np.ndarray, cycles: np.ndarray, per: int):
+    slot = np.round(cycles * per).astype(int) % per
+    medians = [np.median(surface[slot == k]) if np.any(slot == k) else np.inf for k in range(per)]
+    compact = int(np.argmin(medians))
+    return slot == compact, compact / per
+
+
+def family_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataFrame:
+    """Centres of mass of the two families of a bidisperse bed, heights from the floor."""
+    period = scene["vibration"]["period"]
+    d = scene["bed"]["mean_diameter"]
+    g = scene["units"]["g"]
+    t = series["time"].to_numpy()
+    floor = series["wall_z"].to_numpy()
+    small = series["bed_zcm"].to_numpy() - floor
+    large = series["large_zcm"].to_numpy() - floor
+    cycles = t / period
+    # The bed's dilation, seen in the mean height of all the grains, picks the compact phase.
+    total = small + large
+    sample, phase = _compact_phase_samples(total, cycles, scene["shake"]["outputs_per_period"])
+    return pd.DataFrame({
+        "time": t, "time_periods": cycles, "time_reduced": t * math.sqrt(g / d),
+        "wall_z": floor, "small_zcm": small, "large_zcm": large,
+        "separation": large - small, "separation_rel": (large - small) / bed["bed_height"],
+        "phase_sample": sample, "sample_phase": phase,
+    })
+
+
+def crossing(table: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
+    """When the large family's centre of mass first rises above the small one's (at the
+    compact phase), and the separation at the end (mean over the last tenth of the run, as a
+    fraction of the settled bed height; > 0 means inverted)."""
+    periods_run = scene["shake"]["periods"]
+    samples = table[table["phase_sample"]].reset_index(drop=True)
+    tail = samples.iloc[-max(1, len(samples) // 10):]
+    row = {
+        "run": scene["name"],
+        "large_diameter": scene["large"]["mean_diameter"],
+        "size_ratio": scene["large"]["size_ratio"],
+        "gamma": scene["vibration"]["gamma"],
+        "amplitude": scene["vibration"]["amplitude"],
+        "frequency": scene["vibration"]["frequency"],
+        "periods_run": periods_run,
+        "samples": int(len(samples)),
+        "sample_phase": float(table["sample_phase"].iloc[0]) if len(table) else float("nan"),
+        "initial_separation": float(samples["separation"].iloc[0]) if len(samples)
+        else float("nan"),
+        "final_separation": float(tail["separation"].mean()) if len(samples) else float("nan"),
+        "final_separation_rel": float(tail["separation_rel"].mean()) if len(samples)
+        else float("nan"),
+    }
+    above = np.flatnonzero(samples["separation"].to_numpy() > 0)
+    row["inverted"] = bool(row["final_separation"] > 0)
+    if len(above) == 0:
+        row.update(crossed=False, crossing_time_periods=float("nan"),
+                   crossing_time=float("nan"), result=f"not within {periods_run} periods")
+    else:
+        tp = float(samples["time_periods"].iloc[above[0]])
+        row.update(crossed=True, crossing_time_periods=tp,
+                   crossing_time=tp * scene["vibration"]["period"],
+                   result=f"crossed in {tp:.0f} periods" + ("" if row["inverted"]
+                                                            else " (not inverted at the end)"))
     return row

@@ -92,7 +92,7 @@ def cmd_scene(args) -> int:
 def cmd_render(args) -> int:
     scene = derive_scene(load_config(args.config))
     files = {"mesh_file": "../container.stl", "restart_in": "in.restart",
-             "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "tracer.dat", "final_dump": "final.dump",
+             "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat", "final_dump": "final.dump",
              "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
              "resume_step": None}
     sys.stdout.write(render_deck(scene["engine"], args.stage, stage_view(scene, args.stage),

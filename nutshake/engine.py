@@ -27,6 +27,13 @@ log = logging.getLogger("nutshake.engine")
 
 ENGINE_BINARIES = {"liggghts": "NUTSHAKE_LIGGGHTS"}
 # Warnings the engine prints that say nothing about the run (checked by hand, see README).
+# Errors of the engine, and what to do about them.
+HINTS = {
+    "Lost atoms": "a grain left the simulation box (thrown above it, or out through the "
+                  "container): raise container.headroom, or close the container with "
+                  "container.lid",
+    "Mesh elements have been lost": "the container moved out of the simulation box",
+}
 SPURIOUS_WARNINGS = (
     # LIGGGHTS 3.8 counts viblin's arguments with wiggle's rule; the motion is right (tested).
     "Movement type wiggle requires only",
@@ -247,6 +254,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
                 (workdir / (name + PART)).unlink(missing_ok=True)
         progress.status = "failed"
         why = errors[:5] or [ln for ln in (stdout.strip().splitlines()[-10:])] or []
+        why += [f"hint: {hint}" for key, hint in HINTS.items() if any(key in e for e in errors)]
         reason = (f"{engine} {stage} failed (exit code {proc.returncode})"
                   + (f", missing outputs {missing}" if missing and proc.returncode == 0
                      and not errors else ""))

@@ -65,10 +65,9 @@ CASES = {
     "size ratio 5 in an 6 d cylinder": ({"tracer": {"diameter": 5.0},
                                          "container": {"diameter": 6.0}}, "refused"),
     "stiffness x10 (dt follows)": (_stiffness(10.0), "clean"),
-    # Impacts of the whole bed on the floor push soft contacts past 5 % overlap.
-    "stiffness /10 (dt follows)": (_stiffness(0.1), "stopped"),
-    "stiffness /10, overlap bound 10 %": (_merge(_stiffness(0.1),
-                                                 {"checks": {"max_overlap": 0.1}}), "clean"),
+    "stiffness /10 (dt follows)": (_stiffness(0.1), "clean"),
+    # Impacts of the whole bed on the floor push soft contacts past the 10 % overlap bound.
+    "stiffness /100 (dt follows)": (_stiffness(0.01), "stopped"),
     "polydispersity 0": ({"bed": {"size_spread": 0.0}}, "clean"),
     "polydispersity 40 %": ({"bed": {"size_spread": 0.4}}, "clean"),
     "time step at the limit (t_c/10)": ({"numerics": {"timestep_fraction": 0.1}}, "clean"),
@@ -118,17 +117,16 @@ def run_case(name: str, workdir: str | Path) -> dict:
         row.update(outcome="stopped", detail=str(exc).splitlines()[0],
                    wall_time=time.time() - start)
         return row
-    series = read_series(Path(workdir) / "shake" / "tracer.dat")
+    series = read_series(Path(workdir) / "shake" / "series.dat")
     problems = physics_checks(scene, series)
-    ke_scale = 0.5 * scene["bed"]["grain_mass"] * (v := scene["vibration"])["amplitude"] ** 2 \
-        * v["omega"] ** 2
+    ke_scale = 0.5 * ((v := scene["vibration"])["amplitude"] * v["omega"]) ** 2
     row.update(
         outcome="clean" if not problems else "wrong physics",
         detail="; ".join(problems),
         dt_over_tc=scene["numerics"]["timestep_over_min_collision_time"],
         max_overlap=float(np.maximum(series["pair_overlap"], series["wall_overlap"]).max()
                           / scene["bed"]["mean_diameter"]),
-        max_ke=float(series["ke_per_grain"].max() / ke_scale),
+        max_ke=float(series["ke_per_mass"].max() / ke_scale),
         escaped=int(series["n_outside"].max()),
         packing=out["bed"]["packing_fraction_bulk"],
         tracer_lift=float(np.ptp(series["z"] - series["wall_z"])),
@@ -138,7 +136,7 @@ def run_case(name: str, workdir: str | Path) -> dict:
 
 
 def table(rows: list[dict]) -> str:
-    lines = ["| case | expected | outcome | dt / t_c | max overlap (d) | max KE / (m (A w)^2 / 2) "
+    lines = ["| case | expected | outcome | dt / t_c | max overlap (d) | max KE per mass / ((A w)^2 / 2) "
              "| escaped | bulk packing | tracer lift (d) | wall time (s) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

@@ -36,3 +36,174 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
     ax.legend(fontsize=7, loc="lower right")
     fig.savefig(out, dpi=130)
     plt.close(fig)
+
+
+def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
+                   out: str | Path) -> None:
+    """z_cm(t) of the small and the large family, from the floor."""
+    fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+    t = table["time_periods"]
+    s = table[table["phase_sample"]]
+    ax.plot(t, table["small_zcm"], lw=0.6, color="tab:blue", alpha=0.4)
+    ax.plot(t, table["large_zcm"], lw=0.6, color="tab:red", alpha=0.4)
+    ax.plot(s["time_periods"], s["small_zcm"], "-", lw=1.4, color="tab:blue",
+            label=f"small family (d = {scene['bed']['mean_diameter']:g})")
+    ax.plot(s["time_periods"], s["large_zcm"], "-", lw=1.4, color="tab:red",
+            label=f"large family (d = {scene['large']['mean_diameter']:g})")
+    if bool(result.get("crossed")) and np.isfinite(result.get("crossing_time_periods", np.nan)):
+        ax.axvline(result["crossing_time_periods"], color="k", ls="--", lw=0.8,
+                   label=f"crossing {result['crossing_time_periods']:.0f} T")
+    v = scene["vibration"]
+    ax.set_title(f"{scene['name']}: size ratio {scene['large']['size_ratio']:.3g}, "
+                 f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d — {result['result']}",
+                 fontsize=9)
+    ax.set_xlabel("time (periods)")
+    ax.set_ylabel("centre of mass above the floor (d)")
+    ax.set_xlim(0, scene["shake"]["periods"])
+    ax.legend(fontsize=7, loc="best")
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def _wall_z(scene: Mapping, t: float) -> float:
+    v = scene["vibration"]
+    if v["law"] == "sine":
+        return v["amplitude"] * np.sin(v["omega"] * t)
+    return v["amplitude"] * (np.cos(v["omega"] * t + v["phase"]) - np.cos(v["phase"]))
+
+
+def bed_slices(scene: Mapping, before: str | Path, after: str | Path, out: str | Path) -> None:
+    """Vertical slices through the axis (the plane y = 0) before and after shaking: every grain
+    the plane cuts, drawn as its cut circle to scale, coloured by family or size."""
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    from .readers import DumpReader
+    frames = [("before shaking", DumpReader(before)[-1], 0.0),
+              ("after shaking", DumpReader(after)[-1],
+               _wall_z(scene, scene["shake"]["steps"] * scene["shake"]["timestep"]))]
+    R = scene["container"]["radius"]
+    top = max(float((f["z"] + f["radius"]).max() - fl) for _, f, fl in frames)
+    fig, axes = plt.subplots(1, 2, figsize=(7.0, 0.5 + 3.2 * max(1.0, top / (2 * R))),
+                             constrained_layout=True, sharey=True)
+    radii = np.concatenate([f["radius"][f["type"] == 1] for _, f, _ in frames])
+    norm = matplotlib.colors.Normalize(radii.min() - 1e-9, radii.max() + 1e-9)
+    for ax, (title, f, floor) in zip(axes, frames):
+        cut = np.abs(f["y"]) < f["radius"]
+        patches, colours = [], []
+        for x, y, z, r, t in zip(f["x"][cut], f["y"][cut], f["z"][cut], f["radius"][cut],
+                                 f["type"][cut]):
+            patches.append(Circle((x, z - floor), np.sqrt(r * r - y * y)))
+            colours.append("tab:red" if t == 2 else plt.cm.viridis(norm(r)))
+        ax.add_collection(PatchCollection(patches, facecolors=colours, edgecolors="k",
+                                          linewidths=0.2))
+        ax.plot([-R, -R, R, R], [scene["container"]["height"], 0, 0,
+                                 scene["container"]["height"]], color="0.3", lw=1.0)
+        ax.set_xlim(-R - 0.5, R + 0.5)
+        ax.set_ylim(-0.5, top + 1.0)
+        ax.set_aspect("equal")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("x (d)")
+    axes[0].set_ylabel("height above the floor (d)")
+    what = ("tracer in red, bed coloured by radius" if scene["scene"] == "tracer"
+            else "large family in red, small family coloured by radius")
+    fig.suptitle(f"{scene['name']}: slice y = 0 ({what})", fontsize=9)
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+
+
+def _runs_frame(table_file, trajectory_files, experiment):
+    table = pd.read_csv(table_file)
+    trajectories = {name: pd.read_csv(p) for name, p in zip(experiment["runs"],
+                                                          trajectory_files)}
+    return table, trajectories
+
+
+def _label(key: str | None, value) -> str:
+    if key is None:
+        return ""
+    names = {"vibration.gamma": "Gamma", "vibration.amplitude": "A",
+             "vibration.frequency": "f", "tracer.diameter": "tracer",
+             "large.grain_diameter": "large d", "contact.friction_grain_wall": "mu wall",
+             "contact.friction_grain_grain": "mu grains"}
+    unit = " d" if key in ("vibration.amplitude", "tracer.diameter",
+                           "large.grain_diameter") else ""
+    return f"{names.get(key, key.split('.')[-1])} {value:g}{unit}"
+
+
+def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_files,
+                      out: str | Path) -> None:
+    """The study's figures for one experiment: 'trajectories', 'segregation_time', 'paths'."""
+    table, traj = _runs_frame(table_file, trajectory_files, experiment)
+    gkey, xkey = experiment["group"], experiment["x"]
+    groups = sorted(table[gkey].unique()) if gkey else [None]
+    tracer = experiment["kind"] == "tracer"
+    if kind == "segregation_time":
+        measure = "rise_time_periods" if tracer else "crossing_time_periods"
+        done_col = "arrived" if tracer else "crossed"
+        fig, ax = plt.subplots(figsize=(6.0, 4.0), constrained_layout=True)
+        for gi, g in enumerate(groups):
+            sub = table if g is None else table[table[gkey] == g]
+            colour = plt.cm.tab10(gi)
+            xs, means, stds = [], [], []
+            for x, grp in sub.groupby(xkey):
+                done = grp[grp[done_col].astype(bool)]
+                if len(done):
+                    xs.append(x)
+                    means.append(done[measure].mean())
+                    stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
+                if len(done) < len(grp):   # censored: not within the run
+                    ax.plot([x], [grp["periods_run"].max()], marker="^", mfc="none",
+                            color=colour, ls="none")
+            ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour,
+                        label=_label(gkey, g) if g is not None else None)
+        ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
+        ax.text(ax.get_xlim()[0], table["periods_run"].max(), " open triangles: not within the run",
+                fontsize=7, va="bottom", color="0.4")
+        ax.set_xlabel(_label(xkey, 0).rsplit(" ", 2)[0] if xkey else "")
+        ax.set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
+        ax.set_ylim(bottom=0)
+        if gkey:
+            ax.legend(fontsize=8)
+        ax.set_title(f"{experiment['name']}", fontsize=9)
+        fig.savefig(out, dpi=130)
+        plt.close(fig)
+        return
+
+    fig, axes = plt.subplots(1, len(groups), figsize=(3.4 * len(groups) + 0.6, 3.8),
+                             constrained_layout=True, squeeze=False)
+    xvals = sorted(table[xkey].unique()) if xkey else [None]
+    cmap = plt.cm.viridis
+    for ax, g in zip(axes[0], groups):
+        sub = table if g is None else table[table[gkey] == g]
+        for _, row in sub.iterrows():
+            t = traj[row["run"]]
+            s = t[t["phase_sample"].astype(bool)]
+            xi = xvals.index(row[xkey]) if xkey else 0
+            colour = cmap(xi / max(1, len(xvals) - 1))
+            label = _label(xkey, row[xkey]) if xkey else row["run"]
+            first = row["run"] == sub[sub[xkey] == row[xkey]]["run"].iloc[0] if xkey else True
+            if kind == "trajectories" and tracer:
+                ax.plot(s["time_periods"], s["z"], color=colour, lw=1.0,
+                        label=label if first else None)
+                ax.set_ylabel("tracer height above the floor (d)")
+                ax.set_xlabel("time (periods)")
+            elif kind == "trajectories":
+                ax.plot(s["time_periods"], s["separation"], color=colour, lw=1.0,
+                        label=label if first else None)
+                ax.axhline(0, color="0.5", lw=0.6)
+                ax.set_ylabel("z_cm large - z_cm small (d)")
+                ax.set_xlabel("time (periods)")
+            else:   # paths: the tracer's x-z path, all outputs
+                ax.plot(t["x"], t["z"], color=colour, lw=0.5, alpha=0.8,
+                        label=label if first else None)
+                ax.set_xlabel("x (d)")
+                ax.set_ylabel("tracer height above the floor (d)")
+                ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(_label(gkey, g) if g is not None else experiment["name"], fontsize=9)
+        ax.legend(fontsize=6)
+    fig.suptitle(f"{experiment['name']}: " + {"trajectories": "trajectories at fixed phase",
+                                              "paths": "tracer paths (central channel)"}[kind],
+                 fontsize=9)
+    fig.savefig(out, dpi=130)
+    plt.close(fig)

@@ -88,38 +88,73 @@ def _matrix(value_of: Mapping[tuple[int, int], float]) -> list[float]:
             for j in range(1, N_TYPES + 1)]
 
 
-def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
+def _family(section: Mapping) -> list[dict]:
+    classes = size_classes(section["grain_diameter"], section["size_spread"],
+                           section["size_classes"])
+    for c in classes:
+        c["radius"] = 0.5 * c["diameter"]
+        c["mass"] = sphere_mass(c["diameter"], section["density"])
+    return classes
+
+
+def displacement_range(vibration: Mapping) -> tuple[float, float]:
+    """Lowest and highest floor positions of a (derived) vibration."""
+    amp, phase = vibration["amplitude"], vibration["phase"]
+    if vibration["law"] == "sine":
+        return -amp, amp
+    return amp * (-1.0 - math.cos(phase)), amp * (1.0 - math.cos(phase))
+
+
+def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
+                 envelope: tuple[float, float] | None = None) -> dict:
+    """The derived scene of a config. ``envelope`` (lowest, highest floor position) sizes the
+    simulation box for every run that shares the bed (an amplitude sweep), instead of this
+    run's own vibration."""
     cfg = dict(config) if resolved else resolve_config(config)
     cont, bed, tr, con = cfg["container"], cfg["bed"], cfg["tracer"], cfg["contact"]
     vib, num, run, ana = cfg["vibration"], cfg["numerics"], cfg["run"], cfg["analysis"]
     chk = cfg["checks"]
 
     # --- container and grains ------------------------------------------------------------
+    kind = cfg["scene"]
     radius = 0.5 * cont["diameter"]
     d_mean = bed["grain_diameter"]
-    classes = size_classes(d_mean, bed["size_spread"], bed["size_classes"])
-    for c in classes:
-        c["radius"] = 0.5 * c["diameter"]
-        c["mass"] = sphere_mass(c["diameter"], bed["density"])
+    classes = _family(bed)
     d_min = min(c["diameter"] for c in classes)
     d_max = max(c["diameter"] for c in classes)
     mean_volume = sum(sphere_volume(c["diameter"]) * c["number_fraction"] for c in classes)
     m_mean = sphere_mass(d_mean, bed["density"])
     m_min = sphere_mass(d_min, bed["density"])
-
-    d_t = tr["diameter"]
-    m_t = sphere_mass(d_t, tr["density"])
-    v_t = sphere_volume(d_t)
-    if d_t >= cont["diameter"] - d_max:
-        raise ConfigError("tracer.diameter", d_t,
-                          f"the tracer does not fit the container: it must be smaller than the "
-                          f"container diameter minus a grain ({cont['diameter'] - d_max:g} d)")
     if d_max >= radius:
         raise ConfigError("bed.grain_diameter", d_mean,
                           f"grains up to {d_max:g} d do not fit a {cont['diameter']:g} d container")
-
     area = math.pi * radius ** 2
     phi = bed["packing_fraction"]
+
+    if kind == "tracer":
+        d_t = tr["diameter"]
+        m_t = sphere_mass(d_t, tr["density"])
+        v_t = sphere_volume(d_t)
+        if d_t >= cont["diameter"] - d_max:
+            raise ConfigError("tracer.diameter", d_t,
+                              f"the tracer does not fit the container: it must be smaller than "
+                              f"the container diameter minus a grain "
+                              f"({cont['diameter'] - d_max:g} d)")
+        large_solid = v_t
+    else:
+        lg = cfg["large"]
+        large_classes = _family(lg)
+        d_lmax = max(c["diameter"] for c in large_classes)
+        if d_lmax >= radius:
+            raise ConfigError("large.grain_diameter", lg["grain_diameter"],
+                              f"large grains up to {d_lmax:g} d do not fit a "
+                              f"{cont['diameter']:g} d container")
+        large_volume = sum(sphere_volume(c["diameter"]) * c["number_fraction"]
+                           for c in large_classes)
+        d_t = lg["grain_diameter"]
+        m_t = sphere_mass(d_t, lg["density"])
+        v_t = 0.0
+
     if bed["grain_count"] is not None:
         n_grains = int(bed["grain_count"])
     else:
@@ -127,7 +162,12 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
         if n_grains < 1:
             raise ConfigError("bed.fill_height", bed["fill_height"],
                               "the fill height holds no grain once the tracer is in")
-    bed_height_estimate = (n_grains * mean_volume + v_t) / (phi * area)
+    if kind == "bidisperse":
+        # Equal settled heights: as much solid volume in the large family as in the small one.
+        n_large = (int(lg["grain_count"]) if lg["grain_count"] is not None
+                   else max(1, int(round(n_grains * mean_volume / large_volume))))
+        large_solid = n_large * large_volume
+    bed_height_estimate = (n_grains * mean_volume + large_solid) / (phi * area)
     if bed_height_estimate >= cont["height"]:
         raise ConfigError("bed.grain_count" if bed["grain_count"] is not None else
                           "bed.fill_height", n_grains,
@@ -152,11 +192,14 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
         kn, kt, gamma_n, gamma_t = con["kn"], con["kt"], con["gamma_n"], con["gamma_t"]
     values = {"kn_value": kn, "gamma_n_value": gamma_n}
 
+    big = "tracer" if kind == "tracer" else "large"
     pairs = [
         _pair("grain-grain", (BED, BED), m_mean, m_mean, values, absolute, limit),
         _pair("grain-wall", (BED, WALL), m_mean, None, values, absolute, limit),
-        _pair("tracer-grain", (BED, TRACER), m_t, m_mean, values, absolute, limit),
-        _pair("tracer-wall", (TRACER, WALL), m_t, None, values, absolute, limit),
+        _pair(f"{big}-grain", (BED, TRACER), m_t, m_mean, values, absolute, limit),
+        _pair(f"{big}-wall", (TRACER, WALL), m_t, None, values, absolute, limit),
+        *([_pair("large-large", (TRACER, TRACER), m_t, m_t, values, absolute, limit)]
+          if kind == "bidisperse" else []),
         # The stiffest case, which bounds the time step: two grains of the smallest class.
         _pair("smallest grain-grain", (BED, BED), m_min, m_min, values, absolute, limit),
     ]
@@ -235,14 +278,27 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
 
     # --- box, insertion, stage lengths -----------------------------------------------------
     margin = 1.0
+    lo, hi = envelope if envelope is not None else (disp_min, disp_max)
     box = {"xlo": -radius - margin, "xhi": radius + margin,
            "ylo": -radius - margin, "yhi": radius + margin,
-           "zlo": disp_min - margin,
-           "zhi": cont["height"] + max(disp_max, 0.0) + cont["headroom"]}
-    tracer_z = tr["start_height"] + 0.5 * d_t
+           "zlo": min(lo, disp_min) - margin,
+           "zhi": cont["height"] + max(hi, disp_max, 0.0) + cont["headroom"]}
+    frac = run["insertion_fraction"]
+    if kind == "tracer":
+        tracer_z = tr["start_height"] + 0.5 * d_t
+        ins_zlo = tr["start_height"] + d_t + 0.05
+        large_region = None
+    else:
+        # The large family's cloud at the bottom, the small one's above it: they fall together.
+        tracer_z = None
+        l_radius = radius - 0.5 * d_lmax - 0.05
+        # Large grains are placed at random at 2/3 of the cloud fraction: at the small
+        # family's fraction a few of them may find no free place in a narrow cloud.
+        l_zhi = 0.05 + large_solid / (2.0 / 3.0 * frac * math.pi * l_radius ** 2)
+        large_region = {"radius": l_radius, "zlo": 0.05, "zhi": l_zhi}
+        ins_zlo = l_zhi + 0.5 * (d_lmax + d_max)
     ins_radius = radius - 0.5 * d_max - 0.05
-    ins_zlo = tr["start_height"] + d_t + 0.05
-    ins_height = n_grains * mean_volume / (run["insertion_fraction"] * math.pi * ins_radius ** 2)
+    ins_height = n_grains * mean_volume / (frac * math.pi * ins_radius ** 2)
     ins_zhi = ins_zlo + ins_height
     # The cloud may reach above the rim of an open cylinder (it falls inside), not out of the
     # box; under a lid it must stay below the lid.
@@ -260,11 +316,12 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
     relax_check_steps = math.ceil(run["relax_check_interval"] / dt)
     relax_max_checks = max(1, math.ceil(run["relax_max_time"] / run["relax_check_interval"]))
 
-    n_seeds = 2 + len(classes)
-    seeds = prime_seeds(cfg["seed"], n_seeds)
+    n_large_classes = len(large_classes) if kind == "bidisperse" else 0
+    seeds = prime_seeds(cfg["seed"], 4 + len(classes) + n_large_classes)
 
     scene = {
         "name": cfg["name"],
+        "scene": kind,
         "engine": cfg["engine"],
         "units": {"length": "d (bed mean diameter = %g)" % d_mean, "time": "sqrt(d/g)",
                   "mass": "m", "g": g},
@@ -277,8 +334,13 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
                 "density": bed["density"], "classes": classes, "min_diameter": d_min,
                 "max_diameter": d_max, "mean_volume": mean_volume, "grain_mass": m_mean,
                 "packing_fraction_assumed": phi, "height_estimate": bed_height_estimate},
-        "tracer": {"diameter": d_t, "radius": 0.5 * d_t, "density": tr["density"], "mass": m_t,
-                   "x": 0.0, "y": 0.0, "z": tracer_z, "size_ratio": d_t / d_mean},
+        "tracer": ({"diameter": d_t, "radius": 0.5 * d_t, "density": tr["density"], "mass": m_t,
+                    "x": 0.0, "y": 0.0, "z": tracer_z, "size_ratio": d_t / d_mean}
+                   if kind == "tracer" else None),
+        "large": ({"grain_count": n_large, "mean_diameter": d_t, "size_spread": lg["size_spread"],
+                   "density": lg["density"], "classes": large_classes, "grain_mass": m_t,
+                   "mean_volume": large_volume, "size_ratio": d_t / d_mean}
+                  if kind == "bidisperse" else None),
         "contact": contact,
         "vibration": {"gamma": gamma, "amplitude": amp, "omega": omega,
                       "frequency": omega / (2.0 * math.pi), "period": period, "phase": phase,
@@ -288,6 +350,7 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
                      "skin": num["skin"], "mpi_ranks": num["mpi_ranks"],
                      "processors": "* * 1"},
         "pack": {"insertion_region": {"radius": ins_radius, "zlo": ins_zlo, "zhi": ins_zhi},
+                 "large_region": large_region,
                  "insertion_fraction": run["insertion_fraction"], "time": fall_time,
                  "steps": math.ceil(fall_time / dt)},
         "relax": {"check_steps": relax_check_steps, "max_checks": relax_max_checks,
@@ -298,14 +361,16 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
                   "outputs_per_period": outputs_per_period, "steps_per_output": steps_per_output,
                   "steps": steps_per_period * run["periods"],
                   "duration": period * run["periods"], "mesh_dump_every": mesh_every,
-                  "checkpoint_every": run["checkpoint_interval"] * steps_per_period},
+                  "checkpoint_every": run["checkpoint_interval"] * steps_per_period,
+                  "settle_checks": max(1, relax_max_checks // 4)},
         "analysis": dict(ana),
         "checks": {"max_overlap": chk["max_overlap"] * d_mean,
-                   "max_kinetic_energy": chk["max_kinetic_energy"] * 0.5 * m_mean
-                   * (amp * omega) ** 2,
+                   "max_kinetic_energy": chk["max_kinetic_energy"] * 0.5 * (amp * omega) ** 2,
                    "escape_radius": radius},
         "seeds": {"run": cfg["seed"], "insertion": seeds[0], "distribution": seeds[1],
-                  "templates": seeds[2:]},
+                  "large_insertion": seeds[2], "large_distribution": seeds[3],
+                  "templates": seeds[4:4 + len(classes)],
+                  "large_templates": seeds[4 + len(classes):]},
     }
     return scene
 
@@ -313,12 +378,13 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False) -> dict:
 def stage_view(scene: Mapping, stage: str) -> dict:
     """The part of the scene a stage uses: what goes into a rule's ``params``, so that a config
     edit re-runs exactly the stages it affects."""
-    common = ("name", "engine", "units", "types", "container", "box", "contact", "numerics")
+    common = ("name", "scene", "engine", "units", "types", "container", "box", "contact",
+              "numerics")
     keys = {
-        "pack": common + ("bed", "tracer", "pack", "seeds"),
-        "relax": common + ("bed", "relax"),
-        "shake": common + ("vibration", "shake", "checks"),
-        "post": ("name", "units", "types", "container", "bed", "tracer", "vibration", "shake",
-                 "analysis"),
+        "pack": common + ("bed", "tracer", "large", "pack", "seeds"),
+        "relax": common + ("bed", "tracer", "large", "relax"),
+        "shake": common + ("vibration", "shake", "checks", "relax"),
+        "post": ("name", "scene", "units", "types", "container", "bed", "tracer", "large",
+                 "vibration", "shake", "analysis"),
     }[stage]
     return {k: scene[k] for k in keys}

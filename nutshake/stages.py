@@ -65,13 +65,14 @@ def pack(scene: Mapping, mesh_file: str | Path, restart_out: str | Path,
                       outputs=[name], total_steps=scene["pack"]["steps"],
                       ranks=_ranks(scene, ranks))
     text = (workdir / f"{scene['engine']}.log").read_text()
-    m = re.findall(r"^NUTSHAKE pack bed_grains (\d+) expected (\d+)", text, re.M)
-    if not m or m[-1][0] != m[-1][1]:
-        Path(restart_out).unlink(missing_ok=True)
-        got = m[-1][0] if m else "?"
-        raise PhysicsError(f"pack inserted {got} bed grains instead of "
-                           f"{scene['bed']['grain_count']}: the insertion region is too crowded "
-                           f"(lower run.insertion_fraction or widen the container)")
+    for family in ("bed", "large"):
+        m = re.findall(rf"^NUTSHAKE pack {family}_grains (\d+) expected (\d+)", text, re.M)
+        if not m or m[-1][0] != m[-1][1]:
+            Path(restart_out).unlink(missing_ok=True)
+            got, want = m[-1] if m else ("?", "?")
+            raise PhysicsError(f"pack inserted {got} {family} grains instead of {want}: the "
+                               f"insertion region is too crowded (lower run.insertion_fraction "
+                               f"or widen the container)")
     return result
 
 
@@ -88,30 +89,31 @@ def relax(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
                       outputs=names, total_steps=scene["relax"]["max_steps"],
                       ranks=_ranks(scene, ranks))
     text = (workdir / f"{scene['engine']}.log").read_text()
-    checks = re.findall(r"^NUTSHAKE relax check (\d+) ke_per_grain (\S+)", text, re.M)
-    final = re.findall(r"^NUTSHAKE relax final ke_per_grain (\S+)", text, re.M)
+    checks = re.findall(r"^NUTSHAKE relax check (\d+) ke_per_mass (\S+)", text, re.M)
+    final = re.findall(r"^NUTSHAKE relax final ke_per_mass (\S+)", text, re.M)
     threshold = scene["relax"]["ke_threshold"]
     if not final or float(final[-1]) >= threshold:
         for p in (restart_out, bed_dump):
             Path(p).unlink(missing_ok=True)
         raise PhysicsError(f"the bed is not at rest after {len(checks)} checks "
-                           f"(kinetic energy per grain {final[-1] if final else '?'} >= "
+                           f"(kinetic energy per unit mass {final[-1] if final else '?'} >= "
                            f"{threshold:g}); raise run.relax_max_time")
     frame = readers.DumpReader(bed_dump)[-1]
     summary = analysis.bed_summary(frame, scene)
-    summary.update(ke_per_grain=float(final[-1]), ke_threshold=threshold,
+    summary.update(ke_per_mass=float(final[-1]), ke_threshold=threshold,
                    relax_checks=len(checks),
                    relax_time=len(checks) * scene["relax"]["check_steps"]
                    * scene["numerics"]["timestep"],
                    wall_time=result["wall_time"])
-    if summary["n_bed"] != scene["bed"]["grain_count"] or summary["n_tracer"] != 1:
-        raise PhysicsError(f"the settled bed holds {summary['n_bed']} grains and "
-                           f"{summary['n_tracer']} tracer, expected "
-                           f"{scene['bed']['grain_count']} and 1")
+    n_large = 1 if scene["scene"] == "tracer" else scene["large"]["grain_count"]
+    if summary["n_bed"] != scene["bed"]["grain_count"] or summary["n_large"] != n_large:
+        raise PhysicsError(f"the settled bed holds {summary['n_bed']} small and "
+                           f"{summary['n_large']} large grains, expected "
+                           f"{scene['bed']['grain_count']} and {n_large}")
     _write_json(Path(summary_out), summary)
-    log.info("settled bed: height %.2f d, packing fraction %.3f (bulk %.3f), KE/grain %.2e",
+    log.info("settled bed: height %.2f d, packing fraction %.3f (bulk %.3f), KE/mass %.2e",
              summary["bed_height"], summary["packing_fraction"],
-             summary["packing_fraction_bulk"], summary["ke_per_grain"])
+             summary["packing_fraction_bulk"], summary["ke_per_mass"])
     return summary
 
 
@@ -201,11 +203,11 @@ def check_series(series, scene: Mapping) -> None:
             raise PhysicsError(f"{what} overlap {series[col].max():.4g} d exceeds "
                                f"checks.max_overlap ({chk['max_overlap']:.4g} d) {first(bad)}: "
                                f"contacts too soft for this shaking, or the time step too large")
-    if "ke_per_grain" in series:
-        ke = series["ke_per_grain"]
+    if "ke_per_mass" in series:
+        ke = series["ke_per_mass"]
         if (~np.isfinite(ke)).any() or (ke > chk["max_kinetic_energy"]).any():
             bad = (~np.isfinite(ke)) | (ke > chk["max_kinetic_energy"])
-            raise PhysicsError(f"kinetic energy per grain {ke.max():.4g} exceeds the bound "
+            raise PhysicsError(f"kinetic energy per unit mass {ke.max():.4g} exceeds the bound "
                                f"{chk['max_kinetic_energy']:.4g} {first(bad)}: the integration "
                                f"is unstable (time step too large?)")
 
@@ -264,31 +266,44 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
 
 
 def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
-         table_out: str | Path, rise_out: str | Path) -> dict:
-    """Tracer table (heights from the floor, with the surface) and the rise-time table."""
+         table_out: str | Path, result_out: str | Path,
+         final_dump: str | Path | None = None) -> dict:
+    """The trajectory table (heights from the floor) and the one-row segregation result: the
+    tracer's rise time, or the families' crossing time and final separation."""
+    import pandas as pd
     series = readers.read_series(series_file)
     bed = json.loads(Path(bed_file).read_text())
-    table = analysis.tracer_table(series, scene, bed)
-    rise = analysis.rise_time(table, scene)
-    for df, out in ((table, table_out), (None, rise_out)):
-        tmp = Path(str(out) + ".part")
-        if df is not None:
-            df.to_csv(tmp, index=False, float_format="%.6g")
-        else:
-            import pandas as pd
-            pd.DataFrame([rise]).to_csv(tmp, index=False, float_format="%.6g")
+    if scene["scene"] == "tracer":
+        table = analysis.tracer_table(series, scene, bed)
+        result = analysis.rise_time(table, scene)
+    else:
+        table = analysis.family_table(series, scene, bed)
+        result = analysis.crossing(table, scene, bed)
+    result.update(bed_height_before=bed["bed_height"],
+                  packing_fraction_before=bed["packing_fraction_bulk"])
+    if final_dump is not None:
+        after = analysis.bed_summary(readers.DumpReader(final_dump)[-1], scene)
+        result.update(bed_height_after=after["bed_height"],
+                      packing_fraction_after=after["packing_fraction_bulk"])
+    for df, out in ((table, table_out), (pd.DataFrame([result]), result_out)):
+        tmp = Path(str(out) + PART)
+        df.to_csv(tmp, index=False, float_format="%.6g")
         os.replace(tmp, out)
-    log.info("rise: %s", rise["result"])
-    return rise
+    log.info("segregation: %s", result["result"])
+    return result
 
 
-def figure(scene: Mapping, table_file: str | Path, rise_file: str | Path,
+def figure(scene: Mapping, table_file: str | Path, result_file: str | Path,
            out: str | Path) -> None:
+    """z(t) of the tracer with the surface, or of both families' centres of mass."""
     import pandas as pd
     table = pd.read_csv(table_file)
-    rise = pd.read_csv(rise_file).iloc[0].to_dict()
+    result = pd.read_csv(result_file).iloc[0].to_dict()
     tmp = Path(out).with_name(Path(out).stem + ".part" + Path(out).suffix)
-    plot.tracer_height(table, rise, scene, tmp)
+    if scene["scene"] == "tracer":
+        plot.tracer_height(table, result, scene, tmp)
+    else:
+        plot.family_heights(table, result, scene, tmp)
     os.replace(tmp, out)
 
 
@@ -310,9 +325,9 @@ def run_scene(scene: Mapping, root: str | Path, *, ranks: int | None = None) -> 
                 root / "relax" / "relax.restart", root / "relax" / "bed.dump",
                 root / "relax" / "bed.json", ranks=ranks)
     shaken = shake(stage_view(scene, "shake"), root / "container.stl",
-                   root / "relax" / "relax.restart", root / "shake" / "tracer.dat",
+                   root / "relax" / "relax.restart", root / "shake" / "series.dat",
                    root / "shake" / "final.dump", root / "shake" / "shake.restart", ranks=ranks)
-    rise = post(stage_view(scene, "post"), root / "shake" / "tracer.dat",
-                root / "relax" / "bed.json", root / "post" / "tracer.csv",
-                root / "post" / "rise_time.csv")
-    return {"bed": bed, "rise": rise, "shake": shaken}
+    rise = post(stage_view(scene, "post"), root / "shake" / "series.dat",
+                root / "relax" / "bed.json", root / "post" / "trajectory.csv",
+                root / "post" / "segregation.csv", root / "shake" / "final.dump")
+    return {"bed": bed, "result": rise, "shake": shaken}

@@ -1,4 +1,4 @@
-# Shared helpers: config validation, the derived scenes, and the input/param functions.
+# Shared helpers: config validation, the experiments' runs and beds, input/param functions.
 import sys
 from pathlib import Path
 
@@ -8,50 +8,93 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from nutshake.config import SCHEMA_PATH, ConfigError, resolve_config
+from nutshake.experiments import expand
 from nutshake.render import template_path
-from nutshake.scene import derive_scene, stage_view
+from nutshake.scene import stage_view
 
 try:
-    RESOLVED = resolve_config(config)
-    validate(RESOLVED, str(SCHEMA_PATH))
-    SCENES = {RESOLVED["name"]: derive_scene(RESOLVED, resolved=True)}
+    validate({k: v for k, v in resolve_config(config).items()}, str(SCHEMA_PATH))
+    EXPERIMENTS = expand(config)
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None
 
 RESULTS = "results"
+RUNS = {(e.name, r.name): r for e in EXPERIMENTS.values() for r in e.runs}
+BEDS = {(e.name, b): s for e in EXPERIMENTS.values() for b, s in e.beds.items()}
 
 wildcard_constraints:
+    exp="[A-Za-z0-9][A-Za-z0-9_.-]*",
+    bed="[A-Za-z0-9][A-Za-z0-9_.-]*",
     run="[A-Za-z0-9][A-Za-z0-9_.-]*",
 
+BED_DIR = f"{RESULTS}/{{exp}}/beds/{{bed}}"
+RUN_DIR = f"{RESULTS}/{{exp}}/runs/{{run}}"
 
-def scene_of(wildcards):
-    return SCENES[wildcards.run]
+
+def bed_scene(wildcards):
+    return BEDS[(wildcards.exp, wildcards.bed)]
 
 
-def stage_params(stage):
-    """params: function giving the stage's view of the scene (every physical value it uses)."""
-    return lambda wildcards: stage_view(SCENES[wildcards.run], stage)
+def run_scene(wildcards):
+    return RUNS[(wildcards.exp, wildcards.run)].scene
+
+
+def bed_params(stage):
+    """params: the stage's view of the bed's scene (every physical value the stage uses)."""
+    return lambda w: stage_view(BEDS[(w.exp, w.bed)], stage)
+
+
+def run_params(stage):
+    return lambda w: stage_view(RUNS[(w.exp, w.run)].scene, stage)
+
+
+def bed_of(wildcards):
+    """The settled bed a run shakes."""
+    bed = RUNS[(wildcards.exp, wildcards.run)].bed
+    return f"{RESULTS}/{wildcards.exp}/beds/{bed}"
 
 
 def templates(stage):
     """The deck template of a stage and the shared macros, so a template edit re-runs it."""
     def inputs(wildcards):
-        engine = SCENES[wildcards.run]["engine"]
-        return [str(template_path(engine, stage)), str(template_path(engine, stage).with_name("_common.j2"))]
+        key = (wildcards.exp, wildcards.run) if hasattr(wildcards, "run") else None
+        scene = RUNS[key].scene if key else BEDS[(wildcards.exp, wildcards.bed)]
+        path = template_path(scene["engine"], stage)
+        return [str(path), str(path.with_name("_common.j2"))]
     return inputs
 
 
-def ranks(wildcards):
-    return SCENES[wildcards.run]["numerics"]["mpi_ranks"]
+def bed_ranks(wildcards):
+    return BEDS[(wildcards.exp, wildcards.bed)]["numerics"]["mpi_ranks"]
+
+
+def run_ranks(wildcards):
+    return RUNS[(wildcards.exp, wildcards.run)].scene["numerics"]["mpi_ranks"]
+
+
+def experiment_runs(name, pattern):
+    """``pattern`` (a path under the run directory) for every run of an experiment."""
+    return [f"{RESULTS}/{name}/runs/{r.name}/{pattern}" for r in EXPERIMENTS[name].runs]
 
 
 def all_targets():
     out = []
-    for run in SCENES:
-        out += [
-            f"{RESULTS}/{run}/scene.json",
-            f"{RESULTS}/{run}/post/tracer.csv",
-            f"{RESULTS}/{run}/post/rise_time.csv",
-            f"{RESULTS}/{run}/plots/tracer_z.png",
-        ]
+    for name, exp in EXPERIMENTS.items():
+        out += experiment_runs(name, "plots/trajectory.png")
+        out += experiment_runs(name, "plots/slice.png")
+        out += experiment_runs(name, "scene.json")
+        out += [f"{RESULTS}/{name}/segregation.csv", f"{RESULTS}/{name}/summary.csv",
+                f"{RESULTS}/{name}/figures/trajectories.png"]
+        if exp.x_key:
+            out.append(f"{RESULTS}/{name}/figures/segregation_time.png")
+        if exp.scene_kind == "tracer":
+            out.append(f"{RESULTS}/{name}/figures/paths.png")
+    return out
+
+
+def vtk_targets():
+    out = []
+    for name, exp in EXPERIMENTS.items():
+        out += [f"{RESULTS}/{name}/beds/{b}/relax/bed.vtk" for b in exp.beds]
+        out += experiment_runs(name, "shake/final.vtk")
     return out

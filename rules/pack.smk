@@ -1,42 +1,42 @@
-# Stage 1: the derived scene, the container mesh, and the poured bed.
-
-
-rule scene:
-    output:
-        scene=f"{RESULTS}/{{run}}/scene.json",
-    params:
-        scene=scene_of,
-    log:
-        f"{RESULTS}/{{run}}/scene.log",
-    script:
-        "../scripts/scene.py"
+# Stage 1: the container mesh and the poured bed (one per shared bed of an experiment).
 
 
 rule container_mesh:
     output:
-        mesh=f"{RESULTS}/{{run}}/container.stl",
+        mesh=f"{BED_DIR}/container.stl",
     params:
-        scene=lambda w: {"container": SCENES[w.run]["container"]},
+        scene=lambda w: {"container": BEDS[(w.exp, w.bed)]["container"]},
     log:
-        f"{RESULTS}/{{run}}/container.log",
+        f"{BED_DIR}/container.log",
     script:
         "../scripts/mesh.py"
 
 
 rule pack:
     input:
-        mesh=f"{RESULTS}/{{run}}/container.stl",
+        mesh=f"{BED_DIR}/container.stl",
         templates=templates("pack"),
     output:
-        restart=f"{RESULTS}/{{run}}/pack/pack.restart",
+        restart=f"{BED_DIR}/pack/pack.restart",
     params:
-        scene=stage_params("pack"),
-    threads: ranks
+        scene=bed_params("pack"),
+    threads: bed_ranks
     resources:
-        mpi=ranks,
+        mpi=bed_ranks,
     log:
-        f"{RESULTS}/{{run}}/pack/rule.log",
+        f"{BED_DIR}/pack/rule.log",
     benchmark:
-        f"{RESULTS}/{{run}}/pack/benchmark.tsv"
+        f"{BED_DIR}/pack/benchmark.tsv"
     script:
         "../scripts/pack.py"
+
+
+rule run_scene:
+    output:
+        scene=f"{RUN_DIR}/scene.json",
+    params:
+        scene=run_scene,
+    log:
+        f"{RUN_DIR}/scene.log",
+    script:
+        "../scripts/scene.py"

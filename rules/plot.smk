@@ -1,16 +1,97 @@
-# Stage 5: figures.
+# Stage 5: figures of each run and of each experiment.
 
 
-rule plot_tracer:
+rule plot_trajectory:
     input:
-        table=f"{RESULTS}/{{run}}/post/tracer.csv",
-        rise=f"{RESULTS}/{{run}}/post/rise_time.csv",
+        table=f"{RUN_DIR}/post/trajectory.csv",
+        result=f"{RUN_DIR}/post/segregation.csv",
     output:
-        figure=report(f"{RESULTS}/{{run}}/plots/tracer_z.png",
-                      caption="../report/tracer_z.rst", category="Tracer"),
+        figure=report(f"{RUN_DIR}/plots/trajectory.png", caption="../report/trajectory.rst",
+                      category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
     params:
-        scene=stage_params("post"),
+        scene=run_params("post"),
     log:
-        f"{RESULTS}/{{run}}/plots/rule.log",
+        f"{RUN_DIR}/plots/trajectory.log",
     script:
         "../scripts/plot.py"
+
+
+rule plot_slice:
+    input:
+        before=lambda w: f"{bed_of(w)}/relax/bed.dump",
+        after=f"{RUN_DIR}/shake/final.dump",
+    output:
+        figure=report(f"{RUN_DIR}/plots/slice.png", caption="../report/slice.rst",
+                      category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
+    params:
+        scene=run_params("post"),
+    log:
+        f"{RUN_DIR}/plots/slice.log",
+    script:
+        "../scripts/slice.py"
+
+
+def experiment_info(w):
+    e = EXPERIMENTS[w.exp]
+    return {"name": e.name, "kind": e.scene_kind, "swept": e.swept, "x": e.x_key,
+            "group": e.group_key, "runs": [r.name for r in e.runs],
+            "periods": max(r.scene["shake"]["periods"] for r in e.runs)}
+
+
+rule experiment_trajectories:
+    input:
+        table=f"{RESULTS}/{{exp}}/segregation.csv",
+        trajectories=lambda w: experiment_runs(w.exp, "post/trajectory.csv"),
+    output:
+        figure=report(f"{RESULTS}/{{exp}}/figures/trajectories.png", category="Experiments",
+                      subcategory="{exp}", caption="../report/trajectories.rst"),
+    params:
+        experiment=experiment_info,
+        figure="trajectories",
+    log:
+        f"{RESULTS}/{{exp}}/figures/trajectories.log",
+    script:
+        "../scripts/experiment_figure.py"
+
+
+rule experiment_segregation_time:
+    input:
+        table=f"{RESULTS}/{{exp}}/segregation.csv",
+        trajectories=lambda w: experiment_runs(w.exp, "post/trajectory.csv"),
+    output:
+        figure=report(f"{RESULTS}/{{exp}}/figures/segregation_time.png", category="Experiments",
+                      subcategory="{exp}", caption="../report/segregation_time.rst"),
+    params:
+        experiment=experiment_info,
+        figure="segregation_time",
+    log:
+        f"{RESULTS}/{{exp}}/figures/segregation_time.log",
+    script:
+        "../scripts/experiment_figure.py"
+
+
+rule experiment_paths:
+    input:
+        table=f"{RESULTS}/{{exp}}/segregation.csv",
+        trajectories=lambda w: experiment_runs(w.exp, "post/trajectory.csv"),
+    output:
+        figure=report(f"{RESULTS}/{{exp}}/figures/paths.png", category="Experiments",
+                      subcategory="{exp}", caption="../report/paths.rst"),
+    params:
+        experiment=experiment_info,
+        figure="paths",
+    log:
+        f"{RESULTS}/{{exp}}/figures/paths.log",
+    script:
+        "../scripts/experiment_figure.py"
+
+
+rule vtk:
+    input:
+        dump="{path}.dump",
+    output:
+        vtk="{path}.vtk",
+    log:
+        "{path}.vtk.log",
+    script:
+        "../scripts/vtk.py"

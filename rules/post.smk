@@ -1,16 +1,35 @@
-# Stage 4: the tracer table (heights from the floor, bed surface) and the rise-time table.
+# Stage 4: per run, the trajectory table and the segregation result (rise or crossing time);
+# per experiment, the table of every run and its summary over seeds.
 
 
 rule post:
     input:
-        series=f"{RESULTS}/{{run}}/shake/tracer.dat",
-        bed=f"{RESULTS}/{{run}}/relax/bed.json",
+        series=f"{RUN_DIR}/shake/series.dat",
+        final_dump=f"{RUN_DIR}/shake/final.dump",
+        bed=lambda w: f"{bed_of(w)}/relax/bed.json",
     output:
-        table=f"{RESULTS}/{{run}}/post/tracer.csv",
-        rise=f"{RESULTS}/{{run}}/post/rise_time.csv",
+        table=f"{RUN_DIR}/post/trajectory.csv",
+        result=f"{RUN_DIR}/post/segregation.csv",
     params:
-        scene=stage_params("post"),
+        scene=run_params("post"),
     log:
-        f"{RESULTS}/{{run}}/post/rule.log",
+        f"{RUN_DIR}/post/rule.log",
     script:
         "../scripts/post.py"
+
+
+rule experiment_table:
+    input:
+        results=lambda w: experiment_runs(w.exp, "post/segregation.csv"),
+    output:
+        table=report(f"{RESULTS}/{{exp}}/segregation.csv", category="Tables",
+                     caption="../report/segregation.rst"),
+        summary=report(f"{RESULTS}/{{exp}}/summary.csv", category="Tables",
+                       caption="../report/summary.rst"),
+    params:
+        swept=lambda w: EXPERIMENTS[w.exp].swept,
+        runs=lambda w: [[r.name, r.bed, r.values] for r in EXPERIMENTS[w.exp].runs],
+    log:
+        f"{RESULTS}/{{exp}}/table.log",
+    script:
+        "../scripts/table.py"

@@ -1,23 +1,23 @@
-# Stage 2: the bed settles under gravity until its kinetic energy per grain is below threshold.
+# Stage 2: the bed settles under gravity until its kinetic energy per unit mass is below threshold.
 
 
 rule relax:
     input:
-        mesh=f"{RESULTS}/{{run}}/container.stl",
-        restart=f"{RESULTS}/{{run}}/pack/pack.restart",
+        mesh=f"{BED_DIR}/container.stl",
+        restart=f"{BED_DIR}/pack/pack.restart",
         templates=templates("relax"),
     output:
-        restart=f"{RESULTS}/{{run}}/relax/relax.restart",
-        bed_dump=f"{RESULTS}/{{run}}/relax/bed.dump",
-        bed=f"{RESULTS}/{{run}}/relax/bed.json",
+        restart=f"{BED_DIR}/relax/relax.restart",
+        bed_dump=f"{BED_DIR}/relax/bed.dump",
+        bed=f"{BED_DIR}/relax/bed.json",
     params:
-        scene=stage_params("relax"),
-    threads: ranks
+        scene=bed_params("relax"),
+    threads: bed_ranks
     resources:
-        mpi=ranks,
+        mpi=bed_ranks,
     log:
-        f"{RESULTS}/{{run}}/relax/rule.log",
+        f"{BED_DIR}/relax/rule.log",
     benchmark:
-        f"{RESULTS}/{{run}}/relax/benchmark.tsv"
+        f"{BED_DIR}/relax/benchmark.tsv"
     script:
         "../scripts/relax.py"

@@ -1,23 +1,23 @@
-# Stage 3: the container is shaken; the tracer series is written at the output cadence.
+# Stage 3: the container is shaken; the tracer (or family) series is written at the cadence.
 
 
 rule shake:
     input:
-        mesh=f"{RESULTS}/{{run}}/container.stl",
-        restart=f"{RESULTS}/{{run}}/relax/relax.restart",
+        mesh=lambda w: f"{bed_of(w)}/container.stl",
+        restart=lambda w: f"{bed_of(w)}/relax/relax.restart",
         templates=templates("shake"),
     output:
-        series=f"{RESULTS}/{{run}}/shake/tracer.dat",
-        final_dump=f"{RESULTS}/{{run}}/shake/final.dump",
-        restart=f"{RESULTS}/{{run}}/shake/shake.restart",
+        series=f"{RUN_DIR}/shake/series.dat",
+        final_dump=f"{RUN_DIR}/shake/final.dump",
+        restart=f"{RUN_DIR}/shake/shake.restart",
     params:
-        scene=stage_params("shake"),
-    threads: ranks
+        scene=run_params("shake"),
+    threads: run_ranks
     resources:
-        mpi=ranks,
+        mpi=run_ranks,
     log:
-        f"{RESULTS}/{{run}}/shake/rule.log",
+        f"{RUN_DIR}/shake/rule.log",
     benchmark:
-        f"{RESULTS}/{{run}}/shake/benchmark.tsv"
+        f"{RUN_DIR}/shake/benchmark.tsv"
     script:
         "../scripts/shake.py"

@@ -3,4 +3,4 @@ from nutshake.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
     stages.post(snakemake.params.scene, snakemake.input.series, snakemake.input.bed,
-                snakemake.output.table, snakemake.output.rise)
+                snakemake.output.table, snakemake.output.result, snakemake.input.final_dump)

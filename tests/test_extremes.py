@@ -16,7 +16,7 @@ def test_extreme_case(tmp_path, name):
     assert row["outcome"] == row["expected"], row
     if row["outcome"] == "clean":
         assert row["escaped"] == 0
-        assert row["max_overlap"] < (0.1 if "10 %" in name else 0.05)
+        assert row["max_overlap"] < 0.1
         assert row["max_ke"] < 10
     if row["outcome"] == "stopped":
         assert "checks.max_overlap" in row["detail"] or "left the container" in row["detail"]

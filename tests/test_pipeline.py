@@ -46,15 +46,36 @@ def pipeline(tmp_path_factory):
     proc = snakemake(work, "-j2", "all")
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     scene = derive_scene(load_config(TINY))
-    return work, work / "results" / scene["name"], scene
+    return work, Layout(work / "results" / scene["name"]), scene
+
+
+class Layout:
+    """Paths of a one-run experiment: its bed and its run are both named 'base'."""
+
+    def __init__(self, root):
+        self.root = root
+        self.bed = root / "beds" / "base"
+        self.run = root / "runs" / "base"
+
+    def __truediv__(self, rel):
+        first = str(rel).split("/")[0]
+        if first in ("pack", "relax", "container.stl"):
+            return self.bed / rel
+        return self.run / rel
+
+    def glob(self, pattern):
+        return self.root.glob(pattern)
 
 
 def test_outputs_logs_and_benchmarks_exist(pipeline):
     work, res, scene = pipeline
     for f in ["scene.json", "container.stl", "pack/pack.restart", "relax/relax.restart",
-              "relax/bed.json", "relax/bed.dump", "shake/tracer.dat", "shake/final.dump",
-              "post/tracer.csv", "post/rise_time.csv", "plots/tracer_z.png"]:
+              "relax/bed.json", "relax/bed.dump", "shake/series.dat", "shake/final.dump",
+              "post/trajectory.csv", "post/segregation.csv", "plots/trajectory.png",
+              "plots/slice.png"]:
         assert (res / f).stat().st_size > 0, f
+    for f in ["segregation.csv", "summary.csv", "figures/trajectories.png", "figures/paths.png"]:
+        assert (res.root / f).stat().st_size > 0, f
     for stage in ("pack", "relax", "shake"):
         assert (res / stage / "rule.log").exists()
         bench = pd.read_csv(res / stage / "benchmark.tsv", sep="\t")
@@ -70,7 +91,7 @@ def test_grain_count_conserved_and_grains_inside_cylinder(pipeline):
     _, res, scene = pipeline
     n = scene["bed"]["grain_count"]
     bed = json.loads((res / "relax" / "bed.json").read_text())
-    assert bed["n_bed"] == n and bed["n_tracer"] == 1
+    assert bed["n_bed"] == n and bed["n_large"] == 1
     frame = DumpReader(res / "shake" / "final.dump")[-1]
     assert frame.n_atoms == n + 1
     assert np.sum(frame["type"] == 1) == n and np.sum(frame["type"] == 2) == 1
@@ -85,7 +106,7 @@ def test_grain_count_conserved_and_grains_inside_cylinder(pipeline):
 def test_settled_packing_fraction_is_plausible(pipeline):
     _, res, scene = pipeline
     bed = json.loads((res / "relax" / "bed.json").read_text())
-    assert bed["ke_per_grain"] < scene["relax"]["ke_threshold"]
+    assert bed["ke_per_mass"] < scene["relax"]["ke_threshold"]
     # Random packings of frictional spheres: loose 0.55 to close 0.64 in the bulk; the whole
     # bed of a 6 d cylinder is looser near the wall.
     assert 0.52 < bed["packing_fraction_bulk"] < 0.65, bed
@@ -139,14 +160,14 @@ def test_wall_moves_with_configured_amplitude_and_period(pipeline):
     assert whole.sum() >= sh["periods"]
     assert_allclose(floor[whole], 0.0, atol=1e-6)
     # The tracer series carries the same wall height at its output times.
-    series = pd.read_csv(res / "post" / "tracer.csv")
+    series = pd.read_csv(res / "post" / "trajectory.csv")
     assert_allclose(series["wall_z"], v["amplitude"] * (np.cos(v["omega"] * series["time"])
                                                        - 1.0), atol=1e-4)
 
 
 def test_tracer_and_rise_tables_are_well_formed(pipeline):
     _, res, scene = pipeline
-    table = pd.read_csv(res / "post" / "tracer.csv")
+    table = pd.read_csv(res / "post" / "trajectory.csv")
     expected_cols = {"time", "time_periods", "time_reduced", "x", "y", "z", "vx", "vy", "vz",
                      "wall_z", "bed_zcm", "surface_height", "tracer_top", "at_surface",
                      "phase_sample"}
@@ -160,7 +181,7 @@ def test_tracer_and_rise_tables_are_well_formed(pipeline):
     assert table["phase_sample"].sum() == scene["shake"]["periods"]
     assert np.all(table["z"] > 0) and np.all(table["surface_height"] > 0)
     assert np.all(np.hypot(table["x"], table["y"]) < scene["container"]["radius"])
-    rise = pd.read_csv(res / "post" / "rise_time.csv")
+    rise = pd.read_csv(res / "post" / "segregation.csv")
     assert len(rise) == 1
     row = rise.iloc[0]
     assert row["periods_run"] == scene["shake"]["periods"]
@@ -190,4 +211,6 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
     proc = snakemake(work, "all", "-n", "--configfile", str(edited))
     assert proc.returncode == 0, proc.stderr
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
-    assert jobs == {"shake", "post", "plot_tracer", "scene", "all"}, proc.stdout[-2000:]
+    assert jobs == {"shake", "post", "plot_trajectory", "plot_slice", "run_scene",
+                    "experiment_table", "experiment_trajectories", "experiment_paths",
+                    "all"}, proc.stdout[-2000:]

@@ -37,7 +37,7 @@ def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path):
     (tmp_path / "config").mkdir()
     (tmp_path / "config" / "params.yaml").write_text(yaml.safe_dump(cfg))
     scene = derive_scene(resolve_config(cfg))
-    shake = tmp_path / "results" / "resume" / "shake"
+    shake = tmp_path / "results" / "resume" / "runs" / "base" / "shake"
     spp = scene["shake"]["steps_per_period"]
 
     proc = subprocess.Popen(snakemake_cmd(tmp_path, "-j1", "all"), stdout=subprocess.DEVNULL,
@@ -48,7 +48,7 @@ def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path):
         while time.time() < deadline and proc.poll() is None:
             steps = [int(m) for p in shake.glob("checkpoint.*.restart")
                      for m in re.findall(r"checkpoint\.(\d+)\.restart", p.name)]
-            part = shake / "tracer.dat.part"
+            part = shake / "series.dat.part"
             if steps and max(steps) >= 2 * spp and part.exists():
                 rows = read_series(part)
                 past = (max(steps) + 0.5 * scene["shake"]["steps_per_output"]) * \
@@ -76,7 +76,7 @@ def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path):
     else:
         os.kill(engine_pid, signal.SIGKILL)
         pytest.fail("the engine outlived the killed pipeline")
-    assert not (shake / "tracer.dat").exists()
+    assert not (shake / "series.dat").exists()
 
     subprocess.run(snakemake_cmd(tmp_path, "--unlock"), check=True, capture_output=True)
     done = subprocess.run(snakemake_cmd(tmp_path, "-j1", "all"), capture_output=True, text=True)
@@ -87,14 +87,14 @@ def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path):
     assert int(m.group(1)) >= 2 * spp
     assert "pack" not in re.findall(r"^rule (\w+):", done.stdout, re.M)   # finished work kept
 
-    series = read_series(shake / "tracer.dat")
+    series = read_series(shake / "series.dat")
     n = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
     assert len(series) == n
     # Times are exactly the output times: no gap, no duplicate.
     expected = np.arange(1, n + 1) * scene["shake"]["steps_per_output"] * \
         scene["shake"]["timestep"]
     assert_allclose(series["time"].to_numpy(), expected, rtol=1e-9)
-    with open(shake / "tracer.dat") as fh:
+    with open(shake / "series.dat") as fh:
         data_lines = [ln for ln in fh if ln.strip() and not ln.startswith("#")]
     assert len(data_lines) == n
     # The wall keeps its phase across the restart: mesh dumps against the law, after it too.

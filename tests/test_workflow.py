@@ -28,16 +28,30 @@ def test_default_config_dry_run(tmp_path):
     proc = snakemake(tmp_path, "all", "-n", "--configfile", str(ROOT / "config" / "params.yaml"))
     assert proc.returncode == 0, proc.stderr
     jobs = jobs_of(proc.stdout)
-    assert jobs == {"scene": 1, "container_mesh": 1, "pack": 1, "relax": 1, "shake": 1,
-                    "post": 1, "plot_tracer": 1, "all": 1, "total": 8}
+    assert jobs == {"run_scene": 1, "container_mesh": 1, "pack": 1, "relax": 1, "shake": 1,
+                    "post": 1, "plot_trajectory": 1, "plot_slice": 1, "experiment_table": 1,
+                    "experiment_trajectories": 1, "experiment_paths": 1, "all": 1,
+                    "total": 12}
+
+
+def test_thesis_mini_config_dry_run(tmp_path):
+    proc = snakemake(tmp_path, "all", "-n", "--configfile",
+                     str(ROOT / "config" / "thesis-mini.yaml"))
+    assert proc.returncode == 0, proc.stderr
+    jobs = jobs_of(proc.stdout)
+    assert jobs["shake"] == 75 and jobs["pack"] == 35
 
 
 def test_thesis_config_dry_run(tmp_path):
     proc = snakemake(tmp_path, "all", "-n", "-j2", "--configfile", str(ROOT / "config" / "thesis.yaml"))
     assert proc.returncode == 0, proc.stderr
     jobs = jobs_of(proc.stdout)
-    assert jobs["pack"] == jobs["relax"] == jobs["shake"] == 1
-    assert "results/thesis/shake/tracer.dat" in proc.stdout
+    # The seven experiments: 75 runs (3 x 5 tracer runs three times, 3 x 5 + 3 x 5 bidisperse
+    # runs), on 35 settled beds (Gamma and amplitude sweeps share a bed; friction does not).
+    assert jobs["shake"] == 75 and jobs["post"] == 75
+    assert jobs["pack"] == jobs["relax"] == 35
+    assert jobs["experiment_table"] == 7
+    assert "results/tracer_gamma/runs/tracer3_gamma5/shake/series.dat" in proc.stdout
     # Two MPI ranks per simulation, as configured.
     assert re.search(r"rule shake:.*?mpi=2", proc.stdout, re.S)
 

@@ -16,6 +16,15 @@ properties:
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
     default: default
+  scene:
+    description: >
+      'tracer': one large grain on the bottom under a polydisperse bed. 'bidisperse': two
+      polydisperse families of equal settled height, the large family (section 'large') at the
+      bottom, the small one (section 'bed') on top.
+    unit: "-"
+    type: string
+    enum: [tracer, bidisperse]
+    default: tracer
   engine:
     description: Simulator that runs the decks.
     unit: "-"
@@ -118,6 +127,45 @@ properties:
         exclusiveMinimum: 0
         maximum: 0.74
         default: 0.57
+
+  large:
+    description: The large family of the bidisperse scene (radii uniform by number, like the bed).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      grain_diameter:
+        description: Mean diameter of the large grains.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 3.0
+      size_spread:
+        description: Relative half-width of the large grains' uniform radius distribution.
+        unit: "-"
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.2
+      size_classes:
+        description: Number of discrete radius classes of the large family.
+        unit: "-"
+        type: integer
+        minimum: 1
+        maximum: 20
+        default: 3
+      density:
+        description: Density of the large grains.
+        unit: m / d^3
+        type: number
+        exclusiveMinimum: 0
+        default: 1.91
+      grain_count:
+        description: "Number of large grains (null: as many as fill the same settled height as the small family, the study's equal bed heights)."
+        unit: "-"
+        type: [integer, "null"]
+        minimum: 1
+        default: null
 
   tracer:
     description: One large grain, on the axis, placed before the bed settles on it.
@@ -345,8 +393,11 @@ properties:
         exclusiveMinimum: 0
         default: 200.0
       relax_ke_threshold:
-        description: The bed is at rest when its kinetic energy (translation and rotation) per grain falls below this.
-        unit: m g d
+        description: >
+          The bed is at rest when its kinetic energy (translation and rotation) per unit mass
+          falls below this (for unit grains: the energy per grain in m g d; 1e-4 is a mean speed
+          of 0.014 sqrt(g d)).
+        unit: g d
         type: number
         exclusiveMinimum: 0
         default: 1.0e-4
@@ -385,17 +436,21 @@ properties:
     default: {}
     properties:
       max_overlap:
-        description: Largest grain-grain or grain-wall overlap allowed at an output, as a fraction of the bed's mean grain diameter.
+        description: >
+          Largest grain-grain or grain-wall overlap allowed at an output, as a fraction of the
+          bed's mean grain diameter (10 % by default: the seed's contacts reach 1 % in a shaken
+          bed of small grains and 5 % under heavy 3 d grains; a contact ten times softer than
+          the seed's reaches 6 %).
         unit: d
         type: number
         exclusiveMinimum: 0
         maximum: 0.5
-        default: 0.05
+        default: 0.1
       max_kinetic_energy:
         description: >
-          Largest mean kinetic energy per grain allowed at an output, in units of the kinetic
-          energy of a mean grain moving at the wall's peak speed, m (A omega)^2 / 2.
-        unit: m (A omega)^2 / 2
+          Largest kinetic energy per unit mass allowed at an output, in units of that of a body
+          moving at the wall's peak speed, (A omega)^2 / 2.
+        unit: (A omega)^2 / 2
         type: number
         exclusiveMinimum: 0
         default: 10.0
@@ -419,6 +474,29 @@ properties:
         minimum: 0
         maximum: 1
         default: 0.8
+
+  experiments:
+    description: >
+      Named sweeps. Each experiment starts from the scene above, applies its 'set' overrides,
+      and runs every combination of its 'sweep' lists (dotted keys, e.g. vibration.gamma). With
+      no experiment, the scene above is one run.
+    unit: "-"
+    type: object
+    default: {}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        description:
+          type: string
+        set:
+          type: object
+        sweep:
+          type: object
+          additionalProperties:
+            type: array
+            minItems: 1
+      required: [sweep]
 
   seed:
     description: >

@@ -1,0 +1,180 @@
+"""Sweeps from config: experiments expanded into runs, and runs grouped onto shared beds.
+
+An experiment names overrides of the base scene (``set``) and lists to sweep (``sweep``, dotted
+keys such as ``vibration.gamma``); every combination is a run. Runs whose pack and relax stages
+would be identical (a Gamma or amplitude sweep on one bed) share one settled bed, so that the
+swept values start from the same grains, as in the reference study. The simulation box of a
+shared bed is sized for the lowest and highest floor positions of every run of the experiment.
+
+Names are readable: a run is named by its swept values (``tracer3_gamma2_seed1``), a bed by the
+swept values that stay constant over the runs on it (``tracer3_seed1``, or ``base``).
+"""
+from __future__ import annotations
+
+import copy
+import itertools
+import json
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+from .config import ConfigError, resolve_config
+from .scene import derive_scene, displacement_range, stage_view
+
+SHORT = {
+    "vibration.gamma": "gamma", "vibration.amplitude": "A", "vibration.frequency": "f",
+    "vibration.phase": "phase", "tracer.diameter": "tracer", "large.grain_diameter": "large",
+    "contact.friction_grain_grain": "mu_gg", "contact.friction_grain_wall": "mu_gw",
+    "bed.grain_count": "n", "bed.size_spread": "spread", "container.diameter": "D",
+    "seed": "seed",
+}
+GROUP_KEYS = ("tracer.diameter", "large.grain_diameter")
+
+
+@dataclass
+class Run:
+    experiment: str
+    name: str
+    bed: str
+    values: dict
+    scene: dict
+
+
+@dataclass
+class Experiment:
+    name: str
+    description: str
+    scene_kind: str
+    swept: list
+    runs: list = field(default_factory=list)
+    beds: dict = field(default_factory=dict)     # bed name -> scene (pack/relax use it)
+
+    @property
+    def x_key(self) -> str | None:
+        """The swept variable figures put on their x axis."""
+        for k in self.swept:
+            if k not in GROUP_KEYS and k != "seed":
+                return k
+        return None
+
+    @property
+    def group_key(self) -> str | None:
+        return next((k for k in self.swept if k in GROUP_KEYS), None)
+
+
+def short_name(key: str) -> str:
+    return SHORT.get(key, key.split(".")[-1])
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)
+
+
+def _set(cfg: dict, dotted: str, value: Any) -> None:
+    parts = dotted.split(".")
+    node = cfg
+    for p in parts[:-1]:
+        node = node.setdefault(p, {})
+        if not isinstance(node, dict):
+            raise ConfigError(dotted, value, f"'{p}' is not a section")
+    node[parts[-1]] = value
+
+
+def _merge(base: dict, over: Mapping) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def _bed_key(scene: Mapping) -> str:
+    views = {st: {k: v for k, v in stage_view(scene, st).items() if k != "name"}
+             for st in ("pack", "relax")}
+    return json.dumps(views, sort_keys=True, default=str)
+
+
+def expand(config: Mapping) -> dict[str, Experiment]:
+    """Every experiment of a raw config with its runs and beds (derived scenes)."""
+    raw = copy.deepcopy(dict(config))
+    specs = raw.pop("experiments", None) or {}
+    base = resolve_config(raw)          # validates the base scene and the experiments' shape
+    if not specs:
+        specs = {base["name"]: {"description": "the configured scene", "sweep": {}}}
+    raw_base = {k: v for k, v in raw.items()}
+    out = {}
+    for exp_name, spec in specs.items():
+        if not isinstance(spec, Mapping) or "sweep" not in spec:
+            raise ConfigError(f"experiments.{exp_name}", spec,
+                              "an experiment needs a 'sweep' mapping (it may be empty)")
+        sweep = dict(spec.get("sweep") or {})
+        for key, values in sweep.items():
+            if not isinstance(values, list) or not values:
+                raise ConfigError(f"experiments.{exp_name}.sweep.{key}", values,
+                                  "a sweep is a non-empty list of values")
+        start = _merge(raw_base, spec.get("set") or {})
+        keys = list(sweep)
+        combos = list(itertools.product(*(sweep[k] for k in keys))) or [()]
+        resolved = []
+        for combo in combos:
+            cfg = copy.deepcopy(start)
+            values = dict(zip(keys, combo))
+            for k, v in values.items():
+                _set(cfg, k, v)
+            run_name = "_".join(f"{short_name(k)}{_fmt(v)}" for k, v in values.items()) or "base"
+            cfg["name"] = run_name
+            try:
+                resolved.append((run_name, values, resolve_config(cfg)))
+            except ConfigError as exc:
+                raise ConfigError(exc.key, exc.value,
+                                  f"{exc.reason} (experiment '{exp_name}', run {run_name})"
+                                  ) from None
+        # One box for every run of the experiment: beds can be shared across amplitudes.
+        lows, highs = [], []
+        for run_name, values, cfg in resolved:
+            try:
+                v = derive_scene(cfg, resolved=True)["vibration"]
+            except ConfigError as exc:
+                raise ConfigError(exc.key, exc.value,
+                                  f"{exc.reason} (experiment '{exp_name}', run {run_name})"
+                                  ) from None
+            lo, hi = displacement_range(v)
+            lows.append(lo)
+            highs.append(hi)
+        envelope = (min(lows), max(highs))
+        exp = Experiment(name=exp_name, description=spec.get("description", ""),
+                         scene_kind=resolved[0][2]["scene"], swept=keys)
+        groups: dict[str, list] = {}
+        scenes = {}
+        for run_name, values, cfg in resolved:
+            scene = derive_scene(cfg, resolved=True, envelope=envelope)
+            scenes[run_name] = (values, scene)
+            groups.setdefault(_bed_key(scene), []).append(run_name)
+        for members in groups.values():
+            constant = [k for k in keys
+                        if len({_fmt(scenes[m][0][k]) for m in members}) == 1 and len(members)
+                        < len(resolved)]
+            first = scenes[members[0]][0]
+            bed_name = "_".join(f"{short_name(k)}{_fmt(first[k])}" for k in constant) or "base"
+            if bed_name in exp.beds:      # two groups with the same constant values
+                bed_name = f"{bed_name}_{len(exp.beds)}"
+            bed_scene = copy.deepcopy(scenes[members[0]][1])
+            bed_scene["name"] = bed_name
+            exp.beds[bed_name] = bed_scene
+            for m in members:
+                exp.runs.append(Run(experiment=exp_name, name=m, bed=bed_name,
+                                    values=scenes[m][0], scene=scenes[m][1]))
+        exp.runs.sort(key=lambda r: [str(type(r.values[k])) + _fmt(r.values[k]).zfill(12)
+                                     for k in keys])
+        out[exp_name] = exp
+    return out
+
+
+def simulation_count(experiments: Mapping[str, Experiment]) -> dict:
+    """How many pack, relax and shake jobs the experiments make."""
+    beds = sum(len(e.beds) for e in experiments.values())
+    runs = sum(len(e.runs) for e in experiments.values())
+    return {"pack": beds, "relax": beds, "shake": runs}

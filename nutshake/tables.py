@@ -1,0 +1,71 @@
+"""Experiment tables: one row per run with the swept values, and the summary over seeds."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+# The columns that measure segregation, per scene.
+MEASURES = ["rise_time_periods", "crossing_time_periods", "final_separation_rel"]
+
+
+def experiment_table(result_files: Sequence[str], runs: Sequence, swept: Sequence[str],
+                     table_out: str | Path, summary_out: str | Path) -> pd.DataFrame:
+    """``runs`` are [name, bed, {swept key: value}] in the order of ``result_files``."""
+    rows = []
+    for path, (name, bed, values) in zip(result_files, runs):
+        row = pd.read_csv(path).iloc[0].to_dict()
+        row["run"] = name
+        row["bed"] = bed
+        for k in swept:
+            row[k] = values[k]
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    front = ["run", "bed", *swept]
+    table = table[front + [c for c in table.columns if c not in front]]
+    summary = summarise(table, swept)
+    for df, out in ((table, table_out), (summary, summary_out)):
+        tmp = Path(str(out) + ".part")
+        df.to_csv(tmp, index=False, float_format="%.6g")
+        os.replace(tmp, out)
+    return table
+
+
+def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
+    """Mean and spread over the seeds of each setting; censored runs (no arrival or crossing
+    within the run) are counted, not averaged as numbers."""
+    keys = [k for k in swept if k != "seed"]
+    arrived = "arrived" if "arrived" in table else "crossed"
+    measure = "rise_time_periods" if "rise_time_periods" in table else "crossing_time_periods"
+    groups = table.groupby(keys, sort=False) if keys else [((), table)]
+    rows = []
+    for key, g in groups:
+        key = key if isinstance(key, tuple) else (key,)
+        done = g[g[arrived].astype(bool)]
+        row = dict(zip(keys, key))
+        row.update({
+            "runs": len(g),
+            arrived: len(done),
+            f"{measure}_mean": float(done[measure].mean()) if len(done) else np.nan,
+            f"{measure}_std": float(done[measure].std(ddof=1)) if len(done) > 1 else np.nan,
+            f"{measure}_min": float(done[measure].min()) if len(done) else np.nan,
+            f"{measure}_max": float(done[measure].max()) if len(done) else np.nan,
+            "periods_run": int(g["periods_run"].max()),
+        })
+        if "final_separation_rel" in g:
+            row["final_separation_rel_mean"] = float(g["final_separation_rel"].mean())
+            row["final_separation_rel_std"] = (float(g["final_separation_rel"].std(ddof=1))
+                                               if len(g) > 1 else np.nan)
+            row["inverted"] = int(g["inverted"].astype(bool).sum())
+        if "stays" in g:
+            row["stays"] = int(g["stays"].astype(bool).sum())
+        n_out = len(g) - len(done)
+        row["result"] = (f"{len(done)}/{len(g)} within {row['periods_run']} periods"
+                         + (f"; mean {row[f'{measure}_mean']:.1f} T" if len(done) else "")
+                         + (f" (not within {row['periods_run']} periods: {n_out})"
+                            if n_out else ""))
+        rows.append(row)
+    return pd.DataFrame(rows)

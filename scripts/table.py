@@ -1,0 +1,7 @@
+from nutshake import tables
+from nutshake.workflow import rule_logging
+
+with rule_logging(snakemake.log[0]):
+    tables.experiment_table(snakemake.input.results, snakemake.params.runs,
+                            snakemake.params.swept, snakemake.output.table,
+                            snakemake.output.summary)
