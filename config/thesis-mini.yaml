@@ -1,6 +1,6 @@
 # The reference study's seven experiments, reduced to run on 2 cores in about an hour: a
-# 10 d x 30 d cylinder with 600 grains (a bed about 8 d deep) for the tracer, a 14 d x 50 d one
-# with 1300 small grains and as much volume of large ones (each layer about 8 d) for the
+# 10 d x 30 d cylinder with 600 grains (a bed about 8 d deep) for the tracer, a 16 d x 60 d one
+# with 1600 small grains and as much volume of large ones (each layer about 7 d) for the
 # bidisperse bed, 40 periods, the time step at 1/25 of the smallest collision time; the same
 # sweeps as config/thesis.yaml.
 name: thesis-mini
@@ -38,26 +38,26 @@ experiments:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_gamma:
     description: "Bidisperse, large 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
-    set: {scene: bidisperse, bed: {grain_count: 1300},
-          container: &wide {diameter: 14.0, height: 50.0, mesh_segments: 32, headroom: 100.0}}
+    set: {scene: bidisperse, bed: {grain_count: 1600},
+          container: &wide {diameter: 16.0, height: 60.0, mesh_segments: 32, headroom: 100.0}}
     sweep:
       large.grain_diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
   bidisperse_amplitude:
     description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
-    set: {scene: bidisperse, bed: {grain_count: 1300}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 1600}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
   bidisperse_wall_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
-    set: {scene: bidisperse, bed: {grain_count: 1300}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 1600}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_grain_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-grain friction 0.1 to 0.9, wall 0.5"
-    set: {scene: bidisperse, bed: {grain_count: 1300}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 1600}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]

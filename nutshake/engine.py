@@ -178,12 +178,14 @@ class Progress:
 def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, run: str,
              outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
              ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
-             report_every: float = 30.0, keep_partial: Iterable[str] = ()) -> dict:
+             report_every: float = 30.0, keep_partial: Iterable[str] = (),
+             optional: Iterable[str] = ()) -> dict:
     """Write ``deck_text`` to ``workdir`` and run it; rename each ``<output>.part`` it writes to
     ``<output>`` on success. Returns a summary (wall time, steps, warnings).
 
     ``keep_partial`` names outputs whose partial file is kept when the run fails (a resumable
-    stage's series), instead of being removed."""
+    stage's series), instead of being removed; ``optional`` outputs are renamed like the others
+    but not required."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     deck_name = deck_name or f"in.{stage}"
@@ -264,6 +266,9 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
                           + f"\n  (engine log: {engine_log})")
     for name in outputs:
         os.replace(workdir / (name + PART), workdir / name)
+    for name in optional:
+        if (workdir / (name + PART)).exists():
+            os.replace(workdir / (name + PART), workdir / name)
     progress.status, progress.step = "done", max(progress.step, 0)
     progress.message = f"finished in {_fmt_duration(wall)}"
     progress.write(progress_path)

@@ -17,7 +17,7 @@ import pandas as pd
 
 from .config import ConfigError, resolve_config
 from .readers import read_series
-from .scene import derive_scene
+from .scene import derive_scene, wall_height
 from .stages import PhysicsError, run_scene
 from .engine import EngineError
 
@@ -86,8 +86,7 @@ def physics_checks(scene: dict, series: pd.DataFrame) -> list[str]:
     """What the tracer and the wall must do; returns the problems found."""
     problems = []
     v = scene["vibration"]
-    law = v["amplitude"] * (np.cos(v["omega"] * series["time"] + v["phase"])
-                            - math.cos(v["phase"]))
+    law = wall_height(v, series["time"].to_numpy())
     if not np.allclose(series["wall_z"], law, atol=1e-6 * max(1.0, v["amplitude"])):
         problems.append("the wall does not follow the configured law")
     rel = series["z"] - series["wall_z"]

@@ -11,6 +11,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from .scene import wall_height  # noqa: E402
+
 
 def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str | Path) -> None:
     """z(t) of the tracer's centre and top with the bed surface height, from the floor."""
@@ -65,13 +67,6 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
     plt.close(fig)
 
 
-def _wall_z(scene: Mapping, t: float) -> float:
-    v = scene["vibration"]
-    if v["law"] == "sine":
-        return v["amplitude"] * np.sin(v["omega"] * t)
-    return v["amplitude"] * (np.cos(v["omega"] * t + v["phase"]) - np.cos(v["phase"]))
-
-
 def bed_slices(scene: Mapping, before: str | Path, after: str | Path, out: str | Path) -> None:
     """Vertical slices through the axis (the plane y = 0) before and after shaking: every grain
     the plane cuts, drawn as its cut circle to scale, coloured by family or size."""
@@ -81,7 +76,8 @@ def bed_slices(scene: Mapping, before: str | Path, after: str | Path, out: str |
     from .readers import DumpReader
     frames = [("before shaking", DumpReader(before)[-1], 0.0),
               ("after shaking", DumpReader(after)[-1],
-               _wall_z(scene, scene["shake"]["steps"] * scene["shake"]["timestep"]))]
+               float(wall_height(scene["vibration"],
+                                 scene["shake"]["steps"] * scene["shake"]["timestep"])))]
     R = scene["container"]["radius"]
     top = max(float((f["z"] + f["radius"]).max() - fl) for _, f, fl in frames)
     fig, axes = plt.subplots(1, 2, figsize=(7.0, 0.5 + 3.2 * max(1.0, top / (2 * R))),

@@ -132,6 +132,32 @@ class DumpReader:
         return Frame(step=step, box=box, columns=columns)
 
 
+def truncate_dump(path: str | Path, from_step: int) -> None:
+    """Cut a plain dump file before its first frame at or after step ``from_step`` (a run
+    resumed from that step writes it again, then the frames that follow)."""
+    path = Path(path)
+    reader = DumpReader(path)
+    cut = None
+    with open(path, "rb") as fh:
+        for offset in reader.offsets:
+            fh.seek(offset)
+            fh.readline()
+            if int(fh.readline()) >= from_step:
+                cut = offset
+                break
+    if cut is not None:
+        with open(path, "r+b") as fh:
+            fh.truncate(cut)
+
+
+def heights_from_floor(positions: np.ndarray, box_lower: np.ndarray | None, wall_z: float,
+                       shifted: bool) -> np.ndarray:
+    """Heights of grains above the container's floor. ``shifted`` positions are MDAnalysis's,
+    which start at the box's lower corner; the nutshake reader keeps the box's own frame."""
+    z = positions[:, 2] + (box_lower[2] if shifted else 0.0)
+    return z - wall_z
+
+
 SERIES_COLUMNS = ["time", "x", "y", "z", "vx", "vy", "vz", "bed_zcm", "wall_z"]
 
 

@@ -88,6 +88,46 @@ def _matrix(value_of: Mapping[tuple[int, int], float]) -> list[float]:
             for j in range(1, N_TYPES + 1)]
 
 
+def lattice_positions(count: int, radius: float, spacing: float, z0: float,
+                      seed: int) -> list[list[float]]:
+    """``count`` sites of a stacked triangular lattice of ``spacing`` inside a cylinder of
+    ``radius`` (centres at least spacing / 2 from the wall), filled layer by layer from ``z0``
+    up, shifted by a small random jitter (deterministic in ``seed``) so that the grains do not
+    settle as a crystal. Each layer takes the lattice offset that fits most sites."""
+    import random
+    rng = random.Random(seed)
+    reach = radius - 0.5 * spacing
+    h = spacing * math.sqrt(3.0) / 2.0
+    n = int(math.ceil(reach / spacing)) + 2
+
+    def layer(ox, oy):
+        pts = []
+        for j in range(-n, n + 1):
+            for i in range(-n, n + 1):
+                x = (i + 0.5 * (j % 2)) * spacing + ox
+                y = j * h + oy
+                if math.hypot(x, y) <= reach:
+                    pts.append((x, y))
+        return pts
+
+    offsets = [(0.0, 0.0), (0.5 * spacing, 0.0), (0.5 * spacing, h / 3.0), (0.0, h / 3.0),
+               (0.25 * spacing, h / 6.0)]
+    layers = sorted((layer(*o) for o in offsets), key=len, reverse=True)
+    if not layers[0]:
+        raise ValueError("no lattice site fits the cylinder")
+    sites, k = [], 0
+    jitter = 0.04 * spacing
+    while len(sites) < count:
+        z = z0 + k * spacing
+        for x, y in layers[0]:
+            if len(sites) == count:
+                break
+            sites.append([x + rng.uniform(-jitter, jitter), y + rng.uniform(-jitter, jitter),
+                          z + rng.uniform(-jitter, jitter)])
+        k += 1
+    return sites
+
+
 def _family(section: Mapping) -> list[dict]:
     classes = size_classes(section["grain_diameter"], section["size_spread"],
                            section["size_classes"])
@@ -103,6 +143,15 @@ def displacement_range(vibration: Mapping) -> tuple[float, float]:
     if vibration["law"] == "sine":
         return -amp, amp
     return amp * (-1.0 - math.cos(phase)), amp * (1.0 - math.cos(phase))
+
+
+def wall_height(vibration: Mapping, t):
+    """Height of the container's floor at time ``t`` since shaking began (the configured law)."""
+    import numpy as np
+    amp, omega, phase = vibration["amplitude"], vibration["omega"], vibration["phase"]
+    if vibration["law"] == "sine":
+        return amp * np.sin(omega * np.asarray(t))
+    return amp * (np.cos(omega * np.asarray(t) + phase) - math.cos(phase))
 
 
 def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
@@ -272,6 +321,9 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         raise ConfigError("run.output_interval", per_output,
                           f"an output every {steps_per_output} steps cannot resolve a period of "
                           f"{period:.4g}; use a longer period or a smaller time step")
+    snapshot_every = None
+    if run["snapshot_interval"] is not None:
+        snapshot_every = max(1, round(run["snapshot_interval"] * steps_per_period))
     mesh_every = None
     if run["mesh_dump_interval"] is not None:
         mesh_every = max(1, round(run["mesh_dump_interval"] * steps_per_period))
@@ -289,14 +341,22 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         ins_zlo = tr["start_height"] + d_t + 0.05
         large_region = None
     else:
-        # The large family's cloud at the bottom, the small one's above it: they fall together.
+        # The large family on a jittered lattice at the bottom (random insertion of big
+        # grains in a narrow cylinder needs a very tall, dilute cloud), the small family's
+        # cloud above it; they fall together. Classes are dealt in a shuffled, equal-number
+        # order.
+        import random
         tracer_z = None
-        l_radius = radius - 0.5 * d_lmax - 0.05
-        # Large grains are placed at random at 2/3 of the cloud fraction: at the small
-        # family's fraction a few of them may find no free place in a narrow cloud.
-        l_zhi = 0.05 + large_solid / (2.0 / 3.0 * frac * math.pi * l_radius ** 2)
-        large_region = {"radius": l_radius, "zlo": 0.05, "zhi": l_zhi}
-        ins_zlo = l_zhi + 0.5 * (d_lmax + d_max)
+        spacing = 1.1 * d_lmax
+        sites = lattice_positions(n_large, radius - 0.05, spacing, 0.5 * spacing + 0.05,
+                                  cfg["seed"])
+        order = [i % len(large_classes) for i in range(n_large)]
+        random.Random(cfg["seed"] + 1).shuffle(order)
+        large_atoms = [{"x": x, "y": y, "z": z, "diameter": large_classes[c]["diameter"]}
+                       for (x, y, z), c in zip(sites, order)]
+        l_zhi = max(a["z"] for a in large_atoms) + 0.5 * spacing
+        large_region = {"zhi": l_zhi, "atoms": large_atoms}
+        ins_zlo = l_zhi + 0.5 * d_max + 0.05
     ins_radius = radius - 0.5 * d_max - 0.05
     ins_height = n_grains * mean_volume / (frac * math.pi * ins_radius ** 2)
     ins_zhi = ins_zlo + ins_height
@@ -361,6 +421,7 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                   "outputs_per_period": outputs_per_period, "steps_per_output": steps_per_output,
                   "steps": steps_per_period * run["periods"],
                   "duration": period * run["periods"], "mesh_dump_every": mesh_every,
+                  "snapshot_every": snapshot_every,
                   "checkpoint_every": run["checkpoint_interval"] * steps_per_period,
                   "settle_checks": max(1, relax_max_checks // 4)},
         "analysis": dict(ana),

@@ -226,6 +226,7 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
     if resume is None:
         _clear_checkpoints(workdir)
         series_part.unlink(missing_ok=True)
+        (workdir / ("snapshots.dump" + PART)).unlink(missing_ok=True)
         (workdir / "checkpoint.json").write_text(
             json.dumps({"key": _checkpoint_key(scene, restart_in)}) + "\n")
         start_file = _rel(restart_in, workdir)
@@ -235,12 +236,16 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
         for step, p in _checkpoints(workdir).items():
             if step > resume:
                 p.unlink()
+        snaps = workdir / ("snapshots.dump" + PART)
+        if snaps.exists():
+            readers.truncate_dump(snaps, resume)
         start_file = f"checkpoint.{resume}.restart"
         log.info("resuming the shake from its checkpoint at step %d (%.2f periods)", resume,
                  resume / scene["shake"]["steps_per_period"])
     files = dict(mesh_file=_rel(mesh_file, workdir), restart_in=start_file,
                  series_out=names[0] + PART, final_dump=names[1] + PART,
-                 restart_out=names[2] + PART, checkpoint=CHECKPOINT, resume_step=resume)
+                 restart_out=names[2] + PART, checkpoint=CHECKPOINT, resume_step=resume,
+                 snapshots="snapshots.dump" + PART)
     if scene["shake"]["mesh_dump_every"]:
         mdir = Path(mesh_dump_dir or workdir / "mesh")
         mdir.mkdir(parents=True, exist_ok=True)
@@ -249,7 +254,8 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
     result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
                       outputs=names, total_steps=scene["shake"]["steps"],
                       steps_per_period=scene["shake"]["steps_per_period"],
-                      ranks=_ranks(scene, ranks), keep_partial=[names[0]])
+                      ranks=_ranks(scene, ranks), keep_partial=[names[0], "snapshots.dump"],
+                      optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [])
     try:
         series = readers.read_series(series_out)
         expected = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
@@ -261,6 +267,14 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
             (workdir / name).unlink(missing_ok=True)
         raise
     _clear_checkpoints(workdir)
+    snaps = workdir / "snapshots.dump"
+    if snaps.exists():       # LIGGGHTS 3.8 from Debian has no dump custom/gz: compress here
+        import gzip
+        import shutil
+        with open(snaps, "rb") as src, gzip.open(str(snaps) + ".gz" + PART, "wb") as dst:
+            shutil.copyfileobj(src, dst)
+        os.replace(str(snaps) + ".gz" + PART, str(snaps) + ".gz")
+        snaps.unlink()
     result["resumed_from"] = resume
     return result
 

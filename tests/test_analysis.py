@@ -95,3 +95,60 @@ def test_cylinder_mesh(tmp_path):
     assert np.all(radial < 0)
     r = np.hypot(tris[..., 0], tris[..., 1])
     assert_allclose(r[~floor], 5.0)
+
+
+# Golden tests on committed trajectories of real runs (LIGGGHTS 3.8): the default scene (a 3 d
+# tracer, 1000 grains, Gamma 3, A 2, 80 periods) and a bidisperse bed (600 small grains and 3 d
+# large ones, Gamma 3, A 1, 30 periods).
+from pathlib import Path
+
+from nutshake.analysis import crossing, family_table
+from nutshake.config import load_config
+from nutshake.readers import read_series
+
+TRAJ = Path(__file__).resolve().parent / "data" / "trajectories"
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def golden_tracer(periods):
+    import json
+    cfg = load_config(ROOT / "config" / "params.yaml")
+    cfg["run"]["periods"] = periods
+    s = derive_scene(cfg, resolved=True)
+    series = read_series(TRAJ / "tracer_default.dat")
+    series = series[series["time"] <= periods * s["vibration"]["period"] * (1 + 1e-9)]
+    bed = json.loads((TRAJ / "tracer_default.bed.json").read_text())
+    return s, tracer_table(series, s, bed)
+
+
+def test_golden_rise_time_of_the_default_run():
+    s, table = golden_tracer(80)
+    assert_allclose(table["sample_phase"].iloc[0], 0.875)
+    row = rise_time(table, s)
+    assert row["arrived"] and row["stays"]
+    assert_allclose(row["rise_time_periods"], 47.875)
+    assert_allclose(row["fraction_at_surface_after"], 1.0)
+    assert_allclose(row["start_height"], 1.529, atol=1e-3)
+    assert row["result"] == "rose in 48 periods"
+
+
+def test_golden_censored_when_cut_before_the_arrival():
+    s, table = golden_tracer(40)
+    row = rise_time(table, s)
+    assert not row["arrived"] and math.isnan(row["rise_time"])
+    assert row["result"] == "not within 40 periods"
+    assert 8.0 < row["final_height"] < 10.0
+
+
+def test_golden_crossing_time_of_a_bidisperse_run():
+    import json
+    s = derive_scene(load_config(TRAJ / "bidisperse_bi.yaml"))
+    series = read_series(TRAJ / "bidisperse_bi.dat")
+    bed = json.loads((TRAJ / "bidisperse_bi.bed.json").read_text())
+    table = family_table(series, s, bed)
+    row = crossing(table, s, bed)
+    assert row["crossed"] and row["inverted"]
+    assert_allclose(row["crossing_time_periods"], 25.875)
+    assert_allclose(row["initial_separation"], -3.370, atol=1e-3)
+    assert_allclose(row["final_separation"], 0.513, atol=1e-3)
+    assert row["result"] == "crossed in 26 periods"

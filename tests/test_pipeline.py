@@ -214,3 +214,36 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
     assert jobs == {"shake", "post", "plot_trajectory", "plot_slice", "run_scene",
                     "experiment_table", "experiment_trajectories", "experiment_paths",
                     "all"}, proc.stdout[-2000:]
+
+
+def test_snapshots_read_alike_with_both_readers(pipeline):
+    """Snapshots (gzip) read with nutshake's reader and with MDAnalysis's LAMMPSDUMP reader give
+    the same heights above the floor once MDAnalysis's box shift is undone."""
+    import MDAnalysis as mda
+
+    from nutshake.scene import wall_height
+    from nutshake.readers import heights_from_floor
+    _, res, scene = pipeline
+    path = res / "shake" / "snapshots.dump.gz"
+    ours = DumpReader(path)
+    assert len(ours) == scene["shake"]["periods"] + 1      # the start of shaking, then each period
+    u = mda.Universe(str(path), format="LAMMPSDUMP", additional_columns=["radius"])
+    assert len(u.trajectory) == len(ours)
+    for ts, frame in zip(u.trajectory, ours):
+        floor = float(wall_height(scene["vibration"], frame.step * scene["shake"]["timestep"]))
+        order = np.argsort(u.atoms.ids)
+        ours_z = heights_from_floor(frame.positions(), frame.box[:, 0], floor, shifted=False)
+        mda_z = heights_from_floor(u.atoms.positions[order], frame.box[:, 0], floor,
+                                   shifted=True)
+        assert_allclose(mda_z, ours_z, atol=1e-4)
+        assert np.all(ours_z - frame["radius"] > -0.02)
+        assert_allclose(ts.data["radius"][order], frame["radius"], atol=1e-6)
+
+
+def test_html_report(pipeline):
+    work, _, _ = pipeline
+    proc = snakemake(work, "all", "--report", str(work / "report.html"))
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    html = (work / "report.html").read_text(errors="replace")
+    for name in ("trajectory.png", "slice.png", "trajectories.png", "segregation.csv"):
+        assert name in html, name

@@ -110,3 +110,7 @@ def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path):
         after += step > int(m.group(1))
     assert after >= 4
     assert not list(shake.glob("checkpoint.*.restart"))
+    # Snapshots: one per period and the start, each once, although the run was cut.
+    from nutshake.readers import DumpReader
+    steps = [f.step for f in DumpReader(shake / "snapshots.dump.gz")]
+    assert steps == [k * spp for k in range(scene["shake"]["periods"] + 1)]

@@ -420,6 +420,15 @@ properties:
         type: integer
         minimum: 1
         default: 10
+      snapshot_interval:
+        description: >
+          Time between two snapshots of every grain (id, type, position, velocity, radius)
+          while shaking, in periods (null = none: the tracer series and the centres of mass are
+          all a scene needs). Written as shake/snapshots.dump.gz.
+        unit: periods
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
       mesh_dump_interval:
         description: Time between two dumps of the container mesh as STL, in periods (null = no mesh dump).
         unit: periods
