@@ -1,8 +1,9 @@
 # The reference study's seven experiments, reduced to run on 2 cores in about an hour: a
-# 10 d x 30 d cylinder with 600 grains (a bed about 8 d deep) for the tracer, a 16 d x 60 d one
-# with 1600 small grains and as much volume of large ones (each layer about 7 d) for the
-# bidisperse bed, 40 periods, the time step at 1/25 of the smallest collision time; the same
-# sweeps as config/thesis.yaml.
+# 10 d x 30 d cylinder with 600 grains (a bed about 8 d deep) for the tracer; a 12 d x 40 d one
+# with 600 small grains and as much volume of large ones (each layer about 5 d) for the
+# bidisperse bed, closed by a lid 30 d above the bed (large grains landing on small ones throw
+# them up to 50 d: in an open cylinder they leave it, and the run is stopped); 30 periods; the
+# time step at 1/25 of the smallest collision time. The same sweeps as config/thesis.yaml.
 name: thesis-mini
 
 container: {diameter: 10.0, height: 30.0, mesh_segments: 32, headroom: 25.0}
@@ -13,7 +14,7 @@ contact: {specify: stiffness, damping: absolute, kn: 1.0e+5, kt: 5.0e+4, gamma_n
           gamma_t: 8.375, friction_grain_grain: 0.5, friction_grain_wall: 0.5, limit_force: true}
 vibration: {gamma: 3.0, amplitude: 2.0, phase: 0.0, law: cosine}
 numerics: {timestep_fraction: 0.04, skin: 0.2, mpi_ranks: 1}
-run: {periods: 40, output_interval: 0.125, relax_max_time: 200.0}
+run: {periods: 30, output_interval: 0.125, relax_max_time: 200.0}
 seed: 1
 
 # The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ
@@ -38,26 +39,26 @@ experiments:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_gamma:
     description: "Bidisperse, large 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
-    set: {scene: bidisperse, bed: {grain_count: 1600},
-          container: &wide {diameter: 16.0, height: 60.0, mesh_segments: 32, headroom: 100.0}}
+    set: {scene: bidisperse, bed: {grain_count: 600},
+          container: &wide {diameter: 12.0, height: 40.0, mesh_segments: 32, lid: true}}
     sweep:
       large.grain_diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
   bidisperse_amplitude:
     description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
-    set: {scene: bidisperse, bed: {grain_count: 1600}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 600}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
   bidisperse_wall_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
-    set: {scene: bidisperse, bed: {grain_count: 1600}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 600}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_grain_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-grain friction 0.1 to 0.9, wall 0.5"
-    set: {scene: bidisperse, bed: {grain_count: 1600}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 600}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]

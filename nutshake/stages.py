@@ -294,11 +294,13 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
         table = analysis.family_table(series, scene, bed)
         result = analysis.crossing(table, scene, bed)
     result.update(bed_height_before=bed["bed_height"],
-                  packing_fraction_before=bed["packing_fraction_bulk"])
+                  packing_fraction_before=bed["packing_fraction"],
+                  packing_fraction_bulk_before=bed["packing_fraction_bulk"])
     if final_dump is not None:
         after = analysis.bed_summary(readers.DumpReader(final_dump)[-1], scene)
         result.update(bed_height_after=after["bed_height"],
-                      packing_fraction_after=after["packing_fraction_bulk"])
+                      packing_fraction_after=after["packing_fraction"],
+                      packing_fraction_bulk_after=after["packing_fraction_bulk"])
     for df, out in ((table, table_out), (pd.DataFrame([result]), result_out)):
         tmp = Path(str(out) + PART)
         df.to_csv(tmp, index=False, float_format="%.6g")
