@@ -25,7 +25,8 @@ from typing import Iterable
 
 log = logging.getLogger("nutshake.engine")
 
-ENGINE_BINARIES = {"liggghts": "NUTSHAKE_LIGGGHTS"}
+# engine -> (environment variable that may name its executable, default executable)
+ENGINE_BINARIES = {"liggghts": ("NUTSHAKE_LIGGGHTS", "liggghts"), "lammps": ("NUTSHAKE_LAMMPS", "lmp")}
 # Warnings the engine prints that say nothing about the run (checked by hand, see README).
 # Errors of the engine, and what to do about them.
 HINTS = {
@@ -46,10 +47,10 @@ class EngineError(RuntimeError):
 
 
 def engine_binary(engine: str) -> str:
-    env = ENGINE_BINARIES.get(engine)
-    if env is None:
+    if engine not in ENGINE_BINARIES:
         raise ValueError(f"unknown engine {engine!r}")
-    exe = os.environ.get(env, engine)
+    env, default = ENGINE_BINARIES[engine]
+    exe = os.environ.get(env, default)
     path = shutil.which(exe)
     if path is None:
         raise EngineError(f"the {engine} executable '{exe}' is not on PATH "
@@ -57,12 +58,18 @@ def engine_binary(engine: str) -> str:
     return path
 
 
-def command_line(engine: str, deck: str, log_file: str, ranks: int = 1) -> list[str]:
-    """The engine's command line; ``ranks > 1`` runs it under ``mpirun -np ranks``."""
+def command_line(engine: str, deck: str, log_file: str, ranks: int = 1,
+                 launcher: str | None = None) -> list[str]:
+    """The engine's command line; ``ranks > 1`` runs it under ``mpirun -np ranks`` (or
+    ``srun -n ranks`` when the launcher, e.g. a SLURM profile's ``mpi`` resource, is srun)."""
     # -screen none crashes LIGGGHTS 3.8 when it reads a mesh (it prints to a NULL screen).
-    cmd = [engine_binary(engine), "-in", deck, "-log", log_file, "-screen", "/dev/null"]
+    screen = "/dev/null" if engine == "liggghts" else "none"
+    cmd = [engine_binary(engine), "-in", deck, "-log", log_file, "-screen", screen]
+    launcher = launcher or os.environ.get("NUTSHAKE_MPI_LAUNCHER", "mpirun")
+    if ranks > 1 and Path(launcher).name == "srun":
+        return [launcher, "-n", str(ranks), *cmd]
     if ranks > 1:
-        mpirun = shutil.which("mpirun")
+        mpirun = shutil.which(launcher)
         if mpirun is None:
             raise EngineError("mpirun is not on PATH (Debian package openmpi-bin)")
         extra = ["--allow-run-as-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
@@ -179,7 +186,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
              outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
              ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
              report_every: float = 30.0, keep_partial: Iterable[str] = (),
-             optional: Iterable[str] = ()) -> dict:
+             optional: Iterable[str] = (), launcher: str | None = None) -> dict:
     """Write ``deck_text`` to ``workdir`` and run it; rename each ``<output>.part`` it writes to
     ``<output>`` on success. Returns a summary (wall time, steps, warnings).
 
@@ -198,7 +205,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         if name not in keep_partial:
             (workdir / (name + PART)).unlink(missing_ok=True)
 
-    cmd = command_line(engine, deck_name, engine_log.name, ranks)
+    cmd = command_line(engine, deck_name, engine_log.name, ranks, launcher)
     log.info("running %s in %s: %s", stage, workdir, " ".join(cmd))
     progress = Progress(stage=stage, run=run, total_steps=total_steps,
                         steps_per_period=steps_per_period)

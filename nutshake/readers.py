@@ -188,5 +188,8 @@ def read_series(path: str | Path) -> pd.DataFrame:
             except ValueError:
                 raise ValueError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
     df = pd.DataFrame(rows, columns=columns or SERIES_COLUMNS)
-    df = df.drop_duplicates("time", keep="last").sort_values("time").reset_index(drop=True)
-    return df
+    df = df.drop_duplicates("time", keep="last").sort_values("time")
+    # LAMMPS's fix print also writes at the setup of the run (t = 0), LIGGGHTS's does not: the
+    # series starts at the first output after the start, whatever the engine.
+    df = df[df["time"] > 0] if "time" in df else df
+    return df.reset_index(drop=True)

@@ -294,6 +294,17 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         disp_min = amp * (-1.0 - math.cos(phase))
         disp_max = amp * (1.0 - math.cos(phase))
 
+    if cfg["engine"] == "lammps":
+        # fix wall/gran ... wiggle moves a wall by a - a cos(omega t): the cosine law, phase 0.
+        if vib["law"] != "cosine":
+            raise ConfigError("vibration.law", vib["law"],
+                              "the LAMMPS decks move the walls with fix wall/gran wiggle, "
+                              "which gives the cosine law only")
+        if phase != 0.0:
+            raise ConfigError("vibration.phase", phase,
+                              "the LAMMPS decks move the walls with fix wall/gran wiggle, "
+                              "which has no phase")
+
     # --- time step and cadence -------------------------------------------------------------
     per_output = run["output_interval"]
     outputs_per_period = round(1.0 / per_output)

@@ -38,9 +38,10 @@ def _write_json(path: Path, data: Mapping) -> None:
 
 
 def _ranks(scene: Mapping, ranks: int | None) -> int:
-    """MPI ranks of a run: the configured ranks, capped by the job's threads when given."""
-    wanted = int(scene["numerics"]["mpi_ranks"])
-    return max(1, min(wanted, int(ranks))) if ranks else wanted
+    """MPI ranks of a run: the configured ranks, capped by the job's threads when given (in a
+    SLURM allocation: its tasks)."""
+    from .cluster import ranks_for_job
+    return ranks_for_job(scene["numerics"]["mpi_ranks"], ranks)
 
 
 def write_mesh(scene: Mapping, out: str | Path) -> None:
@@ -55,7 +56,7 @@ def write_scene(scene: Mapping, out: str | Path) -> None:
 
 
 def pack(scene: Mapping, mesh_file: str | Path, restart_out: str | Path,
-         ranks: int | None = None) -> dict:
+         ranks: int | None = None, launcher: str | None = None) -> dict:
     """Place the tracer, pour the bed onto it, write a restart file."""
     workdir = Path(restart_out).parent
     name = Path(restart_out).name
@@ -63,7 +64,7 @@ def pack(scene: Mapping, mesh_file: str | Path, restart_out: str | Path,
                        restart_out=name + ".part")
     result = run_deck(deck, workdir, engine=scene["engine"], stage="pack", run=scene["name"],
                       outputs=[name], total_steps=scene["pack"]["steps"],
-                      ranks=_ranks(scene, ranks))
+                      ranks=_ranks(scene, ranks), launcher=launcher)
     text = (workdir / f"{scene['engine']}.log").read_text()
     for family in ("bed", "large"):
         m = re.findall(rf"^NUTSHAKE pack {family}_grains (\d+) expected (\d+)", text, re.M)
@@ -78,7 +79,7 @@ def pack(scene: Mapping, mesh_file: str | Path, restart_out: str | Path,
 
 def relax(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
           restart_out: str | Path, bed_dump: str | Path, summary_out: str | Path,
-          ranks: int | None = None) -> dict:
+          ranks: int | None = None, launcher: str | None = None) -> dict:
     """Let the bed settle until its kinetic energy per grain falls below the threshold."""
     workdir = Path(restart_out).parent
     names = [Path(restart_out).name, Path(bed_dump).name]
@@ -87,7 +88,7 @@ def relax(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
                        bed_dump=names[1] + ".part")
     result = run_deck(deck, workdir, engine=scene["engine"], stage="relax", run=scene["name"],
                       outputs=names, total_steps=scene["relax"]["max_steps"],
-                      ranks=_ranks(scene, ranks))
+                      ranks=_ranks(scene, ranks), launcher=launcher)
     text = (workdir / f"{scene['engine']}.log").read_text()
     checks = re.findall(r"^NUTSHAKE relax check (\d+) ke_per_mass (\S+)", text, re.M)
     final = re.findall(r"^NUTSHAKE relax final ke_per_mass (\S+)", text, re.M)
@@ -214,7 +215,8 @@ def check_series(series, scene: Mapping) -> None:
 
 def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
           series_out: str | Path, final_dump: str | Path, restart_out: str | Path,
-          ranks: int | None = None, mesh_dump_dir: str | Path | None = None) -> dict:
+          ranks: int | None = None, mesh_dump_dir: str | Path | None = None,
+          launcher: str | None = None) -> dict:
     """Shake the container for the configured number of periods; write the tracer series and
     a snapshot of the bed at the end. A restart file is written every
     ``run.checkpoint_interval`` periods; a shake that was killed resumes from the last one."""
@@ -254,7 +256,7 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
     result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
                       outputs=names, total_steps=scene["shake"]["steps"],
                       steps_per_period=scene["shake"]["steps_per_period"],
-                      ranks=_ranks(scene, ranks), keep_partial=[names[0], "snapshots.dump"],
+                      ranks=_ranks(scene, ranks), launcher=launcher, keep_partial=[names[0], "snapshots.dump"],
                       optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [])
     try:
         series = readers.read_series(series_out)

@@ -37,11 +37,11 @@ def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collisi
     dt = t_c / steps_per_collision
     gap = 0.2 * speed * t_c * 5        # a few collision times of free flight first
     steps = int(round((gap / speed + 3.0 * t_c) / dt))
-    if pair == "grain-wall":
+    if pair == "grain-wall" and scene["engine"] == "liggghts":
         plate = np.array([[[0, -1, -1], [0, 1, -1], [0, 1, 1]], [[0, -1, -1], [0, 1, 1],
                                                                     [0, -1, 1]]], float)
         mesh.write_stl(workdir / "plate.stl", plate, "plate")
-    deck = environment().get_template("liggghts/twobody.in.j2").render(
+    deck = environment().get_template(f"{scene['engine']}/twobody.in.j2").render(
         s=scene, pair=pair, predicted=predicted, dt=dt, steps_per_collision=steps_per_collision,
         diameter=scene["bed"]["mean_diameter"], density=scene["bed"]["density"], speed=speed,
         gap=gap, steps=steps, mesh_file="plate.stl", series_out="collision.dat.part")

@@ -22,7 +22,10 @@ rule pack:
         scene=bed_params("pack"),
     threads: bed_ranks
     resources:
-        mpi=bed_ranks,
+        tasks=bed_ranks,
+        mpi="mpirun",
+        runtime=lambda w: runtime_minutes(bed_scene(w), "pack"),
+        mem_mb=lambda w: mem_mb(bed_scene(w)),
     log:
         f"{BED_DIR}/pack/rule.log",
     benchmark:

@@ -14,7 +14,10 @@ rule relax:
         scene=bed_params("relax"),
     threads: bed_ranks
     resources:
-        mpi=bed_ranks,
+        tasks=bed_ranks,
+        mpi="mpirun",
+        runtime=lambda w: runtime_minutes(bed_scene(w), "relax"),
+        mem_mb=lambda w: mem_mb(bed_scene(w)),
     log:
         f"{BED_DIR}/relax/rule.log",
     benchmark:

@@ -14,7 +14,10 @@ rule shake:
         scene=run_params("shake"),
     threads: run_ranks
     resources:
-        mpi=run_ranks,
+        tasks=run_ranks,
+        mpi="mpirun",
+        runtime=lambda w: runtime_minutes(run_scene(w), "shake"),
+        mem_mb=lambda w: mem_mb(run_scene(w)),
     log:
         f"{RUN_DIR}/shake/rule.log",
     benchmark:

@@ -3,4 +3,5 @@ from nutshake.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
     stages.pack(snakemake.params.scene, snakemake.input.mesh, snakemake.output.restart,
-                ranks=snakemake.threads)
+                ranks=snakemake.threads,
+                launcher=snakemake.resources.get("mpi"))

@@ -4,4 +4,5 @@ from nutshake.workflow import rule_logging
 with rule_logging(snakemake.log[0]):
     stages.shake(snakemake.params.scene, snakemake.input.mesh, snakemake.input.restart,
                  snakemake.output.series, snakemake.output.final_dump,
-                 snakemake.output.restart, ranks=snakemake.threads)
+                 snakemake.output.restart, ranks=snakemake.threads,
+                 launcher=snakemake.resources.get("mpi"))

@@ -16,12 +16,12 @@ from nutshake.render import STAGES, render_deck
 from nutshake.scene import derive_scene, stage_view
 
 HERE = Path(__file__).resolve().parent
-CONFIGS = ["golden_reference", "golden_restitution"]
+CONFIGS = ["golden_reference", "golden_restitution", "golden_lammps"]
 FILES = {"mesh_file": "../container.stl", "restart_in": "in.restart",
          "restart_out": "out.restart.part", "bed_dump": "bed.dump.part",
          "series_out": "tracer.dat.part", "final_dump": "final.dump.part",
          "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
-         "resume_step": None}
+         "resume_step": None, "snapshots": "snapshots.dump.part"}
 NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
@@ -46,7 +46,7 @@ def assert_same_deck(got, want, rel=1e-9):
 @pytest.mark.parametrize("name", CONFIGS)
 def test_deck_matches_golden(name, stage):
     scene = derive_scene(load_config(HERE / "configs" / f"{name}.yaml"))
-    deck = render_deck("liggghts", stage, stage_view(scene, stage), **FILES)
+    deck = render_deck(scene["engine"], stage, stage_view(scene, stage), **FILES)
     golden = HERE / "golden" / f"{name}.{stage}.in"
     if os.environ.get("NUTSHAKE_UPDATE_GOLDEN"):
         golden.write_text(deck)
@@ -87,3 +87,20 @@ def test_decks_render_only_what_the_scene_uses():
     for stage in STAGES:   # no periodic dump of the bed in any stage: only one-off snapshots
         deck = render_deck("liggghts", stage, stage_view(ref, stage), **FILES)
         assert not [ln for ln in deck.splitlines() if ln.startswith("dump ")]
+
+
+def test_lammps_decks_map_the_contact_and_the_walls():
+    scene = derive_scene(load_config(HERE / "configs" / "golden_lammps.yaml"))
+    shake = render_deck("lammps", "shake", stage_view(scene, "shake"), **FILES)
+    # Absolute damping is 'damping velocity'; the tangential damping a ratio of the normal one.
+    assert "pair_coeff      * * hooke 100000 16.75 tangential linear_history 50000 0.5 0.4 " \
+           "damping velocity limit_damping" in shake
+    # Walls: the wall friction, moving as A (cos wt - 1) = a - a cos wt with a = -A.
+    assert "linear_history 50000 0.5 0.7 damping velocity limit_damping zcylinder 6 wiggle z -1 " \
+        in shake
+    assert shake.count("wiggle z -1 ") == 3             # side, floor and lid move together
+    assert "large_zcm equal xcm(large,z)" in shake and "tx equal" not in shake
+    assert "dump            snapshots all custom" in shake
+    restitution = derive_scene({"engine": "lammps", "contact": {"damping": "mass_scaled"}})
+    pack = render_deck("lammps", "pack", stage_view(restitution, "pack"), **FILES)
+    assert "damping mass_velocity" in pack and "diam poly 5 0.84 0.2 0.92 0.2 1 0.2" in pack

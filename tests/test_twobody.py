@@ -1,5 +1,6 @@
-"""Two-body checks: restitution and contact duration measured in LIGGGHTS within 1 % of the
-closed forms, for both damping conventions, with and without limitForce."""
+"""Two-body checks: restitution and contact duration measured in LIGGGHTS and in LAMMPS within
+1 % of the closed forms, for both damping conventions, with and without limitForce (LAMMPS:
+limit_damping)."""
 import shutil
 
 import pytest
@@ -20,14 +21,16 @@ CONTACTS = {
 }
 
 
+@pytest.mark.parametrize("engine", ["liggghts", "lammps"])
 @pytest.mark.parametrize("pair", ["grain-grain", "grain-wall"])
 @pytest.mark.parametrize("name", list(CONTACTS))
-def test_collision_matches_prediction(tmp_path, name, pair):
-    if shutil.which("liggghts") is None:
-        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+def test_collision_matches_prediction(tmp_path, name, pair, engine):
+    if shutil.which({"liggghts": "liggghts", "lammps": "lmp"}[engine]) is None:
+        pytest.fail(f"{engine} is not installed: run `bash scripts/setup.sh`")
     # With mass-scaled damping the damping ratio grows as sqrt(m_eff): a 3 d tracer on the wall
     # would be overdamped at e = 0.5 (refused), so these scenes use a 1.5 d tracer.
-    scene = derive_scene({"contact": CONTACTS[name], "tracer": {"diameter": 1.5}})
+    scene = derive_scene({"contact": CONTACTS[name], "tracer": {"diameter": 1.5},
+                          "engine": engine})
     m = measure(scene, pair, tmp_path)
     assert abs(m["restitution_error"]) < 0.01, m
     assert abs(m["collision_time_error"]) < 0.01, m

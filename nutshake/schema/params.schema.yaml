@@ -26,10 +26,13 @@ properties:
     enum: [tracer, bidisperse]
     default: tracer
   engine:
-    description: Simulator that runs the decks.
+    description: >
+      Simulator that runs the decks: 'liggghts' (LIGGGHTS 3.8: the container is an STL mesh
+      moved by fix move/mesh) or 'lammps' (LAMMPS with the GRANULAR package: analytic cylinder
+      and floor moved by fix wall/gran wiggle, cosine law with phase 0 only).
     unit: "-"
     type: string
-    enum: [liggghts]
+    enum: [liggghts, lammps]
     default: liggghts
 
   container:
