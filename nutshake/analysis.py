@@ -90,10 +90,12 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
     # Bulk: the solid fraction of a core away from the wall, the floor and the surface, by
     # testing a regular grid of points against every sphere.
     # (NaN when the core is thinner than two of the largest grains: too few grains to tell.)
-    margin = max(1.5 * scene["bed"]["mean_diameter"], 2.0 * float(r.max()))
+    # The lone tracer does not set the margin; the large family of a bidisperse bed does.
+    r_family = float((r[bed] if scene["scene"] == "tracer" else r).max())
+    margin = max(1.5 * scene["bed"]["mean_diameter"], 2.0 * r_family)
     phi_bulk = (solid_fraction(np.stack([x, y, z], axis=1), r, radius_c - margin, margin,
                                height - margin)
-                if min(radius_c - margin, 0.5 * (height - 2 * margin)) >= 2.0 * float(r.max())
+                if min(radius_c - margin, 0.5 * (height - 2 * margin)) >= 2.0 * r_family
                 else float("nan"))
     tracer = types == tracer_type
     out = {

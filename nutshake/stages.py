@@ -59,9 +59,15 @@ def pack(scene: Mapping, mesh_file: str | Path, restart_out: str | Path,
          ranks: int | None = None, launcher: str | None = None) -> dict:
     """Place the tracer, pour the bed onto it, write a restart file."""
     workdir = Path(restart_out).parent
+    workdir.mkdir(parents=True, exist_ok=True)
     name = Path(restart_out).name
+    files = {}
+    if scene["engine"] == "lammps":
+        from .placement import write_lammps_data
+        write_lammps_data(scene, workdir / "cloud.data")
+        files["data_file"] = "cloud.data"
     deck = render_deck(scene["engine"], "pack", scene, mesh_file=_rel(mesh_file, workdir),
-                       restart_out=name + ".part")
+                       restart_out=name + ".part", **files)
     result = run_deck(deck, workdir, engine=scene["engine"], stage="pack", run=scene["name"],
                       outputs=[name], total_steps=scene["pack"]["steps"],
                       ranks=_ranks(scene, ranks), launcher=launcher)

@@ -21,7 +21,8 @@ FILES = {"mesh_file": "../container.stl", "restart_in": "in.restart",
          "restart_out": "out.restart.part", "bed_dump": "bed.dump.part",
          "series_out": "tracer.dat.part", "final_dump": "final.dump.part",
          "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
-         "resume_step": None, "snapshots": "snapshots.dump.part"}
+         "resume_step": None, "snapshots": "snapshots.dump.part",
+         "data_file": "cloud.data"}
 NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
@@ -103,4 +104,4 @@ def test_lammps_decks_map_the_contact_and_the_walls():
     assert "dump            snapshots all custom" in shake
     restitution = derive_scene({"engine": "lammps", "contact": {"damping": "mass_scaled"}})
     pack = render_deck("lammps", "pack", stage_view(restitution, "pack"), **FILES)
-    assert "damping mass_velocity" in pack and "diam poly 5 0.84 0.2 0.92 0.2 1 0.2" in pack
+    assert "damping mass_velocity" in pack and "read_data       cloud.data" in pack

@@ -1,0 +1,139 @@
+"""nutshake benchmarks: prints ratios measured side by side in one run (not absolute targets).
+
+    .venv/bin/python bench/run.py [--grains 6400] [--steps 10000] [--quick]
+
+1. Engine speed on the reference bed (20 d x 60 d, 64 facets, 6400 grains by default): particle
+   steps per second of the pack, relax and shake stages on 1 MPI rank, and of the shake on 2
+   ranks, with the 2-rank / 1-rank ratio.
+2. Dump reading: MB/s of nutshake's DumpReader and of MDAnalysis's LAMMPSDUMP reader on the same
+   dump (plain and, for nutshake, gzip), and their ratio.
+3. Output volume: bytes per period of the series the shake stage writes, against the bytes per
+   period of a full dump of the bed at the same cadence.
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import gzip
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+from nutshake import stages
+from nutshake.config import resolve_config
+from nutshake.readers import DumpReader
+from nutshake.scene import derive_scene, stage_view
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def reference_scene(grains: int, shake_steps: int, ranks: int) -> dict:
+    cfg = yaml.safe_load((ROOT / "config" / "thesis.yaml").read_text())
+    cfg.pop("experiments", None)
+    cfg["bed"]["grain_count"] = grains
+    cfg["numerics"]["mpi_ranks"] = ranks
+    scene = derive_scene(resolve_config(cfg), resolved=True)
+    periods = max(1, round(shake_steps / scene["shake"]["steps_per_period"]))
+    cfg["run"]["periods"] = periods
+    cfg["run"]["checkpoint_interval"] = periods + 1
+    return derive_scene(resolve_config(cfg), resolved=True)
+
+
+def particle_steps(scene: dict, log: Path) -> tuple[int, float]:
+    """(particle-steps, loop seconds) summed over the engine's 'Loop time' lines."""
+    import re
+    total_ps, total_t = 0, 0.0
+    for m in re.finditer(r"Loop time of ([\d.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms",
+                         log.read_text()):
+        total_t += float(m.group(1))
+        total_ps += int(m.group(2)) * int(m.group(3))
+    return total_ps, total_t
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--grains", type=int, default=6400)
+    ap.add_argument("--steps", type=int, default=10000, help="shake steps per measurement")
+    ap.add_argument("--quick", action="store_true", help="1000 grains, 5000 steps")
+    args = ap.parse_args()
+    if args.quick:
+        args.grains, args.steps = 1000, 5000
+    work = Path(tempfile.mkdtemp(prefix="nutshake-bench-"))
+    print(f"# nutshake benchmark: {args.grains} grains, shake of about {args.steps} steps; "
+          f"work in {work}")
+
+    scene = reference_scene(args.grains, args.steps, 1)
+    root = work / "bed"
+    for sub in ("pack", "relax"):
+        (root / sub).mkdir(parents=True, exist_ok=True)
+    stages.write_mesh(scene, root / "container.stl")
+    stages.pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart")
+    stages.relax(stage_view(scene, "relax"), root / "container.stl",
+                 root / "pack" / "pack.restart", root / "relax" / "relax.restart",
+                 root / "relax" / "bed.dump", root / "relax" / "bed.json")
+    rates = {}
+    for stage in ("pack", "relax"):
+        ps, t = particle_steps(scene, root / stage / "liggghts.log")
+        rates[f"{stage}, 1 rank"] = ps / t
+    for ranks in (1, 2):
+        s = reference_scene(args.grains, args.steps, ranks)
+        out = work / f"shake{ranks}"
+        stages.shake(stage_view(s, "shake"), root / "container.stl",
+                     root / "relax" / "relax.restart", out / "series.dat", out / "final.dump",
+                     out / "shake.restart", ranks=ranks)
+        ps, t = particle_steps(s, out / "liggghts.log")
+        rates[f"shake, {ranks} ranks"] = ps / t
+    print("\n## 1. Engine speed (LIGGGHTS, particle-steps per second)")
+    print("| stage | particle-steps/s | ratio to the shake on 1 rank |\n|---|---|---|")
+    ref = rates["shake, 1 ranks"]
+    for k, v in rates.items():
+        print(f"| {k.replace('1 ranks', '1 rank')} | {v:.3g} | {v / ref:.2f} |")
+
+    # 2. Dump reading: a dump of the settled bed repeated into 20 frames.
+    frame_text = (root / "relax" / "bed.dump").read_text()
+    dump = work / "many.dump"
+    dump.write_text(frame_text * 20)
+    with open(dump, "rb") as src, gzip.open(str(dump) + ".gz", "wb") as dst:
+        shutil.copyfileobj(src, dst)
+    size_mb = dump.stat().st_size / 1e6
+    speeds = {}
+    t = time.perf_counter()
+    n = sum(f.n_atoms for f in DumpReader(dump))
+    speeds["nutshake DumpReader, plain"] = size_mb / (time.perf_counter() - t)
+    t = time.perf_counter()
+    sum(f.n_atoms for f in DumpReader(str(dump) + ".gz"))
+    speeds["nutshake DumpReader, gzip"] = size_mb / (time.perf_counter() - t)
+    try:
+        import MDAnalysis as mda
+        t = time.perf_counter()
+        u = mda.Universe(str(dump), format="LAMMPSDUMP", additional_columns=["radius"])
+        for ts in u.trajectory:
+            ts.positions.sum()
+        speeds["MDAnalysis LAMMPSDUMP, plain"] = size_mb / (time.perf_counter() - t)
+    except Exception as exc:  # noqa: BLE001 - report, do not fail the benchmark
+        print(f"(MDAnalysis not measured: {exc})")
+    print(f"\n## 2. Dump reading ({size_mb:.1f} MB, 20 frames of {n // 20} grains)")
+    print("| reader | MB/s | ratio to nutshake plain |\n|---|---|---|")
+    base = speeds["nutshake DumpReader, plain"]
+    for k, v in speeds.items():
+        print(f"| {k} | {v:.1f} | {v / base:.2f} |")
+
+    # 3. Output volume per period.
+    s1 = reference_scene(args.grains, args.steps, 1)
+    series = work / "shake1" / "series.dat"
+    periods = s1["shake"]["periods"]
+    series_bytes = series.stat().st_size / periods
+    frame_bytes = len(frame_text.encode())
+    dump_bytes = frame_bytes * s1["shake"]["outputs_per_period"]
+    print("\n## 3. Output per period at the output cadence")
+    print("| what | bytes per period | ratio |\n|---|---|---|")
+    print(f"| series (tracer, centre of mass, health) | {series_bytes:.0f} | 1 |")
+    print(f"| full dump of the bed at the same cadence | {dump_bytes:.0f} | "
+          f"{dump_bytes / series_bytes:.0f} |")
+
+
+if __name__ == "__main__":
+    main()

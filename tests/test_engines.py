@@ -1,0 +1,79 @@
+"""LAMMPS from the same config: a tiny real scene runs clean through the same stages, checks and
+analysis as LIGGGHTS, and settles to the same bed."""
+import json
+import math
+import shutil
+
+import numpy as np
+import pytest
+import yaml
+from numpy.testing import assert_allclose
+
+from nutshake.config import resolve_config
+from nutshake.readers import DumpReader, read_series
+from nutshake.scene import derive_scene, wall_height
+from nutshake.stages import run_scene
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+pytestmark = pytest.mark.engine
+
+
+def tiny(engine):
+    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "tiny.yaml").read_text())
+    cfg["engine"] = engine
+    cfg["run"].pop("mesh_dump_interval")
+    return derive_scene(resolve_config(cfg), resolved=True)
+
+
+def test_lammps_tiny_scene_runs_clean(tmp_path):
+    if shutil.which("lmp") is None:
+        pytest.fail("LAMMPS is not installed: run `bash scripts/setup.sh`")
+    scene = tiny("lammps")
+    out = run_scene(scene, tmp_path)
+    bed = out["bed"]
+    assert bed["n_bed"] == 250 and bed["n_large"] == 1
+    assert 0.45 < bed["packing_fraction"] < 0.64
+    frame = DumpReader(tmp_path / "shake" / "final.dump")[-1]
+    assert frame.n_atoms == 251
+    R = scene["container"]["radius"]
+    assert np.all(np.hypot(frame["x"], frame["y"]) + frame["radius"] <= R + 0.02)
+    assert np.all(frame["z"] - frame["radius"] >= -0.02)
+    series = read_series(tmp_path / "shake" / "series.dat")
+    assert len(series) == scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
+    assert_allclose(series["wall_z"], wall_height(scene["vibration"], series["time"].to_numpy()),
+                    atol=1e-6)
+    # The floor really moves: the tracer, resting on it, goes down with it by 2 A.
+    rel = series["z"].to_numpy()
+    assert np.ptp(rel) > 1.5 * scene["vibration"]["amplitude"]
+    assert out["result"]["periods_run"] == scene["shake"]["periods"]
+    assert (tmp_path / "post" / "segregation.csv").exists()
+
+
+def settle(engine, root):
+    from nutshake import stages
+    from nutshake.scene import stage_view
+    cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
+    cfg["engine"] = engine
+    scene = derive_scene(resolve_config(cfg), resolved=True)
+    stages.write_mesh(scene, root / "container.stl")
+    stages.pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart")
+    return stages.relax(stage_view(scene, "relax"), root / "container.stl",
+                        root / "pack" / "pack.restart", root / "relax" / "relax.restart",
+                        root / "relax" / "bed.dump", root / "relax" / "bed.json")
+
+
+def test_both_engines_settle_the_default_bed_alike(tmp_path):
+    """The default scene (1000 grains in a 10 d cylinder, a 3 d tracer) settled by LIGGGHTS and
+    by LAMMPS: bed height and packing fraction within 2 % (each engine places its own random
+    cloud, so the grains differ; the statistics must not)."""
+    for exe in ("liggghts", "lmp"):
+        if shutil.which(exe) is None:
+            pytest.fail(f"{exe} is not installed: run `bash scripts/setup.sh`")
+    beds = {e: settle(e, tmp_path / e) for e in ("liggghts", "lammps")}
+    a, b = beds["liggghts"], beds["lammps"]
+    assert abs(a["bed_height"] / b["bed_height"] - 1) < 0.02, (a["bed_height"], b["bed_height"])
+    assert abs(a["packing_fraction"] / b["packing_fraction"] - 1) < 0.02
+    assert abs(a["packing_fraction_bulk"] / b["packing_fraction_bulk"] - 1) < 0.02
+    assert a["n_bed"] == b["n_bed"] == 1000
