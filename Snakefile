@@ -22,3 +22,8 @@ rule all:
     input:
         all_targets(),
     default_target: True
+
+
+rule vtk:
+    input:
+        vtk_targets(),

@@ -27,7 +27,8 @@ experiments:
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
   tracer_amplitude:
     description: "Tracer 2, 3, 4 d; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
-    set: {vibration: {gamma: 3.0}}
+    # At A = 6 grains are thrown about 35 d: a lid 22 d above the bed keeps them in.
+    set: {vibration: {gamma: 3.0}, container: {lid: true}}
     sweep:
       tracer.diameter: [2.0, 3.0, 4.0]
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]

@@ -86,7 +86,7 @@ rule experiment_paths:
         "../scripts/experiment_figure.py"
 
 
-rule vtk:
+rule dump_to_vtk:
     input:
         dump="{path}.dump",
     output:

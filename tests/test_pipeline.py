@@ -247,3 +247,12 @@ def test_html_report(pipeline):
     html = (work / "report.html").read_text(errors="replace")
     for name in ("trajectory.png", "slice.png", "trajectories.png", "segregation.csv"):
         assert name in html, name
+
+
+def test_vtk_target_writes_snapshots(pipeline):
+    work, res, _ = pipeline
+    proc = snakemake(work, "-j1", "vtk")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    for path in (res.bed / "relax" / "bed.vtk", res.run / "shake" / "final.vtk"):
+        head = path.read_text().splitlines()[:5]
+        assert head[0].startswith("# vtk DataFile") and head[4] == "POINTS 251 double"

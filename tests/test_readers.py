@@ -85,3 +85,17 @@ def test_read_series_errors(tmp_path):
     path.write_text("0.5 0 0\n")
     with pytest.raises(ValueError, match="expected 9 values"):
         read_series(path)
+
+
+def test_vtk_snapshot(tmp_path):
+    from nutshake.vtk import dump_to_vtk
+    out = tmp_path / "bed.vtk"
+    dump_to_vtk(DATA / "two_frames.dump", out)
+    text = out.read_text().splitlines()
+    assert text[0] == "# vtk DataFile Version 3.0" and "step 5922" in text[1]
+    i = text.index("POINTS 4 double")
+    pts = np.array([list(map(float, ln.split())) for ln in text[i + 1:i + 5]])
+    assert_allclose(pts[0], [0.1, 0.0, 1.9])
+    j = text.index("SCALARS radius double 1")
+    assert_allclose([float(v) for v in text[j + 2:j + 6]], [1.5, 0.5, 0.42, 0.58])
+    assert "VECTORS velocity double" in text and "POINT_DATA 4" in text
