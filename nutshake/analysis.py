@@ -160,10 +160,19 @@ def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataF
     return table
 
 
+def _periods_run(table: pd.DataFrame, scene: Mapping):
+    """Periods shaken: all of them, or fewer when the run stopped early."""
+    if len(table) == 0:
+        return scene["shake"]["periods"]
+    done = float(table["time_periods"].iloc[-1])
+    whole = round(done)
+    return whole if abs(done - whole) < 1e-6 else round(done, 3)
+
+
 def rise_time(table: pd.DataFrame, scene: Mapping) -> dict:
     """First arrival of the tracer at the surface, from the once-a-period samples."""
     period = scene["vibration"]["period"]
-    periods_run = scene["shake"]["periods"]
+    periods_run = _periods_run(table, scene)
     stay_fraction = scene["analysis"]["stay_fraction"]
     samples = table[table["phase_sample"]].reset_index(drop=True)
     row = {
@@ -229,7 +238,7 @@ def crossing(table: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
     """When the large family's centre of mass first rises above the small one's (at the
     compact phase), and the separation at the end (mean over the last tenth of the run, as a
     fraction of the settled bed height; > 0 means inverted)."""
-    periods_run = scene["shake"]["periods"]
+    periods_run = _periods_run(table, scene)
     samples = table[table["phase_sample"]].reset_index(drop=True)
     tail = samples.iloc[-max(1, len(samples) // 10):]
     row = {

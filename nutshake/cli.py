@@ -94,7 +94,8 @@ def cmd_render(args) -> int:
     files = {"mesh_file": "../container.stl", "restart_in": "in.restart",
              "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat", "final_dump": "final.dump",
              "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
-             "resume_step": None, "snapshots": "snapshots.dump", "data_file": "cloud.data"}
+             "resume_step": None, "snapshots": "snapshots.dump", "data_file": "cloud.data",
+             "es": {"first_check": 0, "n_checks": 0, "bed_height": 0.0, "bed_zcm": 0.0}}
     sys.stdout.write(render_deck(scene["engine"], args.stage, stage_view(scene, args.stage),
                                  **files))
     return 0

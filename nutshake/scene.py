@@ -332,6 +332,20 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         raise ConfigError("run.output_interval", per_output,
                           f"an output every {steps_per_output} steps cannot resolve a period of "
                           f"{period:.4g}; use a longer period or a smaller time step")
+    # Early stop: checks once a period at the compact phase, the last output before the bed
+    # takes off (floor acceleration -g), or at the bottom of the stroke when it never does.
+    early_stop = None
+    if run["early_stop_periods"] is not None:
+        if gamma > 1.0:
+            top = -phase if vib["law"] == "cosine" else 0.5 * math.pi
+            f = ((top - math.acos(1.0 / gamma)) / (2.0 * math.pi)) % 1.0
+        else:
+            bottom = math.pi - phase if vib["law"] == "cosine" else 1.5 * math.pi
+            f = (bottom / (2.0 * math.pi)) % 1.0
+        slot = math.floor(f * outputs_per_period + 1e-9) % outputs_per_period
+        early_stop = {"stay_periods": run["early_stop_periods"],
+                      "check_phase": slot / outputs_per_period,
+                      "check_offset": slot * steps_per_output}
     snapshot_every = None
     if run["snapshot_interval"] is not None:
         snapshot_every = max(1, round(run["snapshot_interval"] * steps_per_period))
@@ -432,7 +446,7 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                   "outputs_per_period": outputs_per_period, "steps_per_output": steps_per_output,
                   "steps": steps_per_period * run["periods"],
                   "duration": period * run["periods"], "mesh_dump_every": mesh_every,
-                  "snapshot_every": snapshot_every,
+                  "snapshot_every": snapshot_every, "early_stop": early_stop,
                   "checkpoint_every": run["checkpoint_interval"] * steps_per_period,
                   "settle_checks": max(1, relax_max_checks // 4)},
         "analysis": dict(ana),
@@ -455,7 +469,8 @@ def stage_view(scene: Mapping, stage: str) -> dict:
     keys = {
         "pack": common + ("bed", "tracer", "large", "pack", "seeds"),
         "relax": common + ("bed", "tracer", "large", "relax"),
-        "shake": common + ("vibration", "shake", "checks", "relax"),
+        "shake": common + ("vibration", "shake", "checks", "relax", "tracer", "large",
+                           "analysis"),
         "post": ("name", "scene", "units", "types", "container", "bed", "tracer", "large",
                  "vibration", "shake", "analysis"),
     }[stage]

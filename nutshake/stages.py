@@ -222,12 +222,15 @@ def check_series(series, scene: Mapping) -> None:
 def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
           series_out: str | Path, final_dump: str | Path, restart_out: str | Path,
           ranks: int | None = None, mesh_dump_dir: str | Path | None = None,
-          launcher: str | None = None) -> dict:
+          launcher: str | None = None, bed_file: str | Path | None = None) -> dict:
     """Shake the container for the configured number of periods; write the tracer series and
     a snapshot of the bed at the end. A restart file is written every
     ``run.checkpoint_interval`` periods; a shake that was killed resumes from the last one."""
     workdir = Path(series_out).parent
     workdir.mkdir(parents=True, exist_ok=True)
+    bed_summary = json.loads(Path(bed_file).read_text()) if bed_file else None
+    if scene["shake"]["early_stop"] and scene["scene"] == "tracer" and bed_summary is None:
+        raise ValueError("an early-stopping tracer shake needs the settled bed (bed_file)")
     names = [Path(series_out).name, Path(final_dump).name, Path(restart_out).name]
     series_part = workdir / (names[0] + PART)
     resume = resume_point(scene, workdir, restart_in, series_part)
@@ -258,6 +261,16 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
         mdir = Path(mesh_dump_dir or workdir / "mesh")
         mdir.mkdir(parents=True, exist_ok=True)
         files["mesh_dump"] = _rel(mdir, workdir) + "/container_*.stl"
+    es = None
+    if scene["shake"]["early_stop"]:
+        spp = scene["shake"]["steps_per_period"]
+        offset = scene["shake"]["early_stop"]["check_offset"] or spp
+        start = resume or 0                      # a whole number of periods
+        first = start + offset
+        es = {"first_check": first,
+              "n_checks": max(1, (scene["shake"]["steps"] - first) // spp + 1),
+              **(bed_summary or {"bed_height": 0.0, "bed_zcm": 0.0})}
+    files["es"] = es
     deck = render_deck(scene["engine"], "shake", scene, **files)
     result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
                       outputs=names, total_steps=scene["shake"]["steps"],
@@ -266,7 +279,15 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
                       optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [])
     try:
         series = readers.read_series(series_out)
-        expected = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
+        text = (workdir / f"{scene['engine']}.log").read_text(errors="replace")
+        stopped = re.findall(r"^NUTSHAKE shake stopped early at step (\d+)", text, re.M)
+        end = int(stopped[-1]) if stopped else scene["shake"]["steps"]
+        expected = end // scene["shake"]["steps_per_output"]
+        if stopped:
+            result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
+            log.info("early stop at %.3f periods of %d: the answer held for %d checks",
+                     end / scene["shake"]["steps_per_period"], scene["shake"]["periods"],
+                     scene["shake"]["early_stop"]["stay_periods"])
         if len(series) != expected:
             raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
         check_series(series, scene)
@@ -350,7 +371,8 @@ def run_scene(scene: Mapping, root: str | Path, *, ranks: int | None = None) -> 
                 root / "relax" / "bed.json", ranks=ranks)
     shaken = shake(stage_view(scene, "shake"), root / "container.stl",
                    root / "relax" / "relax.restart", root / "shake" / "series.dat",
-                   root / "shake" / "final.dump", root / "shake" / "shake.restart", ranks=ranks)
+                   root / "shake" / "final.dump", root / "shake" / "shake.restart", ranks=ranks,
+                   bed_file=root / "relax" / "bed.json")
     rise = post(stage_view(scene, "post"), root / "shake" / "series.dat",
                 root / "relax" / "bed.json", root / "post" / "trajectory.csv",
                 root / "post" / "segregation.csv", root / "shake" / "final.dump")

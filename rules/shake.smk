@@ -5,6 +5,7 @@ rule shake:
     input:
         mesh=lambda w: f"{bed_of(w)}/container.stl",
         restart=lambda w: f"{bed_of(w)}/relax/relax.restart",
+        bed=lambda w: f"{bed_of(w)}/relax/bed.json",
         templates=templates("shake"),
     output:
         series=f"{RUN_DIR}/shake/series.dat",

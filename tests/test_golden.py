@@ -22,7 +22,7 @@ FILES = {"mesh_file": "../container.stl", "restart_in": "in.restart",
          "series_out": "tracer.dat.part", "final_dump": "final.dump.part",
          "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
          "resume_step": None, "snapshots": "snapshots.dump.part",
-         "data_file": "cloud.data"}
+         "data_file": "cloud.data", "es": None}
 NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 

@@ -423,6 +423,16 @@ properties:
         type: integer
         minimum: 1
         default: 10
+      early_stop_periods:
+        description: >
+          End the shake once its answer is known: the tracer has been at the surface (or the
+          large family's centre of mass above the small one's) at this many consecutive checks,
+          one a period at the bed's compact phase (just before it takes off). Null: run every
+          period. run.periods still bounds every run.
+        unit: periods
+        type: [integer, "null"]
+        minimum: 1
+        default: null
       snapshot_interval:
         description: >
           Time between two snapshots of every grain (id, type, position, velocity, radius)
