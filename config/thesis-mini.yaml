@@ -1,12 +1,16 @@
-# The reference study's seven experiments, reduced to run on 2 cores in about an hour: a
-# 10 d x 30 d cylinder with 600 grains (a bed about 8 d deep) for the tracer; a 12 d x 40 d one
-# with 600 small grains and as much volume of large ones (each layer about 5 d) for the
-# bidisperse bed, closed by a lid 30 d above the bed (large grains landing on small ones throw
-# them up to 50 d: in an open cylinder they leave it, and the run is stopped); 30 periods; the
-# time step at 1/25 of the smallest collision time. The same sweeps as config/thesis.yaml.
+# The reference study's seven experiments, reduced for 2 cores: a 10 d x 50 d cylinder with
+# 600 grains (a bed about 8 d deep) for the tracer; a 12 d x 40 d one with 600 small grains and
+# as much volume of large ones (each layer about 5 d) for the bidisperse bed; 30 periods at
+# most, a run ending once its answer has held for 5 periods; the time step at 1/25 of the
+# smallest collision time. The same sweeps as config/thesis.yaml.
+# Both cylinders are closed by a lid 30 to 40 d above the bed: at Gamma 9 (A = 2) and at A = 6
+# grains leave the bed at up to 2 A omega = 8.5 sqrt(g d), and large grains landing on small
+# ones throw them higher; in an open cylinder of this height they fly out and the run stops.
+# The bidisperse runs allow overlaps of 0.2 d: 4 d grains hitting the floor at Gamma 9 overlap
+# it by 0.12 d (3 % of their diameter).
 name: thesis-mini
 
-container: {diameter: 10.0, height: 30.0, mesh_segments: 32, headroom: 25.0}
+container: {diameter: 10.0, height: 50.0, mesh_segments: 32, lid: true}
 bed: {grain_diameter: 1.0, size_spread: 0.2, size_classes: 5, density: 1.91, grain_count: 600}
 tracer: {diameter: 3.0, density: 1.91, start_height: 0.0}
 large: {grain_diameter: 3.0, size_spread: 0.2, size_classes: 3, density: 1.91}
@@ -14,7 +18,7 @@ contact: {specify: stiffness, damping: absolute, kn: 1.0e+5, kt: 5.0e+4, gamma_n
           gamma_t: 8.375, friction_grain_grain: 0.5, friction_grain_wall: 0.5, limit_force: true}
 vibration: {gamma: 3.0, amplitude: 2.0, phase: 0.0, law: cosine}
 numerics: {timestep_fraction: 0.04, skin: 0.2, mpi_ranks: 1}
-run: {periods: 30, output_interval: 0.125, relax_max_time: 200.0}
+run: {periods: 30, output_interval: 0.125, relax_max_time: 200.0, early_stop_periods: 5}
 seed: 1
 
 # The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ
@@ -27,8 +31,7 @@ experiments:
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
   tracer_amplitude:
     description: "Tracer 2, 3, 4 d; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
-    # At A = 6 grains are thrown about 35 d: a lid 22 d above the bed keeps them in.
-    set: {vibration: {gamma: 3.0}, container: {lid: true}}
+    set: {vibration: {gamma: 3.0}}
     sweep:
       tracer.diameter: [2.0, 3.0, 4.0]
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
@@ -40,26 +43,26 @@ experiments:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_gamma:
     description: "Bidisperse, large 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
-    set: {scene: bidisperse, bed: {grain_count: 600},
+    set: {scene: bidisperse, bed: {grain_count: 600}, checks: {max_overlap: 0.2},
           container: &wide {diameter: 12.0, height: 40.0, mesh_segments: 32, lid: true}}
     sweep:
       large.grain_diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
   bidisperse_amplitude:
     description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
-    set: {scene: bidisperse, bed: {grain_count: 600}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 600}, checks: {max_overlap: 0.2}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
   bidisperse_wall_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
-    set: {scene: bidisperse, bed: {grain_count: 600}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 600}, checks: {max_overlap: 0.2}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_grain_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-grain friction 0.1 to 0.9, wall 0.5"
-    set: {scene: bidisperse, bed: {grain_count: 600}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 600}, checks: {max_overlap: 0.2}, container: *wide, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]
