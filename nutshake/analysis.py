@@ -31,9 +31,10 @@ from .readers import Frame
 
 
 def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, zlo: float,
-                   zhi: float, spacing: float = 0.1) -> float:
+                   zhi: float, spacing: float = 0.1, exclude=None) -> float:
     """Fraction of a cylinder r < core_radius, zlo < z < zhi inside the spheres, on a grid of
-    points ``spacing`` apart (NaN when the core is empty)."""
+    points ``spacing`` apart (NaN when the core is empty). ``exclude`` = (centre, radius) of a
+    sphere whose volume is left out of the core (the tracer: not part of the bed's packing)."""
     if core_radius <= 0 or zhi <= zlo:
         return float("nan")
     axis = np.arange(-core_radius, core_radius + 1e-12, spacing)
@@ -42,9 +43,14 @@ def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, z
     gx, gy = gx[inside], gy[inside]
     hits = total = 0
     for zc in np.arange(zlo + 0.5 * spacing, zhi, spacing):
+        keep = np.ones(gx.size, dtype=bool)
+        if exclude is not None:
+            (ex, ey, ez), er = exclude
+            if abs(zc - ez) < er:
+                keep = (gx - ex) ** 2 + (gy - ey) ** 2 >= er ** 2 - (zc - ez) ** 2
         near = np.abs(centres[:, 2] - zc) < radii
         if not near.any():
-            total += gx.size
+            total += int(keep.sum())
             continue
         c, rr = centres[near], radii[near]
         # Radius of each sphere's cut by the plane z = zc.
@@ -54,8 +60,8 @@ def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, z
             sl = slice(start, start + 512)
             d2 = (gx[:, None] - c[sl, 0]) ** 2 + (gy[:, None] - c[sl, 1]) ** 2
             covered |= (d2 < cut2[sl]).any(axis=1)
-        hits += int(covered.sum())
-        total += gx.size
+        hits += int((covered & keep).sum())
+        total += int(keep.sum())
     return hits / total if total else float("nan")
 
 
@@ -93,8 +99,14 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
     # The lone tracer does not set the margin; the large family of a bidisperse bed does.
     r_family = float((r[bed] if scene["scene"] == "tracer" else r).max())
     margin = max(1.5 * scene["bed"]["mean_diameter"], 2.0 * r_family)
-    phi_bulk = (solid_fraction(np.stack([x, y, z], axis=1), r, radius_c - margin, margin,
-                               height - margin)
+    tracer_sel = types == tracer_type
+    if scene["scene"] == "tracer" and tracer_sel.any():
+        i = int(np.flatnonzero(tracer_sel)[0])
+        solid_sel, exclude = ~tracer_sel, ((x[i], y[i], z[i]), r[i])
+    else:
+        solid_sel, exclude = np.ones_like(tracer_sel), None
+    phi_bulk = (solid_fraction(np.stack([x, y, z], axis=1)[solid_sel], r[solid_sel],
+                               radius_c - margin, margin, height - margin, exclude=exclude)
                 if min(radius_c - margin, 0.5 * (height - 2 * margin)) >= 2.0 * r_family
                 else float("nan"))
     tracer = types == tracer_type

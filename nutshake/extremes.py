@@ -113,7 +113,8 @@ def run_case(name: str, workdir: str | Path) -> dict:
     try:
         out = run_scene(scene, workdir)
     except (PhysicsError, EngineError) as exc:
-        row.update(outcome="stopped", detail=str(exc).splitlines()[0],
+        row.update(outcome="stopped", detail=" ".join(ln.strip() for ln in
+                                                     str(exc).splitlines()[:2]),
                    wall_time=time.time() - start)
         return row
     series = read_series(Path(workdir) / "shake" / "series.dat")

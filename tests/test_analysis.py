@@ -152,3 +152,15 @@ def test_golden_crossing_time_of_a_bidisperse_run():
     assert_allclose(row["initial_separation"], -3.370, atol=1e-3)
     assert_allclose(row["final_separation"], 0.513, atol=1e-3)
     assert row["result"] == "crossed in 26 periods"
+
+
+def test_solid_fraction_of_known_shapes():
+    from nutshake.analysis import solid_fraction
+    centre = np.array([[0.0, 0.0, 2.0]])
+    # One sphere of radius 1 inside a cylinder of radius 2 from z = 0 to 4.
+    got = solid_fraction(centre, np.array([1.0]), 2.0, 0.0, 4.0, spacing=0.05)
+    assert_allclose(got, (4 / 3 * math.pi) / (math.pi * 4 * 4), rtol=0.02)
+    # Excluding that same sphere leaves an empty core.
+    assert solid_fraction(centre, np.array([1.0]), 2.0, 0.0, 4.0, spacing=0.05,
+                          exclude=((0.0, 0.0, 2.0), 1.0)) == 0.0
+    assert math.isnan(solid_fraction(centre, np.array([1.0]), 0.0, 0.0, 4.0))
