@@ -46,6 +46,7 @@ def _ranks(scene: Mapping, ranks: int | None) -> int:
 
 def write_mesh(scene: Mapping, out: str | Path) -> None:
     c = scene["container"]
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(str(out) + ".part")
     mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"], c["lid"])
     os.replace(tmp, out)

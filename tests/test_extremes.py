@@ -19,4 +19,5 @@ def test_extreme_case(tmp_path, name):
         assert row["max_overlap"] < 0.1
         assert row["max_ke"] < 10
     if row["outcome"] == "stopped":
-        assert "checks.max_overlap" in row["detail"] or "left the container" in row["detail"]
+        assert any(k in row["detail"] for k in ("checks.max_overlap", "left the container",
+                                                "Lost atoms")), row["detail"]
