@@ -53,7 +53,7 @@ def test_thesis_config_dry_run(tmp_path):
     assert jobs["experiment_table"] == 7
     assert "results/tracer_gamma/runs/tracer3_gamma5/shake/series.dat" in proc.stdout
     # Two MPI ranks per simulation, as configured.
-    assert re.search(r"rule shake:.*?mpi=2", proc.stdout, re.S)
+    assert re.search(r"rule shake:.*?tasks=2", proc.stdout, re.S)
 
 
 @pytest.mark.parametrize("edit,key", [
