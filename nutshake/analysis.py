@@ -150,11 +150,8 @@ def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataF
     surface = bed["bed_height"] + 2.0 * (zcm - bed["bed_zcm"])
     z = series["z"].to_numpy() - floor
     cycles = t / period
-    per = scene["shake"]["outputs_per_period"]
-    slot = np.round(cycles * per).astype(int) % per
-    medians = [np.median(surface[slot == k]) if np.any(slot == k) else np.inf for k in range(per)]
-    compact = int(np.argmin(medians))
-    phase_sample = slot == compact
+    phase_sample, sample_phase = _compact_phase_samples(surface, cycles,
+                                                        scene["shake"]["outputs_per_period"])
     table = pd.DataFrame({
         "time": t,
         "time_periods": cycles,
@@ -167,7 +164,7 @@ def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataF
         "tracer_top": z + r_t,
         "at_surface": (z + r_t) >= surface - tol,
         "phase_sample": phase_sample,
-        "sample_phase": compact / per,
+        "sample_phase": sample_phase,
     })
     return table
 
@@ -181,26 +178,29 @@ def _periods_run(table: pd.DataFrame, scene: Mapping):
     return whole if abs(done - whole) < 1e-6 else round(done, 3)
 
 
+def _run_row(table: pd.DataFrame, scene: Mapping, size: dict) -> tuple[dict, pd.DataFrame]:
+    """The fields every segregation row starts with, and the compact-phase samples."""
+    samples = table[table["phase_sample"]].reset_index(drop=True)
+    v = scene["vibration"]
+    row = {"run": scene["name"], **size, "gamma": v["gamma"], "amplitude": v["amplitude"],
+           "frequency": v["frequency"], "periods_run": _periods_run(table, scene),
+           "samples": int(len(samples)),
+           "sample_phase": float(table["sample_phase"].iloc[0]) if len(table) else float("nan")}
+    return row, samples
+
+
 def rise_time(table: pd.DataFrame, scene: Mapping) -> dict:
     """First arrival of the tracer at the surface, from the once-a-period samples."""
     period = scene["vibration"]["period"]
-    periods_run = _periods_run(table, scene)
     stay_fraction = scene["analysis"]["stay_fraction"]
-    samples = table[table["phase_sample"]].reset_index(drop=True)
-    row = {
-        "run": scene["name"],
-        "tracer_diameter": scene["tracer"]["diameter"],
-        "gamma": scene["vibration"]["gamma"],
-        "amplitude": scene["vibration"]["amplitude"],
-        "frequency": scene["vibration"]["frequency"],
-        "periods_run": periods_run,
-        "samples": int(len(samples)),
-        "sample_phase": float(table["sample_phase"].iloc[0]) if len(table) else float("nan"),
+    row, samples = _run_row(table, scene, {"tracer_diameter": scene["tracer"]["diameter"]})
+    periods_run = row["periods_run"]
+    row.update({
         "start_height": float(samples["z"].iloc[0]) if len(samples) else float("nan"),
         "final_height": float(samples["z"].iloc[-1]) if len(samples) else float("nan"),
         "final_surface": float(samples["surface_height"].iloc[-1]) if len(samples)
         else float("nan"),
-    }
+    })
     hits = np.flatnonzero(samples["at_surface"].to_numpy())
     if len(hits) == 0:
         row.update(arrived=False, rise_time_periods=float("nan"), rise_time=float("nan"),
@@ -250,25 +250,17 @@ def crossing(table: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
     """When the large family's centre of mass first rises above the small one's (at the
     compact phase), and the separation at the end (mean over the last tenth of the run, as a
     fraction of the settled bed height; > 0 means inverted)."""
-    periods_run = _periods_run(table, scene)
-    samples = table[table["phase_sample"]].reset_index(drop=True)
+    row, samples = _run_row(table, scene, {"large_diameter": scene["large"]["mean_diameter"],
+                                           "size_ratio": scene["large"]["size_ratio"]})
+    periods_run = row["periods_run"]
     tail = samples.iloc[-max(1, len(samples) // 10):]
-    row = {
-        "run": scene["name"],
-        "large_diameter": scene["large"]["mean_diameter"],
-        "size_ratio": scene["large"]["size_ratio"],
-        "gamma": scene["vibration"]["gamma"],
-        "amplitude": scene["vibration"]["amplitude"],
-        "frequency": scene["vibration"]["frequency"],
-        "periods_run": periods_run,
-        "samples": int(len(samples)),
-        "sample_phase": float(table["sample_phase"].iloc[0]) if len(table) else float("nan"),
+    row.update({
         "initial_separation": float(samples["separation"].iloc[0]) if len(samples)
         else float("nan"),
         "final_separation": float(tail["separation"].mean()) if len(samples) else float("nan"),
         "final_separation_rel": float(tail["separation_rel"].mean()) if len(samples)
         else float("nan"),
-    }
+    })
     above = np.flatnonzero(samples["separation"].to_numpy() > 0)
     row["inverted"] = bool(row["final_separation"] > 0)
     if len(above) == 0:
