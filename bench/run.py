@@ -30,7 +30,7 @@ from nutshake.scene import derive_scene, stage_view
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def reference_scene(grains: int, shake_steps: int, ranks: int) -> dict:
+def reference_scene(grains: int, shake_steps: int, ranks: int, settle: bool = True) -> dict:
     cfg = yaml.safe_load((ROOT / "config" / "thesis.yaml").read_text())
     cfg.pop("experiments", None)
     cfg["bed"]["grain_count"] = grains
@@ -39,18 +39,21 @@ def reference_scene(grains: int, shake_steps: int, ranks: int) -> dict:
     periods = max(1, round(shake_steps / scene["shake"]["steps_per_period"]))
     cfg["run"]["periods"] = periods
     cfg["run"]["checkpoint_interval"] = periods + 1
+    if not settle:     # shake only: one short settling check after the shaking
+        cfg["run"]["relax_max_time"] = 4 * cfg["run"].get("relax_check_interval", 1.0)
     return derive_scene(resolve_config(cfg), resolved=True)
 
 
-def particle_steps(scene: dict, log: Path) -> tuple[int, float]:
-    """(particle-steps, loop seconds) summed over the engine's 'Loop time' lines."""
+def particle_steps(scene: dict, log: Path, longest: bool = False) -> tuple[int, float]:
+    """(particle-steps, loop seconds) summed over the engine's 'Loop time' lines, or of the
+    longest run only (the shaking, without the settling after it)."""
     import re
-    total_ps, total_t = 0, 0.0
-    for m in re.finditer(r"Loop time of ([\d.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms",
-                         log.read_text()):
-        total_t += float(m.group(1))
-        total_ps += int(m.group(2)) * int(m.group(3))
-    return total_ps, total_t
+    runs = [(int(m.group(2)) * int(m.group(3)), float(m.group(1))) for m in re.finditer(
+        r"Loop time of ([\d.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms",
+        log.read_text())]
+    if longest:
+        return max(runs)
+    return sum(r[0] for r in runs), sum(r[1] for r in runs)
 
 
 def main() -> None:
@@ -58,33 +61,37 @@ def main() -> None:
     ap.add_argument("--grains", type=int, default=6400)
     ap.add_argument("--steps", type=int, default=10000, help="shake steps per measurement")
     ap.add_argument("--quick", action="store_true", help="1000 grains, 5000 steps")
+    ap.add_argument("--work", type=Path, help="reuse the settled bed of an earlier run here")
     args = ap.parse_args()
     if args.quick:
         args.grains, args.steps = 1000, 5000
-    work = Path(tempfile.mkdtemp(prefix="nutshake-bench-"))
+    work = args.work or Path(tempfile.mkdtemp(prefix="nutshake-bench-"))
     print(f"# nutshake benchmark: {args.grains} grains, shake of about {args.steps} steps; "
           f"work in {work}")
 
     scene = reference_scene(args.grains, args.steps, 1)
     root = work / "bed"
-    for sub in ("pack", "relax"):
-        (root / sub).mkdir(parents=True, exist_ok=True)
-    stages.write_mesh(scene, root / "container.stl")
-    stages.pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart")
-    stages.relax(stage_view(scene, "relax"), root / "container.stl",
-                 root / "pack" / "pack.restart", root / "relax" / "relax.restart",
-                 root / "relax" / "bed.dump", root / "relax" / "bed.json")
+    if not (root / "relax" / "relax.restart").exists():
+        for sub in ("pack", "relax"):
+            (root / sub).mkdir(parents=True, exist_ok=True)
+        stages.write_mesh(scene, root / "container.stl")
+        stages.pack(stage_view(scene, "pack"), root / "container.stl",
+                    root / "pack" / "pack.restart")
+        stages.relax(stage_view(scene, "relax"), root / "container.stl",
+                     root / "pack" / "pack.restart", root / "relax" / "relax.restart",
+                     root / "relax" / "bed.dump", root / "relax" / "bed.json")
     rates = {}
     for stage in ("pack", "relax"):
         ps, t = particle_steps(scene, root / stage / "liggghts.log")
         rates[f"{stage}, 1 rank"] = ps / t
     for ranks in (1, 2):
-        s = reference_scene(args.grains, args.steps, ranks)
+        s = reference_scene(args.grains, args.steps, ranks, settle=False)
         out = work / f"shake{ranks}"
+        shutil.rmtree(out, ignore_errors=True)
         stages.shake(stage_view(s, "shake"), root / "container.stl",
                      root / "relax" / "relax.restart", out / "series.dat", out / "final.dump",
                      out / "shake.restart", ranks=ranks)
-        ps, t = particle_steps(s, out / "liggghts.log")
+        ps, t = particle_steps(s, out / "liggghts.log", longest=True)
         rates[f"shake, {ranks} ranks"] = ps / t
     print("\n## 1. Engine speed (LIGGGHTS, particle-steps per second)")
     print("| stage | particle-steps/s | ratio to the shake on 1 rank |\n|---|---|---|")
@@ -122,7 +129,7 @@ def main() -> None:
         print(f"| {k} | {v:.1f} | {v / base:.2f} |")
 
     # 3. Output volume per period.
-    s1 = reference_scene(args.grains, args.steps, 1)
+    s1 = reference_scene(args.grains, args.steps, 1, settle=False)
     series = work / "shake1" / "series.dat"
     periods = s1["shake"]["periods"]
     series_bytes = series.stat().st_size / periods
