@@ -294,6 +294,12 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         disp_min = amp * (-1.0 - math.cos(phase))
         disp_max = amp * (1.0 - math.cos(phase))
 
+    if cfg["engine"] == "lammps" and cont["lid"]:
+        # Seen here: with a wiggling lid (fix wall/gran zplane NULL h) LAMMPS lost 56 of 201
+        # grains in one step of a shaken shallow bed; refused until that is understood.
+        raise ConfigError("container.lid", True,
+                          "the LAMMPS decks do not support a lid yet (a wiggling lid lost "
+                          "grains in a test); use engine liggghts or an open container")
     if cfg["engine"] == "lammps":
         # fix wall/gran ... wiggle moves a wall by a - a cos(omega t): the cosine law, phase 0.
         if vib["law"] != "cosine":

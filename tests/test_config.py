@@ -83,6 +83,8 @@ INVALID = [
     ({"bed": {"grain_count": 20000}}, "bed.grain_count", "container height"),
     ({"seed": -3}, "seed", "minimum"),
     ({"seed": 10 ** 6}, "seed", "maximum"),
+    ({"engine": "lammps", "container": {"lid": True}}, "container.lid", "do not support a lid"),
+    ({"engine": "lammps", "vibration": {"law": "sine"}}, "vibration.law", "cosine law only"),
     ({"engine": "yade"}, "engine", "is not one of"),
     ({"container": {"height": 0}}, "container.height", "minimum"),
     ({"container": {"lid": True, "height": 20.0}}, "bed.grain_count", "the lid"),

@@ -99,7 +99,7 @@ def test_lammps_decks_map_the_contact_and_the_walls():
     # Walls: the wall friction, moving as A (cos wt - 1) = a - a cos wt with a = -A.
     assert "linear_history 50000 0.5 0.7 damping velocity limit_damping zcylinder 6 wiggle z -1 " \
         in shake
-    assert shake.count("wiggle z -1 ") == 3             # side, floor and lid move together
+    assert shake.count("wiggle z -1 ") == 2             # side and floor move together
     assert "large_zcm equal xcm(large,z)" in shake and "tx equal" not in shake
     assert "dump            snapshots all custom" in shake
     restitution = derive_scene({"engine": "lammps", "contact": {"damping": "mass_scaled"}})

@@ -1,9 +1,9 @@
-# Golden-file scene C: the LAMMPS decks of a bidisperse bed under a lid, absolute damping,
+# Golden-file scene C: the LAMMPS decks of a bidisperse bed, absolute damping,
 # snapshots and checkpoints.
 name: golden_lammps
 engine: lammps
 scene: bidisperse
-container: {diameter: 12.0, height: 40.0, lid: true}
+container: {diameter: 12.0, height: 40.0}
 bed: {grain_count: 600}
 large: {grain_diameter: 3.0, size_classes: 2}
 contact: {friction_grain_grain: 0.4, friction_grain_wall: 0.7}
