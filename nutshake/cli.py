@@ -11,6 +11,7 @@ from pathlib import Path
 from .config import ConfigError, iter_leaves, load_config, load_schema
 from .render import STAGES, render_deck
 from .scene import derive_scene, stage_view
+from .stages import early_stop_plan
 
 STAGE_ORDER = ("pack", "relax", "shake")
 
@@ -95,7 +96,8 @@ def cmd_render(args) -> int:
              "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat", "final_dump": "final.dump",
              "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
              "resume_step": None, "snapshots": "snapshots.dump", "data_file": "cloud.data",
-             "es": {"first_check": 0, "n_checks": 0, "bed_height": 0.0, "bed_zcm": 0.0}}
+             # The settled bed is not known before relax: the preview prints zeros for it.
+             "es": early_stop_plan(scene, None, None)}
     sys.stdout.write(render_deck(scene["engine"], args.stage, stage_view(scene, args.stage),
                                  **files))
     return 0

@@ -185,6 +185,20 @@ def _truncate_series(path: Path, upto_time: float, dt: float) -> None:
     path.write_text("".join(keep))
 
 
+def early_stop_plan(scene: Mapping, resume: int | None, bed: Mapping | None) -> dict | None:
+    """What the shake deck's early-stop loop prints: the step of the first check (one period's
+    compact phase after the start or the resume step, a whole number of periods), the number
+    of checks, and the settled bed's surface height and centre of mass."""
+    if not scene["shake"]["early_stop"]:
+        return None
+    spp = scene["shake"]["steps_per_period"]
+    first = (resume or 0) + (scene["shake"]["early_stop"]["check_offset"] or spp)
+    return {"first_check": first,
+            "n_checks": max(1, (scene["shake"]["steps"] - first) // spp + 1),
+            "bed_height": bed["bed_height"] if bed else 0.0,
+            "bed_zcm": bed["bed_zcm"] if bed else 0.0}
+
+
 def check_series(series, scene: Mapping) -> None:
     """Fail a shaken run whose physics went wrong, with the first output where it did."""
     chk = scene["checks"]
@@ -262,16 +276,7 @@ def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
         mdir = Path(mesh_dump_dir or workdir / "mesh")
         mdir.mkdir(parents=True, exist_ok=True)
         files["mesh_dump"] = _rel(mdir, workdir) + "/container_*.stl"
-    es = None
-    if scene["shake"]["early_stop"]:
-        spp = scene["shake"]["steps_per_period"]
-        offset = scene["shake"]["early_stop"]["check_offset"] or spp
-        start = resume or 0                      # a whole number of periods
-        first = start + offset
-        es = {"first_check": first,
-              "n_checks": max(1, (scene["shake"]["steps"] - first) // spp + 1),
-              **(bed_summary or {"bed_height": 0.0, "bed_zcm": 0.0})}
-    files["es"] = es
+    files["es"] = early_stop_plan(scene, resume, bed_summary)
     deck = render_deck(scene["engine"], "shake", scene, **files)
     result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
                       outputs=names, total_steps=scene["shake"]["steps"],
