@@ -16,6 +16,7 @@ include: "rules/relax.smk"
 include: "rules/shake.smk"
 include: "rules/post.smk"
 include: "rules/plot.smk"
+include: "rules/tradeoff.smk"
 
 
 rule all:

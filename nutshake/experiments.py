@@ -1,7 +1,10 @@
 """Sweeps from config: experiments expanded into runs, and runs grouped onto shared beds.
 
 An experiment names overrides of the base scene (``set``) and lists to sweep (``sweep``, dotted
-keys such as ``vibration.gamma``); every combination is a run. Runs whose pack and relax stages
+keys such as ``vibration.gamma``); every combination is a run. An experiment may also name
+``variants``, settings that each change several keys at once (one knob of the trade-off study:
+``dt_1_20: {numerics: {timestep_fraction: 0.05}}``); every variant is crossed with the sweep
+and its name is the run's ``variant`` value. Runs whose pack and relax stages
 would be identical (a Gamma or amplitude sweep on one bed) share one settled bed, so that the
 swept values start from the same grains, as in the reference study. The simulation box of a
 shared bed is sized for the lowest and highest floor positions of every run of the experiment.
@@ -47,12 +50,13 @@ class Experiment:
     swept: list
     runs: list = field(default_factory=list)
     beds: dict = field(default_factory=dict)     # bed name -> scene (pack/relax use it)
+    reference: str | None = None                 # the reference variant of a trade-off study
 
     @property
     def x_key(self) -> str | None:
         """The swept variable figures put on their x axis."""
         for k in self.swept:
-            if k not in GROUP_KEYS and k != "seed":
+            if k not in GROUP_KEYS and k not in ("seed", "variant"):
                 return k
         return None
 
@@ -116,6 +120,17 @@ def expand(config: Mapping) -> dict[str, Experiment]:
                 raise ConfigError(f"experiments.{exp_name}.sweep.{key}", values,
                                   "a sweep is a non-empty list of values")
         start = _merge(raw_base, spec.get("set") or {})
+        variants = spec.get("variants")
+        if variants is not None:
+            if not isinstance(variants, Mapping) or not variants or not all(
+                    isinstance(v, Mapping) or v is None for v in variants.values()):
+                raise ConfigError(f"experiments.{exp_name}.variants", variants,
+                                  "variants map a name to the config keys it changes")
+            sweep = {"variant": list(variants), **sweep}
+        reference = spec.get("reference")
+        if reference is not None and (variants is None or reference not in variants):
+            raise ConfigError(f"experiments.{exp_name}.reference", reference,
+                              "the reference must name one of the experiment's variants")
         keys = list(sweep)
         combos = list(itertools.product(*(sweep[k] for k in keys))) or [()]
         resolved = []
@@ -123,8 +138,12 @@ def expand(config: Mapping) -> dict[str, Experiment]:
             cfg = copy.deepcopy(start)
             values = dict(zip(keys, combo))
             for k, v in values.items():
-                _set(cfg, k, v)
-            run_name = "_".join(f"{short_name(k)}{_fmt(v)}" for k, v in values.items()) or "base"
+                if k == "variant":
+                    cfg = _merge(cfg, variants[v] or {})
+                else:
+                    _set(cfg, k, v)
+            run_name = "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
+                                for k, v in values.items()) or "base"
             cfg["name"] = run_name
             try:
                 resolved.append((run_name, values, resolve_config(cfg)))
@@ -146,7 +165,7 @@ def expand(config: Mapping) -> dict[str, Experiment]:
             highs.append(hi)
         envelope = (min(lows), max(highs))
         exp = Experiment(name=exp_name, description=spec.get("description", ""),
-                         scene_kind=resolved[0][2]["scene"], swept=keys)
+                         scene_kind=resolved[0][2]["scene"], swept=keys, reference=reference)
         groups: dict[str, list] = {}
         scenes = {}
         for run_name, values, cfg in resolved:
@@ -158,7 +177,8 @@ def expand(config: Mapping) -> dict[str, Experiment]:
                         if len({_fmt(scenes[m][0][k]) for m in members}) == 1 and len(members)
                         < len(resolved)]
             first = scenes[members[0]][0]
-            bed_name = "_".join(f"{short_name(k)}{_fmt(first[k])}" for k in constant) or "base"
+            bed_name = "_".join(_fmt(first[k]) if k == "variant" else
+                                f"{short_name(k)}{_fmt(first[k])}" for k in constant) or "base"
             if bed_name in exp.beds:      # two groups with the same constant values
                 bed_name = f"{bed_name}_{len(exp.beds)}"
             bed_scene = copy.deepcopy(scenes[members[0]][1])
@@ -167,7 +187,9 @@ def expand(config: Mapping) -> dict[str, Experiment]:
             for m in members:
                 exp.runs.append(Run(experiment=exp_name, name=m, bed=bed_name,
                                     values=scenes[m][0], scene=scenes[m][1]))
-        exp.runs.sort(key=lambda r: [str(type(r.values[k])) + _fmt(r.values[k]).zfill(12)
+        order = {v: i for i, v in enumerate(variants or [])}
+        exp.runs.sort(key=lambda r: [f"{order[r.values[k]]:06d}" if k == "variant" else
+                                     str(type(r.values[k])) + _fmt(r.values[k]).zfill(12)
                                      for k in keys])
         out[exp_name] = exp
     return out

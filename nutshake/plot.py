@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from .scene import wall_height  # noqa: E402
+from .scene import floor_in_run_frame  # noqa: E402
 
 
 def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str | Path) -> None:
@@ -76,7 +76,7 @@ def bed_slices(scene: Mapping, before: str | Path, after: str | Path, out: str |
     from .readers import DumpReader
     frames = [("before shaking", DumpReader(before)[-1], 0.0),
               ("after shaking", DumpReader(after)[-1],
-               float(wall_height(scene["vibration"],
+               float(floor_in_run_frame(scene["vibration"],
                                  scene["shake"]["steps"] * scene["shake"]["timestep"])))]
     R = scene["container"]["radius"]
     top = max(float((f["z"] + f["radius"]).max() - fl) for _, f, fl in frames)

@@ -154,6 +154,15 @@ def wall_height(vibration: Mapping, t):
     return amp * (np.cos(omega * np.asarray(t) + phase) - math.cos(phase))
 
 
+def floor_in_run_frame(vibration: Mapping, t):
+    """Height of the floor in the coordinates of the run's dumps at time ``t``: the law's
+    height in the lab frame, 0 in the co-moving frame (where the container stands still)."""
+    import numpy as np
+    if vibration.get("frame", "lab") == "comoving":
+        return np.zeros_like(np.asarray(t, dtype=float))
+    return wall_height(vibration, t)
+
+
 def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                  envelope: tuple[float, float] | None = None) -> dict:
     """The derived scene of a config. ``envelope`` (lowest, highest floor position) sizes the
@@ -294,13 +303,18 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         disp_min = amp * (-1.0 - math.cos(phase))
         disp_max = amp * (1.0 - math.cos(phase))
 
-    if cfg["engine"] == "lammps" and cont["lid"]:
+    frame = vib["frame"]
+    # Walls: LIGGGHTS moves an STL mesh in the lab frame; primitive walls cannot move, so the
+    # co-moving frame uses them (no mesh at all). LAMMPS's walls are always analytic.
+    walls = "mesh" if (cfg["engine"] == "liggghts" and frame == "lab") else "analytic"
+    if cfg["engine"] == "lammps" and cont["lid"] and frame == "lab":
         # Seen here: with a wiggling lid (fix wall/gran zplane NULL h) LAMMPS lost 56 of 201
         # grains in one step of a shaken shallow bed; refused until that is understood.
         raise ConfigError("container.lid", True,
-                          "the LAMMPS decks do not support a lid yet (a wiggling lid lost "
-                          "grains in a test); use engine liggghts or an open container")
-    if cfg["engine"] == "lammps":
+                          "the LAMMPS decks do not support a moving lid (a wiggling lid lost "
+                          "grains in a test); use vibration.frame 'comoving' (the lid stands "
+                          "still), engine liggghts, or an open container")
+    if cfg["engine"] == "lammps" and frame == "lab":
         # fix wall/gran ... wiggle moves a wall by a - a cos(omega t): the cosine law, phase 0.
         if vib["law"] != "cosine":
             raise ConfigError("vibration.law", vib["law"],
@@ -357,15 +371,21 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         snapshot_every = max(1, round(run["snapshot_interval"] * steps_per_period))
     mesh_every = None
     if run["mesh_dump_interval"] is not None:
+        if walls != "mesh":
+            raise ConfigError("run.mesh_dump_interval", run["mesh_dump_interval"],
+                              "the container has no mesh to dump: its walls are analytic "
+                              f"(engine {cfg['engine']}, vibration.frame {frame})")
         mesh_every = max(1, round(run["mesh_dump_interval"] * steps_per_period))
 
     # --- box, insertion, stage lengths -----------------------------------------------------
     margin = 1.0
     lo, hi = envelope if envelope is not None else (disp_min, disp_max)
+    lo, hi = min(lo, disp_min), max(hi, disp_max, 0.0)
+    if frame == "comoving":
+        lo = hi = 0.0   # the container stands still in its own frame
     box = {"xlo": -radius - margin, "xhi": radius + margin,
            "ylo": -radius - margin, "yhi": radius + margin,
-           "zlo": min(lo, disp_min) - margin,
-           "zhi": cont["height"] + max(hi, disp_max, 0.0) + cont["headroom"]}
+           "zlo": lo - margin, "zhi": cont["height"] + hi + cont["headroom"]}
     frac = run["insertion_fraction"]
     if kind == "tracer":
         tracer_z = tr["start_height"] + 0.5 * d_t
@@ -418,8 +438,8 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                   "mass": "m", "g": g},
         "types": {"bed": BED, "tracer": TRACER, "wall": WALL, "count": N_TYPES},
         "container": {"diameter": cont["diameter"], "radius": radius, "height": cont["height"],
-                      "mesh_segments": cont["mesh_segments"], "headroom": cont["headroom"],
-                      "lid": cont["lid"]},
+                      "mesh_segments": cont["mesh_segments"] if walls == "mesh" else None,
+                      "headroom": cont["headroom"], "lid": cont["lid"], "walls": walls},
         "box": box,
         "bed": {"grain_count": n_grains, "mean_diameter": d_mean, "size_spread": bed["size_spread"],
                 "density": bed["density"], "classes": classes, "min_diameter": d_min,
@@ -436,7 +456,15 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         "vibration": {"gamma": gamma, "amplitude": amp, "omega": omega,
                       "frequency": omega / (2.0 * math.pi), "period": period, "phase": phase,
                       "law": vib["law"], "displacement_min": disp_min,
-                      "displacement_max": disp_max},
+                      "displacement_max": disp_max, "frame": frame,
+                      # The floor's velocity at the start (and at every whole period): in the
+                      # co-moving frame the grains' velocities are shifted by it when shaking
+                      # starts and back when it stops.
+                      "start_velocity": (amp * omega if vib["law"] == "sine"
+                                         else -amp * omega * math.sin(phase)),
+                      # Both laws as z = A (cos(omega t + cos_phase) - cos_offset).
+                      "cos_phase": -0.5 * math.pi if vib["law"] == "sine" else phase,
+                      "cos_offset": 0.0 if vib["law"] == "sine" else math.cos(phase)},
         "numerics": {"timestep": dt, "timestep_over_min_collision_time": dt / t_c_min,
                      "skin": num["skin"], "mpi_ranks": num["mpi_ranks"],
                      "processors": "* * 1"},

@@ -27,8 +27,15 @@ class PhysicsError(RuntimeError):
     """A run finished but its physics is wrong (grains missing, bed not at rest, ...)."""
 
 
-def _rel(path: str | Path, start: Path) -> str:
+def _rel(path: str | Path | None, start: Path) -> str | None:
+    if path is None:
+        return None
     return os.path.relpath(Path(path).resolve(), start.resolve())
+
+
+def needs_mesh(scene: Mapping) -> bool:
+    """Whether the scene's container is an STL mesh (LIGGGHTS in the lab frame)."""
+    return scene["container"]["walls"] == "mesh"
 
 
 def _write_json(path: Path, data: Mapping) -> None:
@@ -56,7 +63,7 @@ def write_scene(scene: Mapping, out: str | Path) -> None:
     _write_json(Path(out), scene)
 
 
-def pack(scene: Mapping, mesh_file: str | Path, restart_out: str | Path,
+def pack(scene: Mapping, mesh_file: str | Path | None, restart_out: str | Path,
          ranks: int | None = None, launcher: str | None = None) -> dict:
     """Place the tracer, pour the bed onto it, write a restart file."""
     workdir = Path(restart_out).parent
@@ -84,7 +91,7 @@ def pack(scene: Mapping, mesh_file: str | Path, restart_out: str | Path,
     return result
 
 
-def relax(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
+def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
           restart_out: str | Path, bed_dump: str | Path, summary_out: str | Path,
           ranks: int | None = None, launcher: str | None = None) -> dict:
     """Let the bed settle until its kinetic energy per grain falls below the threshold."""
@@ -234,7 +241,7 @@ def check_series(series, scene: Mapping) -> None:
                                f"is unstable (time step too large?)")
 
 
-def shake(scene: Mapping, mesh_file: str | Path, restart_in: str | Path,
+def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
           series_out: str | Path, final_dump: str | Path, restart_out: str | Path,
           ranks: int | None = None, mesh_dump_dir: str | Path | None = None,
           launcher: str | None = None, bed_file: str | Path | None = None) -> dict:
@@ -358,7 +365,7 @@ def figure(scene: Mapping, table_file: str | Path, result_file: str | Path,
     os.replace(tmp, out)
 
 
-__all__ = ["EngineError", "PhysicsError", "write_mesh", "write_scene", "pack", "relax",
+__all__ = ["EngineError", "PhysicsError", "needs_mesh", "write_mesh", "write_scene", "pack", "relax",
            "shake", "post", "figure"]
 
 
@@ -369,13 +376,14 @@ def run_scene(scene: Mapping, root: str | Path, *, ranks: int | None = None) -> 
     root = Path(root)
     for sub in ("pack", "relax", "shake", "post"):
         (root / sub).mkdir(parents=True, exist_ok=True)
-    write_mesh(scene, root / "container.stl")
-    pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart",
-         ranks=ranks)
-    bed = relax(stage_view(scene, "relax"), root / "container.stl", root / "pack" / "pack.restart",
+    mesh_file = root / "container.stl" if needs_mesh(scene) else None
+    if mesh_file:
+        write_mesh(scene, mesh_file)
+    pack(stage_view(scene, "pack"), mesh_file, root / "pack" / "pack.restart", ranks=ranks)
+    bed = relax(stage_view(scene, "relax"), mesh_file, root / "pack" / "pack.restart",
                 root / "relax" / "relax.restart", root / "relax" / "bed.dump",
                 root / "relax" / "bed.json", ranks=ranks)
-    shaken = shake(stage_view(scene, "shake"), root / "container.stl",
+    shaken = shake(stage_view(scene, "shake"), mesh_file,
                    root / "relax" / "relax.restart", root / "shake" / "series.dat",
                    root / "shake" / "final.dump", root / "shake" / "shake.restart", ranks=ranks,
                    bed_file=root / "relax" / "bed.json")

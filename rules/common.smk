@@ -8,16 +8,30 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from nutshake.cluster import mem_mb, runtime_minutes
-from nutshake.config import SCHEMA_PATH, ConfigError, resolve_config
+from nutshake.config import SCHEMA_PATH, ConfigError, load_yaml, resolve_config
 from nutshake.experiments import expand
 from nutshake.render import template_path
 from nutshake.scene import stage_view
 
 try:
     validate({k: v for k, v in resolve_config(config).items()}, str(SCHEMA_PATH))
-    EXPERIMENTS = expand(config)
+    MAIN_EXPERIMENTS = expand(config)
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None
+
+# The trade-off study has a config of its own (target `tradeoff`, not part of `all`).
+TRADEOFF_CONFIG = Path(workflow.basedir) / "config" / "tradeoff.yaml"
+try:
+    TRADEOFF_EXPERIMENTS = expand(load_yaml(TRADEOFF_CONFIG)) if TRADEOFF_CONFIG.exists() else {}
+except ConfigError as exc:
+    raise WorkflowError(f"invalid trade-off config {TRADEOFF_CONFIG}: {exc}") from None
+for _name, _exp in TRADEOFF_EXPERIMENTS.items():
+    _main = MAIN_EXPERIMENTS.get(_name)
+    if _main is not None and [(r.name, r.scene) for r in _main.runs] != \
+            [(r.name, r.scene) for r in _exp.runs]:
+        raise WorkflowError(f"experiment '{_name}' is defined both by the config and by "
+                            f"{TRADEOFF_CONFIG}, differently; rename one")
+EXPERIMENTS = {**TRADEOFF_EXPERIMENTS, **MAIN_EXPERIMENTS}
 
 RESULTS = "results"
 RUNS = {(e.name, r.name): r for e in EXPERIMENTS.values() for r in e.runs}
@@ -55,6 +69,19 @@ def bed_of(wildcards):
     return f"{RESULTS}/{wildcards.exp}/beds/{bed}"
 
 
+def bed_mesh(wildcards):
+    """The container mesh of a bed, if its walls are a mesh (none for analytic walls)."""
+    if BEDS[(wildcards.exp, wildcards.bed)]["container"]["walls"] != "mesh":
+        return []
+    return f"{RESULTS}/{wildcards.exp}/beds/{wildcards.bed}/container.stl"
+
+
+def run_mesh(wildcards):
+    if RUNS[(wildcards.exp, wildcards.run)].scene["container"]["walls"] != "mesh":
+        return []
+    return f"{bed_of(wildcards)}/container.stl"
+
+
 def templates(stage):
     """The deck template of a stage and the shared macros, so a template edit re-runs it."""
     def inputs(wildcards):
@@ -80,7 +107,7 @@ def experiment_runs(name, pattern):
 
 def all_targets():
     out = []
-    for name, exp in EXPERIMENTS.items():
+    for name, exp in MAIN_EXPERIMENTS.items():
         out += experiment_runs(name, "plots/trajectory.png")
         out += experiment_runs(name, "plots/slice.png")
         out += experiment_runs(name, "scene.json")
@@ -95,7 +122,37 @@ def all_targets():
 
 def vtk_targets():
     out = []
-    for name, exp in EXPERIMENTS.items():
+    for name, exp in MAIN_EXPERIMENTS.items():
         out += [f"{RESULTS}/{name}/beds/{b}/relax/bed.vtk" for b in exp.beds]
         out += experiment_runs(name, "shake/final.vtk")
+    return out
+
+
+def tradeoff_runs(name):
+    """What the trade-off report reads for each run of a trade-off experiment: its result,
+    its bed, the benchmark files of its three simulations, and the knobs' values."""
+    out = []
+    for r in EXPERIMENTS[name].runs:
+        bed = f"{RESULTS}/{name}/beds/{r.bed}"
+        run = f"{RESULTS}/{name}/runs/{r.name}"
+        s = r.scene
+        out.append({
+            "run": r.name, "variant": r.values["variant"], "seed": r.values.get("seed"),
+            "scene": s["scene"], "result": f"{run}/post/segregation.csv",
+            "series": f"{run}/shake/series.dat",
+            "bed": f"{bed}/relax/bed.json",
+            "benchmarks": {"pack": f"{bed}/pack/benchmark.tsv",
+                           "relax": f"{bed}/relax/benchmark.tsv",
+                           "shake": f"{run}/shake/benchmark.tsv"},
+            "settings": {"setting_timestep": s["shake"]["timestep"],
+                         "setting_dt_over_tc": s["numerics"]["timestep_over_min_collision_time"],
+                         "setting_kn": s["contact"]["kn"],
+                         "setting_walls": s["container"]["walls"],
+                         "setting_mesh_segments": s["container"]["mesh_segments"],
+                         "setting_diameter": s["container"]["diameter"],
+                         "setting_grains": s["bed"]["grain_count"],
+                         "setting_outputs_per_period": s["shake"]["outputs_per_period"],
+                         "setting_skin": s["numerics"]["skin"],
+                         "setting_shake_steps": s["shake"]["steps"]},
+        })
     return out

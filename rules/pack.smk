@@ -14,7 +14,7 @@ rule container_mesh:
 
 rule pack:
     input:
-        mesh=f"{BED_DIR}/container.stl",
+        mesh=bed_mesh,
         templates=templates("pack"),
     output:
         restart=f"{BED_DIR}/pack/pack.restart",

@@ -3,7 +3,7 @@
 
 rule relax:
     input:
-        mesh=f"{BED_DIR}/container.stl",
+        mesh=bed_mesh,
         restart=f"{BED_DIR}/pack/pack.restart",
         templates=templates("relax"),
     output:

@@ -3,7 +3,7 @@
 
 rule shake:
     input:
-        mesh=lambda w: f"{bed_of(w)}/container.stl",
+        mesh=run_mesh,
         restart=lambda w: f"{bed_of(w)}/relax/relax.restart",
         bed=lambda w: f"{bed_of(w)}/relax/bed.json",
         templates=templates("shake"),

@@ -2,6 +2,6 @@ from nutshake import stages
 from nutshake.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
-    stages.pack(snakemake.params.scene, snakemake.input.mesh, snakemake.output.restart,
+    stages.pack(snakemake.params.scene, snakemake.input.mesh or None, snakemake.output.restart,
                 ranks=snakemake.threads,
                 launcher=snakemake.resources.get("mpi"))

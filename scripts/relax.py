@@ -2,7 +2,7 @@ from nutshake import stages
 from nutshake.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
-    stages.relax(snakemake.params.scene, snakemake.input.mesh, snakemake.input.restart,
+    stages.relax(snakemake.params.scene, snakemake.input.mesh or None, snakemake.input.restart,
                  snakemake.output.restart, snakemake.output.bed_dump, snakemake.output.bed,
                  ranks=snakemake.threads,
                  launcher=snakemake.resources.get("mpi"))

@@ -2,7 +2,7 @@ from nutshake import stages
 from nutshake.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
-    stages.shake(snakemake.params.scene, snakemake.input.mesh, snakemake.input.restart,
+    stages.shake(snakemake.params.scene, snakemake.input.mesh or None, snakemake.input.restart,
                  snakemake.output.series, snakemake.output.final_dump,
                  snakemake.output.restart, ranks=snakemake.threads,
                  launcher=snakemake.resources.get("mpi"), bed_file=snakemake.input.bed)

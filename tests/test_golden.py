@@ -1,4 +1,4 @@
-"""Decks rendered from two fixed configs against committed golden files.
+"""Decks rendered from fixed configs against committed golden files.
 
 Numbers are compared with a relative tolerance (so a change in the last printed digit of a
 derived value is not a failure, a change of physics is); every other token must match exactly.
@@ -14,9 +14,11 @@ import pytest
 from nutshake.config import load_config
 from nutshake.render import STAGES, render_deck
 from nutshake.scene import derive_scene, stage_view
+from nutshake.stages import early_stop_plan
 
 HERE = Path(__file__).resolve().parent
-CONFIGS = ["golden_reference", "golden_restitution", "golden_lammps"]
+CONFIGS = ["golden_reference", "golden_restitution", "golden_lammps", "golden_comoving",
+           "golden_lammps_comoving"]
 FILES = {"mesh_file": "../container.stl", "restart_in": "in.restart",
          "restart_out": "out.restart.part", "bed_dump": "bed.dump.part",
          "series_out": "tracer.dat.part", "final_dump": "final.dump.part",
@@ -47,7 +49,8 @@ def assert_same_deck(got, want, rel=1e-9):
 @pytest.mark.parametrize("name", CONFIGS)
 def test_deck_matches_golden(name, stage):
     scene = derive_scene(load_config(HERE / "configs" / f"{name}.yaml"))
-    deck = render_deck(scene["engine"], stage, stage_view(scene, stage), **FILES)
+    files = dict(FILES, es=early_stop_plan(scene, None, {"bed_height": 10.0, "bed_zcm": 5.0}))
+    deck = render_deck(scene["engine"], stage, stage_view(scene, stage), **files)
     golden = HERE / "golden" / f"{name}.{stage}.in"
     if os.environ.get("NUTSHAKE_UPDATE_GOLDEN"):
         golden.write_text(deck)
@@ -105,3 +108,31 @@ def test_lammps_decks_map_the_contact_and_the_walls():
     restitution = derive_scene({"engine": "lammps", "contact": {"damping": "mass_scaled"}})
     pack = render_deck("lammps", "pack", stage_view(restitution, "pack"), **FILES)
     assert "damping mass_velocity" in pack and "read_data       cloud.data" in pack
+
+
+def test_comoving_decks_hold_the_container_still_and_modulate_gravity():
+    scene = derive_scene(load_config(HERE / "configs" / "golden_comoving.yaml"))
+    assert scene["container"]["walls"] == "analytic" and scene["box"]["zlo"] == -1.0
+    es = early_stop_plan(scene, None, {"bed_height": 10.0, "bed_zcm": 5.0})
+    for stage in STAGES:        # no mesh anywhere, no moving wall
+        deck = render_deck("liggghts", stage, stage_view(scene, stage), **dict(FILES, es=es))
+        assert "mesh/surface" not in deck and "move/mesh" not in deck
+        assert "primitive type 3 zcylinder 5 0 0" in deck and "zplane 50 " in deck
+    shake = render_deck("liggghts", "shake", stage_view(scene, "shake"), **dict(FILES, es=es))
+    v = scene["vibration"]
+    # Sine law as a cosine of phase -pi/2: g_eff = g (1 - Gamma sin wt), the floor at A sin wt.
+    assert f"g_eff equal 1*(1-{v['gamma']:.12g}*cos(" in shake
+    assert "fix             gravity all gravity v_g_eff vector 0 0 -1" in shake
+    # The bed at rest in the lab starts at -A omega in the container's frame, and gets it back.
+    shifts = [ln.split()[5] for ln in shake.splitlines() if ln.startswith("velocity")]
+    assert [float(x) for x in shifts] == pytest.approx([-v["amplitude"] * v["omega"],
+                                                        v["amplitude"] * v["omega"]])
+    # The series stays in the lab frame: positions and velocities shifted by the floor's.
+    assert "tz equal z[1]+v_wall_z" in shake and "tvz equal vz[1]+v_wall_vz" in shake
+    assert "bed_zcm equal xcm(bed,z)+v_wall_z" in shake
+    assert "wall/gran/local" not in shake and "v_lid_overlap" in shake
+    lammps = derive_scene(load_config(HERE / "configs" / "golden_lammps_comoving.yaml"))
+    shake = render_deck("lammps", "shake", stage_view(lammps, "shake"), **FILES)
+    assert "wiggle" not in shake and "zplane NULL 50" in shake
+    assert "fix             gravity all gravity v_g_eff vector 0 0 -1" in shake
+    assert "\nvelocity" not in shake        # cosine law, phase 0: the floor starts at rest

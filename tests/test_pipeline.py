@@ -221,7 +221,7 @@ def test_snapshots_read_alike_with_both_readers(pipeline):
     the same heights above the floor once MDAnalysis's box shift is undone."""
     import MDAnalysis as mda
 
-    from nutshake.scene import wall_height
+    from nutshake.scene import floor_in_run_frame
     from nutshake.readers import heights_from_floor
     _, res, scene = pipeline
     path = res / "shake" / "snapshots.dump.gz"
@@ -230,7 +230,7 @@ def test_snapshots_read_alike_with_both_readers(pipeline):
     u = mda.Universe(str(path), format="LAMMPSDUMP", additional_columns=["radius"])
     assert len(u.trajectory) == len(ours)
     for ts, frame in zip(u.trajectory, ours):
-        floor = float(wall_height(scene["vibration"], frame.step * scene["shake"]["timestep"]))
+        floor = float(floor_in_run_frame(scene["vibration"], frame.step * scene["shake"]["timestep"]))
         order = np.argsort(u.atoms.ids)
         ours_z = heights_from_floor(frame.positions(), frame.box[:, 0], floor, shifted=False)
         mda_z = heights_from_floor(u.atoms.positions[order], frame.box[:, 0], floor,

@@ -328,6 +328,20 @@ properties:
         type: string
         enum: [cosine, sine]
         default: cosine
+      frame:
+        description: >
+          Frame in which the container's motion is modelled. 'lab': the walls move with the law
+          (LIGGGHTS: the STL mesh moved by fix move/mesh; LAMMPS: fix wall/gran wiggle).
+          'comoving': the frame of the rigid container, which stands still as analytic walls
+          (zcylinder, zplane; no mesh) while gravity is modulated by the container's
+          acceleration, g_eff(t) = g (1 - Gamma cos(omega t + phi)) along -z (the same physics,
+          cheaper per step). Series are written in the lab frame in both (heights from the
+          floor do not depend on it); snapshots in the frame of the run. The analytic cylinder
+          has no rim (it is infinite): a grain thrown over it stays in, or leaves the box.
+        unit: "-"
+        type: string
+        enum: [lab, comoving]
+        default: lab
 
   numerics:
     description: Integration settings.
