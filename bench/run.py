@@ -9,6 +9,10 @@
    dump (plain and, for nutshake, gzip), and their ratio.
 3. Output volume: bytes per period of the series the shake stage writes, against the bytes per
    period of a full dump of the bed at the same cadence.
+4. Pipeline overhead: the default pipeline (shortened) under Snakemake; the share of its wall
+   time spent outside the simulator.
+
+Section 1 also shakes the same bed in the co-moving frame (analytic walls, gravity modulated).
 """
 from __future__ import annotations
 
@@ -30,11 +34,13 @@ from nutshake.scene import derive_scene, stage_view
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def reference_scene(grains: int, shake_steps: int, ranks: int, settle: bool = True) -> dict:
+def reference_scene(grains: int, shake_steps: int, ranks: int, settle: bool = True,
+                    frame: str = "lab") -> dict:
     cfg = yaml.safe_load((ROOT / "config" / "thesis.yaml").read_text())
     cfg.pop("experiments", None)
     cfg["bed"]["grain_count"] = grains
     cfg["numerics"]["mpi_ranks"] = ranks
+    cfg["vibration"]["frame"] = frame
     scene = derive_scene(resolve_config(cfg), resolved=True)
     periods = max(1, round(shake_steps / scene["shake"]["steps_per_period"]))
     cfg["run"]["periods"] = periods
@@ -62,6 +68,9 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=10000, help="shake steps per measurement")
     ap.add_argument("--quick", action="store_true", help="1000 grains, 5000 steps")
     ap.add_argument("--work", type=Path, help="reuse the settled bed of an earlier run here")
+    ap.add_argument("--pipeline-periods", type=int, default=10,
+                    help="periods of the shortened default pipeline (section 4)")
+    ap.add_argument("--no-pipeline", action="store_true", help="skip section 4")
     args = ap.parse_args()
     if args.quick:
         args.grains, args.steps = 1000, 5000
@@ -93,6 +102,14 @@ def main() -> None:
                      out / "shake.restart", ranks=ranks)
         ps, t = particle_steps(s, out / "liggghts.log", longest=True)
         rates[f"shake, {ranks} ranks"] = ps / t
+    # The co-moving frame on the same settled bed: analytic walls at rest, gravity modulated.
+    s = reference_scene(args.grains, args.steps, 1, settle=False, frame="comoving")
+    out = work / "shake_comoving"
+    shutil.rmtree(out, ignore_errors=True)
+    stages.shake(stage_view(s, "shake"), None, root / "relax" / "relax.restart",
+                 out / "series.dat", out / "final.dump", out / "shake.restart", ranks=1)
+    ps, t = particle_steps(s, out / "liggghts.log", longest=True)
+    rates["shake, co-moving frame, 1 rank"] = ps / t
     print("\n## 1. Engine speed (LIGGGHTS, particle-steps per second)")
     print("| stage | particle-steps/s | ratio to the shake on 1 rank |\n|---|---|---|")
     ref = rates["shake, 1 ranks"]
@@ -140,6 +157,45 @@ def main() -> None:
     print(f"| series (tracer, centre of mass, health) | {series_bytes:.0f} | 1 |")
     print(f"| full dump of the bed at the same cadence | {dump_bytes:.0f} | "
           f"{dump_bytes / series_bytes:.0f} |")
+
+    # 4. Pipeline overhead: the default pipeline, shortened, run by Snakemake; the time spent
+    # outside the simulator (Snakemake, Python start-up, rendering, post-processing, figures)
+    # is the total wall time minus the engines' own wall time (from their progress files).
+    if not args.no_pipeline:
+        pipeline_overhead(work, args.pipeline_periods)
+
+
+def pipeline_overhead(work: Path, periods: int) -> None:
+    import json
+    import subprocess
+    import sys
+    cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
+    cfg["run"]["periods"] = periods
+    cfg["run"]["early_stop_periods"] = None
+    pdir = work / "pipeline"
+    shutil.rmtree(pdir, ignore_errors=True)
+    pdir.mkdir(parents=True)
+    (pdir / "params.yaml").write_text(yaml.safe_dump(cfg))
+    t = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
+                           "-d", str(pdir), "-j1", "all", "--configfile",
+                           str(pdir / "params.yaml")], capture_output=True, text=True)
+    total = time.perf_counter() - t
+    if proc.returncode != 0:
+        print(f"\n(pipeline not measured: snakemake failed)\n{proc.stderr[-2000:]}")
+        return
+    engine = {}
+    for p in (pdir / "results").rglob("progress.json"):
+        stage = p.parent.name
+        engine[stage] = engine.get(stage, 0.0) + json.loads(p.read_text())["elapsed"]
+    inside = sum(engine.values())
+    print(f"\n## 4. Pipeline wall time (default scene, {periods} periods, snakemake -j1 all)")
+    print("| part | seconds | share |\n|---|---|---|")
+    for stage, sec in engine.items():
+        print(f"| simulator: {stage} | {sec:.1f} | {sec / total:.1%} |")
+    print(f"| outside the simulator (Snakemake, rendering, post-processing, figures) | "
+          f"{total - inside:.1f} | {(total - inside) / total:.1%} |")
+    print(f"| total | {total:.1f} | 100% |")
 
 
 if __name__ == "__main__":

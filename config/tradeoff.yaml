@@ -29,12 +29,12 @@ experiments:
       dt_1_10: {numerics: {timestep_fraction: 0.1}}
       # Softer contacts at the same restitution: kn and kt by s, the (absolute) dashpots by
       # sqrt(s) keep the damping ratio; the time step follows the longer collision time.
-      # Overlaps grow as 1/sqrt(s) (a 3 d grain landing at A omega on kn/64 overlaps ~0.3 d):
-      # the overlap check is relaxed for these so that their error is measured, not refused.
+      # Overlaps grow as 1/sqrt(s) (a 3 d grain landing at A omega on kn/16 overlaps ~0.16 d):
+      # the overlap check is relaxed for 1/16 so that its error is measured, not refused.
+      # kn/64 was tried and fails: a grain goes through the container wall (Lost atoms) within
+      # 5 periods (overlaps of ~0.3 d for a 3 d grain), so it is not a setting one can use.
       stiffness_1_4: {contact: {kn: 2.5e+4, kt: 1.25e+4, gamma_n: 8.375, gamma_t: 4.1875}}
       stiffness_1_16: {contact: {kn: 6250.0, kt: 3125.0, gamma_n: 4.1875, gamma_t: 2.09375},
-                       checks: {max_overlap: 0.5}}
-      stiffness_1_64: {contact: {kn: 1562.5, kt: 781.25, gamma_n: 2.09375, gamma_t: 1.046875},
                        checks: {max_overlap: 0.5}}
       mesh_16: {container: {mesh_segments: 16}}
       mesh_64: {container: {mesh_segments: 64}}

@@ -15,6 +15,7 @@ import json
 import logging
 import os
 import re
+import resource
 import shutil
 import signal
 import subprocess
@@ -144,6 +145,7 @@ class Progress:
     updated: float = 0.0
     pid: int | None = None
     message: str = ""
+    cpu_time: float | None = None     # CPU seconds of the engine, once it has ended
 
     @property
     def elapsed(self) -> float:
@@ -210,6 +212,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     progress = Progress(stage=stage, run=run, total_steps=total_steps,
                         steps_per_period=steps_per_period)
     start = time.time()
+    usage_before = resource.getrusage(resource.RUSAGE_CHILDREN)
     proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             preexec_fn=_die_with_parent)
     previous = _raise_on_sigterm()
@@ -245,6 +248,10 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         _restore_sigterm(previous)
     stdout = proc.stdout.read().decode(errors="replace") if proc.stdout else ""
     wall = time.time() - start
+    # CPU seconds of the engine (every rank of it: waited-for descendants are counted).
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    progress.cpu_time = ((usage.ru_utime - usage_before.ru_utime)
+                         + (usage.ru_stime - usage_before.ru_stime))
     text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
     errors = error_lines(text) + error_lines(stdout)
     warnings = warning_lines(text)
@@ -285,5 +292,5 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         else:
             log.warning("%s: %s", engine, w)
     log.info("%s finished in %.1f s", stage, wall)
-    return {"wall_time": wall, "step": progress.step, "warnings": warnings,
-            "command": cmd}
+    return {"wall_time": wall, "cpu_time": progress.cpu_time, "step": progress.step,
+            "warnings": warnings, "command": cmd}

@@ -2,8 +2,8 @@
 
 A trade-off experiment (``config/tradeoff.yaml``) runs the same scene under several
 ``variants``, one knob changed at a time, each with several seeds. Per run we read the CPU time
-of its three simulations (pack and relax of its bed, its shake: Snakemake's ``benchmark:``
-files), the settled bed (packing fraction) and the segregation result (rise or crossing time).
+of its three simulations (pack and relax of its bed, its shake: the engine's CPU seconds from
+its ``progress.json``, the wall time from Snakemake's ``benchmark:`` files), the settled bed (packing fraction) and the segregation result (rise or crossing time).
 Per variant we report the mean cost and its ratio to the reference, the mean result, its error
 against the reference's mean, and the reference's seed-to-seed spread (standard deviation) that
 the error is set beside. A variant is *inside the spread* when every seed gave an answer and
@@ -41,8 +41,15 @@ def run_rows(runs: Sequence[Mapping]) -> pd.DataFrame:
         row = {"run": r["run"], "variant": r["variant"], "seed": r["seed"]}
         for stage in STAGES:
             b = read_benchmark(r["benchmarks"][stage])
-            row[f"{stage}_cpu_time"] = b["cpu_time"]
             row[f"{stage}_wall_time"] = b["wall_time"]
+            # The engine's own CPU seconds (getrusage of the engine process, in its progress
+            # file); Snakemake's benchmark samples its jobs every few seconds and misses much
+            # of a short one's CPU time, so it is the fallback only.
+            progress = r.get("progress", {}).get(stage)
+            cpu = None
+            if progress and Path(progress).exists():
+                cpu = json.loads(Path(progress).read_text()).get("cpu_time")
+            row[f"{stage}_cpu_time"] = float(cpu) if cpu is not None else b["cpu_time"]
         row["cpu_time"] = sum(row[f"{s}_cpu_time"] for s in STAGES)
         row["packing_fraction"] = bed["packing_fraction"]
         row["packing_fraction_bulk"] = bed["packing_fraction_bulk"]
@@ -176,7 +183,7 @@ def tradeoff_report(runs: Sequence[Mapping], reference: str, runs_out: str | Pat
     summary (the recommended setting). Returns the per-variant table."""
     rows = run_rows(runs)
     table = variant_table(rows, reference)
-    measure = "rise time" if "tracer" in str(runs[0].get("scene", "tracer")) else "crossing time"
+    measure = "rise time" if runs[0].get("scene", "tracer") == "tracer" else "crossing time"
     for df, out in ((rows, runs_out), (table, table_out)):
         tmp = Path(str(out) + ".part")
         df.to_csv(tmp, index=False, float_format="%.6g")
@@ -187,15 +194,15 @@ def tradeoff_report(runs: Sequence[Mapping], reference: str, runs_out: str | Pat
     best = recommended(table, reference)
     ref = table[table["variant"] == reference].iloc[0]
     lines = [f"reference {reference}: {measure} {ref['time_mean']:.2f} +- "
-             f"{ref['reference_spread']:.2f} periods over {int(ref['runs'])} seeds, bulk packing "
-             f"{ref['packing_bulk_mean']:.4f} +- {ref['packing_reference_spread']:.4f}, CPU "
-             f"{ref['cpu_time_mean']:.1f} s per run"]
+             f"{ref['reference_spread']:.2f} periods over {int(ref['runs'])} seeds, "
+             f"{ref['packing_measure']} {ref['packing_mean']:.4f} +- "
+             f"{ref['packing_reference_spread']:.4f}, CPU {ref['cpu_time_mean']:.1f} s per run"]
     if best is None:
         lines.append("no variant stays inside the reference's seed-to-seed spread")
     else:
         lines.append(f"recommended fast setting: {best['variant']} ({best['speedup']:.2f}x "
                      f"faster; {measure} error {best['time_error']:+.2f} periods, packing error "
-                     f"{best['packing_bulk_error']:+.4f})")
+                     f"{best['packing_error']:+.4f})")
     tmp = Path(str(summary_out) + ".part")
     tmp.write_text("\n".join(lines) + "\n")
     os.replace(tmp, summary_out)
