@@ -1,11 +1,15 @@
-# The reference study's seven experiments, reduced for 2 cores: a 10 d x 50 d cylinder with
-# 600 grains (a bed about 8 d deep) for the tracer; a 12 d x 40 d one with 600 small grains and
-# as much volume of large ones (each layer about 5 d) for the bidisperse bed; 30 periods at
-# most, a run ending once its answer has held for 5 periods; the time step at 1/25 of the
-# smallest collision time. The same sweeps as config/thesis.yaml.
-# Both cylinders are closed by a lid 30 to 40 d above the bed: at Gamma 9 (A = 2) and at A = 6
-# grains leave the bed at up to 2 A omega = 8.5 sqrt(g d), and large grains landing on small
-# ones throw them higher; in an open cylinder of this height they fly out and the run stops.
+# The reference study's seven experiments, reduced for 2 cores, in the co-moving frame
+# (vibration.frame: comoving: the container at rest as analytic walls, gravity modulated by its
+# acceleration; the same physics as moving walls, about twice as fast, see README, trade-off).
+# Tracer scene: a 10 d x 50 d cylinder with 600 grains (a bed about 8 d deep), 60 periods at
+# most. Bidisperse scene: a 12 d x 60 d cylinder with 1300 small grains and as much volume of
+# large ones (each layer about 11 d: nearly three 4 d grains deep, so that size ratio 4 is a
+# bed and not a single layer of large grains), 30 periods at most. A run ends once its answer
+# has held for 5 periods; the time step is 1/25 of the smallest collision time. The same sweeps
+# as config/thesis.yaml.
+# Both cylinders are closed by a lid: at Gamma 9 (A = 2) and at A = 6 grains leave the bed at
+# up to 2 A omega = 8.5 sqrt(g d), and large grains landing on small ones throw them higher;
+# in an open cylinder of this height they fly out and the run stops.
 # The bidisperse runs allow overlaps of 0.2 d: 4 d grains hitting the floor at Gamma 9 overlap
 # it by 0.12 d (3 % of their diameter).
 name: thesis-mini
@@ -16,9 +20,9 @@ tracer: {diameter: 3.0, density: 1.91, start_height: 0.0}
 large: {grain_diameter: 3.0, size_spread: 0.2, size_classes: 3, density: 1.91}
 contact: {specify: stiffness, damping: absolute, kn: 1.0e+5, kt: 5.0e+4, gamma_n: 16.75,
           gamma_t: 8.375, friction_grain_grain: 0.5, friction_grain_wall: 0.5, limit_force: true}
-vibration: {gamma: 3.0, amplitude: 2.0, phase: 0.0, law: cosine}
+vibration: {gamma: 3.0, amplitude: 2.0, phase: 0.0, law: cosine, frame: comoving}
 numerics: {timestep_fraction: 0.04, skin: 0.2, mpi_ranks: 1}
-run: {periods: 30, output_interval: 0.125, relax_max_time: 200.0, early_stop_periods: 5}
+run: {periods: 60, output_interval: 0.125, relax_max_time: 200.0, early_stop_periods: 5}
 seed: 1
 
 # The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ
@@ -43,26 +47,27 @@ experiments:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_gamma:
     description: "Bidisperse, large 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
-    set: {scene: bidisperse, bed: {grain_count: 600}, checks: {max_overlap: 0.2},
-          container: &wide {diameter: 12.0, height: 40.0, mesh_segments: 32, lid: true}}
+    set: {scene: bidisperse, bed: {grain_count: 1300}, checks: {max_overlap: 0.2},
+          container: &wide {diameter: 12.0, height: 60.0, mesh_segments: 32, lid: true},
+          run: &short {periods: 30, insertion_fraction: 0.4}}
     sweep:
       large.grain_diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
   bidisperse_amplitude:
     description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
-    set: {scene: bidisperse, bed: {grain_count: 600}, checks: {max_overlap: 0.2}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 1300}, checks: {max_overlap: 0.2}, container: *wide, run: *short, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
   bidisperse_wall_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
-    set: {scene: bidisperse, bed: {grain_count: 600}, checks: {max_overlap: 0.2}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 1300}, checks: {max_overlap: 0.2}, container: *wide, run: *short, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_grain_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-grain friction 0.1 to 0.9, wall 0.5"
-    set: {scene: bidisperse, bed: {grain_count: 600}, checks: {max_overlap: 0.2}, container: *wide, large: {grain_diameter: 4.0},
+    set: {scene: bidisperse, bed: {grain_count: 1300}, checks: {max_overlap: 0.2}, container: *wide, run: *short, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]
