@@ -172,7 +172,7 @@ class Progress:
     def to_dict(self) -> dict:
         d = {k: getattr(self, k) for k in ("stage", "run", "total_steps", "steps_per_period",
                                            "status", "step", "started", "updated", "pid",
-                                           "message")}
+                                           "message", "cpu_time")}
         d["elapsed"] = self.elapsed
         d["eta"] = self.eta
         return d

@@ -48,5 +48,7 @@ def test_one_and_two_ranks_give_the_same_statistics(tmp_path):
     dil = {r: float((s["bed_zcm"] - s["wall_z"]).mean()) for r, s in series.items()}
     assert abs(dil[1] / dil[2] - 1) < 0.03, dil
     tz = {r: float((s["z"] - s["wall_z"]).mean()) for r, s in series.items()}
+    print({"packing_bulk": (a["packing_fraction_bulk"], b["packing_fraction_bulk"]),
+           "dilation": dil, "tracer_height": tz})
     assert abs(tz[1] - tz[2]) < 0.3, tz
     assert not np.allclose(series[1]["bed_zcm"], series[2]["bed_zcm"])   # not one run twice

@@ -28,15 +28,16 @@ properties:
   engine:
     description: >
       Simulator that runs the decks: 'liggghts' (LIGGGHTS 3.8: the container is an STL mesh
-      moved by fix move/mesh) or 'lammps' (LAMMPS with the GRANULAR package: analytic cylinder
-      and floor moved by fix wall/gran wiggle, cosine law with phase 0 only).
+      moved by fix move/mesh, or primitive walls at rest in the co-moving frame) or 'lammps'
+      (LAMMPS with the GRANULAR package: analytic cylinder and floor moved by fix wall/gran
+      wiggle, cosine law with phase 0 only, or at rest in the co-moving frame).
     unit: "-"
     type: string
     enum: [liggghts, lammps]
     default: liggghts
 
   container:
-    description: Vertical cylinder with a closed bottom and an open top, rendered as an STL mesh.
+    description: Vertical cylinder with a closed bottom and an open top (or a lid), an STL mesh or analytic walls (see vibration.frame).
     type: object
     additionalProperties: false
     default: {}
@@ -54,7 +55,7 @@ properties:
         exclusiveMinimum: 0
         default: 40.0
       mesh_segments:
-        description: Number of flat facets around the cylinder wall (the floor is a fan of as many triangles).
+        description: Number of flat facets around the cylinder wall (the floor is a fan of as many triangles); mesh containers only (LIGGGHTS in the lab frame).
         unit: "-"
         type: integer
         minimum: 8
