@@ -1,4 +1,4 @@
-"""Command line: ``python -m nutshake status|scene|render|schema``."""
+"""Command line: ``python -m nutshake status|scene|render|schema|extremes|tables|twobody``."""
 from __future__ import annotations
 
 import argparse
@@ -122,6 +122,27 @@ def cmd_extremes(args) -> int:
     return 0
 
 
+def cmd_tables(args) -> int:
+    """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
+    import pandas as pd
+
+    from .experiments import GROUP_KEYS
+    from .tables import markdown_table
+    found = False
+    for path in sorted(Path(args.results).glob("*/segregation.csv")):
+        table = pd.read_csv(path)
+        swept = [c for c in table.columns[2:] if "." in c or c == "seed"]
+        group = next((k for k in swept if k in GROUP_KEYS), None)
+        x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)
+        print(f"\n### {path.parent.name}\n")
+        print(markdown_table(table, x, group))
+        found = True
+    if not found:
+        print(f"no experiment tables under {args.results}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def cmd_twobody(args) -> int:
     import tempfile
     from .twobody import PAIRS, measure
@@ -155,6 +176,9 @@ def main(argv=None) -> int:
     p.set_defaults(func=cmd_schema)
     p = sub.add_parser("extremes", help="run the extremes matrix and print its table")
     p.set_defaults(func=cmd_extremes)
+    p = sub.add_parser("tables", help="print every experiment's rise or crossing times as markdown")
+    p.add_argument("results", nargs="?", default="results")
+    p.set_defaults(func=cmd_tables)
     p = sub.add_parser("twobody", help="measure a collision in the engine against the derivation")
     p.add_argument("config", nargs="?", default="config/params.yaml")
     p.set_defaults(func=cmd_twobody)

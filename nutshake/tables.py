@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -69,3 +69,36 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
                             if n_out else ""))
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def cell_text(row: Mapping) -> str:
+    """One run's answer in words, for a table in the study's units."""
+    periods = int(row["periods_run"])
+    if "rise_time_periods" in row:
+        gain = float(row["final_height"]) - float(row["start_height"])
+        if bool(row["arrived"]):
+            return (f"{float(row['rise_time_periods']):.1f} T"
+                    f"{'' if bool(row['stays']) else ' (does not stay)'}")
+        return f"not within {periods} T (rose {gain:.2f} d)"
+    sep = float(row["final_separation_rel"])
+    if bool(row["crossed"]):
+        return f"{float(row['crossing_time_periods']):.1f} T ({sep:+.2f} h)"
+    return f"no crossing in {periods} T ({sep:+.2f} h)"
+
+
+def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None) -> str:
+    """The runs of an experiment as a markdown table: a row per group value (tracer or large
+    diameter), a column per swept value; runs of several seeds share a cell."""
+    groups = sorted(table[group_key].unique()) if group_key else [None]
+    xs = sorted(table[x_key].unique()) if x_key else [None]
+    head = [group_key.split(".")[-1] if group_key else ""] + [
+        f"{x_key.split('.')[-1]} {x:g}" if x_key else "result" for x in xs]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for gv in groups:
+        sel = table if gv is None else table[table[group_key] == gv]
+        cells = [f"{gv:g} d" if gv is not None else ""]
+        for xv in xs:
+            runs = sel if xv is None else sel[sel[x_key] == xv]
+            cells.append("; ".join(cell_text(r) for _, r in runs.iterrows()) or "-")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)

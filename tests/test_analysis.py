@@ -164,3 +164,27 @@ def test_solid_fraction_of_known_shapes():
     assert solid_fraction(centre, np.array([1.0]), 2.0, 0.0, 4.0, spacing=0.05,
                           exclude=((0.0, 0.0, 2.0), 1.0)) == 0.0
     assert math.isnan(solid_fraction(centre, np.array([1.0]), 0.0, 0.0, 4.0))
+
+
+def test_markdown_table_of_golden_runs():
+    """The rows of the golden runs (arrived and stays; censored; crossed) as the table
+    `nutshake tables` prints: a row per tracer size, a column per Gamma."""
+    import json
+
+    import pandas as pd
+
+    from nutshake.tables import markdown_table
+    s80, t80 = golden_tracer(80)
+    s40, t40 = golden_tracer(40)
+    rows = [dict(rise_time(t80, s80), **{"tracer.diameter": 3.0, "vibration.gamma": 3.0}),
+            dict(rise_time(t40, s40), **{"tracer.diameter": 3.0, "vibration.gamma": 2.0})]
+    text = markdown_table(pd.DataFrame(rows), "vibration.gamma", "tracer.diameter")
+    lines = text.splitlines()
+    assert lines[0] == "| diameter | gamma 2 | gamma 3 |"
+    gain = rows[1]["final_height"] - rows[1]["start_height"]
+    assert lines[2] == f"| 3 d | not within 40 T (rose {gain:.2f} d) | 47.9 T |"
+    s = derive_scene(load_config(TRAJ / "bidisperse_bi.yaml"))
+    bed = json.loads((TRAJ / "bidisperse_bi.bed.json").read_text())
+    row = crossing(family_table(read_series(TRAJ / "bidisperse_bi.dat"), s, bed), s, bed)
+    text = markdown_table(pd.DataFrame([row]), None, None)
+    assert text.splitlines()[2] == f"|  | 25.9 T ({row['final_separation_rel']:+.2f} h) |"
