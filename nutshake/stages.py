@@ -53,6 +53,9 @@ def _ranks(scene: Mapping, ranks: int | None) -> int:
 
 def write_mesh(scene: Mapping, out: str | Path) -> None:
     c = scene["container"]
+    if c["walls"] != "mesh":
+        raise ValueError(f"the container of scene {scene.get('name')!r} has analytic walls "
+                         f"({scene.get('engine')}, vibration frame): there is no mesh to write")
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(str(out) + ".part")
     mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"], c["lid"])

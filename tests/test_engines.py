@@ -57,9 +57,11 @@ def settle(engine, root):
     cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
     cfg["engine"] = engine
     scene = derive_scene(resolve_config(cfg), resolved=True)
-    stages.write_mesh(scene, root / "container.stl")
-    stages.pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart")
-    return stages.relax(stage_view(scene, "relax"), root / "container.stl",
+    mesh = root / "container.stl" if stages.needs_mesh(scene) else None   # LAMMPS: no mesh
+    if mesh:
+        stages.write_mesh(scene, mesh)
+    stages.pack(stage_view(scene, "pack"), mesh, root / "pack" / "pack.restart")
+    return stages.relax(stage_view(scene, "relax"), mesh,
                         root / "pack" / "pack.restart", root / "relax" / "relax.restart",
                         root / "relax" / "bed.dump", root / "relax" / "bed.json")
 
