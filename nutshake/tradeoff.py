@@ -7,8 +7,11 @@ its ``progress.json``, the wall time from Snakemake's ``benchmark:`` files), the
 Per variant we report the mean cost and its ratio to the reference, the mean result, its error
 against the reference's mean, and the reference's seed-to-seed spread (standard deviation) that
 the error is set beside. A variant is *inside the spread* when every seed gave an answer and
-the errors in the segregation time and in the packing fraction (bulk estimate for tracer beds,
-whole bed otherwise) are both no larger than the reference's spread. The recommended fast setting is the cheapest variant inside the spread.
+the error in the segregation time is no larger than the reference's spread; the error in the
+settled packing fraction (bulk estimate for tracer beds, whole bed otherwise) is reported with
+its own flag beside it (with three seeds its spread is as noisy as the errors: settings that
+cannot change the physics, such as the neighbour skin, show errors of that size). The
+recommended fast setting is the cheapest variant inside the spread.
 """
 from __future__ import annotations
 
@@ -96,8 +99,7 @@ def variant_table(rows: pd.DataFrame, reference: str) -> pd.DataFrame:
         phi = float(g[phi_col].mean())
         err = t_mean - ref_time
         phi_err = phi - ref_phi
-        inside = (answered == len(g) and abs(err) <= ref_spread
-                  and abs(phi_err) <= ref_phi_spread)
+        inside = answered == len(g) and abs(err) <= ref_spread
         out.append({
             "variant": variant, "runs": len(g), "answered": answered,
             "cpu_time_mean": float(g["cpu_time"].mean()),
@@ -113,6 +115,7 @@ def variant_table(rows: pd.DataFrame, reference: str) -> pd.DataFrame:
             "max_overlap": float(g["max_overlap"].max()) if "max_overlap" in g else math.nan,
             "bed_height_mean": float(g["bed_height"].mean()),
             "inside_spread": bool(inside),
+            "packing_inside_spread": bool(abs(phi_err) <= ref_phi_spread),
             **{k: g[k].iloc[0] for k in g.columns if k.startswith("setting_")},
         })
     table = pd.DataFrame(out)

@@ -76,6 +76,8 @@ def test_variant_table_errors_against_the_reference_spread():
     assert not table.loc["wrong", "inside_spread"]            # 8 periods off
     assert not table.loc["lost", "inside_spread"]             # a seed gave no answer
     assert table.loc["slow", "inside_spread"]
+    assert table.loc["fast", "packing_inside_spread"]
+    assert table.loc["ref", "packing_reference_spread"] == pytest.approx(0.01)
     assert table.loc["lost", "answered"] == 2
     best = recommended(table.reset_index(), "ref")
     assert best["variant"] == "fast"
