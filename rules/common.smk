@@ -88,7 +88,9 @@ def templates(stage):
         key = (wildcards.exp, wildcards.run) if hasattr(wildcards, "run") else None
         scene = RUNS[key].scene if key else BEDS[(wildcards.exp, wildcards.bed)]
         path = template_path(scene["engine"], stage)
-        return [str(path), str(path.with_name("_common.j2"))]
+        shared = [path.parent.parent / "early_stop.j2", path.parent.parent / "comoving.j2"]
+        return [str(path), str(path.with_name("_common.j2"))] + (
+            [str(p) for p in shared] if stage == "shake" else [])
     return inputs
 
 
