@@ -23,6 +23,9 @@ contact: {specify: stiffness, damping: absolute, kn: 1.0e+5, kt: 5.0e+4, gamma_n
 vibration: {gamma: 3.0, amplitude: 2.0, phase: 0.0, law: cosine, frame: comoving}
 numerics: {timestep_fraction: 0.04, skin: 0.2, mpi_ranks: 1}
 run: {periods: 60, output_interval: 0.125, relax_max_time: 200.0, early_stop_periods: 5}
+# The study's fixed-height rule at the settled surface of this bed (about 8 d; the study's 20 d
+# is at the surface of its 19.5 d bed), read at every output as the study did.
+analysis: {rise_height: 8.0}
 seed: 1
 
 # The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ

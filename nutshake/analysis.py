@@ -1,23 +1,33 @@
-"""Analysis of a settled bed and of a tracer series.
+"""Analysis of a settled bed and of a shaken run's series.
 
 Heights are measured from the container's floor, whatever the engine's frame: the floor moves
 with the wall, so every height in a tracer table is ``z - wall_z``.
 
-Bed surface
-    Settled bed (a snapshot): the cross-section is cut into square cells of two mean diameters;
-    the surface height is the mean over the cells of the highest grain top in the cell.
-    Shaken bed (the series): the engine writes the bed's centre of mass z_cm at every output;
-    the surface is taken as h(t) = h_rest + 2 (z_cm(t) - z_cm,rest), the settled surface moved by
-    the dilation of a uniform column.
+Settled bed (a snapshot)
+    ``bed_height``: the mean over square cells of two mean diameters of the highest grain top
+    in the cell (the packing fractions are taken under it). ``surface_height``: the free
+    surface by the rule used during shaking (nutshake.sampling: where the horizontally
+    averaged solid fraction falls to half its bulk value), with that bulk value
+    (``solid_fraction_reference``). The half-fraction surface lies about half a grain under
+    the highest tops.
 
-Rise time
-    The series is sampled once a period, at a fixed phase of the cycle, so that the flight phase
-    cannot fake an arrival: of the output phases of a period, the one at which the bed is most
-    compact (the lowest median surface height over the run, i.e. the bed resting on the floor)
-    is chosen; the table marks those rows ``phase_sample`` and the rise table gives the phase. The tracer is at the surface when its top is within ``surface_tolerance`` of the
-    surface. The rise time is the first sampled time at which it is; the tracer stays when it is
-    at the surface in at least ``stay_fraction`` of the remaining samples. A tracer that never
-    arrives is reported as "not within N periods", never as a number.
+Shaken run
+    Rest samples, free surface and both rise-time definitions come from
+    :mod:`nutshake.sampling`, the functions the early stop calls too:
+
+    * ``rise_time_surface``: the first rest sample at which the tracer's top is within
+      ``analysis.surface_tolerance`` of the free surface measured from the grains;
+    * ``rise_time_fixed_height``: the first output at which the tracer's centre is at least
+      ``analysis.rise_height`` above the floor (the reference study's definition: it read the
+      centre, ``state.pos[2]``, at every saved output whatever the phase, so a tracer thrown up
+      with a bed in flight counts; ``analysis.rise_height_at: rest_samples`` reads the rest
+      samples only).
+
+    The first has a size bias: the top of a tracer of diameter D is D/2 above its centre, so
+    a larger tracer's centre has less to climb (D/2 - d/2 less than a grain of the bed's). The
+    second has the opposite one at the surface: a large tracer floating at the surface has its
+    centre lower, relative to the surface, than a small one. A tracer that never arrives is
+    reported as "not within N periods", never as a number.
 """
 from __future__ import annotations
 
@@ -27,6 +37,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
+from . import readers, sampling
 from .readers import Frame
 
 
@@ -110,12 +121,21 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
                 if min(radius_c - margin, 0.5 * (height - 2 * margin)) >= 2.0 * r_family
                 else float("nan"))
     tracer = types == tracer_type
+    # The free surface by the rule used during shaking, and its bulk solid fraction.
+    grain_sel = bed if scene["scene"] == "tracer" else np.ones_like(bed)
+    ex = None
+    if scene["scene"] == "tracer" and tracer.any():
+        i = int(np.flatnonzero(tracer)[0])
+        ex = (float(z[i]), float(r[i]))
+    ref = sampling.settled_reference(z[grain_sel], r[grain_sel], area, height, exclude=ex)
     out = {
         "step": frame.step,
         "n_atoms": int(len(types)),
         "n_bed": int(bed.sum()),
         "n_large": int(tracer.sum()),
         "bed_height": height,
+        "surface_height": ref["surface_height"],
+        "solid_fraction_reference": ref["solid_fraction_reference"],
         "packing_fraction": phi_global,
         "packing_fraction_bulk": phi_bulk,
         "bed_zcm": float(np.average(z[bed], weights=volume[bed])),
@@ -137,36 +157,52 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
     return out
 
 
-def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataFrame:
-    """The tracer series in the study's units, heights from the floor, with the surface."""
+def _sample_columns(n: int, samples: Mapping, columns: Mapping[str, object]) -> dict:
+    """Per-output columns that hold a value at the rest samples only (NaN or False elsewhere)."""
+    out = {"rest_sample": np.zeros(n, bool)}
+    out["rest_sample"][samples["index"]] = True
+    for name, fill in columns.items():
+        col = np.full(n, fill, dtype=type(fill) if isinstance(fill, bool) else float)
+        col[samples["index"]] = samples[name]
+        out[name] = col
+    return out
+
+
+def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping,
+                 surfaces: Mapping[int, float]) -> pd.DataFrame:
+    """The tracer series in the study's units, heights from the floor, with the rest samples
+    and the free surface measured there (``surfaces``: output step -> surface height, from
+    :func:`nutshake.sampling.record_surfaces`)."""
     period = scene["vibration"]["period"]
     d = scene["bed"]["mean_diameter"]
     g = scene["units"]["g"]
-    r_t = scene["tracer"]["radius"]
-    tol = scene["analysis"]["surface_tolerance"]
-    t = series["time"].to_numpy()
-    floor = series["wall_z"].to_numpy()
-    zcm = series["bed_zcm"].to_numpy() - floor
-    surface = bed["bed_height"] + 2.0 * (zcm - bed["bed_zcm"])
-    z = series["z"].to_numpy() - floor
-    cycles = t / period
-    phase_sample, sample_phase = _compact_phase_samples(surface, cycles,
-                                                        scene["shake"]["outputs_per_period"])
+    arrays = {c: series[c].to_numpy() for c in series.columns}
+    samples = sampling.tracer_samples(arrays, surfaces, scene, bed)
+    t = arrays["time"]
+    floor = arrays["wall_z"]
+    z = arrays["z"] - floor
     table = pd.DataFrame({
         "time": t,
-        "time_periods": cycles,
+        "time_periods": t / period,
         "time_reduced": t * math.sqrt(g / d),
-        "x": series["x"], "y": series["y"], "z": z,
-        "vx": series["vx"], "vy": series["vy"], "vz": series["vz"],
+        "x": arrays["x"], "y": arrays["y"], "z": z,
+        "vx": arrays["vx"], "vy": arrays["vy"], "vz": arrays["vz"],
         "wall_z": floor,
-        "bed_zcm": zcm,
-        "surface_height": surface,
-        "tracer_top": z + r_t,
-        "at_surface": (z + r_t) >= surface - tol,
-        "phase_sample": phase_sample,
-        "sample_phase": sample_phase,
+        "bed_zcm": arrays["bed_zcm"] - floor,
+        "z_lowest": arrays["z_lowest"] - floor if "z_lowest" in arrays else np.nan,
+        "tracer_top": z + scene["tracer"]["radius"],
+        **_sample_columns(len(t), samples, {"surface_height": np.nan, "at_surface": False,
+                                            "above_rise_height": False}),
     })
     return table
+
+
+def record_surfaces(record_file, series: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
+    """The free surface at the rest samples of a run, from its upper-layer record."""
+    arrays = {c: series[c].to_numpy() for c in series.columns}
+    steps = set(int(s) for s in sampling.tracer_samples(arrays, {}, scene, bed)["step"])
+    frames = (f for _, f in readers.DumpReader(record_file).frames_from(0))
+    return sampling.record_surfaces(frames, arrays, scene, bed, only_steps=steps)
 
 
 def _periods_run(table: pd.DataFrame, scene: Mapping):
@@ -179,76 +215,93 @@ def _periods_run(table: pd.DataFrame, scene: Mapping):
 
 
 def _run_row(table: pd.DataFrame, scene: Mapping, size: dict) -> tuple[dict, pd.DataFrame]:
-    """The fields every segregation row starts with, and the compact-phase samples."""
-    samples = table[table["phase_sample"]].reset_index(drop=True)
+    """The fields every segregation row starts with, and the rest samples."""
+    samples = table[table["rest_sample"].astype(bool)].reset_index(drop=True)
     v = scene["vibration"]
+    periods_run = _periods_run(table, scene)
     row = {"run": scene["name"], **size, "gamma": v["gamma"], "amplitude": v["amplitude"],
-           "frequency": v["frequency"], "periods_run": _periods_run(table, scene),
-           "samples": int(len(samples)),
-           "sample_phase": float(table["sample_phase"].iloc[0]) if len(table) else float("nan")}
+           "frequency": v["frequency"], "periods_run": periods_run,
+           "rest_samples": int(len(samples)),
+           "rest_fraction": float(len(samples) / max(1, math.ceil(periods_run - 1e-6)))}
     return row, samples
 
 
+def _first(samples: pd.DataFrame, flag: str) -> float:
+    hits = np.flatnonzero(samples[flag].to_numpy().astype(bool))
+    return float(samples["time_periods"].iloc[hits[0]]) if len(hits) else float("nan")
+
+
 def rise_time(table: pd.DataFrame, scene: Mapping) -> dict:
-    """First arrival of the tracer at the surface, from the once-a-period samples."""
+    """First arrival of the tracer, by both definitions, from the rest samples."""
     period = scene["vibration"]["period"]
     stay_fraction = scene["analysis"]["stay_fraction"]
+    rise_height = scene["analysis"].get("rise_height")
     row, samples = _run_row(table, scene, {"tracer_diameter": scene["tracer"]["diameter"]})
     periods_run = row["periods_run"]
+    last = samples.iloc[-1] if len(samples) else None
     row.update({
         "start_height": float(samples["z"].iloc[0]) if len(samples) else float("nan"),
-        "final_height": float(samples["z"].iloc[-1]) if len(samples) else float("nan"),
-        "final_surface": float(samples["surface_height"].iloc[-1]) if len(samples)
-        else float("nan"),
+        "final_height": float(last["z"]) if last is not None else float("nan"),
+        "final_surface": float(last["surface_height"]) if last is not None else float("nan"),
+        "rise_height": float(rise_height) if rise_height is not None else float("nan"),
     })
-    hits = np.flatnonzero(samples["at_surface"].to_numpy())
-    if len(hits) == 0:
-        row.update(arrived=False, rise_time_periods=float("nan"), rise_time=float("nan"),
-                   stays=False, fraction_at_surface_after=float("nan"),
-                   result=f"not within {periods_run} periods")
-        return row
-    first = hits[0]
-    after = samples["at_surface"].to_numpy()[first:]
-    frac = float(after.mean())
-    tp = float(samples["time_periods"].iloc[first])
-    row.update(arrived=True, rise_time_periods=tp, rise_time=tp * period,
-               stays=bool(frac >= stay_fraction), fraction_at_surface_after=frac,
-               result=f"rose in {tp:.0f} periods" + ("" if frac >= stay_fraction
-                                                      else " (does not stay)"))
+    # Definition 1: the tracer's top within the tolerance of the measured free surface.
+    tp = _first(samples, "at_surface")
+    if np.isnan(tp):
+        row.update(arrived_surface=False, rise_time_surface_periods=float("nan"),
+                   rise_time_surface=float("nan"), stays=False,
+                   fraction_at_surface_after=float("nan"),
+                   result_surface=f"not within {periods_run} periods")
+    else:
+        after = samples["at_surface"].to_numpy().astype(bool)[
+            samples["time_periods"].to_numpy() >= tp]
+        frac = float(after.mean())
+        row.update(arrived_surface=True, rise_time_surface_periods=tp,
+                   rise_time_surface=tp * period, stays=bool(frac >= stay_fraction),
+                   fraction_at_surface_after=frac,
+                   result_surface=f"at the surface at {tp:.1f} periods"
+                   + ("" if frac >= stay_fraction else " (does not stay)"))
+    # Definition 2 (the reference study's): the tracer's centre at the fixed height.
+    if rise_height is None:
+        th = float("nan")
+    elif scene["analysis"]["rise_height_at"] == "rest_samples":
+        th = _first(samples, "above_rise_height")
+    else:       # the study's: any output, whatever the phase
+        th = _first(table.assign(above=table["z"] >= rise_height), "above")
+    row.update(reached_fixed_height=bool(not np.isnan(th)),
+               rise_time_fixed_height_periods=th, rise_time_fixed_height=th * period,
+               result_fixed_height=(f"centre at {rise_height:g} d at {th:.1f} periods"
+                                    if not np.isnan(th) else
+                                    ("no fixed height" if rise_height is None else
+                                     f"centre not at {rise_height:g} d within "
+                                     f"{periods_run} periods")))
+    row["result"] = f"{row['result_surface']}; {row['result_fixed_height']}"
     return row
 
 
-def _compact_phase_samples(surface: np.ndarray, cycles: np.ndarray, per: int):
-    slot = np.round(cycles * per).astype(int) % per
-    medians = [np.median(surface[slot == k]) if np.any(slot == k) else np.inf for k in range(per)]
-    compact = int(np.argmin(medians))
-    return slot == compact, compact / per
-
-
 def family_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataFrame:
-    """Centres of mass of the two families of a bidisperse bed, heights from the floor."""
+    """Centres of mass of the two families of a bidisperse bed, heights from the floor, with
+    the rest samples (nutshake.sampling)."""
     period = scene["vibration"]["period"]
     d = scene["bed"]["mean_diameter"]
     g = scene["units"]["g"]
-    t = series["time"].to_numpy()
-    floor = series["wall_z"].to_numpy()
-    small = series["bed_zcm"].to_numpy() - floor
-    large = series["large_zcm"].to_numpy() - floor
-    cycles = t / period
-    # The bed's dilation, seen in the mean height of all the grains, picks the compact phase.
-    total = small + large
-    sample, phase = _compact_phase_samples(total, cycles, scene["shake"]["outputs_per_period"])
+    arrays = {c: series[c].to_numpy() for c in series.columns}
+    samples = sampling.family_samples(arrays, scene, bed)
+    t = arrays["time"]
+    floor = arrays["wall_z"]
+    small = arrays["bed_zcm"] - floor
+    large = arrays["large_zcm"] - floor
     return pd.DataFrame({
-        "time": t, "time_periods": cycles, "time_reduced": t * math.sqrt(g / d),
+        "time": t, "time_periods": t / period, "time_reduced": t * math.sqrt(g / d),
         "wall_z": floor, "small_zcm": small, "large_zcm": large,
         "separation": large - small, "separation_rel": (large - small) / bed["bed_height"],
-        "phase_sample": sample, "sample_phase": phase,
+        **_sample_columns(len(t), samples, {}),
     })
 
 
 def crossing(table: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
-    """When the large family's centre of mass first rises above the small one's (at the
-    compact phase), and the separation at the end (mean over the last tenth of the run, as a
+    """When the large family's centre of mass first rises above the small one's (at the rest
+    samples), and the separation at the end (mean over the last tenth of the run, as a
     fraction of the settled bed height; > 0 means inverted)."""
     row, samples = _run_row(table, scene, {"large_diameter": scene["large"]["mean_diameter"],
                                            "size_ratio": scene["large"]["size_ratio"]})

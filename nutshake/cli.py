@@ -11,7 +11,7 @@ from pathlib import Path
 from .config import ConfigError, iter_leaves, load_config, load_schema
 from .render import STAGES, render_deck
 from .scene import derive_scene, stage_view
-from .stages import early_stop_plan
+from .stages import early_stop_plan, surface_plan
 
 STAGE_ORDER = ("pack", "relax", "shake")
 
@@ -96,8 +96,10 @@ def cmd_render(args) -> int:
              "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat", "final_dump": "final.dump",
              "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
              "resume_step": None, "snapshots": "snapshots.dump", "data_file": "cloud.data",
-             # The settled bed is not known before relax: the preview prints zeros for it.
-             "es": early_stop_plan(scene, None, None)}
+             # The settled bed is not known before relax: the preview prints 0 for the record's
+             # window offset.
+             "es": early_stop_plan(scene, None),
+             "sr": surface_plan(scene, None, "surface.dump")}
     sys.stdout.write(render_deck(scene["engine"], args.stage, stage_view(scene, args.stage),
                                  **files))
     return 0
@@ -134,8 +136,16 @@ def cmd_tables(args) -> int:
         swept = [c for c in table.columns[2:] if "." in c or c == "seed"]
         group = next((k for k in swept if k in GROUP_KEYS), None)
         x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)
-        print(f"\n### {path.parent.name}\n")
-        print(markdown_table(table, x, group))
+        if "rise_time_surface_periods" in table:
+            for definition, words in (("surface", "tracer's top within the tolerance of the "
+                                                  "free surface"),
+                                      ("fixed_height", "tracer's centre at the fixed height "
+                                                       "(the study's rule)")):
+                print(f"\n### {path.parent.name}: rise time, {words}\n")
+                print(markdown_table(table, x, group, definition))
+        else:
+            print(f"\n### {path.parent.name}\n")
+            print(markdown_table(table, x, group))
         found = True
     if not found:
         print(f"no experiment tables under {args.results}", file=sys.stderr)

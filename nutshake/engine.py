@@ -19,6 +19,7 @@ import resource
 import shutil
 import signal
 import subprocess
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -65,7 +66,9 @@ def command_line(engine: str, deck: str, log_file: str, ranks: int = 1,
     ``srun -n ranks`` when the launcher, e.g. a SLURM profile's ``mpi`` resource, is srun)."""
     # -screen none crashes LIGGGHTS 3.8 when it reads a mesh (it prints to a NULL screen).
     screen = "/dev/null" if engine == "liggghts" else "none"
-    cmd = [engine_binary(engine), "-in", deck, "-log", log_file, "-screen", screen]
+    # The shake's early-stop check runs nutshake in this interpreter (deck: ${nutshake_python}).
+    cmd = [engine_binary(engine), "-in", deck, "-log", log_file, "-screen", screen,
+           "-var", "nutshake_python", sys.executable]
     launcher = launcher or os.environ.get("NUTSHAKE_MPI_LAUNCHER", "mpirun")
     if ranks > 1 and Path(launcher).name == "srun":
         return [launcher, "-n", str(ranks), *cmd]

@@ -15,27 +15,42 @@ from .scene import floor_in_run_frame  # noqa: E402
 
 
 def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str | Path) -> None:
-    """z(t) of the tracer's centre and top with the bed surface height, from the floor."""
+    """z(t) of the tracer's centre and top, with the free surface the rise test uses (at the
+    rest samples, with its tolerance band) and the fixed height of the study's definition."""
     fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
     t = table["time_periods"]
-    ax.plot(t, table["z"], lw=0.8, color="tab:orange", label="tracer centre")
-    ax.plot(t, table["tracer_top"], lw=0.6, color="tab:orange", alpha=0.45, label="tracer top")
-    ax.plot(t, table["surface_height"], lw=0.8, color="tab:blue", label="bed surface")
-    s = table[table["phase_sample"]]
-    ax.plot(s["time_periods"], s["z"], "o", ms=2.5, color="tab:red",
-            label="once a period (fixed phase)")
-    if bool(rise.get("arrived")) and np.isfinite(rise.get("rise_time_periods", np.nan)):
-        ax.axvline(rise["rise_time_periods"], color="k", ls="--", lw=0.8,
-                   label=f"rise time {rise['rise_time_periods']:.0f} T")
+    ax.plot(t, table["z"], lw=0.5, color="tab:orange", alpha=0.35,
+            label="tracer centre, every output")
+    s = table[table["rest_sample"].astype(bool)]
+    tol = scene["analysis"]["surface_tolerance"]
+    ax.fill_between(s["time_periods"], s["surface_height"] - tol, s["surface_height"],
+                    color="tab:blue", alpha=0.2, lw=0, step="mid",
+                    label=f"free surface - {tol:g} d (top within: at the surface)")
+    ax.plot(s["time_periods"], s["surface_height"], lw=1.0, color="tab:blue",
+            drawstyle="steps-mid", label="free surface at the rest samples")
+    ax.plot(s["time_periods"], s["z"], "o-", ms=2.5, lw=0.8, color="tab:red",
+            label="tracer centre at the rest samples")
+    ax.plot(s["time_periods"], s["tracer_top"], "-", lw=0.8, color="tab:red", alpha=0.5,
+            label="tracer top at the rest samples")
+    h = scene["analysis"].get("rise_height")
+    if h is not None:
+        ax.axhline(h, color="0.3", ls=":", lw=1.0, label=f"fixed height {h:g} d (study's rule)")
+    for key, style, name in (("rise_time_surface_periods", "--", "surface rule"),
+                             ("rise_time_fixed_height_periods", ":", "fixed-height rule")):
+        value = rise.get(key, np.nan)
+        if value is not None and np.isfinite(value):
+            ax.axvline(value, color="k", ls=style, lw=0.8, label=f"{name}: {value:.1f} T")
     v = scene["vibration"]
     ax.set_title(f"{scene['name']}: tracer {scene['tracer']['diameter']:g} d, "
-                 f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d — {rise['result']}",
-                 fontsize=9)
+                 f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d\n{rise['result']}",
+                 fontsize=8)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("height above the floor (d)")
     ax.set_xlim(0, scene["shake"]["periods"])
-    ax.set_ylim(bottom=0)
-    ax.legend(fontsize=7, loc="lower right")
+    top = np.nanmax([np.nanmax(s["surface_height"]) if len(s) else np.nan,
+                     float(table["tracer_top"].max()), h or 0.0])
+    ax.set_ylim(0, 1.15 * top if np.isfinite(top) else None)
+    ax.legend(fontsize=6.5, loc="lower right")
     fig.savefig(out, dpi=130)
     plt.close(fig)
 
@@ -45,16 +60,16 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
     """z_cm(t) of the small and the large family, from the floor."""
     fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
     t = table["time_periods"]
-    s = table[table["phase_sample"]]
+    s = table[table["rest_sample"].astype(bool)]
     ax.plot(t, table["small_zcm"], lw=0.6, color="tab:blue", alpha=0.4)
     ax.plot(t, table["large_zcm"], lw=0.6, color="tab:red", alpha=0.4)
     ax.plot(s["time_periods"], s["small_zcm"], "-", lw=1.4, color="tab:blue",
-            label=f"small family (d = {scene['bed']['mean_diameter']:g})")
+            label=f"small family (d = {scene['bed']['mean_diameter']:g}), rest samples")
     ax.plot(s["time_periods"], s["large_zcm"], "-", lw=1.4, color="tab:red",
             label=f"large family (d = {scene['large']['mean_diameter']:g})")
     if bool(result.get("crossed")) and np.isfinite(result.get("crossing_time_periods", np.nan)):
         ax.axvline(result["crossing_time_periods"], color="k", ls="--", lw=0.8,
-                   label=f"crossing {result['crossing_time_periods']:.0f} T")
+                   label=f"crossing {result['crossing_time_periods']:.1f} T")
     v = scene["vibration"]
     ax.set_title(f"{scene['name']}: size ratio {scene['large']['size_ratio']:.3g}, "
                  f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d — {result['result']}",
@@ -135,14 +150,17 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
     groups = sorted(table[gkey].unique()) if gkey else [None]
     tracer = experiment["kind"] == "tracer"
     if kind == "segregation_time":
-        measure = "rise_time_periods" if tracer else "crossing_time_periods"
-        done_col = "arrived" if tracer else "crossed"
+        measures = ([("rise_time_surface_periods", "arrived_surface", "-", "surface rule"),
+                     ("rise_time_fixed_height_periods", "reached_fixed_height", "--",
+                      "fixed-height rule")] if tracer else
+                    [("crossing_time_periods", "crossed", "-", None)])
         fig, ax = plt.subplots(figsize=(6.0, 4.0), constrained_layout=True)
-        for gi, g in enumerate(groups):
+        for (gi, g), (measure, done_col, style, rule) in (
+                ((gi, g), m) for gi, g in enumerate(groups) for m in measures):
             sub = table if g is None else table[table[gkey] == g]
             colour = plt.cm.tab10(gi)
             xs, means, stds = [], [], []
-            for x, grp in sub.groupby(xkey):
+            for x, grp in (sub.groupby(xkey) if done_col in sub else []):
                 done = grp[grp[done_col].astype(bool)]
                 if len(done):
                     xs.append(x)
@@ -151,16 +169,19 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
                 if len(done) < len(grp):   # censored: not within the run
                     ax.plot([x], [grp["periods_run"].max()], marker="^", mfc="none",
                             color=colour, ls="none")
-            ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour,
-                        label=_label(gkey, g) if g is not None else None)
+            if done_col not in sub:
+                continue
+            name = ", ".join(x for x in (_label(gkey, g) if g is not None else None, rule) if x)
+            ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour, ls=style,
+                        label=name or None)
         ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
         ax.text(ax.get_xlim()[0], table["periods_run"].max(), " open triangles: not within the run",
                 fontsize=7, va="bottom", color="0.4")
         ax.set_xlabel(_label(xkey, 0).rsplit(" ", 2)[0] if xkey else "")
         ax.set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
         ax.set_ylim(bottom=0)
-        if gkey:
-            ax.legend(fontsize=8)
+        if gkey or tracer:
+            ax.legend(fontsize=7)
         ax.set_title(f"{experiment['name']}", fontsize=9)
         fig.savefig(out, dpi=130)
         plt.close(fig)
@@ -174,7 +195,7 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
         sub = table if g is None else table[table[gkey] == g]
         for _, row in sub.iterrows():
             t = traj[row["run"]]
-            s = t[t["phase_sample"].astype(bool)]
+            s = t[t["rest_sample"].astype(bool)]
             xi = xvals.index(row[xkey]) if xkey else 0
             colour = cmap(xi / max(1, len(xvals) - 1))
             label = _label(xkey, row[xkey]) if xkey else row["run"]
@@ -198,7 +219,7 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
                 ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(_label(gkey, g) if g is not None else experiment["name"], fontsize=9)
         ax.legend(fontsize=6)
-    fig.suptitle(f"{experiment['name']}: " + {"trajectories": "trajectories at fixed phase",
+    fig.suptitle(f"{experiment['name']}: " + {"trajectories": "trajectories at the rest samples",
                                               "paths": "tracer paths (central channel)"}[kind],
                  fontsize=9)
     fig.savefig(out, dpi=130)

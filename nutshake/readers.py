@@ -17,7 +17,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 
 @dataclass
@@ -83,6 +82,31 @@ class DumpReader:
     def __iter__(self):
         for i in range(len(self)):
             yield self[i]
+
+    def frames_from(self, offset: int = 0):
+        """(offset, frame) of every whole frame from byte ``offset`` on, for a file that is
+        still being written: a frame cut short at the end is not yielded (read it later from
+        its offset). Scans without building the offset list."""
+        with _open(self.path) as fh:
+            fh.seek(offset)
+            while True:
+                start = fh.tell()
+                line = fh.readline()
+                if not line:
+                    return
+                if not line.startswith(b"ITEM: TIMESTEP"):
+                    raise ValueError(f"{self.path}: expected 'ITEM: TIMESTEP' at byte {start}, "
+                                     f"got {line[:60]!r}")
+                fh.seek(start)
+                try:
+                    frame = self._read_frame(fh, -1)
+                except ValueError:
+                    return          # the engine is still writing this frame
+                # The frame's last line must be complete (the engine flushes whole frames).
+                fh.seek(fh.tell() - 1)
+                if fh.read(1) != b"\n":
+                    return
+                yield start, frame
 
     def __getitem__(self, index: int) -> Frame:
         n = len(self)
@@ -161,8 +185,17 @@ def heights_from_floor(positions: np.ndarray, box_lower: np.ndarray | None, wall
 SERIES_COLUMNS = ["time", "x", "y", "z", "vx", "vy", "vz", "bed_zcm", "wall_z"]
 
 
-def read_series(path: str | Path) -> pd.DataFrame:
-    """A series written by ``fix print``: one row per output.
+def read_series(path: str | Path):
+    """A series written by ``fix print``: one row per output, as a pandas DataFrame (see
+    :func:`read_series_arrays`)."""
+    import pandas as pd
+    return pd.DataFrame(read_series_arrays(path))
+
+
+def read_series_arrays(path: str | Path) -> dict[str, np.ndarray]:
+    """A series written by ``fix print``: one row per output, as a column -> array mapping
+    (numpy only: the early-stop check, which runs once a period inside the engine, imports no
+    pandas).
 
     The columns are mapped from the title line (``# time x y z ...``) when the file has one,
     else they are :data:`SERIES_COLUMNS`. Rows are sorted by time; rows repeated by a resumed
@@ -187,9 +220,15 @@ def read_series(path: str | Path) -> pd.DataFrame:
                 rows.append([float(p) for p in parts])
             except ValueError:
                 raise ValueError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
-    df = pd.DataFrame(rows, columns=columns or SERIES_COLUMNS)
-    df = df.drop_duplicates("time", keep="last").sort_values("time")
-    # LAMMPS's fix print also writes at the setup of the run (t = 0), LIGGGHTS's does not: the
-    # series starts at the first output after the start, whatever the engine.
-    df = df[df["time"] > 0] if "time" in df else df
-    return df.reset_index(drop=True)
+    names = columns or SERIES_COLUMNS
+    data = np.array(rows, dtype=float).reshape(-1, len(names))
+    if "time" in names and len(data):
+        t = data[:, names.index("time")]
+        # Rows repeated by a resumed run (same time) keep the last copy.
+        _, last = np.unique(t[::-1], return_index=True)
+        keep = np.sort(len(t) - 1 - last)
+        data = data[keep][np.argsort(t[keep], kind="stable")]
+        # LAMMPS's fix print also writes at the setup of the run (t = 0), LIGGGHTS's does not:
+        # the series starts at the first output after the start, whatever the engine.
+        data = data[data[:, names.index("time")] > 0]
+    return {name: data[:, i].copy() for i, name in enumerate(names)}

@@ -352,20 +352,11 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         raise ConfigError("run.output_interval", per_output,
                           f"an output every {steps_per_output} steps cannot resolve a period of "
                           f"{period:.4g}; use a longer period or a smaller time step")
-    # Early stop: checks once a period at the compact phase, the last output before the bed
-    # takes off (floor acceleration -g), or at the bottom of the stroke when it never does.
+    # Early stop: checked at the end of every period by nutshake.early_stop, on the rest samples
+    # (nutshake.sampling), the same test as the analysis.
     early_stop = None
     if run["early_stop_periods"] is not None:
-        if gamma > 1.0:
-            top = -phase if vib["law"] == "cosine" else 0.5 * math.pi
-            f = ((top - math.acos(1.0 / gamma)) / (2.0 * math.pi)) % 1.0
-        else:
-            bottom = math.pi - phase if vib["law"] == "cosine" else 1.5 * math.pi
-            f = (bottom / (2.0 * math.pi)) % 1.0
-        slot = math.floor(f * outputs_per_period + 1e-9) % outputs_per_period
-        early_stop = {"stay_periods": run["early_stop_periods"],
-                      "check_phase": slot / outputs_per_period,
-                      "check_offset": slot * steps_per_output}
+        early_stop = {"stay_periods": run["early_stop_periods"]}
     snapshot_every = None
     if run["snapshot_interval"] is not None:
         snapshot_every = max(1, round(run["snapshot_interval"] * steps_per_period))
@@ -503,7 +494,7 @@ def stage_view(scene: Mapping, stage: str) -> dict:
     keys = {
         "pack": common + ("bed", "tracer", "large", "pack", "seeds"),
         "relax": common + ("bed", "tracer", "large", "relax"),
-        "shake": common + ("vibration", "shake", "checks", "relax", "tracer", "large",
+        "shake": common + ("bed", "vibration", "shake", "checks", "relax", "tracer", "large",
                            "analysis"),
         "post": ("name", "scene", "units", "types", "container", "bed", "tracer", "large",
                  "vibration", "shake", "analysis"),

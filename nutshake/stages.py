@@ -14,7 +14,7 @@ import re
 from pathlib import Path
 from typing import Mapping
 
-from . import analysis, mesh, plot, readers
+from . import analysis, mesh, plot, readers, sampling
 import numpy as np
 
 from .engine import PART, EngineError, run_deck
@@ -195,18 +195,43 @@ def _truncate_series(path: Path, upto_time: float, dt: float) -> None:
     path.write_text("".join(keep))
 
 
-def early_stop_plan(scene: Mapping, resume: int | None, bed: Mapping | None) -> dict | None:
-    """What the shake deck's early-stop loop prints: the step of the first check (one period's
-    compact phase after the start or the resume step, a whole number of periods), the number
-    of checks, and the settled bed's surface height and centre of mass."""
+SURFACE_RECORD = "surface.dump"
+EARLY_STOP_PLAN = "early_stop.plan.json"
+
+
+def early_stop_plan(scene: Mapping, resume: int | None) -> dict | None:
+    """What the shake deck's early-stop loop prints: the step of the first check (one period
+    after the start or the resume step), the number of checks, and the check's files."""
     if not scene["shake"]["early_stop"]:
         return None
     spp = scene["shake"]["steps_per_period"]
-    first = (resume or 0) + (scene["shake"]["early_stop"]["check_offset"] or spp)
+    first = (resume or 0) + spp
     return {"first_check": first,
             "n_checks": max(1, (scene["shake"]["steps"] - first) // spp + 1),
-            "bed_height": bed["bed_height"] if bed else 0.0,
-            "bed_zcm": bed["bed_zcm"] if bed else 0.0}
+            "plan": EARLY_STOP_PLAN, "verdict": "early_stop.in"}
+
+
+def surface_plan(scene: Mapping, bed: Mapping | None, record: str) -> dict | None:
+    """The upper-layer record of a tracer shake: its file and where it starts, relative to the
+    bed's centre of mass (from the settled bed; the render preview, which has none, prints 0)."""
+    if scene["scene"] != "tracer":
+        return None
+    offset = (sampling.surface_window_offset(bed, scene["analysis"]["surface_window"])
+              if bed else 0.0)
+    return {"record": record, "window_offset": offset}
+
+
+def _gzip(src: Path, dst: Path) -> None:
+    """Compress ``src`` into ``dst`` atomically and remove ``src`` (nothing when it is absent)."""
+    import gzip
+    import shutil
+    if not src.exists():
+        return
+    tmp = Path(str(dst) + PART)
+    with open(src, "rb") as fin, gzip.open(tmp, "wb") as fout:
+        shutil.copyfileobj(fin, fout)
+    os.replace(tmp, dst)
+    src.unlink()
 
 
 def check_series(series, scene: Mapping) -> None:
@@ -247,21 +272,29 @@ def check_series(series, scene: Mapping) -> None:
 def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
           series_out: str | Path, final_dump: str | Path, restart_out: str | Path,
           ranks: int | None = None, mesh_dump_dir: str | Path | None = None,
-          launcher: str | None = None, bed_file: str | Path | None = None) -> dict:
-    """Shake the container for the configured number of periods; write the tracer series and
-    a snapshot of the bed at the end. A restart file is written every
+          launcher: str | None = None, bed_file: str | Path | None = None,
+          surface_out: str | Path | None = None) -> dict:
+    """Shake the container for the configured number of periods; write the tracer series, the
+    upper-layer record of a tracer scene (``surface_out``, gzip) and a snapshot of the bed at
+    the end. A restart file is written every
     ``run.checkpoint_interval`` periods; a shake that was killed resumes from the last one."""
     workdir = Path(series_out).parent
     workdir.mkdir(parents=True, exist_ok=True)
     bed_summary = json.loads(Path(bed_file).read_text()) if bed_file else None
-    if scene["shake"]["early_stop"] and scene["scene"] == "tracer" and bed_summary is None:
-        raise ValueError("an early-stopping tracer shake needs the settled bed (bed_file)")
+    tracer = scene["scene"] == "tracer"
+    if (tracer or scene["shake"]["early_stop"]) and bed_summary is None:
+        raise ValueError("a tracer shake, or one that stops early, needs the settled bed "
+                         "(bed_file)")
+    if tracer and surface_out is None:
+        surface_out = workdir / (SURFACE_RECORD + ".gz")
+    record_part = workdir / (SURFACE_RECORD + PART)
     names = [Path(series_out).name, Path(final_dump).name, Path(restart_out).name]
     series_part = workdir / (names[0] + PART)
     resume = resume_point(scene, workdir, restart_in, series_part)
     if resume is None:
         _clear_checkpoints(workdir)
         series_part.unlink(missing_ok=True)
+        record_part.unlink(missing_ok=True)
         (workdir / ("snapshots.dump" + PART)).unlink(missing_ok=True)
         (workdir / "checkpoint.json").write_text(
             json.dumps({"key": _checkpoint_key(scene, restart_in)}) + "\n")
@@ -272,9 +305,9 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         for step, p in _checkpoints(workdir).items():
             if step > resume:
                 p.unlink()
-        snaps = workdir / ("snapshots.dump" + PART)
-        if snaps.exists():
-            readers.truncate_dump(snaps, resume)
+        for part in (workdir / ("snapshots.dump" + PART), record_part):
+            if part.exists():
+                readers.truncate_dump(part, resume)
         start_file = f"checkpoint.{resume}.restart"
         log.info("resuming the shake from its checkpoint at step %d (%.2f periods)", resume,
                  resume / scene["shake"]["steps_per_period"])
@@ -286,12 +319,24 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         mdir = Path(mesh_dump_dir or workdir / "mesh")
         mdir.mkdir(parents=True, exist_ok=True)
         files["mesh_dump"] = _rel(mdir, workdir) + "/container_*.stl"
-    files["es"] = early_stop_plan(scene, resume, bed_summary)
+    files["es"] = early_stop_plan(scene, resume)
+    files["sr"] = surface_plan(scene, bed_summary, SURFACE_RECORD + PART)
+    if files["es"]:
+        # The check's inputs; its state (surfaces already computed) starts afresh, also on a
+        # resume (the record was cut back to the checkpoint).
+        (workdir / "early_stop.state.json").unlink(missing_ok=True)
+        (workdir / "early_stop.log").unlink(missing_ok=True)
+        _write_json(workdir / EARLY_STOP_PLAN, {
+            "scene": dict(scene), "bed": bed_summary,
+            "files": {"series": names[0] + PART, "record": SURFACE_RECORD + PART,
+                      "state": "early_stop.state.json", "verdict": files["es"]["verdict"],
+                      "log": "early_stop.log"}})
     deck = render_deck(scene["engine"], "shake", scene, **files)
     result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
-                      outputs=names, total_steps=scene["shake"]["steps"],
+                      outputs=names + ([SURFACE_RECORD] if tracer else []), total_steps=scene["shake"]["steps"],
                       steps_per_period=scene["shake"]["steps_per_period"],
-                      ranks=_ranks(scene, ranks), launcher=launcher, keep_partial=[names[0], "snapshots.dump"],
+                      ranks=_ranks(scene, ranks), launcher=launcher,
+                      keep_partial=[names[0], "snapshots.dump", SURFACE_RECORD],
                       optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [])
     try:
         series = readers.read_series(series_out)
@@ -307,33 +352,42 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         if len(series) != expected:
             raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
         check_series(series, scene)
+        if tracer and not (workdir / SURFACE_RECORD).exists():
+            raise PhysicsError("the engine wrote no upper-layer record (surface.dump)")
     except Exception:
-        for name in names:
+        for name in names + [SURFACE_RECORD]:
             (workdir / name).unlink(missing_ok=True)
         raise
+    failed_checks = workdir / "early_stop.log"
+    if failed_checks.exists():
+        log.warning("an early-stop check failed (the run went on): %s",
+                    failed_checks.read_text()[-2000:])
     _clear_checkpoints(workdir)
-    snaps = workdir / "snapshots.dump"
-    if snaps.exists():       # LIGGGHTS 3.8 from Debian has no dump custom/gz: compress here
-        import gzip
-        import shutil
-        with open(snaps, "rb") as src, gzip.open(str(snaps) + ".gz" + PART, "wb") as dst:
-            shutil.copyfileobj(src, dst)
-        os.replace(str(snaps) + ".gz" + PART, str(snaps) + ".gz")
-        snaps.unlink()
+    # LIGGGHTS 3.8 from Debian has no dump custom/gz: compress here.
+    _gzip(workdir / "snapshots.dump", workdir / "snapshots.dump.gz")
+    if tracer:
+        record = workdir / SURFACE_RECORD
+        result["surface_record_bytes"] = record.stat().st_size
+        _gzip(record, Path(surface_out))
+        result["surface_record_gz_bytes"] = Path(surface_out).stat().st_size
     result["resumed_from"] = resume
     return result
 
 
 def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
          table_out: str | Path, result_out: str | Path,
-         final_dump: str | Path | None = None) -> dict:
+         final_dump: str | Path | None = None, surface_file: str | Path | None = None) -> dict:
     """The trajectory table (heights from the floor) and the one-row segregation result: the
-    tracer's rise time, or the families' crossing time and final separation."""
+    tracer's rise times (both definitions, from the rest samples and the free surface of the
+    upper-layer record ``surface_file``), or the families' crossing time and final separation."""
     import pandas as pd
     series = readers.read_series(series_file)
     bed = json.loads(Path(bed_file).read_text())
     if scene["scene"] == "tracer":
-        table = analysis.tracer_table(series, scene, bed)
+        if surface_file is None:
+            surface_file = Path(series_file).with_name(SURFACE_RECORD + ".gz")
+        surfaces = analysis.record_surfaces(surface_file, series, scene, bed)
+        table = analysis.tracer_table(series, scene, bed, surfaces)
         result = analysis.rise_time(table, scene)
     else:
         table = analysis.family_table(series, scene, bed)
@@ -392,5 +446,6 @@ def run_scene(scene: Mapping, root: str | Path, *, ranks: int | None = None) -> 
                    bed_file=root / "relax" / "bed.json")
     rise = post(stage_view(scene, "post"), root / "shake" / "series.dat",
                 root / "relax" / "bed.json", root / "post" / "trajectory.csv",
-                root / "post" / "segregation.csv", root / "shake" / "final.dump")
+                root / "post" / "segregation.csv", root / "shake" / "final.dump",
+                root / "shake" / "surface.dump.gz" if scene["scene"] == "tracer" else None)
     return {"bed": bed, "result": rise, "shake": shaken}

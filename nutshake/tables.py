@@ -9,7 +9,12 @@ import numpy as np
 import pandas as pd
 
 # The columns that measure segregation, per scene.
-MEASURES = ["rise_time_periods", "crossing_time_periods", "final_separation_rel"]
+MEASURES = ["rise_time_surface_periods", "rise_time_fixed_height_periods",
+            "crossing_time_periods", "final_separation_rel"]
+# (answered column, measure column) of each definition, per scene.
+DEFINITIONS = {"tracer": [("arrived_surface", "rise_time_surface_periods"),
+                          ("reached_fixed_height", "rise_time_fixed_height_periods")],
+               "bidisperse": [("crossed", "crossing_time_periods")]}
 
 
 def experiment_table(result_files: Sequence[str], runs: Sequence, swept: Sequence[str],
@@ -38,23 +43,30 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
     """Mean and spread over the seeds of each setting; censored runs (no arrival or crossing
     within the run) are counted, not averaged as numbers."""
     keys = [k for k in swept if k != "seed"]
-    arrived = "arrived" if "arrived" in table else "crossed"
-    measure = "rise_time_periods" if "rise_time_periods" in table else "crossing_time_periods"
+    defs = DEFINITIONS["tracer" if "arrived_surface" in table else "bidisperse"]
     groups = table.groupby(keys, sort=False) if keys else [((), table)]
     rows = []
     for key, g in groups:
         key = key if isinstance(key, tuple) else (key,)
-        done = g[g[arrived].astype(bool)]
         row = dict(zip(keys, key))
-        row.update({
-            "runs": len(g),
-            arrived: len(done),
-            f"{measure}_mean": float(done[measure].mean()) if len(done) else np.nan,
-            f"{measure}_std": float(done[measure].std(ddof=1)) if len(done) > 1 else np.nan,
-            f"{measure}_min": float(done[measure].min()) if len(done) else np.nan,
-            f"{measure}_max": float(done[measure].max()) if len(done) else np.nan,
-            "periods_run": int(g["periods_run"].max()),
-        })
+        row["runs"] = len(g)
+        row["periods_run"] = int(g["periods_run"].max())
+        words = []
+        for arrived, measure in defs:
+            done = g[g[arrived].astype(bool)]
+            row.update({
+                arrived: len(done),
+                f"{measure}_mean": float(done[measure].mean()) if len(done) else np.nan,
+                f"{measure}_std": float(done[measure].std(ddof=1)) if len(done) > 1 else np.nan,
+                f"{measure}_min": float(done[measure].min()) if len(done) else np.nan,
+                f"{measure}_max": float(done[measure].max()) if len(done) else np.nan,
+            })
+            n_out = len(g) - len(done)
+            words.append(f"{measure.replace('_periods', '')}: {len(done)}/{len(g)} within "
+                         f"{row['periods_run']} periods"
+                         + (f", mean {row[f'{measure}_mean']:.1f} T" if len(done) else "")
+                         + (f" ({n_out} not within)" if n_out else ""))
+        row["result"] = "; ".join(words)
         if "final_separation_rel" in g:
             row["final_separation_rel_mean"] = float(g["final_separation_rel"].mean())
             row["final_separation_rel_std"] = (float(g["final_separation_rel"].std(ddof=1))
@@ -62,33 +74,35 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
             row["inverted"] = int(g["inverted"].astype(bool).sum())
         if "stays" in g:
             row["stays"] = int(g["stays"].astype(bool).sum())
-        n_out = len(g) - len(done)
-        row["result"] = (f"{len(done)}/{len(g)} within {row['periods_run']} periods"
-                         + (f"; mean {row[f'{measure}_mean']:.1f} T" if len(done) else "")
-                         + (f" (not within {row['periods_run']} periods: {n_out})"
-                            if n_out else ""))
         rows.append(row)
     return pd.DataFrame(rows)
 
 
-def cell_text(row: Mapping) -> str:
-    """One run's answer in words, for a table in the study's units."""
+def cell_text(row: Mapping, definition: str = "surface") -> str:
+    """One run's answer in words, for a table in the study's units; ``definition`` picks the
+    tracer's rise-time rule ("surface" or "fixed_height")."""
     periods = int(row["periods_run"])
-    if "rise_time_periods" in row:
+    if "rise_time_surface_periods" in row:
         gain = float(row["final_height"]) - float(row["start_height"])
-        if bool(row["arrived"]):
-            return (f"{float(row['rise_time_periods']):.1f} T"
-                    f"{'' if bool(row['stays']) else ' (does not stay)'}")
-        return f"not within {periods} T (rose {gain:.2f} d)"
+        if definition == "surface":
+            if bool(row["arrived_surface"]):
+                return (f"{float(row['rise_time_surface_periods']):.1f} T"
+                        f"{'' if bool(row['stays']) else ' (does not stay)'}")
+            return f"not within {periods} T (rose {gain:.2f} d)"
+        if bool(row["reached_fixed_height"]):
+            return f"{float(row['rise_time_fixed_height_periods']):.1f} T"
+        return f"not within {periods} T (centre at {float(row['final_height']):.2f} d)"
     sep = float(row["final_separation_rel"])
     if bool(row["crossed"]):
         return f"{float(row['crossing_time_periods']):.1f} T ({sep:+.2f} h)"
     return f"no crossing in {periods} T ({sep:+.2f} h)"
 
 
-def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None) -> str:
+def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None,
+                   definition: str = "surface") -> str:
     """The runs of an experiment as a markdown table: a row per group value (tracer or large
-    diameter), a column per swept value; runs of several seeds share a cell."""
+    diameter), a column per swept value; runs of several seeds share a cell. A tracer
+    experiment's table gives the rise time by ``definition`` ("surface" or "fixed_height")."""
     groups = sorted(table[group_key].unique()) if group_key else [None]
     xs = sorted(table[x_key].unique()) if x_key else [None]
     head = [group_key.split(".")[-1] if group_key else ""] + [
@@ -99,6 +113,7 @@ def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None
         cells = [f"{gv:g} d" if gv is not None else ""]
         for xv in xs:
             runs = sel if xv is None else sel[sel[x_key] == xv]
-            cells.append("; ".join(cell_text(r) for _, r in runs.iterrows()) or "-")
+            cells.append("; ".join(cell_text(r, definition) for _, r in runs.iterrows())
+                         or "-")
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)

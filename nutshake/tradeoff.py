@@ -57,9 +57,9 @@ def run_rows(runs: Sequence[Mapping]) -> pd.DataFrame:
         row["packing_fraction"] = bed["packing_fraction"]
         row["packing_fraction_bulk"] = bed["packing_fraction_bulk"]
         row["bed_height"] = bed["bed_height"]
-        if "rise_time_periods" in result:
-            row["answered"] = bool(result["arrived"])
-            row["time_periods"] = (float(result["rise_time_periods"]) if row["answered"]
+        if "rise_time_surface_periods" in result:
+            row["answered"] = bool(result["arrived_surface"])
+            row["time_periods"] = (float(result["rise_time_surface_periods"]) if row["answered"]
                                    else math.nan)
         else:
             row["answered"] = bool(result["crossed"])

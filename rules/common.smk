@@ -33,6 +33,17 @@ for _name, _exp in TRADEOFF_EXPERIMENTS.items():
                             f"{TRADEOFF_CONFIG}, differently; rename one")
 EXPERIMENTS = {**TRADEOFF_EXPERIMENTS, **MAIN_EXPERIMENTS}
 
+def _one_of(names):
+    """A wildcard constraint matching exactly these names (nothing when there are none)."""
+    import re
+    return "|".join(re.escape(n) for n in names) or "(?!x)x"
+
+
+# Tracer and bidisperse experiments shake with different outputs (the tracer's upper-layer
+# record), so their shake rules are told apart by the experiment wildcard.
+TRACER_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind == "tracer")
+BIDISPERSE_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind != "tracer")
+
 RESULTS = "results"
 RUNS = {(e.name, r.name): r for e in EXPERIMENTS.values() for r in e.runs}
 BEDS = {(e.name, b): s for e in EXPERIMENTS.values() for b, s in e.beds.items()}
@@ -88,7 +99,7 @@ def templates(stage):
         key = (wildcards.exp, wildcards.run) if hasattr(wildcards, "run") else None
         scene = RUNS[key].scene if key else BEDS[(wildcards.exp, wildcards.bed)]
         path = template_path(scene["engine"], stage)
-        shared = [path.parent.parent / "early_stop.j2", path.parent.parent / "comoving.j2"]
+        shared = [path.parent.parent / "sampling.j2", path.parent.parent / "comoving.j2"]
         return [str(path), str(path.with_name("_common.j2"))] + (
             [str(p) for p in shared] if stage == "shake" else [])
     return inputs

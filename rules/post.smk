@@ -7,6 +7,8 @@ rule post:
         series=f"{RUN_DIR}/shake/series.dat",
         final_dump=f"{RUN_DIR}/shake/final.dump",
         bed=lambda w: f"{bed_of(w)}/relax/bed.json",
+        surface=lambda w: ([f"{RESULTS}/{w.exp}/runs/{w.run}/shake/surface.dump.gz"]
+                           if run_scene(w)["scene"] == "tracer" else []),
     output:
         table=f"{RUN_DIR}/post/trajectory.csv",
         result=f"{RUN_DIR}/post/segregation.csv",

@@ -1,4 +1,5 @@
-# Stage 3: the container is shaken; the tracer (or family) series is written at the cadence.
+# Stage 3: the container is shaken; the tracer (or family) series is written at the cadence,
+# and, for a tracer scene, the upper-layer record the free surface is measured from.
 
 
 rule shake:
@@ -13,6 +14,8 @@ rule shake:
         restart=f"{RUN_DIR}/shake/shake.restart",
     params:
         scene=run_params("shake"),
+    wildcard_constraints:
+        exp=BIDISPERSE_EXPERIMENTS,
     threads: run_ranks
     resources:
         tasks=run_ranks,
@@ -25,3 +28,13 @@ rule shake:
         f"{RUN_DIR}/shake/benchmark.tsv"
     script:
         "../scripts/shake.py"
+
+
+use rule shake as shake_tracer with:
+    output:
+        series=f"{RUN_DIR}/shake/series.dat",
+        final_dump=f"{RUN_DIR}/shake/final.dump",
+        restart=f"{RUN_DIR}/shake/shake.restart",
+        surface=f"{RUN_DIR}/shake/surface.dump.gz",
+    wildcard_constraints:
+        exp=TRACER_EXPERIMENTS,

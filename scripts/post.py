@@ -3,4 +3,5 @@ from nutshake.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
     stages.post(snakemake.params.scene, snakemake.input.series, snakemake.input.bed,
-                snakemake.output.table, snakemake.output.result, snakemake.input.final_dump)
+                snakemake.output.table, snakemake.output.result, snakemake.input.final_dump,
+                snakemake.input.surface[0] if snakemake.input.surface else None)

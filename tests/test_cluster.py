@@ -28,7 +28,7 @@ def test_slurm_profile_plans_mpi_tasks_and_runtimes(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     blocks = [(m.group(1), m.group(2)) for m in
               re.finditer(r"^rule (\w+):\n(.*?)(?=^\[|^rule |\Z)", proc.stdout, re.S | re.M)]
-    shakes = [b for name, b in blocks if name == "shake"]
+    shakes = [b for name, b in blocks if name in ("shake", "shake_tracer")]
     assert len(shakes) == 75
     scene = derive_scene(load_config(ROOT / "config" / "thesis.yaml"))
     for b in shakes:

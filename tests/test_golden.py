@@ -14,7 +14,7 @@ import pytest
 from nutshake.config import load_config
 from nutshake.render import STAGES, render_deck
 from nutshake.scene import derive_scene, stage_view
-from nutshake.stages import early_stop_plan
+from nutshake.stages import early_stop_plan, surface_plan
 
 HERE = Path(__file__).resolve().parent
 CONFIGS = ["golden_reference", "golden_restitution", "golden_lammps", "golden_comoving",
@@ -24,7 +24,10 @@ FILES = {"mesh_file": "../container.stl", "restart_in": "in.restart",
          "series_out": "tracer.dat.part", "final_dump": "final.dump.part",
          "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
          "resume_step": None, "snapshots": "snapshots.dump.part",
-         "data_file": "cloud.data", "es": None}
+         "data_file": "cloud.data", "es": None,
+         "sr": {"record": "surface.dump.part", "window_offset": 1.5}}
+# A settled bed for the decks that read one (the early stop's plan, the surface record's window).
+BED = {"bed_height": 10.0, "bed_zcm": 5.0, "surface_height": 9.5}
 NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
@@ -49,7 +52,8 @@ def assert_same_deck(got, want, rel=1e-9):
 @pytest.mark.parametrize("name", CONFIGS)
 def test_deck_matches_golden(name, stage):
     scene = derive_scene(load_config(HERE / "configs" / f"{name}.yaml"))
-    files = dict(FILES, es=early_stop_plan(scene, None, {"bed_height": 10.0, "bed_zcm": 5.0}))
+    files = dict(FILES, es=early_stop_plan(scene, None),
+                 sr=surface_plan(scene, BED, "surface.dump.part"))
     deck = render_deck(scene["engine"], stage, stage_view(scene, stage), **files)
     golden = HERE / "golden" / f"{name}.{stage}.in"
     if os.environ.get("NUTSHAKE_UPDATE_GOLDEN"):
@@ -88,9 +92,17 @@ def test_decks_render_only_what_the_scene_uses():
     assert "dump            mesh_dump all mesh/stl" in shake
     assert "wiggle amplitude" in shake and "viblin" not in shake
     assert "gamman_abs" not in shake and "absolute_damping off" in shake
-    for stage in STAGES:   # no periodic dump of the bed in any stage: only one-off snapshots
+    for stage in STAGES:   # no periodic dump of the whole bed in any stage: one-off snapshots
         deck = render_deck("liggghts", stage, stage_view(ref, stage), **FILES)
-        assert not [ln for ln in deck.splitlines() if ln.startswith("dump ")]
+        dumps = [ln for ln in deck.splitlines() if ln.startswith("dump ")]
+        # ... and the tracer shake's record of the bed's upper layers (two columns).
+        assert dumps == (["dump            surface bed custom 4968 surface.dump.part "
+                          "v_grain_height radius"] if stage == "shake" else [])
+    # A bidisperse bed has no free-surface test: no record.
+    bi = derive_scene(load_config(HERE / "configs" / "golden_lammps.yaml"))
+    assert bi["scene"] == "bidisperse"
+    shake = render_deck("lammps", "shake", stage_view(bi, "shake"), **FILES)
+    assert "surface" not in shake
 
 
 def test_lammps_decks_map_the_contact_and_the_walls():
@@ -113,7 +125,7 @@ def test_lammps_decks_map_the_contact_and_the_walls():
 def test_comoving_decks_hold_the_container_still_and_modulate_gravity():
     scene = derive_scene(load_config(HERE / "configs" / "golden_comoving.yaml"))
     assert scene["container"]["walls"] == "analytic" and scene["box"]["zlo"] == -1.0
-    es = early_stop_plan(scene, None, {"bed_height": 10.0, "bed_zcm": 5.0})
+    es = early_stop_plan(scene, None)
     for stage in STAGES:        # no mesh anywhere, no moving wall
         deck = render_deck("liggghts", stage, stage_view(scene, stage), **dict(FILES, es=es))
         assert "mesh/surface" not in deck and "move/mesh" not in deck

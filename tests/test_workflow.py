@@ -28,7 +28,7 @@ def test_default_config_dry_run(tmp_path):
     proc = snakemake(tmp_path, "all", "-n", "--configfile", str(ROOT / "config" / "params.yaml"))
     assert proc.returncode == 0, proc.stderr
     jobs = jobs_of(proc.stdout)
-    assert jobs == {"run_scene": 1, "container_mesh": 1, "pack": 1, "relax": 1, "shake": 1,
+    assert jobs == {"run_scene": 1, "container_mesh": 1, "pack": 1, "relax": 1, "shake_tracer": 1,
                     "post": 1, "plot_trajectory": 1, "plot_slice": 1, "experiment_table": 1,
                     "experiment_trajectories": 1, "experiment_paths": 1, "all": 1,
                     "total": 12}
@@ -39,7 +39,9 @@ def test_thesis_mini_config_dry_run(tmp_path):
                      str(ROOT / "config" / "thesis-mini.yaml"))
     assert proc.returncode == 0, proc.stderr
     jobs = jobs_of(proc.stdout)
-    assert jobs["shake"] == 75 and jobs["pack"] == 35
+    # 45 tracer runs shake with the upper-layer record (rule shake_tracer), 30 bidisperse ones
+    # without it.
+    assert jobs["shake_tracer"] == 45 and jobs["shake"] == 30 and jobs["pack"] == 35
 
 
 def test_thesis_config_dry_run(tmp_path):
@@ -48,11 +50,12 @@ def test_thesis_config_dry_run(tmp_path):
     jobs = jobs_of(proc.stdout)
     # The seven experiments: 75 runs (3 x 5 tracer runs three times, 3 x 5 + 3 x 5 bidisperse
     # runs), on 35 settled beds (Gamma and amplitude sweeps share a bed; friction does not).
-    assert jobs["shake"] == 75 and jobs["post"] == 75
+    assert jobs["shake_tracer"] + jobs["shake"] == 75 and jobs["post"] == 75
     assert jobs["pack"] == jobs["relax"] == 35
     assert jobs["experiment_table"] == 7
     assert "results/tracer_gamma/runs/tracer3_gamma5/shake/series.dat" in proc.stdout
     # Two MPI ranks per simulation, as configured.
+    assert re.search(r"rule shake_tracer:.*?tasks=2", proc.stdout, re.S)
     assert re.search(r"rule shake:.*?tasks=2", proc.stdout, re.S)
 
 
@@ -112,7 +115,8 @@ def test_mpi_command_line():
     if shutil.which("liggghts") is None or shutil.which("mpirun") is None:
         pytest.fail("LIGGGHTS or Open MPI is not installed: run `bash scripts/setup.sh`")
     one = command_line("liggghts", "in.shake", "liggghts.log", 1)
-    assert one[1:] == ["-in", "in.shake", "-log", "liggghts.log", "-screen", "/dev/null"]
+    assert one[1:] == ["-in", "in.shake", "-log", "liggghts.log", "-screen", "/dev/null",
+                       "-var", "nutshake_python", sys.executable]
     two = command_line("liggghts", "in.shake", "liggghts.log", 2)
     assert two[1:3] == ["-np", "2"] and two[0].endswith("mpirun")
-    assert two[-6:] == one[-6:]
+    assert two[-9:] == one[-9:]

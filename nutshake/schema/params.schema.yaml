@@ -441,9 +441,9 @@ properties:
       early_stop_periods:
         description: >
           End the shake once its answer is known: the tracer has been at the surface (or the
-          large family's centre of mass above the small one's) at this many consecutive checks,
-          one a period at the bed's compact phase (just before it takes off). Null: run every
-          period. run.periods still bounds every run.
+          large family's centre of mass above the small one's) at this many consecutive rest
+          samples (see analysis), checked at the end of every period by the analysis's own
+          test. Null: run every period. run.periods still bounds every run.
         unit: periods
         type: [integer, "null"]
         minimum: 1
@@ -493,24 +493,70 @@ properties:
         default: 10.0
 
   analysis:
-    description: Rise-time analysis of the tracer series.
+    description: >
+      Rise-time analysis (nutshake.sampling). The bed is compared with its settled self once a
+      period, at its rest sample: the output at which its centre of mass is lowest, when a grain
+      touches the floor there and the centre of mass is not dilated by more than rest_dilation.
+      Two rise times are reported side by side: the tracer's top within surface_tolerance of the
+      free surface measured from the grains (rise_time_surface), and the tracer's centre at the
+      fixed height rise_height (rise_time_fixed_height, the reference study's definition).
     type: object
     additionalProperties: false
     default: {}
     properties:
       surface_tolerance:
-        description: The tracer has reached the surface when its top is within this distance of the bed surface.
+        description: >
+          The tracer has reached the surface when its top is within this distance of the free
+          surface (the height at which the bed's horizontally averaged solid fraction falls to
+          half its settled bulk value).
         unit: d
         type: number
         minimum: 0
         default: 0.5
       stay_fraction:
-        description: Fraction of the remaining once-a-period samples at the surface for the tracer to count as staying there.
+        description: Fraction of the remaining rest samples at the surface for the tracer to count as staying there.
         unit: "-"
         type: number
         minimum: 0
         maximum: 1
         default: 0.8
+      rise_height:
+        description: >
+          The reference study's definition: the rise time is the first rest sample at which the
+          tracer's centre is at least this high above the floor (the study: 20 d, at the surface
+          of its 19.5 d bed). Null: not reported.
+        unit: d
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: 20.0
+      rise_height_at:
+        description: >
+          Which outputs the fixed-height rule reads: every_output (the study's own rule: it
+          saved the tracer's centre every T/4 or T/8, whatever the phase, so a tracer thrown up
+          with the bed counts) or rest_samples (only when the bed rests on the floor).
+        unit: "-"
+        enum: [every_output, rest_samples]
+        default: every_output
+      rest_dilation:
+        description: >
+          A period's lowest centre of mass of the bed counts as the bed at rest only when it is
+          at most this fraction above the settled bed's (and a grain touches the floor); periods
+          in which the bed never lands give no sample.
+        unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.1
+      surface_window:
+        description: >
+          Depth of the upper-layer record the free surface is measured from: the engine writes
+          the height and radius of the bed grains above (settled surface - this depth), carried
+          along with the bed's centre of mass, at every output. Deeper is safer and larger.
+        unit: d
+        type: number
+        minimum: 1.0
+        maximum: 100.0
+        default: 3.0
 
   experiments:
     description: >

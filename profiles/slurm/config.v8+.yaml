@@ -27,3 +27,5 @@ set-resources:
     mpi: "srun"
   shake:
     mpi: "srun"
+  shake_tracer:
+    mpi: "srun"

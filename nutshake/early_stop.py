@@ -1,0 +1,84 @@
+"""The early-stop check, run by the shake deck once a period (LIGGGHTS/LAMMPS ``shell``).
+
+``python -m nutshake.early_stop PLAN`` reads the series and the upper-layer record written so
+far, takes the rest samples and the segregation test from :mod:`nutshake.sampling` (the very
+functions the analysis uses) and writes the verdict as an engine include file:
+``variable stop equal 1`` once the answer (tracer at the surface, or the families crossed) has
+held at ``stay_periods`` rest samples in a row, else 0. The surfaces already computed are kept
+in a state file with the record's byte offset, so each check reads only the new frames.
+
+PLAN is a JSON file the shake stage writes beside the deck: the shake stage's scene, the settled
+bed's figures and the file names (relative to the deck's folder). A check that fails writes
+``stop = 0`` (the run goes on to its end; nothing is lost) and its error to ``early_stop.log``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import traceback
+from pathlib import Path
+
+from . import readers, sampling
+
+
+def verdict(plan: dict, workdir: Path) -> dict:
+    scene, bed, files = plan["scene"], plan["bed"], plan["files"]
+    series = readers.read_series_arrays(workdir / files["series"])
+    state_file = workdir / files["state"]
+    state = {"offset": 0, "surfaces": {}}
+    if state_file.exists():
+        state = json.loads(state_file.read_text())
+    surfaces = {int(k): v for k, v in state["surfaces"].items()}
+    if scene["scene"] == "tracer":
+        record = workdir / files["record"]
+        if record.exists():
+            frames = []
+            offset = state["offset"]
+            for start, frame in readers.DumpReader(record).frames_from(offset):
+                frames.append(frame)
+                offset = start
+            # Keep the last frame's offset: it is read again next time, in case more outputs
+            # of its step follow (they do not; but a frame is only ever skipped once whole).
+            surfaces.update(sampling.record_surfaces(frames, series, scene, bed))
+            state["offset"] = offset
+        samples = sampling.tracer_samples(series, surfaces, scene, bed)
+    else:
+        samples = sampling.family_samples(series, scene, bed)
+    flags = sampling.answer_flags(samples, scene)
+    need = scene["shake"]["early_stop"]["stay_periods"]
+    done = sampling.first_streak(flags, need)
+    state["surfaces"] = {str(k): v for k, v in surfaces.items()}
+    tmp = state_file.with_name(state_file.name + ".part")
+    tmp.write_text(json.dumps(state))
+    os.replace(tmp, state_file)
+    run = 0
+    for f in flags:
+        run = run + 1 if f else 0
+    return {"stop": done is not None, "samples": int(len(flags)), "streak": run,
+            "periods": int(samples["periods_seen"][-1]) if len(samples["periods_seen"]) else 0}
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    plan_file = Path(argv[0]).resolve()
+    workdir = plan_file.parent
+    plan = json.loads(plan_file.read_text())
+    out = workdir / plan["files"]["verdict"]
+    try:
+        v = verdict(plan, workdir)
+        text = (f"variable stop equal {int(v['stop'])}\n"
+                f"print \"NUTSHAKE early_stop period {v['periods']} rest_samples {v['samples']} "
+                f"streak {v['streak']} stop {int(v['stop'])}\"\n")
+    except Exception:       # the run goes on; the stage reports the failed check
+        with open(workdir / plan["files"]["log"], "a") as fh:
+            traceback.print_exc(file=fh)
+        text = "variable stop equal 0\nprint \"NUTSHAKE early_stop failed (see early_stop.log)\"\n"
+    tmp = out.with_name(out.name + ".part")
+    tmp.write_text(text)
+    os.replace(tmp, out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

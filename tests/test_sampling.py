@@ -1,0 +1,290 @@
+"""Rest samples and the free surface (nutshake.sampling): known shapes, synthetic series with
+period-1, period-2 and chaotic bed motion, golden real runs at Gamma 5 and 9, and real engine
+runs at Gamma 3, 5, 9 in which the surface from the upper-layer record is checked against the
+surface of the full-bed dumps at the same instants."""
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from numpy.testing import assert_allclose
+
+from nutshake import analysis, early_stop, readers, sampling
+from nutshake.config import load_config, resolve_config
+from nutshake.scene import derive_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+TRAJ = Path(__file__).resolve().parent / "data" / "trajectories"
+
+
+# --- the free surface on known shapes --------------------------------------------------------
+
+def layered_bed(layers, radius=0.5, spacing=1.0, half_width=5):
+    """Simple-cubic layers of spheres, centres at 0.5, 1.5, ... in a square of side 2 half_width."""
+    xs = np.arange(-half_width + 0.5, half_width, spacing)
+    gx, gy = np.meshgrid(xs, xs)
+    z = np.concatenate([np.full(gx.size, 0.5 + k) for k in range(layers)])
+    return z, np.full(z.size, radius), (2 * half_width) ** 2
+
+
+def test_half_fraction_surface_of_a_layered_bed():
+    z, r, area = layered_bed(6)
+    phi = sampling.solid_fraction_profile(z, r, area, np.array([3.5, 4.0]))
+    # At a layer's equator each unit cell holds a disc of radius 0.5; between layers, nothing.
+    assert_allclose(phi, [math.pi / 4, 0.0], atol=1e-12)
+    ref = sampling.settled_reference(z, r, area, cell_height=6.0)
+    # The profile of the top layer, pi (0.25 - (z - 5.5)^2), falls to half its mean over a
+    # period of the layering (pi/6) at 5.5 + sqrt(0.25 - 1/12).
+    assert_allclose(ref["solid_fraction_reference"], np.median(
+        sampling.solid_fraction_profile(z, r, area, np.arange(1.0, 4.0, 0.02))))
+    expected = 5.5 + math.sqrt(0.25 - ref["solid_fraction_reference"] / (2 * math.pi))
+    assert_allclose(ref["surface_height"], expected, atol=0.02)
+
+
+def test_grains_in_flight_do_not_move_the_surface():
+    z, r, area = layered_bed(6)
+    ref = sampling.settled_reference(z, r, area, cell_height=6.0)
+    rng = np.random.default_rng(1)
+    # 30 grains (a third of a layer) scattered 2-15 d above the bed.
+    fz = rng.uniform(8.0, 21.0, 30)
+    got = sampling.surface_height(np.concatenate([z, fz]), np.full(len(z) + 30, 0.5), area,
+                                  ref["solid_fraction_reference"])
+    assert_allclose(got, ref["surface_height"], atol=sampling.PROFILE_STEP)
+    # ... while the highest top moves 15 d.
+    assert (fz + 0.5).max() - 6.0 > 13.0
+
+
+def test_the_tracer_is_left_out_of_the_area():
+    z, r, area = layered_bed(6)
+    ref = sampling.settled_reference(z, r, area, cell_height=6.0)
+    # Take the bed grains out of a 2 d tracer's place at the top, as if it displaced them.
+    keep = ~((np.abs(z - 5.5) < 0.1) | (np.abs(z - 4.5) < 0.1)) | (np.arange(len(z)) % 5 != 0)
+    with_tracer = sampling.surface_height(z[keep], r[keep], area,
+                                          ref["solid_fraction_reference"], exclude=(5.0, 1.0))
+    assert abs(with_tracer - ref["surface_height"]) < 0.2
+
+
+def test_a_crossing_below_the_record_is_not_a_surface():
+    z, r, area = layered_bed(6)
+    ref = sampling.settled_reference(z, r, area, cell_height=6.0)
+    assert math.isnan(sampling.surface_height(z, r, area, ref["solid_fraction_reference"],
+                                              valid_from=7.0))
+
+
+# --- rest samples on synthetic motion --------------------------------------------------------
+
+BED = {"bed_height": 12.5, "bed_zcm": 6.0, "surface_height": 12.0,
+       "solid_fraction_reference": 0.6}
+
+
+def scene(periods=10, **analysis_keys):
+    return derive_scene({"run": {"periods": periods, "output_interval": 0.25},
+                         "tracer": {"diameter": 2.0},
+                         "analysis": {"rise_height": 11.0, **analysis_keys}})
+
+
+def series(s, z_of_period, lands):
+    """4 outputs a period. In a period in which the bed lands (``lands(k)``), it rests at the
+    output of phase 0.75 (centre of mass at rest, a grain on the floor) and flies at the
+    others; in a period in which it does not land, it flies at every output. In flight the
+    bed is lifted by 3 d and dilated, and the tracer with it."""
+    T = s["vibration"]["period"]
+    n = s["shake"]["periods"] * 4
+    t = T * np.arange(1, n + 1) / 4
+    k = np.ceil(t / T - 1e-9).astype(int)
+    resting = np.array([lands(kk) for kk in k]) & (np.arange(1, n + 1) % 4 == 3)
+    lift = np.where(resting, 0.0, 3.0)
+    wall = s["vibration"]["amplitude"] * (np.cos(s["vibration"]["omega"] * t) - 1)
+    z = np.array([z_of_period(x) for x in t / T]) + lift
+    return {"time": t, "x": np.zeros(n), "y": np.zeros(n), "z": z + wall,
+            "vx": np.zeros(n), "vy": np.zeros(n), "vz": np.zeros(n),
+            "bed_zcm": BED["bed_zcm"] + 1.2 * lift + wall, "wall_z": wall,
+            "z_lowest": np.where(resting, 0.45, 0.45 + lift) + wall}
+
+
+def surfaces_for(s, ser, value=12.0):
+    steps = np.rint(ser["time"] / s["shake"]["timestep"]).astype(int)
+    return {int(st): value for st in steps}
+
+
+def rise(s, ser):
+    import pandas as pd
+    df = pd.DataFrame(ser)
+    table = analysis.tracer_table(df, s, BED, surfaces_for(s, ser))
+    return table, analysis.rise_time(table, s)
+
+
+def test_a_bed_that_lands_every_period_gives_a_sample_every_period():
+    s = scene()
+    ser = series(s, lambda p: 1.0 + 1.2 * p, lands=lambda k: True)
+    samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
+    assert_allclose(samples["time_periods"], np.arange(10) + 0.75)
+    # Top = centre + 1 within 0.5 of 12: centre >= 10.5, i.e. 1 + 1.2 p >= 10.5, p >= 7.92.
+    table, row = rise(s, ser)
+    assert row["arrived_surface"] and row["stays"]
+    assert_allclose(row["rise_time_surface_periods"], 8.75)
+    assert row["result_surface"] == "at the surface at 8.8 periods"
+    assert row["rest_samples"] == 10 and row["rest_fraction"] == 1.0
+
+
+def test_period_doubling_samples_only_the_landing_periods():
+    s = scene(12)
+    ser = series(s, lambda p: 10.8, lands=lambda k: k % 2 == 1)
+    samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
+    assert list(samples["period"]) == [1, 3, 5, 7, 9, 11]
+    assert list(samples["rests"]) == [True, False] * 6
+    # The tracer sits 0.2 d under the surface; in flight (3 d higher) it would look arrived
+    # at the other outputs too, but only rest samples count.
+    table, row = rise(s, ser)
+    assert_allclose(row["rise_time_surface_periods"], 0.75)
+    assert row["rest_fraction"] == 0.5
+
+
+def test_a_tracer_thrown_up_in_flight_has_not_arrived():
+    s = scene(12)
+    ser = series(s, lambda p: 8.0, lands=lambda k: k % 3 == 0)
+    table, row = rise(s, ser)
+    assert (table["tracer_top"] > 11.5).any()      # in flight it is above the surface
+    assert not row["arrived_surface"]
+    assert math.isnan(row["rise_time_surface_periods"])
+    assert row["result_surface"] == "not within 12 periods"
+
+
+def test_chaotic_landings_and_the_early_stop_streak():
+    s = scene(40, rise_height_at="rest_samples")
+    rng = np.random.default_rng(7)
+    landing = set(np.flatnonzero(rng.random(41) < 0.4))
+    ser = series(s, lambda p: 4.0 + 0.25 * p, lands=lambda k: k in landing)
+    samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
+    assert set(samples["period"]) == {k for k in landing if 1 <= k <= 40}
+    table, row = rise(s, ser)
+    # Top within 0.5 of 12: 5 + 0.25 p >= 11.5, p >= 26: the first landing period from 27 on.
+    first = min(k for k in landing if k >= 27)
+    assert_allclose(row["rise_time_surface_periods"], first - 0.25)
+    # Fixed height 11 (centre), read at the rest samples: 4 + 0.25 p >= 11: p >= 28.
+    assert_allclose(row["rise_time_fixed_height_periods"],
+                    min(k for k in landing if k - 0.25 >= 28) - 0.25)
+    # The early stop fires at the sample that completes 3 arrivals in a row, and that is
+    # what the analysis's samples say too.
+    flags = sampling.answer_flags(samples, s)
+    i = sampling.first_streak(flags, 3)
+    assert i is not None and flags[i - 2:i + 1].all() and not flags[:i - 2].all()
+
+
+def test_fixed_height_rule_reads_every_output_by_default():
+    s = scene(12)
+    ser = series(s, lambda p: 8.5, lands=lambda k: True)
+    # Centre 8.5 at rest, 11.5 in flight: the study's rule (every output) counts the flight.
+    table, row = rise(s, ser)
+    assert row["reached_fixed_height"]
+    assert_allclose(row["rise_time_fixed_height_periods"], 0.25)
+    s2 = scene(12, rise_height_at="rest_samples")
+    table, row = rise(s2, ser)
+    assert not row["reached_fixed_height"]
+
+
+# --- golden real runs (LIGGGHTS Gamma 5 and LAMMPS Gamma 9) -----------------------------------
+
+def golden(name):
+    import pandas as pd
+    cfg = load_config(TRAJ / f"{name}.yaml")
+    s = derive_scene(cfg, resolved=True)
+    series = readers.read_series(TRAJ / f"{name}.dat")
+    bed = json.loads((TRAJ / f"{name}.bed.json").read_text())
+    surfaces = analysis.record_surfaces(TRAJ / f"{name}.surface.dump.gz", series, s, bed)
+    table = analysis.tracer_table(series, s, bed, surfaces)
+    return s, bed, table, analysis.rise_time(table, s)
+
+
+def test_golden_gamma5_lands_every_other_period():
+    s, bed, table, row = golden("mini_g5_liggghts")
+    assert row["periods_run"] == 31           # stopped early: 3 rest samples at the surface
+    samples = table[table["rest_sample"]]
+    # Period doubling: the bed rests in the odd periods only.
+    assert set(np.ceil(samples["time_periods"] - 1e-6).astype(int) % 2) == {1}
+    assert row["rest_samples"] == 16
+    assert_allclose(row["rise_time_surface_periods"], 26.75)
+    assert row["stays"]
+    # The free surface at rest stays within 0.5 d of the settled one (8.04 d) throughout.
+    assert_allclose(samples["surface_height"], bed["surface_height"], atol=0.5)
+    # The study's rule, at every output, is met at 1.4 T, when the tracer flies with the bed.
+    assert_allclose(row["rise_time_fixed_height_periods"], 1.375)
+
+
+def test_golden_gamma9_chaotic_flights():
+    s, bed, table, row = golden("mini_g9_lammps")
+    assert row["periods_run"] == 21
+    assert 0.2 < row["rest_fraction"] < 0.5
+    assert_allclose(row["rise_time_surface_periods"], 16.875)
+    samples = table[table["rest_sample"]]
+    assert np.isfinite(samples["surface_height"]).all()
+    assert (np.abs(samples["surface_height"] - bed["surface_height"]) < 1.0).all()
+
+
+def test_the_early_stop_check_agrees_with_the_analysis(tmp_path):
+    """The check the deck runs, on the golden run's files: it stops exactly where the analysis
+    finds the third rest sample in a row at the surface."""
+    import shutil
+    s, bed, table, row = golden("mini_g5_liggghts")
+    shutil.copy(TRAJ / "mini_g5_liggghts.dat", tmp_path / "series.dat.part")
+    import gzip
+    (tmp_path / "surface.dump.part").write_bytes(
+        gzip.decompress((TRAJ / "mini_g5_liggghts.surface.dump.gz").read_bytes()))
+    plan = {"scene": s, "bed": bed,
+            "files": {"series": "series.dat.part", "record": "surface.dump.part",
+                      "state": "state.json", "verdict": "early_stop.in", "log": "check.log"}}
+    (tmp_path / "plan.json").write_text(json.dumps(plan))
+    assert early_stop.main([str(tmp_path / "plan.json")]) == 0
+    text = (tmp_path / "early_stop.in").read_text()
+    assert not (tmp_path / "check.log").exists(), (tmp_path / "check.log").read_text()
+    assert text.startswith("variable stop equal 1\n")
+    assert "period 31 rest_samples 16 streak 3" in text
+    # A second check reads only new frames (the state holds the surfaces) and says the same.
+    state = json.loads((tmp_path / "state.json").read_text())
+    assert state["offset"] > 0 and len(state["surfaces"]) > 200
+    assert early_stop.main([str(tmp_path / "plan.json")]) == 0
+    assert (tmp_path / "early_stop.in").read_text() == text
+
+
+# --- real runs: the record against full-bed dumps at Gamma 3, 5 and 9 ------------------------
+
+@pytest.mark.engine
+@pytest.mark.parametrize("gamma", [3.0, 5.0, 9.0])
+def test_record_surface_matches_full_dumps(tmp_path, gamma):
+    from nutshake.stages import run_scene
+    cfg = yaml.safe_load((ROOT / "config" / "thesis-mini.yaml").read_text())
+    cfg.pop("experiments")
+    cfg.update(name=f"g{gamma:g}", seed=2)
+    cfg["bed"]["grain_count"] = 400
+    cfg["tracer"]["diameter"] = 3.0
+    cfg["vibration"]["gamma"] = gamma
+    cfg["run"].update(periods=8, early_stop_periods=None, checkpoint_interval=8,
+                      snapshot_interval=0.125)
+    s = derive_scene(resolve_config(cfg), resolved=True)
+    out = run_scene(s, tmp_path)
+    table = __import__("pandas").read_csv(tmp_path / "post" / "trajectory.csv")
+    rest = table[table["rest_sample"]]
+    if gamma == 3.0:
+        assert len(rest) >= 7          # lands every period
+    else:
+        assert 1 <= len(rest) <= 6     # misses periods: doubling, chaos
+    snaps = readers.DumpReader(tmp_path / "shake" / "snapshots.dump.gz")
+    by_step = {f.step: f for f in snaps}
+    dt = s["shake"]["timestep"]
+    area = math.pi * s["container"]["radius"] ** 2
+    bed = out["bed"]
+    for _, r in rest.iterrows():
+        f = by_step[int(round(r["time"] / dt))]
+        grains = f["type"] == s["types"]["bed"]
+        tracer = f["type"] == s["types"]["tracer"]
+        floor = 0.0     # co-moving frame: the floor is at z = 0 in the run's frame
+        full = sampling.surface_height(f["z"][grains] - floor, f["radius"][grains], area,
+                                       bed["solid_fraction_reference"],
+                                       exclude=(float(f["z"][tracer][0]) - floor,
+                                                s["tracer"]["radius"]))
+        assert abs(r["surface_height"] - full) < 0.5, (r["time_periods"], r["surface_height"],
+                                                      full)
+        # ... and both are near the settled surface (the bed at rest, not in flight).
+        assert abs(full - bed["surface_height"]) < 1.5
