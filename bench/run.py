@@ -11,6 +11,10 @@
    period of a full dump of the bed at the same cadence.
 4. Pipeline overhead: the default pipeline (shortened) under Snakemake; the share of its wall
    time spent outside the simulator.
+5. The free-surface record and the early-stop check (nutshake.sampling): on one settled
+   thesis-mini tracer bed (600 grains), the same shake without the upper-layer record, with
+   it, and with it and the once-a-period check of the early stop (which never stops here):
+   engine CPU seconds (the check's Python processes included) and bytes per period.
 
 Section 1 also shakes the same bed in the co-moving frame (analytic walls, gravity modulated).
 """
@@ -71,12 +75,19 @@ def main() -> None:
     ap.add_argument("--pipeline-periods", type=int, default=10,
                     help="periods of the shortened default pipeline (section 4)")
     ap.add_argument("--no-pipeline", action="store_true", help="skip section 4")
+    ap.add_argument("--record-periods", type=int, default=20,
+                    help="periods of the shakes of section 5")
+    ap.add_argument("--no-record", action="store_true", help="skip section 5")
+    ap.add_argument("--only-record", action="store_true", help="run section 5 only")
     args = ap.parse_args()
     if args.quick:
         args.grains, args.steps = 1000, 5000
     work = args.work or Path(tempfile.mkdtemp(prefix="nutshake-bench-"))
     print(f"# nutshake benchmark: {args.grains} grains, shake of about {args.steps} steps; "
           f"work in {work}")
+    if args.only_record:
+        record_overhead(work, args.record_periods)
+        return
 
     scene = reference_scene(args.grains, args.steps, 1)
     root = work / "bed"
@@ -163,6 +174,64 @@ def main() -> None:
     # is the total wall time minus the engines' own wall time (from their progress files).
     if not args.no_pipeline:
         pipeline_overhead(work, args.pipeline_periods)
+    if not args.no_record:
+        record_overhead(work, args.record_periods)
+
+
+def record_overhead(work: Path, periods: int) -> None:
+    """Section 5: what the free-surface record and the early-stop check cost."""
+    import json
+
+    from nutshake.engine import run_deck
+    from nutshake.render import render_deck
+    cfg = yaml.safe_load((ROOT / "config" / "thesis-mini.yaml").read_text())
+    cfg.pop("experiments", None)
+    cfg["name"] = "record_bench"
+    cfg["run"].update(periods=periods, checkpoint_interval=periods + 1, early_stop_periods=None)
+    scene = derive_scene(resolve_config(cfg), resolved=True)
+    root = work / "mini_bed"
+    if not (root / "relax" / "relax.restart").exists():
+        for sub in ("pack", "relax"):
+            (root / sub).mkdir(parents=True, exist_ok=True)
+        stages.pack(stage_view(scene, "pack"), None, root / "pack" / "pack.restart")
+        stages.relax(stage_view(scene, "relax"), None, root / "pack" / "pack.restart",
+                     root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                     root / "relax" / "bed.json")
+    bed = json.loads((root / "relax" / "bed.json").read_text())
+    rows = {}
+    # (a) the shake deck without the record: rendered with no record, run as it is.
+    out = work / "record_none"
+    shutil.rmtree(out, ignore_errors=True)
+    out.mkdir(parents=True)
+    view = stage_view(scene, "shake")
+    deck = render_deck("liggghts", "shake", view, mesh_file=None,
+                       restart_in=str((root / "relax" / "relax.restart").resolve()),
+                       series_out="series.dat.part", final_dump="final.dump.part",
+                       restart_out="shake.restart.part", checkpoint="checkpoint.*.restart",
+                       resume_step=None, snapshots="snapshots.dump.part", es=None, sr=None)
+    res = run_deck(deck, out, engine="liggghts", stage="shake", run="record_none",
+                   outputs=["series.dat", "final.dump", "shake.restart"],
+                   total_steps=scene["shake"]["steps"])
+    rows["no record"] = (res["cpu_time"], 0, 0)
+    # (b) with the record; (c) with the record and the early-stop check every period.
+    for name, stay in (("record", None), ("record + early-stop check", periods + 1)):
+        cfg["run"]["early_stop_periods"] = stay
+        s = derive_scene(resolve_config(cfg), resolved=True)
+        out = work / ("record_" + ("check" if stay else "only"))
+        shutil.rmtree(out, ignore_errors=True)
+        res = stages.shake(stage_view(s, "shake"), None, root / "relax" / "relax.restart",
+                           out / "series.dat", out / "final.dump", out / "shake.restart",
+                           bed_file=root / "relax" / "bed.json")
+        rows[name] = (res["cpu_time"], res["surface_record_bytes"] / periods,
+                      res["surface_record_gz_bytes"] / periods)
+    base = rows["no record"][0]
+    print(f"\n## 5. Free-surface record and early-stop check ({scene['bed']['grain_count']} "
+          f"grains, {periods} periods, {scene['shake']['outputs_per_period']} outputs a period; "
+          f"settled surface {bed['surface_height']:.2f} d)")
+    print("| shake | engine CPU s (incl. settling) | ratio | record bytes/period | "
+          "gzipped |\n|---|---|---|---|---|")
+    for k, (cpu, raw, gz) in rows.items():
+        print(f"| {k} | {cpu:.1f} | {cpu / base:.3f} | {raw:.0f} | {gz:.0f} |")
 
 
 def pipeline_overhead(work: Path, periods: int) -> None:

@@ -84,14 +84,35 @@ def cmd_status(args) -> int:
     return 0
 
 
+def _scene_of(args) -> dict:
+    """The scene ``args.run`` (EXPERIMENT/RUN) of a config, or its base scene; every
+    experiment is expanded first, so that a config the pipeline refuses is refused here too."""
+    from .config import load_yaml
+    from .experiments import expand
+    raw = load_yaml(args.config)
+    experiments = expand(raw)
+    if not args.run:
+        base = dict(raw)
+        base.pop("experiments", None)
+        return derive_scene(base)
+    exp, _, run = args.run.partition("/")
+    if exp not in experiments:
+        raise ConfigError("--run", args.run, f"no experiment '{exp}'; experiments: "
+                          f"{', '.join(experiments)}")
+    for r in experiments[exp].runs:
+        if r.name == run:
+            return r.scene
+    raise ConfigError("--run", args.run, f"no run '{run}' in experiment '{exp}'; runs: "
+                      f"{', '.join(r.name for r in experiments[exp].runs[:20])}")
+
+
 def cmd_scene(args) -> int:
-    scene = derive_scene(load_config(args.config))
-    print(json.dumps(scene, indent=1))
+    print(json.dumps(_scene_of(args), indent=1))
     return 0
 
 
 def cmd_render(args) -> int:
-    scene = derive_scene(load_config(args.config))
+    scene = _scene_of(args)
     files = {"mesh_file": "../container.stl", "restart_in": "in.restart",
              "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat", "final_dump": "final.dump",
              "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
@@ -177,10 +198,12 @@ def main(argv=None) -> int:
     p.set_defaults(func=cmd_status)
     p = sub.add_parser("scene", help="print the derived scene of a config as JSON")
     p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.add_argument("--run", help="EXPERIMENT/RUN: that run's scene (default: the base scene)")
     p.set_defaults(func=cmd_scene)
     p = sub.add_parser("render", help="print one stage's deck for a config")
     p.add_argument("stage", choices=STAGES)
     p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.add_argument("--run", help="EXPERIMENT/RUN: that run's deck (default: the base scene)")
     p.set_defaults(func=cmd_render)
     p = sub.add_parser("schema", help="list every config key with its default, unit and meaning")
     p.set_defaults(func=cmd_schema)
@@ -198,6 +221,12 @@ def main(argv=None) -> int:
     except ConfigError as exc:
         print(f"nutshake: invalid config: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:         # `nutshake status | head`
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            pass
+        return 0
 
 
 if __name__ == "__main__":

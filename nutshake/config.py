@@ -10,12 +10,17 @@ value and the reason, before anything is simulated.
 from __future__ import annotations
 
 import copy
+import functools
+import logging
+import math
 import re
 from pathlib import Path
 from typing import Any, Mapping
 
 import jsonschema
 import yaml
+
+log = logging.getLogger("nutshake.config")
 
 SCHEMA_PATH = Path(__file__).parent / "schema" / "params.schema.yaml"
 
@@ -28,12 +33,22 @@ ALTERNATIVES = (
 )
 
 
+MESSAGE_VALUE_CHARS = 120     # a value is shown in a message up to this many characters
+
+
+def _shown(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= MESSAGE_VALUE_CHARS else (
+        text[:MESSAGE_VALUE_CHARS] + f"... ({len(text)} characters)")
+
+
 class ConfigError(ValueError):
-    """A config value that nutshake refuses: names the key, the value and the reason."""
+    """A config value that nutshake refuses: names the key, the value and the reason (the value
+    and the reason are cut to a readable length)."""
 
     def __init__(self, key: str, value: Any, reason: str):
-        self.key, self.value, self.reason = key, value, reason
-        super().__init__(f"config key '{key}' = {value!r}: {reason}")
+        self.key, self.value, self.reason = str(key)[:200], value, str(reason)[:1000]
+        super().__init__(f"config key '{self.key}' = {_shown(value)}: {self.reason}")
 
 
 # YAML 1.1 (PyYAML, and so Snakemake's config loader) reads 1.0e5 as a string: it wants 1.0e+5.
@@ -42,7 +57,27 @@ _FLOAT = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
 class _Loader(yaml.SafeLoader):
-    pass
+    """PyYAML's safe loader, with 1e5-style floats, and refusing a key given twice in one
+    mapping (PyYAML keeps the last one silently: a second `vibration:` section would replace
+    the first, a repeated experiment name drop a whole experiment)."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            self.flatten_mapping(node)
+            seen = {}
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    first = seen.get(key)
+                except TypeError:       # an unhashable key: PyYAML's own error follows
+                    break
+                if first is not None:
+                    raise ConfigError(str(key), "(given twice)",
+                                      f"the key is given twice in one section, at line "
+                                      f"{first + 1} and at line {key_node.start_mark.line + 1} "
+                                      f"of {key_node.start_mark.name}; keep one")
+                seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
 
 
 _Loader.add_implicit_resolver(
@@ -50,25 +85,78 @@ _Loader.add_implicit_resolver(
     re.compile(r"^[-+]?(\d+\.\d*|\.\d+|\d+)[eE][-+]?\d+$"), list("-+0123456789."))
 
 
-def _coerce_numbers(value: Any, schema: Mapping) -> Any:
-    """Numbers that YAML 1.1 left as strings ("1.0e5") become floats where a number is due."""
+def _coerce_numbers(value: Any, schema: Mapping, key: str = "") -> Any:
+    """Numbers that YAML 1.1 left as strings ("1.0e5") become floats where a number is due;
+    a whole float (80.0) becomes an int where a count is due (said in the log)."""
     types = schema.get("type")
     types = [types] if isinstance(types, str) else (types or [])
     if isinstance(value, dict) and "properties" in schema:
-        return {k: _coerce_numbers(v, schema["properties"].get(k, {})) for k, v in value.items()}
+        return {k: _coerce_numbers(v, schema["properties"].get(k, {}),
+                                   f"{key}.{k}" if key else str(k)) for k, v in value.items()}
     if isinstance(value, str) and "number" in types and _FLOAT.match(value.strip()):
         return float(value)
+    if (isinstance(value, float) and "integer" in types and "number" not in types
+            and math.isfinite(value) and value.is_integer()):
+        log.info("config key '%s' = %r: a count, read as the integer %d", key, value,
+                 int(value))
+        return int(value)
     return value
 
 
-def load_schema() -> dict:
+def check_finite(value: Any, key: str = "") -> None:
+    """Refuse NaN and infinities anywhere in a config (they pass every JSON-schema bound, or
+    every bound that has no maximum, and reach the decks as 'nan')."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(key or "<root>", value, "not a finite number")
+    if isinstance(value, dict):
+        for k, v in value.items():
+            check_finite(v, f"{key}.{k}" if key else str(k))
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            check_finite(v, f"{key}[{i}]")
+
+
+@functools.lru_cache(maxsize=1)
+def _schema_cached() -> dict:
     with open(SCHEMA_PATH) as fh:
         return yaml.load(fh, Loader=_Loader)
 
 
+def load_schema() -> dict:
+    """The schema (read once; each call gets its own copy)."""
+    return copy.deepcopy(_schema_cached())
+
+
+@functools.lru_cache(maxsize=1)
+def _validator() -> jsonschema.Draft202012Validator:
+    return jsonschema.Draft202012Validator(_schema_cached())
+
+
 def load_yaml(path: str | Path) -> dict:
-    with open(path) as fh:
-        data = yaml.load(fh, Loader=_Loader)
+    """A YAML config file as a mapping; every way a file can be unreadable is a ConfigError
+    naming the file (missing, a folder, not UTF-8, not YAML, a key given twice, a tag that
+    asks for a Python object)."""
+    path = Path(path)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = yaml.load(fh, Loader=_Loader)
+    except FileNotFoundError:
+        raise ConfigError("<file>", str(path), "no such config file") from None
+    except IsADirectoryError:
+        raise ConfigError("<file>", str(path), "a folder, not a config file") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError("<file>", str(path), f"not UTF-8 text (byte {exc.start}); save the "
+                          f"file as UTF-8") from None
+    except ConfigError:
+        raise
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError("<file>", str(path), f"not a valid YAML config{where}: "
+                          f"{problem}") from None
+    except OSError as exc:
+        raise ConfigError("<file>", str(path), f"cannot be read ({exc.strerror})") from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -110,9 +198,16 @@ def _merge(defaults: Any, given: Any) -> Any:
 
 def resolve_config(raw: Mapping | None) -> dict:
     """Validate ``raw`` and return the full config with defaults filled (``raw`` is not changed)."""
-    schema = load_schema()
+    schema = _schema_cached()
+    if raw is not None and not isinstance(raw, Mapping):
+        raise ConfigError("<root>", type(raw).__name__, "a config is a mapping of keys")
     raw = {} if raw is None else _coerce_numbers(copy.deepcopy(dict(raw)), schema)
-    validator = jsonschema.Draft202012Validator(schema)
+    check_finite(raw)
+    for k in raw:
+        if not isinstance(k, str):
+            raise ConfigError(str(k), raw[k], "a config key must be a name, not a "
+                              f"{type(k).__name__}")
+    validator = _validator()
     errors = sorted(validator.iter_errors(raw), key=lambda e: (len(e.absolute_path), e.path))
     if errors:
         raise _schema_error(errors[0])

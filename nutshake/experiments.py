@@ -17,10 +17,11 @@ from __future__ import annotations
 import copy
 import itertools
 import json
+import re
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from .config import ConfigError, resolve_config
+from .config import ConfigError, check_finite, resolve_config
 from .scene import derive_scene, displacement_range, stage_view
 
 SHORT = {
@@ -101,24 +102,74 @@ def _bed_key(scene: Mapping) -> str:
     return json.dumps(views, sort_keys=True, default=str)
 
 
+NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+NAME_LENGTH = 64          # experiment names (a folder under results/)
+RUN_NAME_LENGTH = 120     # run names, made of the swept values (a folder too)
+SPEC_KEYS = {"description", "set", "sweep", "variants", "reference"}
+
+
+def _check_specs(specs: Any, limits: Mapping) -> None:
+    """The experiments' names and shapes, and the number of runs they make, before any run is
+    resolved."""
+    if not isinstance(specs, Mapping):
+        raise ConfigError("experiments", specs, "experiments map a name to a sweep")
+    total = 0
+    for exp_name, spec in specs.items():
+        key = f"experiments.{exp_name}"
+        if not isinstance(exp_name, str) or not NAME.match(exp_name) or \
+                len(exp_name) > NAME_LENGTH or exp_name.endswith("."):
+            raise ConfigError(key, exp_name, f"an experiment name is a folder under results/: "
+                              f"letters, digits, '_', '.', '-', starting with a letter or a "
+                              f"digit, at most {NAME_LENGTH} characters")
+        if not isinstance(spec, Mapping) or "sweep" not in spec:
+            raise ConfigError(key, spec, "an experiment needs a 'sweep' mapping (it may be "
+                              "empty)")
+        extra = sorted(set(spec) - SPEC_KEYS)
+        if extra:
+            raise ConfigError(f"{key}.{extra[0]}", spec[extra[0]],
+                              f"unknown key; allowed here: {', '.join(sorted(SPEC_KEYS))}")
+        sweep = spec.get("sweep") or {}
+        if not isinstance(sweep, Mapping):
+            raise ConfigError(f"{key}.sweep", sweep, "a sweep maps dotted keys to lists")
+        count = 1
+        for k, values in sweep.items():
+            if not isinstance(values, list) or not values:
+                raise ConfigError(f"{key}.sweep.{k}", values,
+                                  "a sweep is a non-empty list of values")
+            count *= len(values)
+            seen: dict[str, Any] = {}
+            for v in values:
+                text = _fmt(v)
+                if text in seen:
+                    raise ConfigError(f"{key}.sweep.{k}", values,
+                                      f"the values {seen[text]!r} and {v!r} give the same run "
+                                      f"name '{short_name(k)}{text}' (so the same results "
+                                      f"folder); make them distinct")
+                seen[text] = v
+        variants = spec.get("variants")
+        count *= len(variants) if isinstance(variants, Mapping) and variants else 1
+        total += count
+        if total > limits["max_runs"]:
+            raise ConfigError(f"{key}.sweep", f"{count} runs",
+                              f"the experiments make more than limits.max_runs "
+                              f"({limits['max_runs']}) runs; raise it on purpose")
+
+
 def expand(config: Mapping) -> dict[str, Experiment]:
     """Every experiment of a raw config with its runs and beds (derived scenes)."""
+    if not isinstance(config, Mapping):
+        raise ConfigError("<root>", type(config).__name__, "a config is a mapping of keys")
     raw = copy.deepcopy(dict(config))
     specs = raw.pop("experiments", None) or {}
-    base = resolve_config(raw)          # validates the base scene and the experiments' shape
+    base = resolve_config(raw)          # validates the base scene
+    check_finite(specs, "experiments")
+    _check_specs(specs, base["limits"])
     if not specs:
         specs = {base["name"]: {"description": "the configured scene", "sweep": {}}}
     raw_base = {k: v for k, v in raw.items()}
     out = {}
     for exp_name, spec in specs.items():
-        if not isinstance(spec, Mapping) or "sweep" not in spec:
-            raise ConfigError(f"experiments.{exp_name}", spec,
-                              "an experiment needs a 'sweep' mapping (it may be empty)")
         sweep = dict(spec.get("sweep") or {})
-        for key, values in sweep.items():
-            if not isinstance(values, list) or not values:
-                raise ConfigError(f"experiments.{exp_name}.sweep.{key}", values,
-                                  "a sweep is a non-empty list of values")
         start = _merge(raw_base, spec.get("set") or {})
         variants = spec.get("variants")
         if variants is not None:
@@ -134,6 +185,7 @@ def expand(config: Mapping) -> dict[str, Experiment]:
         keys = list(sweep)
         combos = list(itertools.product(*(sweep[k] for k in keys))) or [()]
         resolved = []
+        names: dict[str, dict] = {}
         for combo in combos:
             cfg = copy.deepcopy(start)
             values = dict(zip(keys, combo))
@@ -144,6 +196,20 @@ def expand(config: Mapping) -> dict[str, Experiment]:
                     _set(cfg, k, v)
             run_name = "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
                                 for k, v in values.items()) or "base"
+            if run_name in names:
+                differ = next((k for k in keys if names[run_name][k] != values[k]
+                               or type(names[run_name][k]) is not type(values[k])), None)
+                raise ConfigError(f"experiments.{exp_name}.sweep"
+                                  + (f".{differ}" if differ else ""), run_name,
+                                  f"two runs would share the name '{run_name}' (and its "
+                                  f"results): {names[run_name]} and {values}; make the swept "
+                                  f"values distinct")
+            names[run_name] = values
+            if len(run_name) > RUN_NAME_LENGTH or not NAME.match(run_name):
+                raise ConfigError(f"experiments.{exp_name}.sweep", run_name,
+                                  f"the run name made of the swept values is not a usable "
+                                  f"folder name (at most {RUN_NAME_LENGTH} characters of "
+                                  f"letters, digits, '_', '.', '-')")
             cfg["name"] = run_name
             try:
                 resolved.append((run_name, values, resolve_config(cfg)))

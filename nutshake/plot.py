@@ -49,8 +49,8 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
     ax.set_xlim(0, scene["shake"]["periods"])
     top = np.nanmax([np.nanmax(s["surface_height"]) if len(s) else np.nan,
                      float(table["tracer_top"].max()), h or 0.0])
-    ax.set_ylim(0, 1.15 * top if np.isfinite(top) else None)
-    ax.legend(fontsize=6.5, loc="lower right")
+    ax.set_ylim(0, 1.45 * top if np.isfinite(top) else None)
+    ax.legend(fontsize=6.5, loc="upper left", ncol=2, framealpha=0.9)
     fig.savefig(out, dpi=130)
     plt.close(fig)
 

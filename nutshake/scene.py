@@ -14,12 +14,15 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping
 
+import logging
+
 from .config import ConfigError, resolve_config
 from .contact import collision, reduced_mass, stiffness_from_restitution
 
 BED, TRACER, WALL = 1, 2, 3
 N_TYPES = 3
 GRAVITY = 1.0   # reduced units: g = 1
+log = logging.getLogger("nutshake.scene")
 
 
 def sphere_mass(diameter: float, density: float) -> float:
@@ -163,6 +166,69 @@ def floor_in_run_frame(vibration: Mapping, t):
     return wall_height(vibration, t)
 
 
+_WARNED: set[str] = set()
+
+
+def _warn_once(message: str) -> None:
+    """A surprising value the physics allows: said once in the log, and the run goes on."""
+    if message not in _WARNED:
+        _WARNED.add(message)
+        log.warning("%s", message)
+
+
+def _check_run_size(cfg: Mapping, steps_per_period: int, outputs_per_period: int,
+                    snapshot_every: int | None, mesh_every: int | None, dt_key: str) -> None:
+    """Refuse a shake that would take more steps, or write more outputs, than the limits."""
+    lim, run = cfg["limits"], cfg["run"]
+    periods = run["periods"]
+    steps = steps_per_period * periods
+    if steps > lim["max_steps"]:
+        if steps_per_period * 100 > lim["max_steps"]:
+            # The time step itself is the problem (a very stiff contact or a tiny step).
+            key = dt_key if dt_key == "numerics.timestep" else (
+                "contact.kn" if cfg["contact"]["specify"] == "stiffness"
+                else "contact.collision_time")
+            value = (cfg["numerics"]["timestep"] if key == "numerics.timestep" else
+                     cfg["contact"][key.split(".")[1]])
+            raise ConfigError(key, value, f"a period takes {steps_per_period:.3g} time steps "
+                              f"(the time step follows the collision time), so {periods} "
+                              f"periods take {steps:.3g}, above limits.max_steps "
+                              f"({lim['max_steps']})")
+        raise ConfigError("run.periods", periods,
+                          f"{periods} periods of {steps_per_period} steps are {steps:.3g} steps, "
+                          f"above limits.max_steps ({lim['max_steps']}); raise it on purpose")
+    checks = [("run.output_interval", outputs_per_period * periods, "series rows")]
+    if snapshot_every:
+        checks.append(("run.snapshot_interval", steps // snapshot_every, "snapshot frames"))
+    if mesh_every:
+        checks.append(("run.mesh_dump_interval", steps // mesh_every, "mesh files"))
+    for key, count, what in checks:
+        if count > lim["max_outputs"]:
+            raise ConfigError(key, run[key.split(".")[1]],
+                              f"{periods} periods would write {count:.3g} {what}, above "
+                              f"limits.max_outputs ({lim['max_outputs']})")
+    if run["checkpoint_interval"] > periods:
+        _warn_once(f"run.checkpoint_interval = {run['checkpoint_interval']} is longer than the "
+                   f"run ({periods} periods): the shake writes no checkpoint, a killed shake "
+                   f"starts over")
+
+
+def _check_analysis(cfg: Mapping, d_mean: float, d_tracer: float | None) -> None:
+    """Thresholds tied to the scene's scales, so that "settled" and "arrived" mean what they
+    say."""
+    run, ana = cfg["run"], cfg["analysis"]
+    ke_max = 0.01 * GRAVITY * d_mean
+    if run["relax_ke_threshold"] > ke_max:
+        raise ConfigError("run.relax_ke_threshold", run["relax_ke_threshold"],
+                          f"a bed with this kinetic energy per unit mass is not at rest: it "
+                          f"must be at most 1 % of g d ({ke_max:g}; grains moving at "
+                          f"{math.sqrt(2 * ke_max):.2g} sqrt(g d))")
+    if ana["surface_tolerance"] > 2.0 * d_mean:
+        raise ConfigError("analysis.surface_tolerance", ana["surface_tolerance"],
+                          f"a tracer whose top is this far under the surface has not arrived: "
+                          f"at most two grain diameters ({2.0 * d_mean:g} d)")
+
+
 def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                  envelope: tuple[float, float] | None = None) -> dict:
     """The derived scene of a config. ``envelope`` (lowest, highest floor position) sizes the
@@ -198,6 +264,13 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                               f"the tracer does not fit the container: it must be smaller than "
                               f"the container diameter minus a grain "
                               f"({cont['diameter'] - d_max:g} d)")
+        if 0.5 * (cont["diameter"] - d_t) < d_min:
+            raise ConfigError("tracer.diameter", d_t,
+                              f"a tracer of {d_t:g} d centred in the {cont['diameter']:g} d "
+                              f"container leaves a gap of {0.5 * (cont['diameter'] - d_t):.3g} d "
+                              f"to the wall, less than the smallest grain ({d_min:.3g} d): no "
+                              f"grain can pass it (at most "
+                              f"{cont['diameter'] - 2 * d_min:.3g} d)")
         large_solid = v_t
     else:
         lg = cfg["large"]
@@ -226,6 +299,13 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                    else max(1, int(round(n_grains * mean_volume / large_volume))))
         large_solid = n_large * large_volume
     bed_height_estimate = (n_grains * mean_volume + large_solid) / (phi * area)
+    if kind == "tracer" and n_grains * mean_volume / (phi * area) < d_t:
+        raise ConfigError("bed.grain_count" if bed["grain_count"] is not None else
+                          "bed.fill_height", n_grains,
+                          f"a bed of {n_grains} grains is about "
+                          f"{n_grains * mean_volume / (phi * area):.2g} d deep, shallower than "
+                          f"the {d_t:g} d tracer: there is no bed for it to rise through")
+    _check_analysis(cfg, d_mean, d_t if kind == "tracer" else None)
     if bed_height_estimate >= cont["height"]:
         raise ConfigError("bed.grain_count" if bed["grain_count"] is not None else
                           "bed.fill_height", n_grains,
@@ -367,6 +447,8 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                               "the container has no mesh to dump: its walls are analytic "
                               f"(engine {cfg['engine']}, vibration.frame {frame})")
         mesh_every = max(1, round(run["mesh_dump_interval"] * steps_per_period))
+    _check_run_size(cfg, steps_per_period, outputs_per_period, snapshot_every, mesh_every,
+                    dt_key)
 
     # --- box, insertion, stage lengths -----------------------------------------------------
     margin = 1.0
@@ -418,6 +500,12 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
     relax_check_steps = math.ceil(run["relax_check_interval"] / dt)
     relax_max_checks = max(1, math.ceil(run["relax_max_time"] / run["relax_check_interval"]))
 
+    for key, steps in (("run.relax_max_time", relax_check_steps * relax_max_checks),
+                       ("run.relax_check_interval", relax_check_steps)):
+        if steps > cfg["limits"]["max_steps"]:
+            raise ConfigError(key, run[key.split(".")[1]],
+                              f"the relaxation would take up to {steps:.3g} steps of "
+                              f"{dt:.3g}, above limits.max_steps ({cfg['limits']['max_steps']})")
     n_large_classes = len(large_classes) if kind == "bidisperse" else 0
     seeds = prime_seeds(cfg["seed"], 4 + len(classes) + n_large_classes)
 
@@ -499,4 +587,13 @@ def stage_view(scene: Mapping, stage: str) -> dict:
         "post": ("name", "scene", "units", "types", "container", "bed", "tracer", "large",
                  "vibration", "shake", "analysis"),
     }[stage]
-    return {k: scene[k] for k in keys}
+    view = {k: scene[k] for k in keys}
+    if stage == "shake":
+        # The shake reads only the analysis keys of its record and of the early stop's test:
+        # a change of the other rules (the fixed height, the stay fraction) re-runs the
+        # post-processing, not the simulation.
+        view["analysis"] = {k: scene["analysis"][k] for k in SHAKE_ANALYSIS_KEYS}
+    return view
+
+
+SHAKE_ANALYSIS_KEYS = ("surface_tolerance", "rest_dilation", "surface_window")

@@ -14,7 +14,12 @@ from nutshake.render import template_path
 from nutshake.scene import stage_view
 
 try:
-    validate({k: v for k, v in resolve_config(config).items()}, str(SCHEMA_PATH))
+    # Snakemake has read the config files itself, keeping the last of a key given twice: read
+    # them again with nutshake's loader, which refuses that (and names the file's line).
+    for _path in (getattr(workflow, "configfiles", None) or []):
+        load_yaml(_path)
+    validate({k: v for k, v in resolve_config(
+        {k: v for k, v in config.items() if k != "experiments"}).items()}, str(SCHEMA_PATH))
     MAIN_EXPERIMENTS = expand(config)
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None

@@ -32,7 +32,7 @@ def test_bidisperse_bed_inverts_at_gamma_3(tmp_path):
     assert 0 < row["crossing_time_periods"] < 35
     assert row["final_separation"] > 0.5
     traj = pd.read_csv(res / "runs" / "base" / "post" / "trajectory.csv")
-    s = traj[traj["phase_sample"]]
+    s = traj[traj["rest_sample"]]
     assert s["separation"].iloc[:3].mean() < 0 < s["separation"].iloc[-3:].mean()
     # Both families are kept whole: 600 small and 22 large grains before and after.
     for dump in (res / "beds" / "base" / "relax" / "bed.dump",

@@ -3,7 +3,7 @@
 The same small scene (a 3 d tracer under 400 grains in a 10 d cylinder closed by a lid, Gamma 3
 at A = 2 d, the co-moving frame so that both engines have the same exact, analytic walls) is
 run for three seeds by LIGGGHTS and by LAMMPS. The rise is the height the tracer gains from the
-first compact-phase sample to the mean of the last five (in d; 20 periods are too few for this
+first rest sample to the mean of the last five (in d; 20 periods are too few for this
 bed's tracer to reach the surface in every run, so heights, not arrival times, are compared).
 Each engine places its own bed, so trajectories differ; the mean rise of the two engines must
 agree within the seed-to-seed spread (the two spreads combined), and both tracers must rise.
@@ -40,7 +40,7 @@ def scene(engine, seed):
 
 def rise(root):
     table = pd.read_csv(root / "post" / "trajectory.csv")
-    z = (table["z"] - table["wall_z"])[table["phase_sample"].astype(bool)].to_numpy()
+    z = table["z"][table["rest_sample"].astype(bool)].to_numpy()     # from the floor
     return float(z[-5:].mean() - z[0])
 
 

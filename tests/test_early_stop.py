@@ -21,13 +21,22 @@ def test_tracer_run_stops_once_the_answer_is_known(tmp_path):
     out = run_scene(scene, tmp_path)
     stopped = out["shake"]["stopped_early_at_period"]
     assert stopped < scene["shake"]["periods"] - 10
-    # Checks fall at the compact phase, a whole number of outputs into the period.
-    assert (stopped % 1) == pytest.approx(scene["shake"]["early_stop"]["check_phase"])
+    # Checks fall at the end of a period, on the rest samples so far.
+    assert stopped == int(stopped)
     row = out["result"]
-    assert row["arrived"] and row["stays"]
+    assert row["arrived_surface"] and row["stays"]
     assert row["periods_run"] == pytest.approx(stopped)
-    assert row["rise_time_periods"] < stopped
+    # The check and the analysis read the same samples: the run stopped at the rest sample
+    # that made the configured number in a row at the surface.
+    import pandas as pd
+    table = pd.read_csv(tmp_path / "post" / "trajectory.csv")
+    at = table.loc[table["rest_sample"], "at_surface"].to_numpy()
+    need = scene["shake"]["early_stop"]["stay_periods"]
+    from nutshake.sampling import first_streak
+    assert first_streak(at, need) == len(at) - 1
+    assert row["rise_time_surface_periods"] < stopped
     series = read_series(tmp_path / "shake" / "series.dat")
     assert len(series) == round(stopped * scene["shake"]["outputs_per_period"])
     log = (tmp_path / "shake" / "liggghts.log").read_text()
     assert "NUTSHAKE shake stopped early" in log and "NUTSHAKE settle final" in log
+    assert "NUTSHAKE early_stop period" in log and "early_stop failed" not in log

@@ -170,7 +170,7 @@ def test_tracer_and_rise_tables_are_well_formed(pipeline):
     table = pd.read_csv(res / "post" / "trajectory.csv")
     expected_cols = {"time", "time_periods", "time_reduced", "x", "y", "z", "vx", "vy", "vz",
                      "wall_z", "bed_zcm", "surface_height", "tracer_top", "at_surface",
-                     "phase_sample"}
+                     "rest_sample", "above_rise_height"}
     assert expected_cols <= set(table.columns)
     n = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
     assert len(table) == n
@@ -178,18 +178,22 @@ def test_tracer_and_rise_tables_are_well_formed(pipeline):
     assert_allclose(table["time_periods"].iloc[-1], scene["shake"]["periods"], rtol=1e-9)
     assert_allclose(np.diff(table["time_periods"]), scene["run"]["output_interval"]
                     if "run" in scene else 1 / scene["shake"]["outputs_per_period"], rtol=1e-6)
-    assert table["phase_sample"].sum() == scene["shake"]["periods"]
-    assert np.all(table["z"] > 0) and np.all(table["surface_height"] > 0)
+    # At Gamma 3 the bed lands every period: a rest sample in each, with the free surface.
+    rest = table[table["rest_sample"]]
+    assert len(rest) == scene["shake"]["periods"]
+    assert np.all(table["z"] > 0) and np.all(rest["surface_height"] > 0)
+    assert table.loc[~table["rest_sample"], "surface_height"].isna().all()
     assert np.all(np.hypot(table["x"], table["y"]) < scene["container"]["radius"])
     rise = pd.read_csv(res / "post" / "segregation.csv")
     assert len(rise) == 1
     row = rise.iloc[0]
     assert row["periods_run"] == scene["shake"]["periods"]
-    if row["arrived"]:
-        assert 0 < row["rise_time_periods"] <= scene["shake"]["periods"]
+    if row["arrived_surface"]:
+        assert 0 < row["rise_time_surface_periods"] <= scene["shake"]["periods"]
     else:
-        assert math.isnan(row["rise_time_periods"])
-        assert row["result"] == f"not within {scene['shake']['periods']} periods"
+        assert math.isnan(row["rise_time_surface_periods"])
+        assert row["result_surface"] == f"not within {scene['shake']['periods']} periods"
+    assert "rise_time_fixed_height_periods" in row and row["rest_samples"] == len(rest)
 
 
 def test_status_lists_finished_simulations(pipeline):
@@ -211,7 +215,7 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
     proc = snakemake(work, "all", "-n", "--configfile", str(edited))
     assert proc.returncode == 0, proc.stderr
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
-    assert jobs == {"shake", "post", "plot_trajectory", "plot_slice", "run_scene",
+    assert jobs == {"shake_tracer", "post", "plot_trajectory", "plot_slice", "run_scene",
                     "experiment_table", "experiment_trajectories", "experiment_paths",
                     "all"}, proc.stdout[-2000:]
 

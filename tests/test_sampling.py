@@ -256,8 +256,7 @@ def test_record_surface_matches_full_dumps(tmp_path, gamma):
     from nutshake.stages import run_scene
     cfg = yaml.safe_load((ROOT / "config" / "thesis-mini.yaml").read_text())
     cfg.pop("experiments")
-    cfg.update(name=f"g{gamma:g}", seed=2)
-    cfg["bed"]["grain_count"] = 400
+    cfg.update(name=f"g{gamma:g}", seed=2)      # the thesis-mini bed: 600 grains, 8 d deep
     cfg["tracer"]["diameter"] = 3.0
     cfg["vibration"]["gamma"] = gamma
     cfg["run"].update(periods=8, early_stop_periods=None, checkpoint_interval=8,
@@ -267,9 +266,9 @@ def test_record_surface_matches_full_dumps(tmp_path, gamma):
     table = __import__("pandas").read_csv(tmp_path / "post" / "trajectory.csv")
     rest = table[table["rest_sample"]]
     if gamma == 3.0:
-        assert len(rest) >= 7          # lands every period
+        assert len(rest) >= 7          # lands (nearly) every period
     else:
-        assert 1 <= len(rest) <= 6     # misses periods: doubling, chaos
+        assert 1 <= len(rest) <= 5     # misses periods: doubling, chaos
     snaps = readers.DumpReader(tmp_path / "shake" / "snapshots.dump.gz")
     by_step = {f.step: f for f in snaps}
     dt = s["shake"]["timestep"]

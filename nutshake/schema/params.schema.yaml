@@ -15,6 +15,7 @@ properties:
     unit: "-"
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    maxLength: 64
     default: default
   scene:
     description: >
@@ -316,9 +317,11 @@ properties:
         exclusiveMinimum: 0
         default: null
       phase:
-        description: Phase phi of the motion at the start of shaking.
+        description: Phase phi of the motion at the start of shaking (within two turns either way).
         unit: rad
         type: number
+        minimum: -12.567
+        maximum: 12.567
         default: 0.0
       law:
         description: >
@@ -429,7 +432,7 @@ properties:
         description: Time between two tracer outputs, as a fraction of a period (1/8 = eight outputs a period); 1 / output_interval must be a whole number.
         unit: periods
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-5
         maximum: 1
         default: 0.125
       checkpoint_interval:
@@ -455,14 +458,44 @@ properties:
           all a scene needs). Written as shake/snapshots.dump.gz.
         unit: periods
         type: [number, "null"]
-        exclusiveMinimum: 0
+        minimum: 1.0e-5
         default: null
       mesh_dump_interval:
         description: Time between two dumps of the container mesh as STL, in periods (null = no mesh dump).
         unit: periods
         type: [number, "null"]
-        exclusiveMinimum: 0
+        minimum: 1.0e-5
         default: null
+
+  limits:
+    description: >
+      Bounds on what one config may ask of the machine, checked before anything runs. They
+      stop a slip (periods 1e12, kn 1e300, a snapshot every 1e-9 periods, a sweep of a million
+      runs); raise them on purpose for a study that needs more.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_steps:
+        description: Most time steps one stage of one run may take (pack, relax or shake).
+        unit: steps
+        type: integer
+        minimum: 1
+        default: 2000000000
+      max_outputs:
+        description: >
+          Most outputs one shake may write to any of its records: rows of the series and frames
+          of the upper-layer record, frames of the snapshots, files of the mesh dumps.
+        unit: outputs
+        type: integer
+        minimum: 1
+        default: 200000
+      max_runs:
+        description: Most runs all experiments of a config may make together.
+        unit: runs
+        type: integer
+        minimum: 1
+        default: 1000
 
   checks:
     description: >
@@ -566,12 +599,16 @@ properties:
     unit: "-"
     type: object
     default: {}
+    propertyNames:
+      pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+      maxLength: 64
     additionalProperties:
       type: object
       additionalProperties: false
       properties:
         description:
           type: string
+          maxLength: 2000
         set:
           type: object
         sweep:
