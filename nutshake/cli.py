@@ -1,4 +1,4 @@
-"""Command line: ``python -m nutshake status|scene|render|schema|extremes|tables|twobody``."""
+"""Command line: ``python -m nutshake status|scene|render|schema|extremes|tables|plan|twobody``."""
 from __future__ import annotations
 
 import argparse
@@ -174,6 +174,43 @@ def cmd_tables(args) -> int:
     return 0
 
 
+def cmd_plan(args) -> int:
+    """Steps and CPU hours of every simulation of a config, and the study's wall time."""
+    import tempfile
+
+    from .config import load_yaml
+    from .experiments import expand
+    from . import plan as planning
+    experiments = expand(load_yaml(args.config))
+    if args.calibrate:
+        with tempfile.TemporaryDirectory() as tmp:
+            cal = planning.calibrate(tmp, args.calibration)
+        print(f"calibrated on this machine: {json.dumps(cal)} (written to {args.calibration})")
+    calibration = planning.load_calibration(args.calibration)
+    table = planning.rates(calibration)
+    result = planning.plan(experiments, table)
+    print(f"# plan for {args.config}: {sum(len(e.runs) for e in experiments.values())} runs on "
+          f"{sum(len(e.beds) for e in experiments.values())} beds; throughput "
+          f"{'calibrated here (' + str(args.calibration) + ')' if calibration else 'as measured for this project (nutshake.plan.RATES)'}")
+    if not args.quiet:
+        print("| experiment | run | stage | grains | steps | periods | ranks | CPU h |")
+        print("|---|---|---|---|---|---|---|---|")
+        for r in result["rows"]:
+            periods = (f"{r['periods']}" + (" (early stop)" if r.get("early_stop") else "")
+                       if "periods" in r else "")
+            print(f"| {r['experiment']} | {r['run']} | {r['stage']} | {r['grains']} | "
+                  f"{r['steps']:.3g} | {periods} | {r['ranks']} | {r['cpu_h']:.2f} |")
+    ranks = max(int(e.runs[0].scene["numerics"]["mpi_ranks"]) for e in experiments.values())
+    print(f"\ntotal CPU: {result['cpu_h']:.1f} h (shakes {result['shake_cpu_h']:.1f} h, counted "
+          f"in full: an early stop only shortens them)")
+    for cores in sorted({1, 2, args.cores}):
+        print(f"wall time with snakemake -j{cores} here: "
+              f"{planning.wall_hours(result, cores, ranks):.1f} h")
+    print(f"wall time with the SLURM profile (200 jobs at once, no queue wait): "
+          f"{planning.cluster_hours(result):.1f} h")
+    return 0
+
+
 def cmd_twobody(args) -> int:
     import tempfile
     from .twobody import PAIRS, measure
@@ -212,6 +249,15 @@ def main(argv=None) -> int:
     p = sub.add_parser("tables", help="print every experiment's rise or crossing times as markdown")
     p.add_argument("results", nargs="?", default="results")
     p.set_defaults(func=cmd_tables)
+    p = sub.add_parser("plan", help="steps, CPU hours and wall time of a config's runs, "
+                                     "before anything runs")
+    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")
+    p.add_argument("--calibrate", action="store_true",
+                   help="measure this machine's throughput first (about a minute)")
+    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"))
+    p.add_argument("--quiet", action="store_true", help="totals only")
+    p.set_defaults(func=cmd_plan)
     p = sub.add_parser("twobody", help="measure a collision in the engine against the derivation")
     p.add_argument("config", nargs="?", default="config/params.yaml")
     p.set_defaults(func=cmd_twobody)

@@ -4,7 +4,8 @@
 far, takes the rest samples and the segregation test from :mod:`nutshake.sampling` (the very
 functions the analysis uses) and writes the verdict as an engine include file:
 ``variable stop equal 1`` once the answer (tracer at the surface, or the families crossed) has
-held at ``stay_periods`` rest samples in a row, else 0. The surfaces already computed are kept
+held at ``stay_periods`` rest samples in a row, or once more grains have left the container
+than ``checks.max_escapes`` (with ``checks.escapes: remove``), else 0. The surfaces already computed are kept
 in a state file with the record's byte offset, so each check reads only the new frames.
 
 PLAN is a JSON file the shake stage writes beside the deck: the shake stage's scene, the settled
@@ -46,8 +47,11 @@ def verdict(plan: dict, workdir: Path) -> dict:
     else:
         samples = sampling.family_samples(series, scene, bed)
     flags = sampling.answer_flags(samples, scene)
-    need = scene["shake"]["early_stop"]["stay_periods"]
-    done = sampling.first_streak(flags, need)
+    early = scene["shake"]["early_stop"]
+    done = sampling.first_streak(flags, early["stay_periods"]) if early else None
+    escaped = sampling.escaped_grains(series, scene)
+    too_many = bool(len(escaped) and escaped.max() > scene["checks"]["max_escapes"]
+                    and scene["checks"]["escapes"] == "remove")
     state["surfaces"] = {str(k): v for k, v in surfaces.items()}
     tmp = state_file.with_name(state_file.name + ".part")
     tmp.write_text(json.dumps(state))
@@ -55,7 +59,8 @@ def verdict(plan: dict, workdir: Path) -> dict:
     run = 0
     for f in flags:
         run = run + 1 if f else 0
-    return {"stop": done is not None, "samples": int(len(flags)), "streak": run,
+    return {"stop": done is not None or too_many, "samples": int(len(flags)), "streak": run,
+            "escaped": int(escaped.max()) if len(escaped) else 0,
             "periods": int(samples["periods_seen"][-1]) if len(samples["periods_seen"]) else 0}
 
 
@@ -69,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
         v = verdict(plan, workdir)
         text = (f"variable stop equal {int(v['stop'])}\n"
                 f"print \"NUTSHAKE early_stop period {v['periods']} rest_samples {v['samples']} "
-                f"streak {v['streak']} stop {int(v['stop'])}\"\n")
+                f"streak {v['streak']} escaped {v['escaped']} stop {int(v['stop'])}\"\n")
     except Exception:       # the run goes on; the stage reports the failed check
         with open(workdir / plan["files"]["log"], "a") as fh:
             traceback.print_exc(file=fh)

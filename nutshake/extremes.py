@@ -61,7 +61,8 @@ CASES = {
     "friction 0.9 (grain-grain and wall)": (
         {"contact": {"friction_grain_grain": 0.9, "friction_grain_wall": 0.9}}, "clean"),
     "size ratio 4": ({"tracer": {"diameter": 4.0}}, "clean"),
-    "size ratio 5": ({"tracer": {"diameter": 5.0}, "container": {"diameter": 10.0}}, "clean"),
+    "size ratio 5": ({"tracer": {"diameter": 5.0}, "container": {"diameter": 10.0},
+                      "bed": {"grain_count": 600}}, "clean"),
     "size ratio 5 in an 6 d cylinder": ({"tracer": {"diameter": 5.0},
                                          "container": {"diameter": 6.0}}, "refused"),
     "stiffness x10 (dt follows)": (_stiffness(10.0), "clean"),

@@ -243,3 +243,12 @@ def record_surfaces(frames, series: Mapping, scene: Mapping, bed: Mapping,
             frame["v_grain_height"], frame["radius"], area, bed["solid_fraction_reference"],
             exclude, valid_from=cm[i] + offset + r_max)
     return out
+
+
+def escaped_grains(series: Mapping, scene: Mapping) -> np.ndarray:
+    """Grains that have left the container by each output: those the engine lost (the atom
+    count, with checks.escapes 'remove') and those beyond the wall's radius."""
+    outside = np.asarray(series.get("n_outside", np.zeros(len(series["time"]))), float)
+    if "n_atoms" in series:
+        return scene["checks"]["atoms"] - np.asarray(series["n_atoms"], float) + outside
+    return outside

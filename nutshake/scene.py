@@ -565,7 +565,9 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         "analysis": dict(ana),
         "checks": {"max_overlap": chk["max_overlap"] * d_mean,
                    "max_kinetic_energy": chk["max_kinetic_energy"] * 0.5 * (amp * omega) ** 2,
-                   "escape_radius": radius},
+                   "escape_radius": radius, "escapes": chk["escapes"],
+                   "max_escapes": chk["max_escapes"],
+                   "atoms": n_grains + (1 if kind == "tracer" else n_large)},
         "seeds": {"run": cfg["seed"], "insertion": seeds[0], "distribution": seeds[1],
                   "large_insertion": seeds[2], "large_distribution": seeds[3],
                   "templates": seeds[4:4 + len(classes)],
@@ -585,7 +587,7 @@ def stage_view(scene: Mapping, stage: str) -> dict:
         "shake": common + ("bed", "vibration", "shake", "checks", "relax", "tracer", "large",
                            "analysis"),
         "post": ("name", "scene", "units", "types", "container", "bed", "tracer", "large",
-                 "vibration", "shake", "analysis"),
+                 "vibration", "shake", "analysis", "checks"),
     }[stage]
     view = {k: scene[k] for k in keys}
     if stage == "shake":

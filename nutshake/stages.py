@@ -202,8 +202,8 @@ EARLY_STOP_PLAN = "early_stop.plan.json"
 def early_stop_plan(scene: Mapping, resume: int | None) -> dict | None:
     """What the shake deck's early-stop loop prints: the step of the first check (one period
     after the start or the resume step), the number of checks, and the check's files."""
-    if not scene["shake"]["early_stop"]:
-        return None
+    if not scene["shake"]["early_stop"] and scene["checks"]["escapes"] != "remove":
+        return None     # no check a period: neither an early stop nor escapes to count
     spp = scene["shake"]["steps_per_period"]
     first = (resume or 0) + spp
     return {"first_check": first,
@@ -234,6 +234,11 @@ def _gzip(src: Path, dst: Path) -> None:
     src.unlink()
 
 
+def pd_series(values, index):
+    import pandas as pd
+    return pd.Series(values, index=index)
+
+
 def check_series(series, scene: Mapping) -> None:
     """Fail a shaken run whose physics went wrong, with the first output where it did."""
     chk = scene["checks"]
@@ -243,7 +248,14 @@ def check_series(series, scene: Mapping) -> None:
         i = int(mask.to_numpy().argmax())
         return f"at t = {series['time'].iloc[i]:.4g} ({t_per.iloc[i]:.2f} periods)"
 
-    if "n_outside" in series and (series["n_outside"] > 0).any():
+    if chk["escapes"] == "remove":
+        escaped = pd_series(sampling.escaped_grains(
+            {c: series[c].to_numpy() for c in series.columns}, scene), series.index)
+        if (escaped > chk["max_escapes"]).any():
+            bad = escaped > chk["max_escapes"]
+            raise PhysicsError(f"{int(escaped.max())} grains left the container, more than "
+                               f"checks.max_escapes ({chk['max_escapes']}), {first(bad)}")
+    elif "n_outside" in series and (series["n_outside"] > 0).any():
         bad = series["n_outside"] > 0
         raise PhysicsError(f"{int(series['n_outside'].max())} grains left the container "
                            f"through its wall {first(bad)} (centre beyond the wall's radius "
@@ -344,14 +356,14 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         stopped = re.findall(r"^NUTSHAKE shake stopped early at step (\d+)", text, re.M)
         end = int(stopped[-1]) if stopped else scene["shake"]["steps"]
         expected = end // scene["shake"]["steps_per_output"]
-        if stopped:
-            result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
-            log.info("early stop at %.3f periods of %d: the answer held for %d checks",
-                     end / scene["shake"]["steps_per_period"], scene["shake"]["periods"],
-                     scene["shake"]["early_stop"]["stay_periods"])
         if len(series) != expected:
             raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
-        check_series(series, scene)
+        check_series(series, scene)       # a stop for too many escapes fails here
+        if stopped:
+            result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
+            log.info("early stop at %.3f periods of %d: the answer held for %d rest samples",
+                     end / scene["shake"]["steps_per_period"], scene["shake"]["periods"],
+                     scene["shake"]["early_stop"]["stay_periods"])
         if tracer and not (workdir / SURFACE_RECORD).exists():
             raise PhysicsError("the engine wrote no upper-layer record (surface.dump)")
     except Exception:
@@ -392,6 +404,10 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
     else:
         table = analysis.family_table(series, scene, bed)
         result = analysis.crossing(table, scene, bed)
+    if "n_outside" in series:
+        arrays = {c: series[c].to_numpy() for c in series.columns}
+        result["escaped_grains"] = int(sampling.escaped_grains(arrays, scene).max()) \
+            if len(series) else 0
     result.update(bed_height_before=bed["bed_height"],
                   packing_fraction_before=bed["packing_fraction"],
                   packing_fraction_bulk_before=bed["packing_fraction_bulk"])

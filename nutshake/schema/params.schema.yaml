@@ -516,6 +516,22 @@ properties:
         exclusiveMinimum: 0
         maximum: 0.5
         default: 0.1
+      escapes:
+        description: >
+          What a grain leaving the container does to a shake: 'stop' it (the engine's Lost
+          atoms error, or a grain beyond the wall's radius), or 'remove' the grain and go on,
+          counting it: the series gets the atom count, the tables the grains that escaped, and
+          the run stops only once more than max_escapes have left (checked at every early-stop
+          check and at the end). The tracer leaving always stops the run.
+        unit: "-"
+        enum: [stop, remove]
+        default: stop
+      max_escapes:
+        description: Most grains that may leave the container in one shake with escapes 'remove'.
+        unit: grains
+        type: integer
+        minimum: 0
+        default: 10
       max_kinetic_energy:
         description: >
           Largest kinetic energy per unit mass allowed at an output, in units of that of a body

@@ -1,0 +1,110 @@
+# The reference study at full size, made affordable: the scene and the seven experiments of
+# config/thesis.yaml (20 d x 60 d, 6400 grains, 512 periods at most), with the settings that
+# the speed-accuracy study and the full-size validation found inside the seed-to-seed spread
+# (docs/study/fullsize-validation, README "Speed-accuracy trade"):
+#   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
+#     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
+#   - the co-moving frame: the container at rest as exact analytic walls (no facets), gravity
+#     modulated by its acceleration (1.6-1.8x cheaper than a moving 64-facet mesh);
+#   - early stop once the answer has held at 5 rest samples in a row;
+#   - 8 outputs a period (the rest samples need them: a bed at Gamma 9 rests for less than T/4);
+#   - one MPI rank per run and two runs at once (snakemake -j2): a sweep keeps both cores busy
+#     with no communication (2 ranks on one run measured 1.87x at best, with processors 2 1 1).
+# `python -m nutshake plan config/thesis-fast.yaml` prints each run's steps and CPU hours and the
+# study's total on this machine before anything runs.
+name: thesis-fast
+
+container:
+  diameter: 20.0
+  height: 60.0
+  mesh_segments: 64
+  headroom: 30.0
+
+bed:
+  grain_diameter: 1.0
+  size_spread: 0.2
+  size_classes: 5
+  density: 1.91
+  grain_count: 6400
+
+tracer:
+  diameter: 4.0
+  density: 1.91
+  start_height: 0.0
+
+contact:
+  specify: stiffness
+  damping: absolute
+  kn: 1.0e+5
+  kt: 5.0e+4
+  gamma_n: 16.75
+  gamma_t: 8.375
+  friction_grain_grain: 0.5      # tan(0.4637 rad)
+  friction_grain_wall: 0.5
+  limit_force: true
+
+vibration:
+  gamma: 5.0
+  amplitude: 2.0
+  phase: 0.0
+  law: cosine                    # YADE HarmonicMotionEngine: z = A (cos wt - 1)
+  frame: comoving                # exact cylinder at rest, gravity modulated
+
+numerics:
+  timestep_fraction: 0.1         # t_c/10 of the smallest grain pair
+  skin: 0.2
+  mpi_ranks: 1
+
+run:
+  insertion_fraction: 0.3
+  relax_max_time: 400.0
+  periods: 512
+  output_interval: 0.125
+  early_stop_periods: 5
+
+seed: 1
+
+# The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ
+# only in their shaking (Gamma, amplitude) shake the same settled bed.
+experiments:
+  tracer_gamma:
+    description: "Tracer 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
+    sweep:
+      tracer.diameter: [2.0, 3.0, 4.0]
+      vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
+  tracer_amplitude:
+    description: "Tracer 2, 3, 4 d; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
+    set: {vibration: {gamma: 3.0}}
+    sweep:
+      tracer.diameter: [2.0, 3.0, 4.0]
+      vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
+  tracer_wall_friction:
+    description: "Tracer 2, 3, 4 d; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
+    set: {vibration: {gamma: 3.0}}
+    sweep:
+      tracer.diameter: [2.0, 3.0, 4.0]
+      contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
+  bidisperse_gamma:
+    description: "Bidisperse, large 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
+    set: &bidisperse {scene: bidisperse, bed: {grain_count: 3200}}
+    sweep:
+      large.grain_diameter: [2.0, 3.0, 4.0]
+      vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
+  bidisperse_amplitude:
+    description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
+    set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          vibration: {gamma: 3.0}}
+    sweep:
+      vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
+  bidisperse_wall_friction:
+    description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
+    set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          vibration: {gamma: 3.0}}
+    sweep:
+      contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
+  bidisperse_grain_friction:
+    description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-grain friction 0.1 to 0.9, wall 0.5"
+    set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          vibration: {gamma: 3.0}}
+    sweep:
+      contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]

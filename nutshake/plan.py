@@ -1,0 +1,180 @@
+"""A study's cost before it runs: steps and CPU hours of every simulation, and the wall time of
+the whole study with ``snakemake -jN`` here or with the SLURM profile.
+
+The cost model is throughput in particle-steps per CPU second, measured on this project's
+machine (2 cores; LIGGGHTS 3.8 and LAMMPS 2021 from Debian), for a bed at rest (pack, relax,
+the settling after the shake, a shake at Gamma <= 1) and for a shaken bed (Gamma > 1: part of
+every period in flight, fewer contacts), with analytic walls or a moving STL mesh. ``python -m
+nutshake plan --calibrate`` measures the two analytic rates again on this machine (a minute of
+short runs) and stores them in ``results/calibration.json``, which the plan then uses.
+
+Estimates: the pack and the shake are counted in full (an early stop can only shorten the shake:
+the plan is an upper bound for it); the relaxation is counted for ``RELAX_TIME_EXPECTED`` time
+units (the beds of this project settled within 8-30, checked every run.relax_check_interval).
+"""
+from __future__ import annotations
+
+import heapq
+import json
+import math
+from pathlib import Path
+from typing import Mapping
+
+# Particle-steps per CPU second, one rank. Measured here (see README, docs/benchmarks):
+# LIGGGHTS co-moving frame (analytic walls), thesis-mini tracer beds of 600 grains, 15 runs:
+# 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1; moving 64-facet mesh: the full-size
+# validation (6400 grains, Gamma 3, dt 1e-4); LAMMPS: 1.5x LIGGGHTS on the same analytic walls.
+RATES = {
+    ("liggghts", "analytic"): {"rest": 7.6e6, "shaken": 1.4e7},
+    ("liggghts", "mesh"): {"rest": 5.0e6, "shaken": 8.0e6},
+    ("lammps", "analytic"): {"rest": 1.1e7, "shaken": 2.1e7},
+}
+EFFICIENCY_PER_DOUBLING = 0.9        # MPI: 2 ranks 1.8x (measured 1.68-1.87x)
+RELAX_TIME_EXPECTED = 30.0           # time units of relaxation counted by the plan
+CALIBRATION_FILE = Path("results") / "calibration.json"
+
+
+def rates(calibration: Mapping | None = None) -> dict:
+    out = {k: dict(v) for k, v in RATES.items()}
+    for key, value in (calibration or {}).items():
+        engine, walls = key.split("/")
+        out[(engine, walls)] = {**out.get((engine, walls), {}), **value}
+    return out
+
+
+def load_calibration(path: str | Path = CALIBRATION_FILE) -> dict | None:
+    path = Path(path)
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def n_atoms(scene: Mapping) -> int:
+    big = 1 if scene["scene"] == "tracer" else scene["large"]["grain_count"]
+    return int(scene["bed"]["grain_count"]) + int(big)
+
+
+def stage_steps(scene: Mapping, stage: str, bound: bool = False) -> int:
+    """Steps of a stage: the pack in full; the relaxation for RELAX_TIME_EXPECTED (``bound``:
+    run.relax_max_time); the shake in full and its settling checks."""
+    if stage == "pack":
+        return int(scene["pack"]["steps"])
+    if stage == "relax":
+        if bound:
+            return int(scene["relax"]["max_steps"])
+        return min(int(scene["relax"]["max_steps"]),
+                   int(math.ceil(RELAX_TIME_EXPECTED / scene["numerics"]["timestep"])))
+    if stage == "shake":
+        return int(scene["shake"]["steps"])
+    if stage == "settle":
+        return int(scene["shake"]["settle_checks"]) * int(scene["relax"]["check_steps"]) // 4
+    raise ValueError(stage)
+
+
+def speed(scene: Mapping, state: str, ranks: int | None = None,
+          table: Mapping | None = None) -> float:
+    """Particle-steps per second of a scene's engine, walls and state on ``ranks`` ranks."""
+    table = table or RATES
+    key = (scene["engine"], scene["container"]["walls"])
+    rate = table.get(key, table[("liggghts", "analytic")])[state]
+    ranks = int(ranks or scene["numerics"]["mpi_ranks"])
+    return rate * ranks * EFFICIENCY_PER_DOUBLING ** math.log2(max(1, ranks))
+
+
+def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
+                  ranks: int | None = None, bound: bool = False) -> float:
+    """Wall seconds of one stage on its ranks (CPU seconds = this x ranks)."""
+    # A bed at Gamma <= 1 never leaves the floor: it costs what a bed at rest costs.
+    shaken = stage == "shake" and scene["vibration"]["gamma"] > 1.0 + 1e-6
+    seconds = stage_steps(scene, stage, bound) * n_atoms(scene) / speed(
+        scene, "shaken" if shaken else "rest", ranks, table)
+    if stage == "shake":
+        seconds += stage_steps(scene, "settle") * n_atoms(scene) / speed(
+            scene, "rest", ranks, table)
+    return seconds
+
+
+def schedule(jobs: list[tuple[str, float, str | None]], workers: int) -> float:
+    """Makespan of jobs (name, seconds, the job it waits for) on ``workers`` slots: longest
+    first among the jobs that are ready (the shakes of a bed once it has settled)."""
+    done_at: dict[str, float] = {}
+    pending = sorted(jobs, key=lambda j: -j[1])
+    free = [0.0] * workers
+    heapq.heapify(free)
+    while pending:
+        t = heapq.heappop(free)
+        ready = [j for j in pending if j[2] is None or done_at.get(j[2], math.inf) <= t]
+        if not ready:
+            nxt = min(done_at[j[2]] for j in pending if j[2] in done_at)
+            heapq.heappush(free, max(t, nxt))
+            continue
+        job = ready[0]
+        pending.remove(job)
+        done_at[job[0]] = t + job[1]
+        heapq.heappush(free, t + job[1])
+    return max(done_at.values()) if done_at else 0.0
+
+
+def plan(experiments: Mapping, table: Mapping | None = None) -> dict:
+    """Every simulation of the experiments with its steps and CPU hours, and the totals."""
+    rows, jobs = [], []
+    for exp in experiments.values():
+        for bed_name, bed in exp.beds.items():
+            for stage in ("pack", "relax"):
+                sec = stage_seconds(bed, stage, table)
+                ranks = int(bed["numerics"]["mpi_ranks"])
+                rows.append({"experiment": exp.name, "run": bed_name, "stage": stage,
+                             "grains": n_atoms(bed), "steps": stage_steps(bed, stage),
+                             "ranks": ranks, "wall_h": sec / 3600,
+                             "cpu_h": sec * ranks / 3600})
+            jobs.append((f"{exp.name}/{bed_name}",
+                         sum(stage_seconds(bed, s, table) for s in ("pack", "relax")), None))
+        for run in exp.runs:
+            s = run.scene
+            sec = stage_seconds(s, "shake", table)
+            ranks = int(s["numerics"]["mpi_ranks"])
+            rows.append({"experiment": exp.name, "run": run.name, "stage": "shake",
+                         "grains": n_atoms(s), "steps": stage_steps(s, "shake"),
+                         "periods": s["shake"]["periods"], "ranks": ranks,
+                         "early_stop": bool(s["shake"]["early_stop"]), "wall_h": sec / 3600,
+                         "cpu_h": sec * ranks / 3600})
+            jobs.append((f"{exp.name}/{run.name}", sec, f"{exp.name}/{run.bed}"))
+    return {"rows": rows, "jobs": jobs,
+            "cpu_h": sum(r["cpu_h"] for r in rows),
+            "shake_cpu_h": sum(r["cpu_h"] for r in rows if r["stage"] == "shake")}
+
+
+def wall_hours(result: Mapping, cores: int, ranks: int = 1) -> float:
+    """Wall hours of the study with ``snakemake -j cores`` (each job takes ``ranks`` cores)."""
+    return schedule(result["jobs"], max(1, cores // max(1, ranks))) / 3600
+
+
+def cluster_hours(result: Mapping, jobs_limit: int = 200) -> float:
+    """Wall hours with the SLURM profile: up to ``jobs_limit`` jobs at once, each on its own
+    cores (queue waits not counted)."""
+    return schedule(result["jobs"], jobs_limit) / 3600
+
+
+def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
+    """Measure the rest and shaken rates of LIGGGHTS with analytic walls here: a 600-grain
+    thesis-mini bed settled, then shaken for 3 periods at Gamma 3 (about a minute)."""
+    import yaml
+
+    from .config import resolve_config
+    from .scene import derive_scene
+    from .stages import run_scene
+    root = Path(__file__).resolve().parent.parent
+    cfg = yaml.safe_load((root / "config" / "thesis-mini.yaml").read_text())
+    cfg.pop("experiments", None)
+    cfg.update(name="calibration")
+    cfg["run"].update(periods=3, early_stop_periods=None, checkpoint_interval=3)
+    scene = derive_scene(resolve_config(cfg), resolved=True)
+    run_scene(scene, work)
+    work = Path(work)
+    grains = n_atoms(scene)
+    relax = json.loads((work / "relax" / "progress.json").read_text())
+    shake = json.loads((work / "shake" / "progress.json").read_text())
+    result = {"liggghts/analytic": {
+        "rest": relax["step"] * grains / relax["cpu_time"],
+        "shaken": shake["step"] * grains / shake["cpu_time"]}}
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    Path(out).write_text(json.dumps(result, indent=1) + "\n")
+    return result
