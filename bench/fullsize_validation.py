@@ -22,7 +22,7 @@ import argparse
 import json
 import shutil
 import sys
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -119,12 +119,15 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
     args.work.mkdir(parents=True, exist_ok=True)
-    with ThreadPoolExecutor(args.jobs) as pool:
-        list(pool.map(lambda s: make_bed(args.work, s), args.seeds))
+    # Separate processes: the engine's CPU seconds are read with getrusage(RUSAGE_CHILDREN),
+    # which in one process with threads would add up the children of every thread.
+    with ProcessPoolExecutor(args.jobs) as pool:
+        list(pool.map(make_bed, [args.work] * len(args.seeds), args.seeds))
         if args.stage == "beds":
             return
         jobs = [(s, st) for st in args.settings for s in args.seeds]
-        rows = list(pool.map(lambda j: shake(args.work, j[0], j[1], args.periods), jobs))
+        rows = list(pool.map(shake, [args.work] * len(jobs), [j[0] for j in jobs],
+                             [j[1] for j in jobs], [args.periods] * len(jobs)))
     if args.stage == "shake":
         return
     import pandas as pd

@@ -1,10 +1,10 @@
 """Resources of the simulation jobs for Snakemake executors (local or SLURM).
 
-The runtime of a stage is estimated from its step count and the number of grains at the engine
-speed measured on this project's reference machine (LIGGGHTS 3.8 and LAMMPS 2021, one core):
-about 5e6 particle-steps per second for a dense bed (850 steps/s for 6400 grains at rest), and a
-parallel efficiency of 0.9 per doubling of the MPI ranks. Estimates are doubled, plus 10 minutes,
-so that a job is not killed for running a little slow.
+The runtime of a stage is the plan's estimate (:mod:`nutshake.plan`: the stage's steps and
+grains at the throughput measured on this project's machine, for its engine, walls and state,
+with 0.9 parallel efficiency per doubling of the MPI ranks), the relaxation counted up to
+run.relax_max_time. Estimates are doubled, plus 10 minutes, so that a job is not killed for
+running a little slow.
 """
 from __future__ import annotations
 
@@ -12,35 +12,12 @@ import math
 import os
 from typing import Mapping
 
-PARTICLE_STEPS_PER_SECOND = 5.0e6
-EFFICIENCY_PER_DOUBLING = 0.9
-
-
-def n_atoms(scene: Mapping) -> int:
-    big = 1 if scene["scene"] == "tracer" else scene["large"]["grain_count"]
-    return int(scene["bed"]["grain_count"]) + int(big)
-
-
-def stage_steps(scene: Mapping, stage: str) -> int:
-    if stage == "pack":
-        return int(scene["pack"]["steps"]) * 2
-    if stage == "relax":
-        return int(scene["relax"]["max_steps"])
-    if stage == "shake":
-        return int(scene["shake"]["steps"]) + scene["shake"]["settle_checks"] * \
-            int(scene["relax"]["check_steps"])
-    raise ValueError(stage)
-
-
-def speed(ranks: int) -> float:
-    """Particle-steps per second on ``ranks`` MPI ranks."""
-    doublings = math.log2(max(1, ranks))
-    return PARTICLE_STEPS_PER_SECOND * ranks * EFFICIENCY_PER_DOUBLING ** doublings
+from . import plan as _plan
+from .plan import n_atoms, stage_steps  # noqa: F401  (re-exported for the rules)
 
 
 def runtime_minutes(scene: Mapping, stage: str) -> int:
-    ranks = int(scene["numerics"]["mpi_ranks"])
-    seconds = stage_steps(scene, stage) * n_atoms(scene) / speed(ranks)
+    seconds = _plan.stage_seconds(scene, stage, bound=(stage == "relax"))
     return int(math.ceil(2.0 * seconds / 60.0 + 10.0))
 
 

@@ -15,7 +15,6 @@ import json
 import logging
 import os
 import re
-import resource
 import shutil
 import signal
 import subprocess
@@ -215,20 +214,27 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     progress = Progress(stage=stage, run=run, total_steps=total_steps,
                         steps_per_period=steps_per_period)
     start = time.time()
-    usage_before = resource.getrusage(resource.RUSAGE_CHILDREN)
     proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             preexec_fn=_die_with_parent)
     previous = _raise_on_sigterm()
     progress.pid = proc.pid
     progress.write(progress_path)
     last_report = start
+    child_usage = None
     try:
-        while True:
-            try:
-                proc.wait(timeout=poll)
+        while child_usage is None:
+            # wait4: this child's own CPU time (and that of the processes it waited for: MPI
+            # ranks, the early-stop checks), whatever other threads of this process run.
+            until = time.time() + poll
+            while time.time() < until:
+                pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+                if pid:
+                    proc.returncode = os.waitstatus_to_exitcode(status)
+                    child_usage = usage
+                    break
+                time.sleep(min(0.05, poll))
+            if child_usage is not None:
                 break
-            except subprocess.TimeoutExpired:
-                pass
             text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
             step = last_thermo_step(text)
             if step is not None:
@@ -252,9 +258,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     stdout = proc.stdout.read().decode(errors="replace") if proc.stdout else ""
     wall = time.time() - start
     # CPU seconds of the engine (every rank of it: waited-for descendants are counted).
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    progress.cpu_time = ((usage.ru_utime - usage_before.ru_utime)
-                         + (usage.ru_stime - usage_before.ru_stime))
+    progress.cpu_time = child_usage.ru_utime + child_usage.ru_stime
     text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
     errors = error_lines(text) + error_lines(stdout)
     warnings = warning_lines(text)

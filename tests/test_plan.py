@@ -1,0 +1,72 @@
+"""The plan: steps and CPU hours per simulation, the study's wall time with -jN and on SLURM."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from nutshake import plan as planning
+from nutshake.config import load_yaml
+from nutshake.experiments import expand
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_schedule_is_a_list_schedule_with_dependencies():
+    jobs = [("bed", 2.0, None), ("a", 5.0, "bed"), ("b", 3.0, "bed"), ("c", 4.0, None)]
+    # Two workers: bed and c start at 0; a starts at 2 (its bed done), b when c ends at 4.
+    assert planning.schedule(jobs, 2) == pytest.approx(7.0)
+    assert planning.schedule(jobs, 1) == pytest.approx(14.0)
+    assert planning.schedule(jobs, 10) == pytest.approx(7.0)      # the bed-a chain
+
+
+def test_cost_follows_steps_grains_and_state():
+    exp = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"]
+    runs = {r.name: r.scene for r in exp.runs}
+    g1, g3 = runs["tracer4_gamma1"], runs["tracer4_gamma3"]
+    # Gamma 1: a bed at rest; Gamma 3: shaken, cheaper per particle-step.
+    per_step_1 = planning.stage_seconds(g1, "shake") / planning.stage_steps(g1, "shake")
+    per_step_3 = planning.stage_seconds(g3, "shake") / planning.stage_steps(g3, "shake")
+    assert per_step_1 > 1.5 * per_step_3
+    assert planning.n_atoms(g3) == 6401
+
+
+def test_thesis_fast_fits_a_day_on_two_cores_and_thesis_does_not():
+    fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
+    study = planning.plan(expand(load_yaml(ROOT / "config" / "thesis.yaml")))
+    assert len([r for r in fast["rows"] if r["stage"] == "shake"]) == 75
+    assert planning.wall_hours(fast, 2) <= 24.0
+    assert planning.wall_hours(study, 2, ranks=2) > 5 * planning.wall_hours(fast, 2)
+    assert planning.cluster_hours(fast) < planning.wall_hours(fast, 2)
+
+
+def test_plan_command_prints_the_totals(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "nutshake", "plan",
+                           str(ROOT / "config" / "thesis-fast.yaml"), "--calibration",
+                           str(tmp_path / "none.json")], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert "| tracer_gamma | tracer4_gamma3 | shake | 6401 |" in proc.stdout
+    assert "wall time with snakemake -j2 here:" in proc.stdout
+    assert "wall time with the SLURM profile" in proc.stdout
+
+
+def test_a_stored_calibration_is_used(tmp_path):
+    cal = tmp_path / "cal.json"
+    cal.write_text(json.dumps({"liggghts/analytic": {"rest": 7.6e5, "shaken": 1.4e6}}))
+    exps = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
+    slow = planning.plan(exps, planning.rates(planning.load_calibration(cal)))
+    base = planning.plan(exps)
+    assert slow["cpu_h"] == pytest.approx(10 * base["cpu_h"], rel=1e-6)
+
+
+@pytest.mark.engine
+def test_calibration_measures_this_machine(tmp_path):
+    out = planning.calibrate(tmp_path / "work", tmp_path / "cal.json")
+    rates = out["liggghts/analytic"]
+    # Within a factor of three of the rates measured for the project (a loaded machine is
+    # slower, a faster one quicker).
+    for state in ("rest", "shaken"):
+        ref = planning.RATES[("liggghts", "analytic")][state]
+        assert ref / 3 < rates[state] < 3 * ref, rates
+    assert json.loads((tmp_path / "cal.json").read_text()) == out
