@@ -19,6 +19,25 @@ include: "rules/plot.smk"
 include: "rules/tradeoff.smk"
 
 
+# The light jobs run where Snakemake runs, also with the SLURM profile: only the simulations
+# (pack, relax, shake) go to the scheduler.
+localrules:
+    all,
+    vtk,
+    tradeoff,
+    tradeoff_report,
+    container_mesh,
+    run_scene,
+    post,
+    experiment_table,
+    plot_trajectory,
+    plot_slice,
+    experiment_trajectories,
+    experiment_segregation_time,
+    experiment_paths,
+    dump_to_vtk,
+
+
 rule all:
     input:
         all_targets(),

@@ -15,6 +15,8 @@
    thesis-mini tracer bed (600 grains), the same shake without the upper-layer record, with
    it, and with it and the once-a-period check of the early stop (which never stops here):
    engine CPU seconds (the check's Python processes included) and bytes per period.
+6. Config expansion: a sweep of 1000 runs expanded by nutshake (every run validated and derived)
+   and dry-run by Snakemake (`snakemake -n`), in seconds.
 
 Section 1 also shakes the same bed in the co-moving frame (analytic walls, gravity modulated).
 """
@@ -87,6 +89,7 @@ def main() -> None:
           f"work in {work}")
     if args.only_record:
         record_overhead(work, args.record_periods)
+        expansion_speed(work)
         return
 
     scene = reference_scene(args.grains, args.steps, 1)
@@ -176,6 +179,33 @@ def main() -> None:
         pipeline_overhead(work, args.pipeline_periods)
     if not args.no_record:
         record_overhead(work, args.record_periods)
+    expansion_speed(work)
+
+
+def expansion_speed(work: Path, runs: int = 1000) -> None:
+    """Section 6: expanding a 1000-run sweep, in nutshake and in a Snakemake dry run."""
+    import subprocess
+    import sys
+
+    from nutshake.experiments import expand
+    cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
+    cfg["experiments"] = {"big": {"sweep": {
+        "vibration.gamma": [2.0 + 0.01 * i for i in range(runs // 10)],
+        "seed": list(range(1, 11))}}}
+    t = time.perf_counter()
+    n = len(expand(cfg)["big"].runs)
+    t_expand = time.perf_counter() - t
+    path = work / "sweep1000.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    t = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
+                           "-d", str(work / "sweep1000"), "-n", "-q", "all", "--configfile",
+                           str(path)], capture_output=True, text=True)
+    t_dry = time.perf_counter() - t
+    print(f"\n## 6. Config expansion ({n} runs)")
+    print("| what | seconds |\n|---|---|")
+    print(f"| nutshake.experiments.expand | {t_expand:.1f} |")
+    print(f"| snakemake -n all (exit {proc.returncode}) | {t_dry:.1f} |")
 
 
 def record_overhead(work: Path, periods: int) -> None:

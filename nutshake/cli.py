@@ -61,7 +61,8 @@ def simulation_status(results: str | Path = "results") -> list[dict]:
         rows.append({
             "path": str(progress.parent), "stage": p.get("stage"), "status": status,
             "fraction": frac,
-            "periods": (f"{step / spp:.1f}/{total / spp:.0f}" if spp else "-"),
+            # The step counter goes on through the settling after the shake: cap it.
+            "periods": (f"{min(step, total) / spp:.1f}/{total / spp:.0f}" if spp else "-"),
             "elapsed": p.get("elapsed"), "eta": p.get("eta") if status == "running" else None,
             "message": p.get("message", ""),
         })
@@ -228,7 +229,9 @@ def cmd_twobody(args) -> int:
 
 
 def main(argv=None) -> int:
+    from . import __version__
     parser = argparse.ArgumentParser(prog="nutshake", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"nutshake {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("status", help="list every simulation under results/ with its progress")
     p.add_argument("--results", default="results")
