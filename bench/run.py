@@ -195,6 +195,7 @@ def expansion_speed(work: Path, runs: int = 1000) -> None:
     t = time.perf_counter()
     n = len(expand(cfg)["big"].runs)
     t_expand = time.perf_counter() - t
+    work.mkdir(parents=True, exist_ok=True)
     path = work / "sweep1000.yaml"
     path.write_text(yaml.safe_dump(cfg))
     t = time.perf_counter()

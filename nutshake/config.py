@@ -189,6 +189,18 @@ def _defaults(schema: Mapping) -> Any:
     return copy.deepcopy(schema.get("default"))
 
 
+@functools.lru_cache(maxsize=1)
+def _defaults_frozen() -> str:
+    import json
+    return json.dumps(_defaults(_schema_cached()))
+
+
+def _defaults_cached() -> dict:
+    """The schema's default config (built once; each call gets its own copy)."""
+    import json
+    return json.loads(_defaults_frozen())
+
+
 def _merge(defaults: Any, given: Any) -> Any:
     if isinstance(defaults, dict) and isinstance(given, dict):
         out = {k: _merge(v, given[k]) if k in given else v for k, v in defaults.items()}
@@ -212,7 +224,7 @@ def resolve_config(raw: Mapping | None) -> dict:
     if errors:
         raise _schema_error(errors[0])
 
-    config = _merge(_defaults(schema), raw)
+    config = _merge(_defaults_cached(), raw)
     for section, keys, count in ALTERNATIVES:
         given = raw.get(section, {}) or {}
         named = [k for k in keys if k in given]
@@ -227,10 +239,8 @@ def resolve_config(raw: Mapping | None) -> dict:
             raise ConfigError(f"{section}.{present[-1] if len(present) > count else keys[0]}",
                               shown, f"give exactly {what} of {', '.join(keys)} "
                               f"(the others null); got {len(present)}")
-    # The defaults filled in must themselves satisfy the schema.
-    errors = sorted(validator.iter_errors(config), key=lambda e: (len(e.absolute_path), e.path))
-    if errors:
-        raise _schema_error(errors[0])
+    # The defaults filled in satisfy the schema by themselves (tests/test_config.py), and the
+    # schema has no rule across keys: the merged config needs no second validation.
     return config
 
 

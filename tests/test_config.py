@@ -19,6 +19,14 @@ def test_every_leaf_key_has_description_unit_and_default():
         assert "default" in node, f"{key} has no default"
 
 
+def test_the_default_config_satisfies_the_schema():
+    """resolve_config validates what the user gave; the defaults it fills in must be valid on
+    their own (so that the merged config needs no second validation)."""
+    import jsonschema
+    errors = list(jsonschema.Draft202012Validator(load_schema()).iter_errors(resolve_config({})))
+    assert not errors, errors[0].message
+
+
 def test_defaults_alone_make_a_valid_scene():
     cfg = resolve_config({})
     assert cfg["bed"]["grain_count"] == 1200 and cfg["bed"]["fill_height"] is None
