@@ -17,6 +17,10 @@
    engine CPU seconds (the check's Python processes included) and bytes per period.
 6. Config expansion: a sweep of 1000 runs expanded by nutshake (every run validated and derived)
    and dry-run by Snakemake (`snakemake -n`), in seconds.
+7. Ranks against jobs (needs --fullsize-bed, a settled 6400-grain bed from
+   bench/fullsize_validation.py): the thesis-fast shake of that bed for a few periods on one
+   rank alone, on two ranks (processors * * 1), and two such one-rank runs at once, as
+   snakemake -j2 runs a sweep: the study's throughput in runs per hour, each way.
 
 Section 1 also shakes the same bed in the co-moving frame (analytic walls, gravity modulated).
 """
@@ -80,7 +84,10 @@ def main() -> None:
     ap.add_argument("--record-periods", type=int, default=20,
                     help="periods of the shakes of section 5")
     ap.add_argument("--no-record", action="store_true", help="skip section 5")
-    ap.add_argument("--only-record", action="store_true", help="run section 5 only")
+    ap.add_argument("--only-record", action="store_true", help="run sections 5 and 6 only")
+    ap.add_argument("--fullsize-bed", type=Path,
+                    help="bed folder of bench/fullsize_validation.py (section 7)")
+    ap.add_argument("--only-ranks", action="store_true", help="run section 7 only")
     args = ap.parse_args()
     if args.quick:
         args.grains, args.steps = 1000, 5000
@@ -90,6 +97,9 @@ def main() -> None:
     if args.only_record:
         record_overhead(work, args.record_periods)
         expansion_speed(work)
+        return
+    if args.only_ranks:
+        ranks_against_jobs(work, args.fullsize_bed)
         return
 
     scene = reference_scene(args.grains, args.steps, 1)
@@ -180,6 +190,59 @@ def main() -> None:
     if not args.no_record:
         record_overhead(work, args.record_periods)
     expansion_speed(work)
+    if args.fullsize_bed:
+        ranks_against_jobs(work, args.fullsize_bed)
+
+
+def ranks_against_jobs(work: Path, bed: Path, periods: int = 4) -> None:
+    """Section 7: one run on 1 or 2 ranks, against two 1-rank runs at once."""
+    import subprocess
+    import sys
+    code = f"""
+import sys, json
+sys.path.insert(0, {str(ROOT / 'bench')!r}); sys.path.insert(0, {str(ROOT)!r})
+import fullsize_validation as fv
+from nutshake import stages
+from nutshake.config import resolve_config
+from nutshake.scene import derive_scene, stage_view
+from pathlib import Path
+ranks, out = int(sys.argv[1]), Path(sys.argv[2])
+cfg = fv.setting_config(1, "fast", {periods})
+cfg["numerics"]["mpi_ranks"] = ranks
+s = derive_scene(resolve_config(cfg), resolved=True)
+bed = Path({str(bed)!r})
+res = stages.shake(stage_view(s, "shake"), None, bed / "relax" / "relax.restart",
+                   out / "series.dat", out / "final.dump", out / "shake.restart", ranks=ranks,
+                   bed_file=bed / "relax" / "bed.json")
+print(json.dumps({{"wall": res["wall_time"], "cpu": res["cpu_time"]}}))
+"""
+    def start(ranks, name):
+        out = work / "ranks" / name
+        shutil.rmtree(out, ignore_errors=True)
+        out.mkdir(parents=True)
+        return subprocess.Popen([sys.executable, "-c", code, str(ranks), str(out)],
+                                stdout=subprocess.PIPE, text=True)
+
+    import json
+    def finish(procs):
+        return [json.loads(p.communicate()[0].strip().splitlines()[-1]) for p in procs]
+    alone = finish([start(1, "alone")])[0]
+    two_ranks = finish([start(2, "two_ranks")])[0]
+    pair = finish([start(1, "pair_a"), start(1, "pair_b")])
+    pair_wall = max(r["wall"] for r in pair)
+    rows = [("one run, 1 rank, alone (snakemake -j1, mpi_ranks 1)", alone["wall"], 1),
+            ("one run, 2 ranks (snakemake -j2, mpi_ranks 2: one run at a time)",
+             two_ranks["wall"], 1),
+            ("two 1-rank runs at once (snakemake -j2, mpi_ranks 1)", pair_wall, 2)]
+    print(f"\n## 7. Ranks against jobs (thesis-fast shake of a 6400-grain bed, {periods} periods "
+          f"and the settling; 2 cores)")
+    print("| how | wall s | runs done | runs per hour | ratio to one run alone |\n|---|---|---|---|---|")
+    base = 1 / alone["wall"]
+    for name, wall, runs in rows:
+        print(f"| {name} | {wall:.1f} | {runs} | {3600 * runs / wall:.1f} | "
+              f"{runs / wall / base:.2f} |")
+    print(f"(CPU s per run: alone {alone['cpu']:.1f}, in a pair {pair[0]['cpu']:.1f} and "
+          f"{pair[1]['cpu']:.1f})")
 
 
 def expansion_speed(work: Path, runs: int = 1000) -> None:

@@ -20,25 +20,42 @@ import math
 from pathlib import Path
 from typing import Mapping
 
-# Particle-steps per CPU second, one rank. Measured here (see README, docs/benchmarks):
-# LIGGGHTS co-moving frame (analytic walls), thesis-mini tracer beds of 600 grains, 15 runs:
-# 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1; moving 64-facet mesh: the full-size
-# validation (6400 grains, Gamma 3, dt 1e-4); LAMMPS: 1.5x LIGGGHTS on the same analytic walls.
+# Particle-steps per CPU second of one rank, with two jobs at a time on this project's 2-core
+# machine (as snakemake -j2 runs them: two concurrent runs slow each other down, by up to 1.6x
+# measured on two 6400-grain relaxations), per engine, walls and bed size ("small" below
+# LARGE_BED atoms: shallow beds that spend much of a period in flight, few contacts; "large":
+# the reference study's 6400-grain bed). Measured here:
+# - LIGGGHTS, analytic walls, small: the 15 thesis-mini tracer_gamma runs (600 grains,
+#   dt t_c/25): 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1;
+# - LIGGGHTS, analytic walls, large: the full-size validation's fast runs (6400 grains,
+#   dt t_c/10, Gamma 3, seeds 1 and 2): 7.9e6 over the shake and its settling; at rest the
+#   relaxation of thesis-fast's 4 d tracer bed (dt t_c/10): 1.5e7;
+# - LIGGGHTS, 64-facet moving mesh, large: the validation's study runs (dt 1e-4, Gamma 3):
+#   8.9e6 (a smaller time step rebuilds neighbour lists less often per step); at rest the
+#   relaxation of the validation's third bed (dt 1e-4): 1.3e7;
+# - mesh, small: the trade-off study (the co-moving frame 1.6-1.8x cheaper than the mesh);
+# - LAMMPS: 1.5x LIGGGHTS on the same analytic walls (thesis-mini scene, 30 periods).
 RATES = {
-    ("liggghts", "analytic"): {"rest": 7.6e6, "shaken": 1.4e7},
-    ("liggghts", "mesh"): {"rest": 5.0e6, "shaken": 8.0e6},
-    ("lammps", "analytic"): {"rest": 1.1e7, "shaken": 2.1e7},
+    ("liggghts", "analytic", "small"): {"rest": 7.6e6, "shaken": 1.4e7},
+    ("liggghts", "analytic", "large"): {"rest": 1.5e7, "shaken": 7.9e6},
+    ("liggghts", "mesh", "small"): {"rest": 5.0e6, "shaken": 8.0e6},
+    ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 8.9e6},
+    ("lammps", "analytic", "small"): {"rest": 1.1e7, "shaken": 2.1e7},
+    ("lammps", "analytic", "large"): {"rest": 2.2e7, "shaken": 1.2e7},
 }
+LARGE_BED = 2000
 EFFICIENCY_PER_DOUBLING = 0.9        # MPI: 2 ranks 1.8x (measured 1.68-1.87x)
 RELAX_TIME_EXPECTED = 30.0           # time units of relaxation counted by the plan
 CALIBRATION_FILE = Path("results") / "calibration.json"
 
 
 def rates(calibration: Mapping | None = None) -> dict:
+    """The rate table, with a calibration's entries ("engine/walls/size": {state: rate}) over
+    the project's."""
     out = {k: dict(v) for k, v in RATES.items()}
     for key, value in (calibration or {}).items():
-        engine, walls = key.split("/")
-        out[(engine, walls)] = {**out.get((engine, walls), {}), **value}
+        k = tuple(key.split("/"))
+        out[k] = {**out.get(k, {}), **value}
     return out
 
 
@@ -73,8 +90,9 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
           table: Mapping | None = None) -> float:
     """Particle-steps per second of a scene's engine, walls and state on ``ranks`` ranks."""
     table = table or RATES
-    key = (scene["engine"], scene["container"]["walls"])
-    rate = table.get(key, table[("liggghts", "analytic")])[state]
+    size = "large" if n_atoms(scene) >= LARGE_BED else "small"
+    key = (scene["engine"], scene["container"]["walls"], size)
+    rate = table.get(key, table[("liggghts", "analytic", size)])[state]
     ranks = int(ranks or scene["numerics"]["mpi_ranks"])
     return rate * ranks * EFFICIENCY_PER_DOUBLING ** math.log2(max(1, ranks))
 
@@ -154,8 +172,9 @@ def cluster_hours(result: Mapping, jobs_limit: int = 200) -> float:
 
 
 def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
-    """Measure the rest and shaken rates of LIGGGHTS with analytic walls here: a 600-grain
-    thesis-mini bed settled, then shaken for 3 periods at Gamma 3 (about a minute)."""
+    """Measure the rest and shaken rates of LIGGGHTS with analytic walls for a small bed here: a
+    600-grain thesis-mini bed settled, then shaken for 3 periods at Gamma 3 (about a minute).
+    The large-bed rates stay the project's (measuring them takes a full-size run)."""
     import yaml
 
     from .config import resolve_config
@@ -172,7 +191,7 @@ def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
     grains = n_atoms(scene)
     relax = json.loads((work / "relax" / "progress.json").read_text())
     shake = json.loads((work / "shake" / "progress.json").read_text())
-    result = {"liggghts/analytic": {
+    result = {"liggghts/analytic/small": {
         "rest": relax["step"] * grains / relax["cpu_time"],
         "shaken": shake["step"] * grains / shake["cpu_time"]}}
     Path(out).parent.mkdir(parents=True, exist_ok=True)

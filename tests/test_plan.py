@@ -53,7 +53,7 @@ def test_plan_command_prints_the_totals(tmp_path):
 
 def test_a_stored_calibration_is_used(tmp_path):
     cal = tmp_path / "cal.json"
-    cal.write_text(json.dumps({"liggghts/analytic": {"rest": 7.6e5, "shaken": 1.4e6}}))
+    cal.write_text(json.dumps({"liggghts/analytic/large": {"rest": 7.5e5, "shaken": 7.9e5}}))
     exps = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
     slow = planning.plan(exps, planning.rates(planning.load_calibration(cal)))
     base = planning.plan(exps)
@@ -63,10 +63,10 @@ def test_a_stored_calibration_is_used(tmp_path):
 @pytest.mark.engine
 def test_calibration_measures_this_machine(tmp_path):
     out = planning.calibrate(tmp_path / "work", tmp_path / "cal.json")
-    rates = out["liggghts/analytic"]
+    rates = out["liggghts/analytic/small"]
     # Within a factor of three of the rates measured for the project (a loaded machine is
     # slower, a faster one quicker).
     for state in ("rest", "shaken"):
-        ref = planning.RATES[("liggghts", "analytic")][state]
+        ref = planning.RATES[("liggghts", "analytic", "small")][state]
         assert ref / 3 < rates[state] < 3 * ref, rates
     assert json.loads((tmp_path / "cal.json").read_text()) == out
