@@ -25,11 +25,16 @@ def test_cost_follows_steps_grains_and_state():
     exp = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"]
     runs = {r.name: r.scene for r in exp.runs}
     g1, g3 = runs["tracer4_gamma1"], runs["tracer4_gamma3"]
-    # Gamma 1: a bed at rest; Gamma 3: shaken, cheaper per particle-step.
-    per_step_1 = planning.stage_seconds(g1, "shake") / planning.stage_steps(g1, "shake")
-    per_step_3 = planning.stage_seconds(g3, "shake") / planning.stage_steps(g3, "shake")
-    assert per_step_1 > 1.5 * per_step_3
+    # Gamma 1: a bed at rest; Gamma 3: shaken. On the large bed at t_c/10 the shaken bed costs
+    # more per particle-step (neighbour lists rebuilt more often), on the small, shallow one
+    # less (much of a period in flight, few contacts): the measured rates.
+    def per_step(s):
+        return planning.stage_seconds(s, "shake") / planning.stage_steps(s, "shake")
+    assert per_step(g3) > 1.5 * per_step(g1)
     assert planning.n_atoms(g3) == 6401
+    mini = {r.name: r.scene for r in
+            expand(load_yaml(ROOT / "config" / "thesis-mini.yaml"))["tracer_gamma"].runs}
+    assert per_step(mini["tracer4_gamma1"]) > 1.5 * per_step(mini["tracer4_gamma3"])
 
 
 def test_thesis_fast_fits_a_day_on_two_cores_and_thesis_does_not():
