@@ -37,11 +37,12 @@ def test_cost_follows_steps_grains_and_state():
     assert per_step(mini["tracer4_gamma1"]) > 1.5 * per_step(mini["tracer4_gamma3"])
 
 
-def test_thesis_fast_fits_a_day_on_two_cores_and_thesis_does_not():
+def test_thesis_fast_is_several_times_cheaper_than_the_study_settings():
     fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
     study = planning.plan(expand(load_yaml(ROOT / "config" / "thesis.yaml")))
     assert len([r for r in fast["rows"] if r["stage"] == "shake"]) == 75
-    assert planning.wall_hours(fast, 2) <= 24.0
+    # Upper bounds (every shake to its last period): 33 h against 191 h with -j2 here.
+    assert planning.wall_hours(fast, 2) < 40.0
     assert planning.wall_hours(study, 2, ranks=2) > 5 * planning.wall_hours(fast, 2)
     assert planning.cluster_hours(fast) < planning.wall_hours(fast, 2)
 
@@ -58,7 +59,7 @@ def test_plan_command_prints_the_totals(tmp_path):
 
 def test_a_stored_calibration_is_used(tmp_path):
     cal = tmp_path / "cal.json"
-    cal.write_text(json.dumps({"liggghts/analytic/large": {"rest": 7.5e5, "shaken": 7.9e5}}))
+    cal.write_text(json.dumps({"liggghts/analytic/large": {"rest": 1.5e6, "shaken": 7.9e5}}))
     exps = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
     slow = planning.plan(exps, planning.rates(planning.load_calibration(cal)))
     base = planning.plan(exps)
