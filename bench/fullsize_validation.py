@@ -9,7 +9,9 @@ settled bed is then shaken at Gamma 3, A = 2 d for the same number of periods wi
 
 * ``study``: dt = 1e-4, lab frame, 64-facet moving mesh (the seed's YADE settings);
 * ``fast``: the settings of config/thesis-fast.yaml (dt = t_c/10, co-moving frame with the exact
-  cylinder).
+  cylinder);
+* ``fast_mesh`` (optional): the fast time step with the study's moving mesh, which tells the two
+  choices apart.
 
 For every run it records the engine's CPU seconds of the shake, the tracer's height at the rest
 samples, the rise in that time, and the rise time (surface rule) when the tracer arrives; the
@@ -47,11 +49,13 @@ def base_config(seed: int) -> dict:
 
 def setting_config(seed: int, setting: str, periods: int) -> dict:
     cfg = base_config(seed)
-    if setting == "fast":
+    if setting in ("fast", "fast_mesh"):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
         cfg["vibration"]["frame"] = fast["vibration"]["frame"]
         cfg["run"]["output_interval"] = fast["run"]["output_interval"]
+    if setting == "fast_mesh":      # the fast time step with the study's moving 64-facet mesh
+        cfg["vibration"]["frame"] = "lab"
     cfg["run"].update(periods=periods, checkpoint_interval=periods, early_stop_periods=None)
     cfg["name"] = f"{setting}_seed{seed}"
     return cfg

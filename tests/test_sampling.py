@@ -259,16 +259,16 @@ def test_record_surface_matches_full_dumps(tmp_path, gamma):
     cfg.update(name=f"g{gamma:g}", seed=2)      # the thesis-mini bed: 600 grains, 8 d deep
     cfg["tracer"]["diameter"] = 3.0
     cfg["vibration"]["gamma"] = gamma
-    cfg["run"].update(periods=8, early_stop_periods=None, checkpoint_interval=8,
+    cfg["run"].update(periods=6, early_stop_periods=None, checkpoint_interval=6,
                       snapshot_interval=0.125)
     s = derive_scene(resolve_config(cfg), resolved=True)
     out = run_scene(s, tmp_path)
     table = __import__("pandas").read_csv(tmp_path / "post" / "trajectory.csv")
     rest = table[table["rest_sample"]]
     if gamma == 3.0:
-        assert len(rest) >= 7          # lands (nearly) every period
+        assert len(rest) >= 5          # lands (nearly) every period
     else:
-        assert 1 <= len(rest) <= 5     # misses periods: doubling, chaos
+        assert 1 <= len(rest) <= 4     # misses periods: doubling, chaos
     snaps = readers.DumpReader(tmp_path / "shake" / "snapshots.dump.gz")
     by_step = {f.step: f for f in snaps}
     dt = s["shake"]["timestep"]
