@@ -46,7 +46,8 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
                  fontsize=8)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("height above the floor (d)")
-    ax.set_xlim(0, scene["shake"]["periods"])
+    # To the end of the run (an early stop ends it before run.periods).
+    ax.set_xlim(0, max(float(t.max()) if len(t) else 0.0, 1.0) * 1.02)
     top = np.nanmax([np.nanmax(s["surface_height"]) if len(s) else np.nan,
                      float(table["tracer_top"].max()), h or 0.0])
     ax.set_ylim(0, 1.45 * top if np.isfinite(top) else None)
@@ -76,7 +77,8 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
                  fontsize=9)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("centre of mass above the floor (d)")
-    ax.set_xlim(0, scene["shake"]["periods"])
+    # To the end of the run (an early stop ends it before run.periods).
+    ax.set_xlim(0, max(float(t.max()) if len(t) else 0.0, 1.0) * 1.02)
     ax.legend(fontsize=7, loc="best")
     fig.savefig(out, dpi=130)
     plt.close(fig)
