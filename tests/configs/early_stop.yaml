@@ -2,7 +2,7 @@
 # early once the tracer has stayed there for 5 checks.
 name: early_stop
 container: {diameter: 8.0, height: 20.0, mesh_segments: 24, lid: true}
-bed: {grain_count: 200}
+bed: {grain_count: 220}   # a bed about 4.2 d deep: just deeper than the tracer
 tracer: {diameter: 4.0}
 vibration: {gamma: 3.0, amplitude: 2.0}
 numerics: {timestep_fraction: 0.04}
