@@ -8,10 +8,10 @@ is packed and settled once, with the study's settings (dt = 1e-4, 64-facet mesh)
 settled bed is then shaken at Gamma 3, A = 2 d for the same number of periods with
 
 * ``study``: dt = 1e-4, lab frame, 64-facet moving mesh (the seed's YADE settings);
-* ``fast``: the settings of config/thesis-fast.yaml (dt = t_c/10, co-moving frame with the exact
-  cylinder);
-* ``fast_mesh`` (optional): the fast time step with the study's moving mesh, which tells the two
-  choices apart.
+* ``fast``: the settings of config/thesis-fast.yaml (dt = t_c/10, the study's moving 64-facet
+  mesh);
+* ``comoving`` (optional): dt = t_c/10 in the co-moving frame, with the exact cylinder at rest:
+  it tells the time step and the walls apart.
 
 For every run it records the engine's CPU seconds of the shake, the tracer's height at the rest
 samples, the rise in that time, and the rise time (surface rule) when the tracer arrives; the
@@ -49,13 +49,13 @@ def base_config(seed: int) -> dict:
 
 def setting_config(seed: int, setting: str, periods: int) -> dict:
     cfg = base_config(seed)
-    if setting in ("fast", "fast_mesh"):
+    if setting in ("fast", "comoving"):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
         cfg["vibration"]["frame"] = fast["vibration"]["frame"]
         cfg["run"]["output_interval"] = fast["run"]["output_interval"]
-    if setting == "fast_mesh":      # the fast time step with the study's moving 64-facet mesh
-        cfg["vibration"]["frame"] = "lab"
+    if setting == "comoving":       # the fast time step in the co-moving frame: exact cylinder
+        cfg["vibration"]["frame"] = "comoving"
     cfg["run"].update(periods=periods, checkpoint_interval=periods, early_stop_periods=None)
     cfg["name"] = f"{setting}_seed{seed}"
     return cfg
@@ -118,7 +118,8 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "fullsize-validation")
     ap.add_argument("--periods", type=int, default=20)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    ap.add_argument("--settings", nargs="+", default=["fast", "study"])
+    ap.add_argument("--settings", nargs="+", default=["fast", "study"],
+                    help="fast, study, comoving")
     ap.add_argument("--stage", choices=["beds", "shake", "table"], default="table")
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()

@@ -4,8 +4,10 @@
 # (docs/study/fullsize-validation, README "Speed-accuracy trade"):
 #   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
 #     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
-#   - the co-moving frame: the container at rest as exact analytic walls (no facets), gravity
-#     modulated by its acceleration (1.6-1.8x cheaper than a moving 64-facet mesh);
+#   - the study's own container, a moving 64-facet cylinder: at full size the exact cylinder of
+#     the co-moving frame (1.25x cheaper) made the 4 d tracer rise 1.1 +- 0.5 d less in 24
+#     periods than the 64 facets at the same time step, for all three seeds, while t_c/10 and
+#     1e-4 with the facets agree within the seed spread (docs/study/fullsize-validation);
 #   - early stop once the answer has held at 5 rest samples in a row;
 #   - 8 outputs a period (the rest samples need them: a bed at Gamma 9 rests for less than T/4);
 #   - one MPI rank per run and two runs at once (snakemake -j2): a sweep keeps both cores busy
@@ -48,7 +50,7 @@ vibration:
   amplitude: 2.0
   phase: 0.0
   law: cosine                    # YADE HarmonicMotionEngine: z = A (cos wt - 1)
-  frame: comoving                # exact cylinder at rest, gravity modulated
+  frame: lab                     # the study's 64-facet cylinder, moving (see the header)
 
 numerics:
   timestep_fraction: 0.1         # t_c/10 of the smallest grain pair

@@ -21,29 +21,31 @@ from pathlib import Path
 from typing import Mapping
 
 # Particle-steps per CPU second of one rank, with two jobs at a time on this project's 2-core
-# machine (as snakemake -j2 runs them: two concurrent runs slow each other down, by up to 1.6x
-# measured on two 6400-grain relaxations), per engine, walls and bed size ("small" below
-# LARGE_BED atoms: shallow beds that spend much of a period in flight, few contacts; "large":
-# the reference study's 6400-grain bed). Measured here:
+# machine (as snakemake -j2 runs them), per engine, walls and bed size ("small" below LARGE_BED
+# atoms: shallow beds that spend much of a period in flight, few contacts; "large": the
+# reference study's 6400-grain bed). A shaken bed's rate is given at the time step
+# ``shaken_at`` (a fraction of the smallest collision time) and scales with the step as
+# (1 + STEP_COST f_ref) / (1 + STEP_COST f): a larger step moves the grains further, and the
+# neighbour lists are rebuilt more often per step. Measured here:
 # - LIGGGHTS, analytic walls, small: the 15 thesis-mini tracer_gamma runs (600 grains,
 #   dt t_c/25): 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1;
-# - LIGGGHTS, analytic walls, large: the full-size validation's fast runs (6400 grains,
-#   dt t_c/10, Gamma 3, seeds 1 and 2): 7.9e6 over the shake and its settling; at rest the
-#   relaxation of thesis-fast's 4 d tracer bed (dt t_c/10): 1.5e7;
-# - LIGGGHTS, 64-facet moving mesh, large: the validation's study runs (dt 1e-4, Gamma 3):
-#   8.9e6 (a smaller time step rebuilds neighbour lists less often per step); at rest the
-#   relaxation of the validation's third bed (dt 1e-4): 1.3e7;
+# - LIGGGHTS, analytic walls, large: the full-size validation's co-moving runs (6400 grains,
+#   t_c/10, Gamma 3, three seeds): 7.9e6 over the shake and its settling; at rest the
+#   relaxation of a 6400-grain bed at t_c/10: 1.5e7;
+# - LIGGGHTS, 64-facet moving mesh, large: the validation's runs at t_c/10: 6.3e6; at 1e-4
+#   (t_c/54): 8.9e6, which sets STEP_COST; at rest (relaxation at 1e-4): 1.3e7;
 # - mesh, small: the trade-off study (the co-moving frame 1.6-1.8x cheaper than the mesh);
 # - LAMMPS: 1.5x LIGGGHTS on the same analytic walls (thesis-mini scene, 30 periods).
 RATES = {
-    ("liggghts", "analytic", "small"): {"rest": 7.6e6, "shaken": 1.4e7},
-    ("liggghts", "analytic", "large"): {"rest": 1.5e7, "shaken": 7.9e6},
-    ("liggghts", "mesh", "small"): {"rest": 5.0e6, "shaken": 8.0e6},
-    ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 8.9e6},
-    ("lammps", "analytic", "small"): {"rest": 1.1e7, "shaken": 2.1e7},
-    ("lammps", "analytic", "large"): {"rest": 2.2e7, "shaken": 1.2e7},
+    ("liggghts", "analytic", "small"): {"rest": 7.6e6, "shaken": 1.4e7, "shaken_at": 0.04},
+    ("liggghts", "analytic", "large"): {"rest": 1.5e7, "shaken": 7.9e6, "shaken_at": 0.1},
+    ("liggghts", "mesh", "small"): {"rest": 5.0e6, "shaken": 8.0e6, "shaken_at": 0.04},
+    ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 6.3e6, "shaken_at": 0.1},
+    ("lammps", "analytic", "small"): {"rest": 1.1e7, "shaken": 2.1e7, "shaken_at": 0.04},
+    ("lammps", "analytic", "large"): {"rest": 2.2e7, "shaken": 1.2e7, "shaken_at": 0.1},
 }
 LARGE_BED = 2000
+STEP_COST = 5.6     # per unit of dt / t_c: 6.3e6 at t_c/10 against 8.9e6 at t_c/54, the mesh
 EFFICIENCY_PER_DOUBLING = 0.9        # MPI: 2 ranks 1.8x (measured 1.68-1.87x)
 RELAX_TIME_EXPECTED = 30.0           # time units of relaxation counted by the plan
 CALIBRATION_FILE = Path("results") / "calibration.json"
@@ -92,7 +94,11 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
     table = table or RATES
     size = "large" if n_atoms(scene) >= LARGE_BED else "small"
     key = (scene["engine"], scene["container"]["walls"], size)
-    rate = table.get(key, table[("liggghts", "analytic", size)])[state]
+    entry = table.get(key, table[("liggghts", "analytic", size)])
+    rate = entry[state]
+    if state == "shaken" and "shaken_at" in entry:
+        f = scene["numerics"]["timestep_over_min_collision_time"]
+        rate *= (1 + STEP_COST * entry["shaken_at"]) / (1 + STEP_COST * f)
     ranks = int(ranks or scene["numerics"]["mpi_ranks"])
     return rate * ranks * EFFICIENCY_PER_DOUBLING ** math.log2(max(1, ranks))
 
