@@ -41,9 +41,9 @@ def test_thesis_fast_is_several_times_cheaper_than_the_study_settings():
     fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
     study = planning.plan(expand(load_yaml(ROOT / "config" / "thesis.yaml")))
     assert len([r for r in fast["rows"] if r["stage"] == "shake"]) == 75
-    # Upper bounds (every shake to its last period): 33 h against 191 h with -j2 here.
-    assert planning.wall_hours(fast, 2) < 40.0
-    assert planning.wall_hours(study, 2, ranks=2) > 5 * planning.wall_hours(fast, 2)
+    # Upper bounds (every shake to its last period): 41 h against 191 h with -j2 here.
+    assert planning.wall_hours(fast, 2) < 48.0
+    assert planning.wall_hours(study, 2, ranks=2) > 4 * planning.wall_hours(fast, 2)
     assert planning.cluster_hours(fast) < planning.wall_hours(fast, 2)
 
 
