@@ -59,7 +59,7 @@ def test_plan_command_prints_the_totals(tmp_path):
 
 def test_a_stored_calibration_is_used(tmp_path):
     cal = tmp_path / "cal.json"
-    cal.write_text(json.dumps({"liggghts/analytic/large": {"rest": 1.5e6, "shaken": 7.9e5}}))
+    cal.write_text(json.dumps({"liggghts/mesh/large": {"rest": 1.3e6, "shaken": 6.3e5}}))
     exps = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
     slow = planning.plan(exps, planning.rates(planning.load_calibration(cal)))
     base = planning.plan(exps)
