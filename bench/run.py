@@ -211,7 +211,11 @@ cfg = fv.setting_config(1, "fast", {periods})
 cfg["numerics"]["mpi_ranks"] = ranks
 s = derive_scene(resolve_config(cfg), resolved=True)
 bed = Path({str(bed)!r})
-res = stages.shake(stage_view(s, "shake"), None, bed / "relax" / "relax.restart",
+mesh = None
+if stages.needs_mesh(s):
+    mesh = out / "container.stl"
+    stages.write_mesh(s, mesh)
+res = stages.shake(stage_view(s, "shake"), mesh, bed / "relax" / "relax.restart",
                    out / "series.dat", out / "final.dump", out / "shake.restart", ranks=ranks,
                    bed_file=bed / "relax" / "bed.json")
 print(json.dumps({{"wall": res["wall_time"], "cpu": res["cpu_time"]}}))
