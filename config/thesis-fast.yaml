@@ -10,8 +10,9 @@
 #     1e-4 with the facets agree within the seed spread (docs/study/fullsize-validation);
 #   - early stop once the answer has held at 5 rest samples in a row;
 #   - 8 outputs a period (the rest samples need them: a bed at Gamma 9 rests for less than T/4);
-#   - one MPI rank per run and two runs at once (snakemake -j2): a sweep keeps both cores busy
-#     with no communication (2 ranks on one run measured 1.87x at best, with processors 2 1 1).
+#   - one MPI rank per run and two runs at once (snakemake -j2): measured on this bed, two
+#     1-rank runs at once do 1.90x the runs per hour of one alone, one run on 2 ranks 1.34x
+#     (bench/run.py section 7).
 # `python -m nutshake plan config/thesis-fast.yaml` prints each run's steps and CPU hours and the
 # study's total on this machine before anything runs.
 name: thesis-fast
