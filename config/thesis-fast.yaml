@@ -5,11 +5,12 @@
 #   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
 #     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
 #   - the study's own container, a moving 64-facet cylinder: at full size the exact cylinder of
-#     the co-moving frame (1.25x cheaper) made the 4 d tracer rise 1.1 +- 0.5 d less in 24
+#     the co-moving frame (1.27x cheaper) made the 4 d tracer rise 1.1 +- 0.5 d less in 24
 #     periods than the 64 facets at the same time step, for all three seeds, while t_c/10 and
 #     1e-4 with the facets agree within the seed spread (docs/study/fullsize-validation);
 #   - early stop once the answer has held at 5 rest samples in a row;
 #   - 8 outputs a period (the rest samples need them: a bed at Gamma 9 rests for less than T/4);
+#   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 10;
 #   - one MPI rank per run and two runs at once (snakemake -j2): measured on this bed, two
 #     1-rank runs at once do 1.90x the runs per hour of one alone, one run on 2 ranks 1.34x
 #     (bench/run.py section 7).
@@ -64,6 +65,12 @@ run:
   periods: 512
   output_interval: 0.125
   early_stop_periods: 5
+
+# A grain thrown over the open rim (seen at ordinary Gamma once a heavy tracer rides the
+# surface) is counted and removed instead of ending hours of work; more than 10 stop the run.
+checks:
+  escapes: remove
+  max_escapes: 10
 
 seed: 1
 
