@@ -35,9 +35,12 @@ def test_defaults_alone_make_a_valid_scene():
 
 
 def test_shipped_configs_validate():
-    for name in ("params.yaml", "thesis.yaml"):
-        cfg = load_config(ROOT / "config" / name)
-        derive_scene(cfg, resolved=True)
+    from nutshake.config import load_yaml
+    from nutshake.experiments import expand
+    for name in ("params.yaml", "thesis.yaml", "thesis-fast.yaml", "thesis-mini.yaml",
+                 "tradeoff.yaml"):
+        derive_scene(load_config(ROOT / "config" / name), resolved=True)
+        assert expand(load_yaml(ROOT / "config" / name))     # every run of every experiment
 
 
 def test_naming_one_alternative_clears_the_others():

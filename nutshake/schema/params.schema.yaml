@@ -632,6 +632,10 @@ properties:
           additionalProperties:
             type: array
             minItems: 1
+        variants:
+          type: object
+        reference:
+          type: string
       required: [sweep]
 
   seed:
