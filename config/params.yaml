@@ -49,3 +49,6 @@ run:
   relax_max_time: 200.0
 
 seed: 1
+
+analysis:
+  rise_height: 12.5          # d: the study's fixed-height rule at this bed's settled surface
