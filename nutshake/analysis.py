@@ -176,20 +176,19 @@ def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping,
     period = scene["vibration"]["period"]
     d = scene["bed"]["mean_diameter"]
     g = scene["units"]["g"]
-    arrays = {c: series[c].to_numpy() for c in series.columns}
-    samples = sampling.tracer_samples(arrays, surfaces, scene, bed)
-    t = arrays["time"]
-    floor = arrays["wall_z"]
-    z = arrays["z"] - floor
+    samples = sampling.tracer_samples(series, surfaces, scene, bed)
+    t = series["time"].to_numpy()
+    floor = series["wall_z"].to_numpy()
+    z = series["z"].to_numpy() - floor
     table = pd.DataFrame({
         "time": t,
         "time_periods": t / period,
         "time_reduced": t * math.sqrt(g / d),
-        "x": arrays["x"], "y": arrays["y"], "z": z,
-        "vx": arrays["vx"], "vy": arrays["vy"], "vz": arrays["vz"],
+        "x": series["x"], "y": series["y"], "z": z,
+        "vx": series["vx"], "vy": series["vy"], "vz": series["vz"],
         "wall_z": floor,
-        "bed_zcm": arrays["bed_zcm"] - floor,
-        "z_lowest": arrays["z_lowest"] - floor if "z_lowest" in arrays else np.nan,
+        "bed_zcm": series["bed_zcm"] - floor,
+        "z_lowest": series["z_lowest"] - floor if "z_lowest" in series else np.nan,
         "tracer_top": z + scene["tracer"]["radius"],
         **_sample_columns(len(t), samples, {"surface_height": np.nan, "at_surface": False,
                                             "above_rise_height": False}),
@@ -199,10 +198,9 @@ def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping,
 
 def record_surfaces(record_file, series: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
     """The free surface at the rest samples of a run, from its upper-layer record."""
-    arrays = {c: series[c].to_numpy() for c in series.columns}
-    steps = set(int(s) for s in sampling.tracer_samples(arrays, {}, scene, bed)["step"])
+    steps = set(int(s) for s in sampling.tracer_samples(series, {}, scene, bed)["step"])
     frames = (f for _, f in readers.DumpReader(record_file).frames_from(0))
-    return sampling.record_surfaces(frames, arrays, scene, bed, only_steps=steps)
+    return sampling.record_surfaces(frames, series, scene, bed, only_steps=steps)
 
 
 def _periods_run(table: pd.DataFrame, scene: Mapping):
@@ -285,12 +283,11 @@ def family_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataF
     period = scene["vibration"]["period"]
     d = scene["bed"]["mean_diameter"]
     g = scene["units"]["g"]
-    arrays = {c: series[c].to_numpy() for c in series.columns}
-    samples = sampling.family_samples(arrays, scene, bed)
-    t = arrays["time"]
-    floor = arrays["wall_z"]
-    small = arrays["bed_zcm"] - floor
-    large = arrays["large_zcm"] - floor
+    samples = sampling.family_samples(series, scene, bed)
+    t = series["time"].to_numpy()
+    floor = series["wall_z"].to_numpy()
+    small = series["bed_zcm"].to_numpy() - floor
+    large = series["large_zcm"].to_numpy() - floor
     return pd.DataFrame({
         "time": t, "time_periods": t / period, "time_reduced": t * math.sqrt(g / d),
         "wall_z": floor, "small_zcm": small, "large_zcm": large,

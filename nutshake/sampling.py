@@ -163,7 +163,7 @@ def _heights(series: Mapping, name: str) -> np.ndarray:
     return np.asarray(series[name], float) - np.asarray(series["wall_z"], float)
 
 
-def _rest(series: Mapping, scene: Mapping, bed: Mapping, cm_column: str, cm_rest: float,
+def _rest(series: Mapping, scene: Mapping, cm_column: str, cm_rest: float,
           r_max: float) -> dict:
     cycles = np.asarray(series["time"], float) / scene["vibration"]["period"]
     return rest_samples(cycles, _heights(series, cm_column), _heights(series, "z_lowest"),
@@ -179,7 +179,7 @@ def tracer_samples(series: Mapping, surfaces: Mapping[int, float], scene: Mappin
     the fixed ``rise_height`` (the study's definition)."""
     ana = scene["analysis"]
     r_max = max(scene["bed"]["max_diameter"] / 2.0, 0.0)
-    rest = _rest(series, scene, bed, "bed_zcm", bed["bed_zcm"], r_max)
+    rest = _rest(series, scene, "bed_zcm", bed["bed_zcm"], r_max)
     idx = rest["index"]
     dt = scene["shake"]["timestep"]
     t = np.asarray(series["time"], float)[idx]
@@ -202,7 +202,7 @@ def family_samples(series: Mapping, scene: Mapping, bed: Mapping) -> dict:
     family's centre of mass; the lowest grain may be a large one)."""
     r_max = max(scene["bed"]["max_diameter"], max(c["diameter"] for c in
                                                   scene["large"]["classes"])) / 2.0
-    rest = _rest(series, scene, bed, "bed_zcm", bed["bed_zcm"], r_max)
+    rest = _rest(series, scene, "bed_zcm", bed["bed_zcm"], r_max)
     idx = rest["index"]
     t = np.asarray(series["time"], float)[idx]
     small = _heights(series, "bed_zcm")[idx]
@@ -248,7 +248,8 @@ def record_surfaces(frames, series: Mapping, scene: Mapping, bed: Mapping,
 def escaped_grains(series: Mapping, scene: Mapping) -> np.ndarray:
     """Grains that have left the container by each output: those the engine lost (the atom
     count, with checks.escapes 'remove') and those beyond the wall's radius."""
-    outside = np.asarray(series.get("n_outside", np.zeros(len(series["time"]))), float)
+    outside = (np.asarray(series["n_outside"], float) if "n_outside" in series
+               else np.zeros(len(series["time"])))
     if "n_atoms" in series:
         return scene["checks"]["atoms"] - np.asarray(series["n_atoms"], float) + outside
     return outside

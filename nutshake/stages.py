@@ -234,23 +234,17 @@ def _gzip(src: Path, dst: Path) -> None:
     src.unlink()
 
 
-def pd_series(values, index):
-    import pandas as pd
-    return pd.Series(values, index=index)
-
-
 def check_series(series, scene: Mapping) -> None:
     """Fail a shaken run whose physics went wrong, with the first output where it did."""
     chk = scene["checks"]
     t_per = series["time"] / scene["vibration"]["period"]
 
     def first(mask):
-        i = int(mask.to_numpy().argmax())
+        i = int(np.asarray(mask).argmax())
         return f"at t = {series['time'].iloc[i]:.4g} ({t_per.iloc[i]:.2f} periods)"
 
     if chk["escapes"] == "remove":
-        escaped = pd_series(sampling.escaped_grains(
-            {c: series[c].to_numpy() for c in series.columns}, scene), series.index)
+        escaped = sampling.escaped_grains(series, scene)
         if (escaped > chk["max_escapes"]).any():
             bad = escaped > chk["max_escapes"]
             raise PhysicsError(f"{int(escaped.max())} grains left the container, more than "
@@ -405,8 +399,7 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
         table = analysis.family_table(series, scene, bed)
         result = analysis.crossing(table, scene, bed)
     if "n_outside" in series:
-        arrays = {c: series[c].to_numpy() for c in series.columns}
-        result["escaped_grains"] = int(sampling.escaped_grains(arrays, scene).max()) \
+        result["escaped_grains"] = int(sampling.escaped_grains(series, scene).max()) \
             if len(series) else 0
     result.update(bed_height_before=bed["bed_height"],
                   packing_fraction_before=bed["packing_fraction"],
