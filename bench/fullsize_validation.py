@@ -38,17 +38,34 @@ from nutshake.config import resolve_config  # noqa: E402
 from nutshake.scene import derive_scene, stage_view  # noqa: E402
 
 
-def base_config(seed: int) -> dict:
+# The validated cases: the scene of config/thesis.yaml with these changes. Runs of the 4 d case
+# keep their first names (bed_seed1, fast_seed1, ...); the others carry the case's name.
+CASES = {
+    "tracer4": {},
+    "tracer3": {"tracer": {"diameter": 3.0}},
+    "bidisperse4": {"scene": "bidisperse", "bed": {"grain_count": 3200},
+                    "large": {"grain_diameter": 4.0}},
+}
+
+
+def _tag(case: str, seed: int) -> str:
+    return f"seed{seed}" if case == "tracer4" else f"{case}_seed{seed}"
+
+
+def base_config(seed: int, case: str = "tracer4") -> dict:
     cfg = yaml.safe_load((ROOT / "config" / "thesis.yaml").read_text())
     cfg.pop("experiments", None)
-    cfg.update(seed=seed, name=f"seed{seed}")
+    for key, value in CASES[case].items():
+        cfg[key] = {**cfg.get(key, {}), **value} if isinstance(value, dict) else value
+    cfg.update(seed=seed, name=_tag(case, seed))
     cfg["numerics"]["mpi_ranks"] = 1
     cfg["vibration"].update(gamma=3.0, amplitude=2.0)
     return cfg
 
 
-def setting_config(seed: int, setting: str, periods: int) -> dict:
-    cfg = base_config(seed)
+def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
+                   early_stop: int | None = None) -> dict:
+    cfg = base_config(seed, case)
     if setting in ("fast", "comoving"):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
@@ -56,14 +73,15 @@ def setting_config(seed: int, setting: str, periods: int) -> dict:
         cfg["run"]["output_interval"] = fast["run"]["output_interval"]
     if setting == "comoving":       # the fast time step in the co-moving frame: exact cylinder
         cfg["vibration"]["frame"] = "comoving"
-    cfg["run"].update(periods=periods, checkpoint_interval=periods, early_stop_periods=None)
-    cfg["name"] = f"{setting}_seed{seed}"
+    cfg["run"].update(periods=periods, checkpoint_interval=periods,
+                      early_stop_periods=early_stop)
+    cfg["name"] = f"{setting}_{_tag(case, seed)}"
     return cfg
 
 
-def make_bed(work: Path, seed: int) -> None:
-    scene = derive_scene(resolve_config(base_config(seed)), resolved=True)
-    root = work / f"bed_seed{seed}"
+def make_bed(work: Path, seed: int, case: str = "tracer4") -> None:
+    scene = derive_scene(resolve_config(base_config(seed, case)), resolved=True)
+    root = work / f"bed_{_tag(case, seed)}"
     if (root / "relax" / "bed.json").exists():
         return
     for sub in ("pack", "relax"):
@@ -75,10 +93,12 @@ def make_bed(work: Path, seed: int) -> None:
                  root / "relax" / "bed.dump", root / "relax" / "bed.json")
 
 
-def shake(work: Path, seed: int, setting: str, periods: int) -> dict:
-    scene = derive_scene(resolve_config(setting_config(seed, setting, periods)), resolved=True)
-    bed = work / f"bed_seed{seed}"
-    out = work / f"{setting}_seed{seed}"
+def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer4",
+          early_stop: int | None = None) -> dict:
+    scene = derive_scene(resolve_config(setting_config(seed, setting, periods, case, early_stop)),
+                         resolved=True)
+    bed = work / f"bed_{_tag(case, seed)}"
+    out = work / f"{setting}_{_tag(case, seed)}"
     done = out / "post" / "segregation.csv"
     if not done.exists():
         (out / "shake").mkdir(parents=True, exist_ok=True)
@@ -99,17 +119,26 @@ def shake(work: Path, seed: int, setting: str, periods: int) -> dict:
     progress = json.loads((out / "shake" / "progress.json").read_text())
     table = pd.read_csv(out / "post" / "trajectory.csv")
     rest = table[table["rest_sample"]]
-    return {"seed": seed, "setting": setting, "periods": periods,
-            "dt": scene["shake"]["timestep"], "frame": scene["vibration"]["frame"],
-            "walls": scene["container"]["walls"], "shake_steps": scene["shake"]["steps"],
-            "cpu_s": progress["cpu_time"], "wall_s": progress.get("elapsed"),
-            "rest_samples": int(len(rest)),
+    common = {"case": case, "seed": seed, "setting": setting, "periods": periods,
+              "periods_run": row["periods_run"],
+              "dt": scene["shake"]["timestep"], "frame": scene["vibration"]["frame"],
+              "walls": scene["container"]["walls"],
+              "shake_steps": int(round(row["periods_run"] * scene["shake"]["steps_per_period"])),
+              "cpu_s": progress["cpu_time"], "wall_s": progress.get("elapsed"),
+              "rest_samples": int(len(rest)), "bed_height": row["bed_height_before"]}
+    if scene["scene"] == "bidisperse":     # the answer: the separation gained, the crossing
+        return {**common, "start_height": float(rest["separation"].iloc[0]),
+                "final_height": float(rest["separation"].iloc[-5:].mean()),
+                "rise": float(rest["separation"].iloc[-5:].mean()
+                              - rest["separation"].iloc[0]),
+                "final_surface": float("nan"),
+                "rise_time_surface_periods": row["crossing_time_periods"]}
+    return {**common,
             "start_height": float(rest["z"].iloc[0]),
             "final_height": float(rest["z"].iloc[-5:].mean()),
             "rise": float(rest["z"].iloc[-5:].mean() - rest["z"].iloc[0]),
             "final_surface": float(rest["surface_height"].iloc[-5:].mean()),
-            "rise_time_surface_periods": row["rise_time_surface_periods"],
-            "bed_height": row["bed_height_before"]}
+            "rise_time_surface_periods": row["rise_time_surface_periods"]}
 
 
 def main() -> None:
@@ -120,48 +149,62 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--settings", nargs="+", default=["fast", "study"],
                     help="fast, study, comoving")
+    ap.add_argument("--case", choices=sorted(CASES), default="tracer4")
+    ap.add_argument("--early-stop", type=int, default=None,
+                    help="stop a run once its answer has held this many rest samples")
     ap.add_argument("--stage", choices=["beds", "shake", "table"], default="table")
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
     args.work.mkdir(parents=True, exist_ok=True)
-    # Separate processes: the engine's CPU seconds are read with getrusage(RUSAGE_CHILDREN),
-    # which in one process with threads would add up the children of every thread.
+    n = len(args.seeds)
+    # Separate processes: the engine's CPU seconds are read with wait4 of its own process.
     with ProcessPoolExecutor(args.jobs) as pool:
-        list(pool.map(make_bed, [args.work] * len(args.seeds), args.seeds))
+        list(pool.map(make_bed, [args.work] * n, args.seeds, [args.case] * n))
         if args.stage == "beds":
             return
         jobs = [(s, st) for st in args.settings for s in args.seeds]
-        rows = list(pool.map(shake, [args.work] * len(jobs), [j[0] for j in jobs],
-                             [j[1] for j in jobs], [args.periods] * len(jobs)))
+        m = len(jobs)
+        rows = list(pool.map(shake, [args.work] * m, [j[0] for j in jobs],
+                             [j[1] for j in jobs], [args.periods] * m, [args.case] * m,
+                             [args.early_stop] * m))
     if args.stage == "shake":
         return
     import pandas as pd
     df = pd.DataFrame(rows)
     args.out.mkdir(parents=True, exist_ok=True)
-    df.to_csv(args.out / "runs.csv", index=False, float_format="%.6g")
-    lines = ["| setting | seed | dt | frame, walls | shake steps | CPU s | rest samples | "
-             "rise in the run (d) | rise time, surface rule (T) |", "|---" * 9 + "|"]
+    suffix = "" if args.case == "tracer4" else f"_{args.case}"
+    df.to_csv(args.out / f"runs{suffix}.csv", index=False, float_format="%.6g")
+    bidisperse = CASES[args.case].get("scene") == "bidisperse"
+    answer = "separation gained (d)" if bidisperse else "rise in the run (d)"
+    timing = "crossing time (T)" if bidisperse else "rise time, surface rule (T)"
+    lines = [f"| setting | seed | dt | frame, walls | periods run | shake steps | CPU s | "
+             f"rest samples | {answer} | {timing} |", "|---" * 10 + "|"]
     for _, r in df.iterrows():
         rt = r["rise_time_surface_periods"]
         lines.append(f"| {r['setting']} | {r['seed']} | {r['dt']:.3g} | {r['frame']}, "
-                     f"{r['walls']} | {r['shake_steps']} | {r['cpu_s']:.0f} | "
-                     f"{r['rest_samples']} | {r['rise']:.2f} | "
-                     f"{'%.1f' % rt if np.isfinite(rt) else 'not within %d T' % r['periods']} |")
+                     f"{r['walls']} | {r['periods_run']:g} | {r['shake_steps']} | "
+                     f"{r['cpu_s']:.0f} | {r['rest_samples']} | {r['rise']:.2f} | "
+                     f"{'%.1f' % rt if np.isfinite(rt) else 'not within %g T' % r['periods_run']} |")
     summary = df.groupby("setting").agg(cpu_s=("cpu_s", "mean"), rise=("rise", "mean"),
-                                        rise_sd=("rise", "std"))
+                                        rise_sd=("rise", "std"),
+                                        time=("rise_time_surface_periods", "mean"),
+                                        time_sd=("rise_time_surface_periods", "std"))
     lines.append("")
-    lines.append("| setting | CPU s per run, mean | rise (d), mean ± sd over seeds |")
-    lines.append("|---|---|---|")
+    lines.append(f"| setting | CPU s per run, mean | {answer}, mean ± sd over seeds | "
+                 f"{timing}, mean ± sd |")
+    lines.append("|---|---|---|---|")
     for st, r in summary.iterrows():
-        lines.append(f"| {st} | {r['cpu_s']:.0f} | {r['rise']:.2f} ± {r['rise_sd']:.2f} |")
+        lines.append(f"| {st} | {r['cpu_s']:.0f} | {r['rise']:.2f} ± {r['rise_sd']:.2f} | "
+                     f"{r['time']:.1f} ± {r['time_sd']:.1f} |")
     if {"fast", "study"} <= set(summary.index):
-        diff = summary.loc["fast", "rise"] - summary.loc["study", "rise"]
-        spread = float(np.hypot(summary.loc["fast", "rise_sd"], summary.loc["study", "rise_sd"]))
+        f, st = summary.loc["fast"], summary.loc["study"]
         lines.append("")
-        lines.append(f"fast - study: {diff:+.2f} d against a combined seed spread of "
-                     f"{spread:.2f} d; CPU ratio study / fast "
-                     f"{summary.loc['study', 'cpu_s'] / summary.loc['fast', 'cpu_s']:.2f}")
-    (args.out / "table.md").write_text("\n".join(lines) + "\n")
+        lines.append(f"fast - study: {f['rise'] - st['rise']:+.2f} d against a combined seed "
+                     f"spread of {float(np.hypot(f['rise_sd'], st['rise_sd'])):.2f} d; "
+                     f"{timing} {f['time'] - st['time']:+.1f} T against "
+                     f"{float(np.hypot(f['time_sd'], st['time_sd'])):.1f} T; CPU ratio "
+                     f"study / fast {st['cpu_s'] / f['cpu_s']:.2f}")
+    (args.out / f"table{suffix}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
 

@@ -21,6 +21,9 @@
    bench/fullsize_validation.py): the thesis-fast shake of that bed for a few periods on one
    rank alone, on two ranks (processors * * 1), and two such one-rank runs at once, as
    snakemake -j2 runs a sweep: the study's throughput in runs per hour, each way.
+8. Neighbour skin (needs --fullsize-bed): the same shake at skins 0.1-0.6 d, one at a time: CPU
+   seconds and neighbour-list builds (the lists are exact at every skin: the answer does not
+   move, only round-off).
 
 Section 1 also shakes the same bed in the co-moving frame (analytic walls, gravity modulated).
 """
@@ -88,6 +91,7 @@ def main() -> None:
     ap.add_argument("--fullsize-bed", type=Path,
                     help="bed folder of bench/fullsize_validation.py (section 7)")
     ap.add_argument("--only-ranks", action="store_true", help="run section 7 only")
+    ap.add_argument("--only-skin", action="store_true", help="run section 8 only")
     args = ap.parse_args()
     if args.quick:
         args.grains, args.steps = 1000, 5000
@@ -100,6 +104,9 @@ def main() -> None:
         return
     if args.only_ranks:
         ranks_against_jobs(work, args.fullsize_bed)
+        return
+    if args.only_skin:
+        skin_sweep(work, args.fullsize_bed)
         return
 
     scene = reference_scene(args.grains, args.steps, 1)
@@ -192,25 +199,22 @@ def main() -> None:
     expansion_speed(work)
     if args.fullsize_bed:
         ranks_against_jobs(work, args.fullsize_bed)
+        skin_sweep(work, args.fullsize_bed)
 
 
-def ranks_against_jobs(work: Path, bed: Path, periods: int = 4) -> None:
-    """Section 7: one run on 1 or 2 ranks, against two 1-rank runs at once."""
-    import subprocess
-    import sys
-    code = f"""
+FULLSIZE_SHAKE = """
 import sys, json
-sys.path.insert(0, {str(ROOT / 'bench')!r}); sys.path.insert(0, {str(ROOT)!r})
+sys.path.insert(0, {bench!r}); sys.path.insert(0, {root!r})
 import fullsize_validation as fv
 from nutshake import stages
 from nutshake.config import resolve_config
 from nutshake.scene import derive_scene, stage_view
 from pathlib import Path
-ranks, out = int(sys.argv[1]), Path(sys.argv[2])
+ranks, out, numerics = int(sys.argv[1]), Path(sys.argv[2]), json.loads(sys.argv[3])
 cfg = fv.setting_config(1, "fast", {periods})
-cfg["numerics"]["mpi_ranks"] = ranks
+cfg["numerics"].update(numerics, mpi_ranks=ranks)
 s = derive_scene(resolve_config(cfg), resolved=True)
-bed = Path({str(bed)!r})
+bed = Path({bed!r})
 mesh = None
 if stages.needs_mesh(s):
     mesh = out / "container.stl"
@@ -218,18 +222,45 @@ if stages.needs_mesh(s):
 res = stages.shake(stage_view(s, "shake"), mesh, bed / "relax" / "relax.restart",
                    out / "series.dat", out / "final.dump", out / "shake.restart", ranks=ranks,
                    bed_file=bed / "relax" / "bed.json")
-print(json.dumps({{"wall": res["wall_time"], "cpu": res["cpu_time"]}}))
+log = (out / "liggghts.log").read_text()
+import re
+# Each `run`: its loop time, steps and neighbour-list builds; the shake is the longest run.
+loops = [(float(t), int(n), int(b)) for t, n, b in re.findall(
+    r"Loop time of ([0-9.e+-]+) on \\d+ procs for (\\d+) steps.*?Neighbor list builds = (\\d+)",
+    log, re.S)]
+shake_loop = max(loops, key=lambda l: l[1])
+print(json.dumps({{"wall": res["wall_time"], "cpu": res["cpu_time"],
+                  "shake_loop_s": shake_loop[0], "shake_steps": shake_loop[1],
+                  "builds": shake_loop[2],
+                  "tracer_z": float(open(out / "series.dat").read().split("\\n")[-2].split()[3])}}))
 """
-    def start(ranks, name):
-        out = work / "ranks" / name
-        shutil.rmtree(out, ignore_errors=True)
-        out.mkdir(parents=True)
-        return subprocess.Popen([sys.executable, "-c", code, str(ranks), str(out)],
-                                stdout=subprocess.PIPE, text=True)
 
+
+def fullsize_shake(work: Path, bed: Path, name: str, periods: int, ranks: int = 1,
+                   numerics: dict | None = None):
+    """Start the thesis-fast shake of seed 1's settled full-size bed in its own process (the
+    engine's CPU seconds are its own); returns the process, whose last line is JSON."""
     import json
-    def finish(procs):
-        return [json.loads(p.communicate()[0].strip().splitlines()[-1]) for p in procs]
+    import subprocess
+    import sys
+    out = work / "fullsize" / name
+    shutil.rmtree(out, ignore_errors=True)
+    out.mkdir(parents=True)
+    code = FULLSIZE_SHAKE.format(bench=str(ROOT / "bench"), root=str(ROOT), periods=periods,
+                                 bed=str(bed))
+    return subprocess.Popen([sys.executable, "-c", code, str(ranks), str(out),
+                             json.dumps(numerics or {})], stdout=subprocess.PIPE, text=True)
+
+
+def finish(procs) -> list[dict]:
+    import json
+    return [json.loads(p.communicate()[0].strip().splitlines()[-1]) for p in procs]
+
+
+def ranks_against_jobs(work: Path, bed: Path, periods: int = 4) -> None:
+    """Section 7: one run on 1 or 2 ranks, against two 1-rank runs at once."""
+    def start(ranks, name):
+        return fullsize_shake(work, bed, name, periods, ranks)
     alone = finish([start(1, "alone")])[0]
     two_ranks = finish([start(2, "two_ranks")])[0]
     pair = finish([start(1, "pair_a"), start(1, "pair_b")])
@@ -247,6 +278,24 @@ print(json.dumps({{"wall": res["wall_time"], "cpu": res["cpu_time"]}}))
               f"{runs / wall / base:.2f} |")
     print(f"(CPU s per run: alone {alone['cpu']:.1f}, in a pair {pair[0]['cpu']:.1f} and "
           f"{pair[1]['cpu']:.1f})")
+
+
+def skin_sweep(work: Path, bed: Path, periods: int = 4,
+               skins: tuple = (0.1, 0.2, 0.3, 0.4, 0.6)) -> None:
+    """Section 8: the neighbour skin of the full-size shake. With `neigh_modify delay 0` (check
+    every step) the lists are exact at any skin, so the skin moves the cost, not the answer: a
+    larger one rebuilds less often and checks more pairs a step."""
+    rows = {skin: finish([fullsize_shake(work, bed, f"skin{skin}", periods,
+                                         numerics={"skin": skin})])[0] for skin in skins}
+    base = rows.get(0.2) or next(iter(rows.values()))
+    print(f"\n## 8. Neighbour skin (thesis-fast shake of a 6400-grain bed, {periods} periods and "
+          f"the settling, 1 rank, one run at a time)")
+    print("| skin (d) | shake loop s | steps per neighbour-list build | ratio to skin 0.2 | "
+          "engine CPU s, with the settling | tracer z at the end (d) |\n|---|---|---|---|---|---|")
+    for skin, r in rows.items():
+        print(f"| {skin} | {r['shake_loop_s']:.1f} | {r['shake_steps'] / r['builds']:.1f} | "
+              f"{r['shake_loop_s'] / base['shake_loop_s']:.3f} | {r['cpu']:.1f} | "
+              f"{r['tracer_z']:.4f} |")
 
 
 def expansion_speed(work: Path, runs: int = 1000) -> None:

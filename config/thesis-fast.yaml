@@ -8,7 +8,9 @@
 #     the co-moving frame (1.27x cheaper) made the 4 d tracer rise 1.1 +- 0.5 d less in 24
 #     periods than the 64 facets at the same time step, for all three seeds, while t_c/10 and
 #     1e-4 with the facets agree within the seed spread (docs/study/fullsize-validation);
-#   - early stop once the answer has held at 5 rest samples in a row;
+#   - early stop once the answer has held at 5 rest samples in a row, or once a run that has
+#     not arrived has stalled (run.stall_stop_periods: 64);
+#   - neighbour skin 0.3 d (4 % cheaper than 0.2 at full size; the lists are exact at any skin);
 #   - 8 outputs a period (the rest samples need them: a bed at Gamma 9 rests for less than T/4);
 #   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 10;
 #   - one MPI rank per run and two runs at once (snakemake -j2): measured on this bed, two
@@ -56,7 +58,7 @@ vibration:
 
 numerics:
   timestep_fraction: 0.1         # t_c/10 of the smallest grain pair
-  skin: 0.2
+  skin: 0.3                      # 4 % cheaper than 0.2 at full size, lists exact (bench section 8)
   mpi_ranks: 1
 
 run:
@@ -65,6 +67,10 @@ run:
   periods: 512
   output_interval: 0.125
   early_stop_periods: 5
+  # A run that has not arrived and, at 4 times its rate of the last 64 periods, could not
+  # arrive in the periods left is stopped "stalled" (at Gamma 1 the bed never leaves the floor;
+  # at grain-wall friction 0.1 thesis-mini's tracers rose 0.02-0.05 d in 60 periods).
+  stall_stop_periods: 64
 
 # A grain thrown over the open rim (seen at ordinary Gamma once a heavy tracer rides the
 # surface) is counted and removed instead of ending hours of work; more than 10 stop the run.

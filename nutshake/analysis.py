@@ -224,6 +224,21 @@ def _run_row(table: pd.DataFrame, scene: Mapping, size: dict) -> tuple[dict, pd.
     return row, samples
 
 
+def _stalled(samples: pd.DataFrame, scene: Mapping, periods_run: float) -> str | None:
+    """Why a run that stopped before its last period without arriving was stopped: the stall
+    test of the early stop (nutshake.sampling.stall), recomputed on the same rest samples."""
+    if periods_run >= scene["shake"]["periods"] - 1e-6 or not len(samples):
+        return None
+    verdict = sampling.stall_of_samples(samples, scene, {"surface_height": float("nan")},
+                                        math.ceil(periods_run - 1e-6))
+    if not verdict or not verdict["stalled"]:
+        return None
+    what = "d" if scene["scene"] == "tracer" else "d of separation"
+    return (f"stalled: {verdict['rate']:+.3f} {what} a period over the last "
+            f"{verdict['window']}, {verdict['left']:.1f} d to go in "
+            f"{scene['shake']['periods'] - periods_run:g} periods")
+
+
 def _first(samples: pd.DataFrame, flag: str) -> float:
     hits = np.flatnonzero(samples[flag].to_numpy().astype(bool))
     return float(samples["time_periods"].iloc[hits[0]]) if len(hits) else float("nan")
@@ -245,11 +260,14 @@ def rise_time(table: pd.DataFrame, scene: Mapping) -> dict:
     })
     # Definition 1: the tracer's top within the tolerance of the measured free surface.
     tp = _first(samples, "at_surface")
+    stalled = _stalled(samples, scene, periods_run) if np.isnan(tp) else None
+    row["stalled"] = stalled is not None
     if np.isnan(tp):
         row.update(arrived_surface=False, rise_time_surface_periods=float("nan"),
                    rise_time_surface=float("nan"), stays=False,
                    fraction_at_surface_after=float("nan"),
-                   result_surface=f"not within {periods_run} periods")
+                   result_surface=f"not within {periods_run} periods"
+                   + (f" ({stalled})" if stalled else ""))
     else:
         after = samples["at_surface"].to_numpy().astype(bool)[
             samples["time_periods"].to_numpy() >= tp]
@@ -313,9 +331,12 @@ def crossing(table: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
     })
     above = np.flatnonzero(samples["separation"].to_numpy() > 0)
     row["inverted"] = bool(row["final_separation"] > 0)
+    stalled = _stalled(samples, scene, periods_run) if len(above) == 0 else None
+    row["stalled"] = stalled is not None
     if len(above) == 0:
         row.update(crossed=False, crossing_time_periods=float("nan"),
-                   crossing_time=float("nan"), result=f"not within {periods_run} periods")
+                   crossing_time=float("nan"), result=f"not within {periods_run} periods"
+                   + (f" ({stalled})" if stalled else ""))
     else:
         tp = float(samples["time_periods"].iloc[above[0]])
         row.update(crossed=True, crossing_time_periods=tp,

@@ -153,7 +153,8 @@ def cmd_tables(args) -> int:
     from .experiments import GROUP_KEYS
     from .tables import markdown_table
     found = False
-    for path in sorted(Path(args.results).glob("*/segregation.csv")):
+    results = args.results or args.results_folder or "results"
+    for path in sorted(Path(results).glob("*/segregation.csv")):
         table = pd.read_csv(path)
         swept = [c for c in table.columns[2:] if "." in c or c == "seed"]
         group = next((k for k in swept if k in GROUP_KEYS), None)
@@ -170,7 +171,7 @@ def cmd_tables(args) -> int:
             print(markdown_table(table, x, group))
         found = True
     if not found:
-        print(f"no experiment tables under {args.results}", file=sys.stderr)
+        print(f"no experiment tables under {results}", file=sys.stderr)
         return 1
     return 0
 
@@ -189,21 +190,29 @@ def cmd_plan(args) -> int:
         print(f"calibrated on this machine: {json.dumps(cal)} (written to {args.calibration})")
     calibration = planning.load_calibration(args.calibration)
     table = planning.rates(calibration)
-    result = planning.plan(experiments, table)
+    result = planning.plan(experiments, table, args.results)
     print(f"# plan for {args.config}: {sum(len(e.runs) for e in experiments.values())} runs on "
           f"{sum(len(e.beds) for e in experiments.values())} beds; throughput "
-          f"{'calibrated here (' + str(args.calibration) + ')' if calibration else 'as measured for this project (nutshake.plan.RATES)'}")
+          f"{'calibrated here (' + str(args.calibration) + ')' if calibration else 'as measured for this project (nutshake.plan.RATES)'}"
+          + (f"; finished simulations as measured in {args.results}" if args.results else ""))
     if not args.quiet:
         print("| experiment | run | stage | grains | steps | periods | ranks | CPU h |")
         print("|---|---|---|---|---|---|---|---|")
         for r in result["rows"]:
-            periods = (f"{r['periods']}" + (" (early stop)" if r.get("early_stop") else "")
-                       if "periods" in r else "")
+            if "periods" in r:
+                periods = f"{r['periods']:g} of {r['of_periods']} ({r['basis']})"
+            else:
+                periods = "(measured)" if r["measured"] else ""
             print(f"| {r['experiment']} | {r['run']} | {r['stage']} | {r['grains']} | "
                   f"{r['steps']:.3g} | {periods} | {r['ranks']} | {r['cpu_h']:.2f} |")
     ranks = max(int(e.runs[0].scene["numerics"]["mpi_ranks"]) for e in experiments.values())
-    print(f"\ntotal CPU: {result['cpu_h']:.1f} h (shakes {result['shake_cpu_h']:.1f} h, counted "
-          f"in full: an early stop only shortens them)")
+    stalls = sum(1 for r in result["rows"] if r.get("basis", "").startswith("stall"))
+    print(f"\ntotal CPU: {result['cpu_h']:.1f} h (shakes {result['shake_cpu_h']:.1f} h: counted "
+          f"in full, an early stop only shortens them"
+          + (f"; {stalls} at Gamma <= 1 for the stall test's window" if stalls else "") + ")")
+    if args.results:
+        print(f"of which finished, as measured: {result['measured_cpu_h']:.1f} h; the wall "
+              f"times below are for what is left")
     for cores in sorted({1, 2, args.cores}):
         print(f"wall time with snakemake -j{cores} here: "
               f"{planning.wall_hours(result, cores, ranks):.1f} h")
@@ -234,7 +243,7 @@ def main(argv=None) -> int:
     parser.add_argument("--version", action="version", version=f"nutshake {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("status", help="list every simulation under results/ with its progress")
-    p.add_argument("--results", default="results")
+    p.add_argument("--results", default="results", help="the results folder (default: results)")
     p.set_defaults(func=cmd_status)
     p = sub.add_parser("scene", help="print the derived scene of a config as JSON")
     p.add_argument("config", nargs="?", default="config/params.yaml")
@@ -250,7 +259,8 @@ def main(argv=None) -> int:
     p = sub.add_parser("extremes", help="run the extremes matrix and print its table")
     p.set_defaults(func=cmd_extremes)
     p = sub.add_parser("tables", help="print every experiment's rise or crossing times as markdown")
-    p.add_argument("results", nargs="?", default="results")
+    p.add_argument("results_folder", nargs="?", help=argparse.SUPPRESS)   # the old positional form
+    p.add_argument("--results", default=None, help="the results folder (default: results)")
     p.set_defaults(func=cmd_tables)
     p = sub.add_parser("plan", help="steps, CPU hours and wall time of a config's runs, "
                                      "before anything runs")
@@ -260,6 +270,9 @@ def main(argv=None) -> int:
                    help="measure this machine's throughput first (about a minute)")
     p.add_argument("--calibration", default=str(Path("results") / "calibration.json"))
     p.add_argument("--quiet", action="store_true", help="totals only")
+    p.add_argument("--results", default=None,
+                   help="the results folder of this config's study under way: finished "
+                        "simulations count at their measured CPU time")
     p.set_defaults(func=cmd_plan)
     p = sub.add_parser("twobody", help="measure a collision in the engine against the derivation")
     p.add_argument("config", nargs="?", default="config/params.yaml")

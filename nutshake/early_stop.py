@@ -4,8 +4,9 @@
 far, takes the rest samples and the segregation test from :mod:`nutshake.sampling` (the very
 functions the analysis uses) and writes the verdict as an engine include file:
 ``variable stop equal 1`` once the answer (tracer at the surface, or the families crossed) has
-held at ``stay_periods`` rest samples in a row, or once more grains have left the container
-than ``checks.max_escapes`` (with ``checks.escapes: remove``), else 0. The surfaces already computed are kept
+held at ``stay_periods`` rest samples in a row, once a run that has not arrived has stalled
+(:func:`nutshake.sampling.stall`, with ``run.stall_stop_periods``), or once more grains have
+left the container than ``checks.max_escapes`` (with ``checks.escapes: remove``), else 0. The surfaces already computed are kept
 in a state file with the record's byte offset, so each check reads only the new frames.
 
 PLAN is a JSON file the shake stage writes beside the deck: the shake stage's scene, the settled
@@ -48,7 +49,11 @@ def verdict(plan: dict, workdir: Path) -> dict:
         samples = sampling.family_samples(series, scene, bed)
     flags = sampling.answer_flags(samples, scene)
     early = scene["shake"]["early_stop"]
-    done = sampling.first_streak(flags, early["stay_periods"]) if early else None
+    done = (sampling.first_streak(flags, early["stay_periods"])
+            if early and early.get("stay_periods") else None)
+    seen = int(samples["periods_seen"][-1]) if len(samples["periods_seen"]) else 0
+    stall = sampling.stall_of_samples(samples, scene, bed, seen) if early else None
+    stalled = bool(stall and stall["stalled"])
     escaped = sampling.escaped_grains(series, scene)
     too_many = bool(len(escaped) and escaped.max() > scene["checks"]["max_escapes"]
                     and scene["checks"]["escapes"] == "remove")
@@ -59,9 +64,9 @@ def verdict(plan: dict, workdir: Path) -> dict:
     run = 0
     for f in flags:
         run = run + 1 if f else 0
-    return {"stop": done is not None or too_many, "samples": int(len(flags)), "streak": run,
-            "escaped": int(escaped.max()) if len(escaped) else 0,
-            "periods": int(samples["periods_seen"][-1]) if len(samples["periods_seen"]) else 0}
+    return {"stop": done is not None or too_many or stalled, "samples": int(len(flags)),
+            "streak": run, "stalled": stalled,
+            "escaped": int(escaped.max()) if len(escaped) else 0, "periods": seen}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -74,7 +79,8 @@ def main(argv: list[str] | None = None) -> int:
         v = verdict(plan, workdir)
         text = (f"variable stop equal {int(v['stop'])}\n"
                 f"print \"NUTSHAKE early_stop period {v['periods']} rest_samples {v['samples']} "
-                f"streak {v['streak']} escaped {v['escaped']} stop {int(v['stop'])}\"\n")
+                f"streak {v['streak']} stalled {int(v['stalled'])} escaped {v['escaped']} "
+                f"stop {int(v['stop'])}\"\n")
     except Exception:       # the run goes on; the stage reports the failed check
         with open(workdir / plan["files"]["log"], "a") as fh:
             traceback.print_exc(file=fh)

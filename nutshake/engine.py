@@ -125,6 +125,19 @@ def warning_lines(log_text: str) -> list[str]:
     return [ln.strip() for ln in log_text.splitlines() if ln.lstrip().startswith("WARNING")]
 
 
+# Progress lines: to the rule's log like every other line, and to the terminal of a pipeline run
+# (nutshake.workflow.rule_logging gives this logger a handler on the job's stderr).
+progress_log = logging.getLogger("nutshake.progress")
+
+
+def _where(workdir: Path) -> str:
+    """The stage's folder as the user knows it: relative to the working directory if inside."""
+    try:
+        return str(workdir.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(workdir)
+
+
 def _fmt_duration(seconds: float | None) -> str:
     if seconds is None:
         return "?"
@@ -211,6 +224,10 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
 
     cmd = command_line(engine, deck_name, engine_log.name, ranks, launcher)
     log.info("running %s in %s: %s", stage, workdir, " ".join(cmd))
+    where = _where(workdir)
+    progress_log.info("%s: %s started (%s steps%s)", where, stage, total_steps,
+                      f", {total_steps / steps_per_period:.0f} periods" if steps_per_period
+                      else "")
     progress = Progress(stage=stage, run=run, total_steps=total_steps,
                         steps_per_period=steps_per_period)
     start = time.time()
@@ -241,7 +258,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
                 progress.step = step
             progress.write(progress_path)
             if time.time() - last_report >= report_every:
-                log.info("%s", progress.line())
+                progress_log.info("%s: %s", where, progress.line())
                 last_report = time.time()
     except BaseException:
         proc.terminate()
@@ -299,5 +316,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         else:
             log.warning("%s: %s", engine, w)
     log.info("%s finished in %.1f s", stage, wall)
+    progress_log.info("%s: %s finished in %s (%s steps)", where, stage, _fmt_duration(wall),
+                      progress.step)
     return {"wall_time": wall, "cpu_time": progress.cpu_time, "step": progress.step,
             "warnings": warnings, "command": cmd}

@@ -9,8 +9,13 @@ nutshake plan --calibrate`` measures the two analytic rates again on this machin
 short runs) and stores them in ``results/calibration.json``, which the plan then uses.
 
 Estimates: the pack and the shake are counted in full (an early stop can only shorten the shake:
-the plan is an upper bound for it); the relaxation is counted for ``RELAX_TIME_EXPECTED`` time
-units (the beds of this project settled within 8-30, checked every run.relax_check_interval).
+the plan is an upper bound for it), except a shake at Gamma <= 1 with the stall test
+(``run.stall_stop_periods``): a bed whose floor never pulls away from it faster than g does not
+move, and the stall test ends it after its window (tested on a real run); the relaxation is
+counted for ``RELAX_TIME_EXPECTED`` time units (the beds of this project settled within 8-30,
+checked every run.relax_check_interval). Given the results folder of a study under way, the plan
+counts every simulation that has finished at its measured CPU seconds (and periods), the others
+as above: the remaining time, re-planned as the study goes.
 """
 from __future__ import annotations
 
@@ -103,12 +108,26 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
     return rate * ranks * EFFICIENCY_PER_DOUBLING ** math.log2(max(1, ranks))
 
 
+def planned_periods(scene: Mapping) -> tuple[int, str]:
+    """Periods the plan counts for a shake, and why: all of them (an early stop can only
+    shorten the run), or the stall test's window (and the period it needs to decide) at
+    Gamma <= 1."""
+    early = scene["shake"]["early_stop"] or {}
+    periods = int(scene["shake"]["periods"])
+    if early.get("stall_periods") and scene["vibration"]["gamma"] <= 1.0 + 1e-6:
+        return min(periods, int(early["stall_periods"]) + 1), "stall test, Gamma <= 1"
+    return periods, "early stop" if early.get("stay_periods") else "all"
+
+
 def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
                   ranks: int | None = None, bound: bool = False) -> float:
     """Wall seconds of one stage on its ranks (CPU seconds = this x ranks)."""
     # A bed at Gamma <= 1 never leaves the floor: it costs what a bed at rest costs.
     shaken = stage == "shake" and scene["vibration"]["gamma"] > 1.0 + 1e-6
-    seconds = stage_steps(scene, stage, bound) * n_atoms(scene) / speed(
+    steps = stage_steps(scene, stage, bound)
+    if stage == "shake" and not bound:
+        steps = planned_periods(scene)[0] * int(scene["shake"]["steps_per_period"])
+    seconds = steps * n_atoms(scene) / speed(
         scene, "shaken" if shaken else "rest", ranks, table)
     if stage == "shake":
         seconds += stage_steps(scene, "settle") * n_atoms(scene) / speed(
@@ -137,32 +156,90 @@ def schedule(jobs: list[tuple[str, float, str | None]], workers: int) -> float:
     return max(done_at.values()) if done_at else 0.0
 
 
-def plan(experiments: Mapping, table: Mapping | None = None) -> dict:
-    """Every simulation of the experiments with its steps and CPU hours, and the totals."""
+def measured(stage_dir: Path, scene: Mapping | None = None) -> dict | None:
+    """A finished simulation's CPU seconds (and, for a shake, the periods it ran) from its
+    ``progress.json`` (and the run's ``post/segregation.csv``); None if it has not finished,
+    or if the run's ``scene.json`` is not that of ``scene`` (another config's run of the same
+    name: thesis and thesis-mini share their experiments' names)."""
+    progress = stage_dir / "progress.json"
+    if not progress.exists():
+        return None
+    if scene is not None:
+        recorded = stage_dir.parent / "scene.json"
+        try:
+            other = json.loads(recorded.read_text())
+        except (OSError, ValueError):
+            return None
+        same = all(other.get(a, {}).get(b) == scene[a][b] for a, b in (
+            ("shake", "steps_per_period"), ("shake", "periods"), ("bed", "grain_count"),
+            ("numerics", "timestep")))
+        if not same:
+            return None
+    try:
+        p = json.loads(progress.read_text())
+    except ValueError:
+        return None
+    if p.get("status") != "done" or p.get("cpu_time") is None:
+        return None
+    out = {"cpu_s": float(p["cpu_time"])}
+    if p.get("steps_per_period"):
+        out["periods"] = min(p["step"], p["total_steps"]) / p["steps_per_period"]
+        row = stage_dir.parent / "post" / "segregation.csv"
+        if row.exists():
+            import csv
+            with open(row) as fh:
+                first = next(csv.DictReader(fh), None)
+            if first and first.get("periods_run"):
+                out["periods"] = float(first["periods_run"])
+    return out
+
+
+def plan(experiments: Mapping, table: Mapping | None = None,
+         results: str | Path | None = None) -> dict:
+    """Every simulation of the experiments with its steps and CPU hours, and the totals.
+    ``results``: the results folder of the study under way; finished simulations count at
+    their measured CPU seconds."""
     rows, jobs = [], []
+    results = Path(results) if results is not None else None
+
+    def done(*parts, scene=None) -> dict | None:
+        return measured(results.joinpath(*parts), scene) if results is not None else None
+
     for exp in experiments.values():
         for bed_name, bed in exp.beds.items():
+            total = 0.0
             for stage in ("pack", "relax"):
-                sec = stage_seconds(bed, stage, table)
                 ranks = int(bed["numerics"]["mpi_ranks"])
+                m = done(exp.name, "beds", bed_name, stage)
+                sec = m["cpu_s"] / ranks if m else stage_seconds(bed, stage, table)
+                total += sec
                 rows.append({"experiment": exp.name, "run": bed_name, "stage": stage,
                              "grains": n_atoms(bed), "steps": stage_steps(bed, stage),
-                             "ranks": ranks, "wall_h": sec / 3600,
+                             "ranks": ranks, "wall_h": sec / 3600, "measured": bool(m),
                              "cpu_h": sec * ranks / 3600})
-            jobs.append((f"{exp.name}/{bed_name}",
-                         sum(stage_seconds(bed, s, table) for s in ("pack", "relax")), None))
+            jobs.append((f"{exp.name}/{bed_name}", 0.0 if results is not None and all(
+                done(exp.name, "beds", bed_name, st) for st in ("pack", "relax")) else total,
+                None))
         for run in exp.runs:
             s = run.scene
-            sec = stage_seconds(s, "shake", table)
             ranks = int(s["numerics"]["mpi_ranks"])
+            m = done(exp.name, "runs", run.name, "shake", scene=s)
+            periods, basis = planned_periods(s)
+            if m:
+                sec, periods, basis = m["cpu_s"] / ranks, m.get("periods", periods), "measured"
+            else:
+                sec = stage_seconds(s, "shake", table)
             rows.append({"experiment": exp.name, "run": run.name, "stage": "shake",
-                         "grains": n_atoms(s), "steps": stage_steps(s, "shake"),
-                         "periods": s["shake"]["periods"], "ranks": ranks,
+                         "grains": n_atoms(s),
+                         "steps": int(round(periods * s["shake"]["steps_per_period"])),
+                         "periods": periods, "of_periods": int(s["shake"]["periods"]),
+                         "basis": basis, "ranks": ranks,
                          "early_stop": bool(s["shake"]["early_stop"]), "wall_h": sec / 3600,
-                         "cpu_h": sec * ranks / 3600})
-            jobs.append((f"{exp.name}/{run.name}", sec, f"{exp.name}/{run.bed}"))
+                         "measured": bool(m), "cpu_h": sec * ranks / 3600})
+            jobs.append((f"{exp.name}/{run.name}", 0.0 if m else sec, f"{exp.name}/{run.bed}"))
     return {"rows": rows, "jobs": jobs,
             "cpu_h": sum(r["cpu_h"] for r in rows),
+            "measured_cpu_h": sum(r["cpu_h"] for r in rows if r["measured"]),
             "shake_cpu_h": sum(r["cpu_h"] for r in rows if r["stage"] == "shake")}
 
 

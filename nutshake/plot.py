@@ -84,9 +84,22 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
     plt.close(fig)
 
 
-def bed_slices(scene: Mapping, before: str | Path, after: str | Path, out: str | Path) -> None:
-    """Vertical slices through the axis (the plane y = 0) before and after shaking: every grain
-    the plane cuts, drawn as its cut circle to scale, coloured by family or size."""
+def _slice_plane(scene: Mapping, frame) -> float:
+    """The y of the vertical slice: through the tracer's centre (tracer scene), the axis
+    otherwise."""
+    if scene["scene"] == "tracer":
+        tracer = frame["type"] == 2
+        if tracer.any():
+            return float(frame["y"][tracer][0])
+    return 0.0
+
+
+def bed_slices(scene: Mapping, before: str | Path, after: str | Path,
+               out: str | Path) -> list[dict]:
+    """Vertical slices (planes of constant y) before and after shaking, each through the
+    tracer's centre in its frame (through the axis for a bidisperse bed): every grain the plane
+    cuts, drawn as its cut circle to scale, the bed coloured by radius (with its colorbar), the
+    tracer or the large family in red. Returns, per panel, the plane and the grains it cuts."""
     from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle
 
@@ -96,33 +109,42 @@ def bed_slices(scene: Mapping, before: str | Path, after: str | Path, out: str |
                float(floor_in_run_frame(scene["vibration"],
                                  scene["shake"]["steps"] * scene["shake"]["timestep"])))]
     R = scene["container"]["radius"]
+    H = scene["container"]["height"]
     top = max(float((f["z"] + f["radius"]).max() - fl) for _, f, fl in frames)
-    fig, axes = plt.subplots(1, 2, figsize=(7.0, 0.5 + 3.2 * max(1.0, top / (2 * R))),
+    fig, axes = plt.subplots(1, 2, figsize=(7.6, 0.5 + 3.2 * max(1.0, top / (2 * R))),
                              constrained_layout=True, sharey=True)
     radii = np.concatenate([f["radius"][f["type"] == 1] for _, f, _ in frames])
     norm = matplotlib.colors.Normalize(radii.min() - 1e-9, radii.max() + 1e-9)
+    panels = []
     for ax, (title, f, floor) in zip(axes, frames):
-        cut = np.abs(f["y"]) < f["radius"]
+        y0 = _slice_plane(scene, f)
+        cut = np.abs(f["y"] - y0) < f["radius"]
+        panels.append({"plane_y": y0, "grains_cut": int(cut.sum()),
+                       "types_cut": sorted(set(int(t) for t in f["type"][cut]))})
         patches, colours = [], []
         for x, y, z, r, t in zip(f["x"][cut], f["y"][cut], f["z"][cut], f["radius"][cut],
                                  f["type"][cut]):
-            patches.append(Circle((x, z - floor), np.sqrt(r * r - y * y)))
+            patches.append(Circle((x, z - floor), np.sqrt(max(r * r - (y - y0) ** 2, 0.0))))
             colours.append("tab:red" if t == 2 else plt.cm.viridis(norm(r)))
         ax.add_collection(PatchCollection(patches, facecolors=colours, edgecolors="k",
                                           linewidths=0.2))
-        ax.plot([-R, -R, R, R], [scene["container"]["height"], 0, 0,
-                                 scene["container"]["height"]], color="0.3", lw=1.0)
+        half = float(np.sqrt(max(R * R - y0 * y0, 0.0)))     # the wall where the plane cuts it
+        ax.plot([-half, -half, half, half], [H, 0, 0, H], color="0.3", lw=1.0)
         ax.set_xlim(-R - 0.5, R + 0.5)
         ax.set_ylim(-0.5, top + 1.0)
         ax.set_aspect("equal")
-        ax.set_title(title, fontsize=9)
+        ax.set_title(f"{title}, plane y = {y0:.2f} d", fontsize=9)
         ax.set_xlabel("x (d)")
     axes[0].set_ylabel("height above the floor (d)")
-    what = ("tracer in red, bed coloured by radius" if scene["scene"] == "tracer"
-            else "large family in red, small family coloured by radius")
-    fig.suptitle(f"{scene['name']}: slice y = 0 ({what})", fontsize=9)
+    bar = fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=axes,
+                       shrink=0.6, pad=0.02)
+    bar.set_label("bed grain radius (d)")
+    what = ("through the tracer (red); bed by radius" if scene["scene"] == "tracer"
+            else "through the axis; large family in red, small by radius")
+    fig.suptitle(f"{scene['name']}: vertical slices {what}", fontsize=9)
     fig.savefig(out, dpi=150)
     plt.close(fig)
+    return panels
 
 
 def _runs_frame(table_file, trajectory_files, experiment):

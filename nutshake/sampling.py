@@ -213,10 +213,62 @@ def family_samples(series: Mapping, scene: Mapping, bed: Mapping) -> dict:
             "periods_seen": rest["periods"], "rests": rest["rests"]}
 
 
+def stall(time_periods, progress, target: float, arrived: bool, periods_seen: float,
+          scene: Mapping) -> dict | None:
+    """The stall test of the early stop (``run.stall_stop_periods``): has a run that has not
+    arrived stopped getting anywhere?
+
+    ``progress`` is what must reach ``target`` at the rest samples (the tracer's top, against
+    the free surface less the tolerance; the large family's centre of mass less the small
+    one's, against 0), at ``time_periods``. Over the last ``stall_periods`` periods its rate is
+    the least-squares slope; the run is stalled when, even at ``stall_margin`` times that rate
+    for every period left, it would not reach the target. A run that ever arrived (a tracer
+    riding the convection rolls back down) is never stalled. None when the test does not
+    apply (not configured, or too few periods or samples yet)."""
+    early = scene["shake"].get("early_stop") or {}
+    window = early.get("stall_periods")
+    if not window or arrived or periods_seen < window:
+        return None
+    t = np.asarray(time_periods, float)
+    p = np.asarray(progress, float)
+    inside = (t > periods_seen - window) & np.isfinite(p)
+    if inside.sum() < max(4, window // 4):
+        return None
+    tw, pw = t[inside], p[inside]
+    rate = float(np.polyfit(tw - tw.mean(), pw, 1)[0])
+    left = float(target - pw[-max(1, len(pw) // 8):].mean())
+    remaining = float(scene["shake"]["periods"] - periods_seen)
+    reach = early["stall_margin"] * max(rate, 0.0) * remaining
+    return {"stalled": bool(left > reach), "rate": rate, "left": left, "reach": reach,
+            "window": int(window)}
+
+
+def stall_of_samples(samples: Mapping, scene: Mapping, bed: Mapping,
+                     periods_seen: float) -> dict | None:
+    """:func:`stall` on the rest samples of either scene (the arrays of :func:`tracer_samples`
+    or :func:`family_samples`, or the rest-sample rows of the trajectory table)."""
+    flags = np.asarray(answer_flags(samples, scene), bool)
+    if scene["scene"] == "tracer":
+        surface = np.asarray(samples["surface_height"], float)
+        recent = surface[np.isfinite(surface)][-8:]
+        top = float(np.median(recent)) if len(recent) else float(bed["surface_height"])
+        progress = np.asarray(samples["tracer_top"], float)
+        target = top - scene["analysis"]["surface_tolerance"]
+    else:
+        progress = np.asarray(samples["large_zcm"], float) - np.asarray(samples["small_zcm"],
+                                                                         float)
+        target = 0.0
+    return stall(samples["time_periods"], progress, target, bool(flags.any()), periods_seen,
+                 scene)
+
+
 def answer_flags(samples: Mapping, scene: Mapping) -> np.ndarray:
     """What the early stop waits for at each rest sample: the tracer at the surface, or the
     large family above the small one."""
-    return samples["at_surface"] if scene["scene"] == "tracer" else samples["crossed"]
+    if scene["scene"] == "tracer":
+        return samples["at_surface"]
+    return samples["crossed"] if "crossed" in samples else (
+        np.asarray(samples["large_zcm"], float) > np.asarray(samples["small_zcm"], float))
 
 
 def record_surfaces(frames, series: Mapping, scene: Mapping, bed: Mapping,

@@ -434,9 +434,17 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
                           f"{period:.4g}; use a longer period or a smaller time step")
     # Early stop: checked at the end of every period by nutshake.early_stop, on the rest samples
     # (nutshake.sampling), the same test as the analysis.
+    # The stall test stops a run that has not arrived and, at its recent rate, cannot.
     early_stop = None
-    if run["early_stop_periods"] is not None:
+    if run["early_stop_periods"] is not None or run["stall_stop_periods"] is not None:
         early_stop = {"stay_periods": run["early_stop_periods"]}
+        if run["stall_stop_periods"] is not None:
+            if run["stall_stop_periods"] >= run["periods"]:
+                raise ConfigError("run.stall_stop_periods", run["stall_stop_periods"],
+                                  f"the stall test needs a window shorter than the run "
+                                  f"({run['periods']} periods)")
+            early_stop.update(stall_periods=run["stall_stop_periods"],
+                              stall_margin=run["stall_margin"])
     snapshot_every = None
     if run["snapshot_interval"] is not None:
         snapshot_every = max(1, round(run["snapshot_interval"] * steps_per_period))

@@ -355,9 +355,13 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         check_series(series, scene)       # a stop for too many escapes fails here
         if stopped:
             result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
-            log.info("early stop at %.3f periods of %d: the answer held for %d rest samples",
-                     end / scene["shake"]["steps_per_period"], scene["shake"]["periods"],
-                     scene["shake"]["early_stop"]["stay_periods"])
+            verdicts = re.findall(r"^NUTSHAKE early_stop period .* stalled (\d) .* stop 1", text,
+                                  re.M)
+            why = ("the run had stalled (run.stall_stop_periods)"
+                   if verdicts and verdicts[-1] == "1" else "the answer held")
+            result["stop_reason"] = why
+            log.info("early stop at %.3f periods of %d: %s",
+                     end / scene["shake"]["steps_per_period"], scene["shake"]["periods"], why)
         if tracer and not (workdir / SURFACE_RECORD).exists():
             raise PhysicsError("the engine wrote no upper-layer record (surface.dump)")
     except Exception:

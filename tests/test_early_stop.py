@@ -40,3 +40,37 @@ def test_tracer_run_stops_once_the_answer_is_known(tmp_path):
     log = (tmp_path / "shake" / "liggghts.log").read_text()
     assert "NUTSHAKE shake stopped early" in log and "NUTSHAKE settle final" in log
     assert "NUTSHAKE early_stop period" in log and "early_stop failed" not in log
+
+
+def test_stalled_run_stops_after_its_window(tmp_path):
+    """Below Gamma 1 nothing rises: the stall test (run.stall_stop_periods) ends the run soon
+    after its window, and the result says it stalled rather than ran out of periods."""
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    scene = derive_scene(load_config(ROOT / "tests" / "configs" / "stall.yaml"))
+    window = scene["shake"]["early_stop"]["stall_periods"]
+    out = run_scene(scene, tmp_path)
+    stopped = out["shake"]["stopped_early_at_period"]
+    assert window <= stopped <= window + 2
+    assert out["shake"]["stop_reason"].startswith("the run had stalled")
+    row = out["result"]
+    assert not row["arrived_surface"] and row["stalled"]
+    assert "stalled" in row["result_surface"] and f"not within {stopped:g} periods" in row["result"]
+    log = (tmp_path / "shake" / "liggghts.log").read_text()
+    assert "stalled 1" in log and "NUTSHAKE shake stopped early" in log
+
+
+def test_a_run_that_arrives_is_never_stalled(tmp_path):
+    """The early_stop scene again, now with the stall test too: it arrives, and stops because
+    its answer held, not because it stalled."""
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    import yaml
+    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "early_stop.yaml").read_text())
+    cfg["run"]["stall_stop_periods"] = 8
+    path = tmp_path / "cfg.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    scene = derive_scene(load_config(path))
+    out = run_scene(scene, tmp_path / "run")
+    assert out["shake"]["stop_reason"] == "the answer held"
+    assert out["result"]["arrived_surface"] and not out["result"]["stalled"]

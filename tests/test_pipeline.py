@@ -45,6 +45,7 @@ def pipeline(tmp_path_factory):
     shutil.copy(TINY, work / "config" / "params.yaml")
     proc = snakemake(work, "-j2", "all")
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    (work / "snakemake.out").write_text(proc.stdout + proc.stderr)
     scene = derive_scene(load_config(TINY))
     return work, Layout(work / "results" / scene["name"]), scene
 
@@ -85,6 +86,23 @@ def test_outputs_logs_and_benchmarks_exist(pipeline):
     assert not list(res.glob("**/*.part")), "partial outputs left behind"
     shake_log = (res / "shake" / "rule.log").read_text()
     assert "shake finished" in shake_log
+
+
+def test_terminal_shows_each_simulation_live(pipeline):
+    """The terminal of `snakemake all` gets each simulation's progress (start, end, and a line
+    every 30 s between), not only the rule logs."""
+    work, out, scene = pipeline
+    text = (work / "snakemake.out").read_text()
+    name = scene["name"]
+    for where, stage in ((f"results/{name}/beds/base/pack", "pack"),
+                         (f"results/{name}/beds/base/relax", "relax"),
+                         (f"results/{name}/runs/base/shake", "shake")):
+        assert re.search(rf"\] {re.escape(where)}: {stage} started \(\d+ steps", text), text[-3000:]
+        assert re.search(rf"\] {re.escape(where)}: {stage} finished in \S+ \(\d+ steps\)", text)
+    periods = scene["shake"]["periods"]
+    assert f"shake started ({scene['shake']['steps']} steps, {periods} periods)" in text
+    # The rule log keeps the same lines.
+    assert "shake started" in (out.run / "shake" / "rule.log").read_text()
 
 
 def test_grain_count_conserved_and_grains_inside_cylinder(pipeline):

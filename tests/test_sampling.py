@@ -287,3 +287,45 @@ def test_record_surface_matches_full_dumps(tmp_path, gamma):
                                                       full)
         # ... and both are near the settled surface (the bed at rest, not in flight).
         assert abs(full - bed["surface_height"]) < 1.5
+
+
+# --- the stall test of the early stop -------------------------------------------------------
+
+def _stall_scene(window=16, margin=4.0, periods=100):
+    return {"shake": {"periods": periods,
+                      "early_stop": {"stay_periods": 5, "stall_periods": window,
+                                     "stall_margin": margin}}}
+
+
+def test_stall_flat_progress_is_stalled():
+    t = np.arange(1, 33, dtype=float)
+    v = sampling.stall(t, 3.0 + 0.001 * np.sin(t), 15.0, False, 32, _stall_scene())
+    assert v["stalled"] and abs(v["rate"]) < 0.01 and v["left"] == pytest.approx(12.0, abs=0.01)
+
+
+def test_stall_steady_climb_that_can_arrive_is_kept():
+    # 0.05 d a period, 10 d to go, 68 periods left: 4 x 0.05 x 68 = 13.6 d > 10 d.
+    t = np.arange(1, 33, dtype=float)
+    v = sampling.stall(t, 3.0 + 0.05 * t, 14.6, False, 32, _stall_scene())
+    assert v["rate"] == pytest.approx(0.05) and not v["stalled"]
+    # The same climb with 20 d to go is stalled.
+    assert sampling.stall(t, 3.0 + 0.05 * t, 24.6, False, 32, _stall_scene())["stalled"]
+
+
+def test_stall_does_not_apply_early_after_arrival_or_unconfigured():
+    t = np.arange(1, 33, dtype=float)
+    flat = np.full_like(t, 3.0)
+    assert sampling.stall(t, flat, 15.0, False, 10, _stall_scene()) is None     # before the window
+    assert sampling.stall(t, flat, 15.0, True, 32, _stall_scene()) is None      # it arrived once
+    assert sampling.stall(t[:3], flat[:3], 15.0, False, 32, _stall_scene()) is None  # 3 samples
+    scene = _stall_scene()
+    scene["shake"]["early_stop"]["stall_periods"] = None
+    assert sampling.stall(t, flat, 15.0, False, 32, scene) is None
+
+
+def test_stall_reads_only_the_window():
+    # A fast early climb, then flat for the last 16 periods: stalled on the window's rate.
+    t = np.arange(1, 49, dtype=float)
+    z = np.where(t <= 32, 0.3 * t, 9.6)
+    v = sampling.stall(t, z, 15.0, False, 48, _stall_scene())
+    assert v["stalled"] and v["rate"] == pytest.approx(0.0, abs=1e-9)

@@ -451,6 +451,26 @@ properties:
         type: [integer, "null"]
         minimum: 1
         default: null
+      stall_stop_periods:
+        description: >
+          End the shake of a run that has not arrived and cannot: once this many periods have
+          passed, if the tracer's top (or the large family's centre of mass less the small
+          one's) has risen over the last this many periods at a rate that, even multiplied by
+          run.stall_margin for every period left, would not bring it to the free surface (to
+          the crossing). A run that ever arrived is never stopped this way (a tracer riding the
+          convection rolls down again). Its result says "stalled". Null: no stall test.
+        unit: periods
+        type: [integer, "null"]
+        minimum: 8
+        default: null
+      stall_margin:
+        description: >
+          How much faster than its recent rate a stalled run would have to go to be kept:
+          the stall test's safety factor (see run.stall_stop_periods).
+        unit: "1"
+        type: number
+        exclusiveMinimum: 1
+        default: 4.0
       snapshot_interval:
         description: >
           Time between two snapshots of every grain (id, type, position, velocity, radius)
