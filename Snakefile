@@ -36,6 +36,7 @@ localrules:
     experiment_segregation_time,
     experiment_paths,
     dump_to_vtk,
+    snapshots_to_pvd,
 
 
 rule all:

@@ -21,7 +21,7 @@ tracer:
   density: 1.91
   start_height: 0.0     # on the bottom
 
-contact:                # the reference study's contact (YADE ViscElMat in series, see README)
+contact:                # the reference study's contact (YADE ViscElMat in series, see docs/physics.md)
   specify: stiffness
   damping: absolute
   kn: 1.0e+5

@@ -1,7 +1,7 @@
 # The reference study at full size, made affordable: the scene and the seven experiments of
 # config/thesis.yaml (20 d x 60 d, 6400 grains, 512 periods at most), with the settings that
 # the speed-accuracy study and the full-size validation found inside the seed-to-seed spread
-# (docs/study/fullsize-validation, README "Speed-accuracy trade"):
+# (docs/study/fullsize-validation, docs/tradeoff.md):
 #   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
 #     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
 #   - the study's own container, a moving 64-facet cylinder: at full size the exact cylinder of
@@ -80,7 +80,7 @@ checks:
 
 seed: 1
 
-# The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ
+# The seven experiments of the study (docs/reference.md). Runs of one experiment that differ
 # only in their shaking (Gamma, amplitude) shake the same settled bed.
 experiments:
   tracer_gamma:

@@ -1,6 +1,6 @@
 # The reference study's seven experiments, reduced for 2 cores, in the co-moving frame
 # (vibration.frame: comoving: the container at rest as analytic walls, gravity modulated by its
-# acceleration; the same physics as moving walls, about twice as fast, see README, trade-off).
+# acceleration; the same physics as moving walls, about twice as fast, see docs/tradeoff.md).
 # Tracer scene: a 10 d x 50 d cylinder with 600 grains (a bed about 8 d deep), 60 periods at
 # most. Bidisperse scene: a 12 d x 60 d cylinder with 1300 small grains and as much volume of
 # large ones (each layer about 11 d: nearly three 4 d grains deep, so that size ratio 4 is a
@@ -28,7 +28,7 @@ run: {periods: 60, output_interval: 0.125, relax_max_time: 200.0, early_stop_per
 analysis: {rise_height: 8.0}
 seed: 1
 
-# The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ
+# The seven experiments of the study (docs/reference.md). Runs of one experiment that differ
 # only in their shaking (Gamma, amplitude) shake the same settled bed.
 experiments:
   tracer_gamma:

@@ -1,4 +1,4 @@
-# The reference study at full size: the base scene below is its tracer scene (shared/REFERENCE.md; the thesis annex script
+# The reference study at full size: the base scene below is its tracer scene (docs/reference.md; the thesis annex script
 # "oscillat_tracer_4D_G5_A2"): a 20 d x 60 d cylinder with 64 wall facets, 6400 grains of radii
 # uniform in [0.4, 0.6], a 4 d tracer on the bottom, Gamma 5 at A = 2, 512 periods, dt = 1e-4,
 # the tracer saved every T/8.
@@ -7,7 +7,7 @@
 # walls alike) are combined in series by YADE, so every real contact has kn 1e5, ks 5e4,
 # cn 16.75, cs 8.375, with absolute damping (force = c v). These are the values below; they give
 # two unit grains a collision time of 7.0e-3 and a restitution of 0.89.
-# Cost: about 30 hours of one core per run with LIGGGHTS (see README).
+# Cost: about 30 hours of one core per run with LIGGGHTS (see docs/fullsize.md).
 name: thesis
 
 container:
@@ -58,7 +58,7 @@ run:
 
 seed: 1
 
-# The seven experiments of the study (shared/REFERENCE.md). Runs of one experiment that differ
+# The seven experiments of the study (docs/reference.md). Runs of one experiment that differ
 # only in their shaking (Gamma, amplitude) shake the same settled bed.
 experiments:
   tracer_gamma:

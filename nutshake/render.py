@@ -6,7 +6,13 @@ from typing import Any, Mapping
 
 import jinja2
 
-TEMPLATE_ROOT = Path(__file__).resolve().parent.parent / "templates"
+def _template_root() -> Path:
+    """templates/ of the checkout, or nutshake/templates of an installed package."""
+    installed = Path(__file__).resolve().parent / "templates"
+    return installed if installed.is_dir() else Path(__file__).resolve().parent.parent / "templates"
+
+
+TEMPLATE_ROOT = _template_root()
 STAGES = ("pack", "relax", "shake")
 
 

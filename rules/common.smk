@@ -143,6 +143,9 @@ def vtk_targets():
     for name, exp in MAIN_EXPERIMENTS.items():
         out += [f"{RESULTS}/{name}/beds/{b}/relax/bed.vtk" for b in exp.beds]
         out += experiment_runs(name, "shake/final.vtk")
+        # The shake's snapshots as a ParaView time series, where the config asks for them.
+        out += [f"{RESULTS}/{name}/runs/{r.name}/shake/snapshots.pvd" for r in exp.runs
+                if r.scene["shake"]["snapshot_every"]]
     return out
 
 

@@ -95,3 +95,19 @@ rule dump_to_vtk:
         "{path}.vtk.log",
     script:
         "../scripts/vtk.py"
+
+
+rule snapshots_to_pvd:
+    """The shake's snapshots (run.snapshot_interval) as a ParaView time series."""
+    input:
+        series=f"{RUN_DIR}/shake/series.dat",
+    output:
+        pvd=f"{RUN_DIR}/shake/snapshots.pvd",
+        frames=directory(f"{RUN_DIR}/shake/snapshots"),
+    params:
+        snapshots=lambda w: f"{RESULTS}/{w.exp}/runs/{w.run}/shake/snapshots.dump.gz",
+        timestep=lambda w: run_scene(w)["shake"]["timestep"],
+    log:
+        f"{RUN_DIR}/shake/snapshots.pvd.log",
+    script:
+        "../scripts/pvd.py"

@@ -41,11 +41,13 @@ def test_slurm_profile_plans_mpi_tasks_and_runtimes(tmp_path):
     assert runtime_minutes(scene, "shake") > runtime_minutes(scene, "relax")
 
 
-def test_local_profile_parses(tmp_path):
-    proc = dry_run(tmp_path, "--profile", str(ROOT / "profiles" / "local"), "--configfile",
-                   str(ROOT / "config" / "params.yaml"))
+def test_default_profile_is_loaded_without_asking(tmp_path):
+    """`make run` and a bare `snakemake -j2 all` get profiles/default (resume after an
+    interruption, keep going past a failed run) without naming it."""
+    proc = dry_run(tmp_path, "-j2", "--configfile", str(ROOT / "config" / "params.yaml"))
     assert proc.returncode == 0, proc.stderr[-3000:]
-    assert "mpi=mpirun" in proc.stdout
+    out = proc.stdout + proc.stderr
+    assert re.search(r"Using workflow specific profile \S*profiles/default", out), out[-2000:]
 
 
 def test_runtime_grows_with_steps_and_grains():

@@ -278,3 +278,21 @@ def test_vtk_target_writes_snapshots(pipeline):
     for path in (res.bed / "relax" / "bed.vtk", res.run / "shake" / "final.vtk"):
         head = path.read_text().splitlines()[:5]
         assert head[0].startswith("# vtk DataFile") and head[4] == "POINTS 251 double"
+    # The snapshots as a ParaView time series: one XML PolyData file a frame, at its time.
+    import xml.etree.ElementTree as ET
+    frames = list(DumpReader(res.run / "shake" / "snapshots.dump.gz"))
+    pvd = ET.parse(res.run / "shake" / "snapshots.pvd").getroot()
+    sets = pvd.findall("./Collection/DataSet")
+    assert len(sets) == len(frames) > 1
+    times = [float(d.get("timestep")) for d in sets]
+    assert times == sorted(times)
+    dt = derive_scene(load_config(TINY))["shake"]["timestep"]
+    assert_allclose(times, [f.step * dt for f in frames], rtol=1e-8)
+    last = ET.parse(res.run / "shake" / sets[-1].get("file")).getroot()
+    piece = last.find("./PolyData/Piece")
+    assert piece.get("NumberOfPoints") == str(frames[-1].n_atoms)
+    radius = next(a for a in piece.iter("DataArray") if a.get("Name") == "radius")
+    assert_allclose([float(v) for v in radius.text.split()], frames[-1]["radius"], rtol=1e-8)
+    points = next(a for a in piece.iter("DataArray") if a.get("Name") == "Points")
+    assert_allclose(np.array(points.text.split(), float).reshape(-1, 3),
+                    frames[-1].positions(), rtol=1e-8)

@@ -1,0 +1,4 @@
+import sys
+from nutshake.cli import main
+
+sys.exit(main())

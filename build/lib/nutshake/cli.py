@@ -1,0 +1,295 @@
+"""Command line: ``python -m nutshake status|scene|render|schema|extremes|tables|plan|twobody``."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+from .config import ConfigError, iter_leaves, load_config, load_schema
+from .render import STAGES, render_deck
+from .scene import derive_scene, stage_view
+from .stages import early_stop_plan, surface_plan
+
+STAGE_ORDER = ("pack", "relax", "shake")
+
+
+def _bar(fraction: float, width: int = 24) -> str:
+    n = int(round(max(0.0, min(1.0, fraction)) * width))
+    return "[" + "#" * n + "." * (width - n) + "]"
+
+
+def _alive(pid) -> bool:
+    if not pid:
+        return False
+    try:
+        os.kill(int(pid), 0)
+    except (OSError, ValueError):
+        return False
+    return True
+
+
+def _duration(seconds) -> str:
+    if seconds is None:
+        return "-"
+    seconds = int(round(seconds))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}h{m:02d}m" if h else f"{m}m{s:02d}s"
+
+
+def simulation_status(results: str | Path = "results") -> list[dict]:
+    """One row per simulation stage found under ``results`` (its ``progress.json``)."""
+    rows = []
+    for progress in sorted(Path(results).glob("**/progress.json")):
+        try:
+            p = json.loads(progress.read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        status = p.get("status", "?")
+        if status == "running" and not _alive(p.get("pid")):
+            status = "failed"  # the process is gone without saying so: killed
+            p["message"] = p.get("message") or "process no longer running (killed?)"
+        if status == "running" and time.time() - p.get("updated", 0) > 120:
+            status = "stalled"
+        total = p.get("total_steps") or 0
+        step = p.get("step") or 0
+        frac = 1.0 if status == "done" else (step / total if total else 0.0)
+        spp = p.get("steps_per_period")
+        rows.append({
+            "path": str(progress.parent), "stage": p.get("stage"), "status": status,
+            "fraction": frac,
+            # The step counter goes on through the settling after the shake: cap it.
+            "periods": (f"{min(step, total) / spp:.1f}/{total / spp:.0f}" if spp else "-"),
+            "elapsed": p.get("elapsed"), "eta": p.get("eta") if status == "running" else None,
+            "message": p.get("message", ""),
+        })
+    return rows
+
+
+def cmd_status(args) -> int:
+    rows = simulation_status(args.results)
+    if not rows:
+        print(f"no simulation under {args.results}/")
+        return 0
+    width = max(len(r["path"]) for r in rows)
+    print(f"{'simulation':<{width}}  {'status':<8} {'progress':<26} {'periods':>9} "
+          f"{'elapsed':>8} {'left':>8}")
+    for r in rows:
+        print(f"{r['path']:<{width}}  {r['status']:<8} {_bar(r['fraction'])} {r['periods']:>9} "
+              f"{_duration(r['elapsed']):>8} {_duration(r['eta']):>8}")
+        if r["status"] == "failed" and r["message"]:
+            print(f"{'':<{width}}    {r['message'][:200]}")
+    return 0
+
+
+def _scene_of(args) -> dict:
+    """The scene ``args.run`` (EXPERIMENT/RUN) of a config, or its base scene; every
+    experiment is expanded first, so that a config the pipeline refuses is refused here too."""
+    from .config import load_yaml
+    from .experiments import expand
+    raw = load_yaml(args.config)
+    experiments = expand(raw)
+    if not args.run:
+        base = dict(raw)
+        base.pop("experiments", None)
+        return derive_scene(base)
+    exp, _, run = args.run.partition("/")
+    if exp not in experiments:
+        raise ConfigError("--run", args.run, f"no experiment '{exp}'; experiments: "
+                          f"{', '.join(experiments)}")
+    for r in experiments[exp].runs:
+        if r.name == run:
+            return r.scene
+    raise ConfigError("--run", args.run, f"no run '{run}' in experiment '{exp}'; runs: "
+                      f"{', '.join(r.name for r in experiments[exp].runs[:20])}")
+
+
+def cmd_scene(args) -> int:
+    print(json.dumps(_scene_of(args), indent=1))
+    return 0
+
+
+def cmd_render(args) -> int:
+    scene = _scene_of(args)
+    files = {"mesh_file": "../container.stl", "restart_in": "in.restart",
+             "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat", "final_dump": "final.dump",
+             "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
+             "resume_step": None, "snapshots": "snapshots.dump", "data_file": "cloud.data",
+             # The settled bed is not known before relax: the preview prints 0 for the record's
+             # window offset.
+             "es": early_stop_plan(scene, None),
+             "sr": surface_plan(scene, None, "surface.dump")}
+    sys.stdout.write(render_deck(scene["engine"], args.stage, stage_view(scene, args.stage),
+                                 **files))
+    return 0
+
+
+def cmd_schema(args) -> int:
+    for key, node in iter_leaves(load_schema()):
+        print(f"{key:<34} default {json.dumps(node.get('default')):<10} "
+              f"[{node.get('unit', '')}] {node.get('description', '').strip()}")
+    return 0
+
+
+def cmd_extremes(args) -> int:
+    import tempfile
+    from .extremes import CASES, run_case, table
+    rows = []
+    for name in CASES:
+        with tempfile.TemporaryDirectory() as tmp:
+            rows.append(run_case(name, tmp))
+            print(f"{name}: {rows[-1]['outcome']}", file=sys.stderr)
+    print(table(rows))
+    return 0
+
+
+def cmd_tables(args) -> int:
+    """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
+    import pandas as pd
+
+    from .experiments import GROUP_KEYS
+    from .tables import markdown_table
+    found = False
+    results = args.results or args.results_folder or "results"
+    for path in sorted(Path(results).glob("*/segregation.csv")):
+        table = pd.read_csv(path)
+        swept = [c for c in table.columns[2:] if "." in c or c == "seed"]
+        group = next((k for k in swept if k in GROUP_KEYS), None)
+        x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)
+        if "rise_time_surface_periods" in table:
+            for definition, words in (("surface", "tracer's top within the tolerance of the "
+                                                  "free surface"),
+                                      ("fixed_height", "tracer's centre at the fixed height "
+                                                       "(the study's rule)")):
+                print(f"\n### {path.parent.name}: rise time, {words}\n")
+                print(markdown_table(table, x, group, definition))
+        else:
+            print(f"\n### {path.parent.name}\n")
+            print(markdown_table(table, x, group))
+        found = True
+    if not found:
+        print(f"no experiment tables under {results}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def cmd_plan(args) -> int:
+    """Steps and CPU hours of every simulation of a config, and the study's wall time."""
+    import tempfile
+
+    from .config import load_yaml
+    from .experiments import expand
+    from . import plan as planning
+    experiments = expand(load_yaml(args.config))
+    if args.calibrate:
+        with tempfile.TemporaryDirectory() as tmp:
+            cal = planning.calibrate(tmp, args.calibration)
+        print(f"calibrated on this machine: {json.dumps(cal)} (written to {args.calibration})")
+    calibration = planning.load_calibration(args.calibration)
+    table = planning.rates(calibration)
+    result = planning.plan(experiments, table, args.results)
+    print(f"# plan for {args.config}: {sum(len(e.runs) for e in experiments.values())} runs on "
+          f"{sum(len(e.beds) for e in experiments.values())} beds; throughput "
+          f"{'calibrated here (' + str(args.calibration) + ')' if calibration else 'as measured for this project (nutshake.plan.RATES)'}"
+          + (f"; finished simulations as measured in {args.results}" if args.results else ""))
+    if not args.quiet:
+        print("| experiment | run | stage | grains | steps | periods | ranks | CPU h |")
+        print("|---|---|---|---|---|---|---|---|")
+        for r in result["rows"]:
+            if "periods" in r:
+                periods = f"{r['periods']:g} of {r['of_periods']} ({r['basis']})"
+            else:
+                periods = "(measured)" if r["measured"] else ""
+            print(f"| {r['experiment']} | {r['run']} | {r['stage']} | {r['grains']} | "
+                  f"{r['steps']:.3g} | {periods} | {r['ranks']} | {r['cpu_h']:.2f} |")
+    ranks = max(int(e.runs[0].scene["numerics"]["mpi_ranks"]) for e in experiments.values())
+    stalls = sum(1 for r in result["rows"] if r.get("basis", "").startswith("stall"))
+    print(f"\ntotal CPU: {result['cpu_h']:.1f} h (shakes {result['shake_cpu_h']:.1f} h: counted "
+          f"in full, an early stop only shortens them"
+          + (f"; {stalls} at Gamma <= 1 for the stall test's window" if stalls else "") + ")")
+    if args.results:
+        print(f"of which finished, as measured: {result['measured_cpu_h']:.1f} h; the wall "
+              f"times below are for what is left")
+    for cores in sorted({1, 2, args.cores}):
+        print(f"wall time with snakemake -j{cores} here: "
+              f"{planning.wall_hours(result, cores, ranks):.1f} h")
+    print(f"wall time with the SLURM profile (200 jobs at once, no queue wait): "
+          f"{planning.cluster_hours(result):.1f} h")
+    return 0
+
+
+def cmd_twobody(args) -> int:
+    import tempfile
+    from .twobody import PAIRS, measure
+    scene = derive_scene(load_config(args.config))
+    print("| pair | damping | restitution predicted | measured | collision time predicted | "
+          "measured |\n|---|---|---|---|---|---|")
+    for pair in PAIRS:
+        with tempfile.TemporaryDirectory() as tmp:
+            m = measure(scene, pair, tmp)
+        print(f"| {pair} | {m['damping']} | {m['predicted_restitution']:.5f} | "
+              f"{m['restitution']:.5f} ({100 * m['restitution_error']:+.2f} %) | "
+              f"{m['predicted_collision_time']:.5g} | {m['collision_time']:.5g} "
+              f"({100 * m['collision_time_error']:+.2f} %) |")
+    return 0
+
+
+def main(argv=None) -> int:
+    from . import __version__
+    parser = argparse.ArgumentParser(prog="nutshake", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"nutshake {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("status", help="list every simulation under results/ with its progress")
+    p.add_argument("--results", default="results", help="the results folder (default: results)")
+    p.set_defaults(func=cmd_status)
+    p = sub.add_parser("scene", help="print the derived scene of a config as JSON")
+    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.add_argument("--run", help="EXPERIMENT/RUN: that run's scene (default: the base scene)")
+    p.set_defaults(func=cmd_scene)
+    p = sub.add_parser("render", help="print one stage's deck for a config")
+    p.add_argument("stage", choices=STAGES)
+    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.add_argument("--run", help="EXPERIMENT/RUN: that run's deck (default: the base scene)")
+    p.set_defaults(func=cmd_render)
+    p = sub.add_parser("schema", help="list every config key with its default, unit and meaning")
+    p.set_defaults(func=cmd_schema)
+    p = sub.add_parser("extremes", help="run the extremes matrix and print its table")
+    p.set_defaults(func=cmd_extremes)
+    p = sub.add_parser("tables", help="print every experiment's rise or crossing times as markdown")
+    p.add_argument("results_folder", nargs="?", help=argparse.SUPPRESS)   # the old positional form
+    p.add_argument("--results", default=None, help="the results folder (default: results)")
+    p.set_defaults(func=cmd_tables)
+    p = sub.add_parser("plan", help="steps, CPU hours and wall time of a config's runs, "
+                                     "before anything runs")
+    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")
+    p.add_argument("--calibrate", action="store_true",
+                   help="measure this machine's throughput first (about a minute)")
+    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"))
+    p.add_argument("--quiet", action="store_true", help="totals only")
+    p.add_argument("--results", default=None,
+                   help="the results folder of this config's study under way: finished "
+                        "simulations count at their measured CPU time")
+    p.set_defaults(func=cmd_plan)
+    p = sub.add_parser("twobody", help="measure a collision in the engine against the derivation")
+    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p.set_defaults(func=cmd_twobody)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f"nutshake: invalid config: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:         # `nutshake status | head`
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            pass
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,95 @@
+"""The early-stop check, run by the shake deck once a period (LIGGGHTS/LAMMPS ``shell``).
+
+``python -m nutshake.early_stop PLAN`` reads the series and the upper-layer record written so
+far, takes the rest samples and the segregation test from :mod:`nutshake.sampling` (the very
+functions the analysis uses) and writes the verdict as an engine include file:
+``variable stop equal 1`` once the answer (tracer at the surface, or the families crossed) has
+held at ``stay_periods`` rest samples in a row, once a run that has not arrived has stalled
+(:func:`nutshake.sampling.stall`, with ``run.stall_stop_periods``), or once more grains have
+left the container than ``checks.max_escapes`` (with ``checks.escapes: remove``), else 0. The surfaces already computed are kept
+in a state file with the record's byte offset, so each check reads only the new frames.
+
+PLAN is a JSON file the shake stage writes beside the deck: the shake stage's scene, the settled
+bed's figures and the file names (relative to the deck's folder). A check that fails writes
+``stop = 0`` (the run goes on to its end; nothing is lost) and its error to ``early_stop.log``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import traceback
+from pathlib import Path
+
+from . import readers, sampling
+
+
+def verdict(plan: dict, workdir: Path) -> dict:
+    scene, bed, files = plan["scene"], plan["bed"], plan["files"]
+    series = readers.read_series_arrays(workdir / files["series"])
+    state_file = workdir / files["state"]
+    state = {"offset": 0, "surfaces": {}}
+    if state_file.exists():
+        state = json.loads(state_file.read_text())
+    surfaces = {int(k): v for k, v in state["surfaces"].items()}
+    if scene["scene"] == "tracer":
+        record = workdir / files["record"]
+        if record.exists():
+            frames = []
+            offset = state["offset"]
+            for start, frame in readers.DumpReader(record).frames_from(offset):
+                frames.append(frame)
+                offset = start
+            # Keep the last frame's offset: it is read again next time, in case more outputs
+            # of its step follow (they do not; but a frame is only ever skipped once whole).
+            surfaces.update(sampling.record_surfaces(frames, series, scene, bed))
+            state["offset"] = offset
+        samples = sampling.tracer_samples(series, surfaces, scene, bed)
+    else:
+        samples = sampling.family_samples(series, scene, bed)
+    flags = sampling.answer_flags(samples, scene)
+    early = scene["shake"]["early_stop"]
+    done = (sampling.first_streak(flags, early["stay_periods"])
+            if early and early.get("stay_periods") else None)
+    seen = int(samples["periods_seen"][-1]) if len(samples["periods_seen"]) else 0
+    stall = sampling.stall_of_samples(samples, scene, bed, seen) if early else None
+    stalled = bool(stall and stall["stalled"])
+    escaped = sampling.escaped_grains(series, scene)
+    too_many = bool(len(escaped) and escaped.max() > scene["checks"]["max_escapes"]
+                    and scene["checks"]["escapes"] == "remove")
+    state["surfaces"] = {str(k): v for k, v in surfaces.items()}
+    tmp = state_file.with_name(state_file.name + ".part")
+    tmp.write_text(json.dumps(state))
+    os.replace(tmp, state_file)
+    run = 0
+    for f in flags:
+        run = run + 1 if f else 0
+    return {"stop": done is not None or too_many or stalled, "samples": int(len(flags)),
+            "streak": run, "stalled": stalled,
+            "escaped": int(escaped.max()) if len(escaped) else 0, "periods": seen}
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    plan_file = Path(argv[0]).resolve()
+    workdir = plan_file.parent
+    plan = json.loads(plan_file.read_text())
+    out = workdir / plan["files"]["verdict"]
+    try:
+        v = verdict(plan, workdir)
+        text = (f"variable stop equal {int(v['stop'])}\n"
+                f"print \"NUTSHAKE early_stop period {v['periods']} rest_samples {v['samples']} "
+                f"streak {v['streak']} stalled {int(v['stalled'])} escaped {v['escaped']} "
+                f"stop {int(v['stop'])}\"\n")
+    except Exception:       # the run goes on; the stage reports the failed check
+        with open(workdir / plan["files"]["log"], "a") as fh:
+            traceback.print_exc(file=fh)
+        text = "variable stop equal 0\nprint \"NUTSHAKE early_stop failed (see early_stop.log)\"\n"
+    tmp = out.with_name(out.name + ".part")
+    tmp.write_text(text)
+    os.replace(tmp, out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,322 @@
+"""Running a simulator deck: the command line, progress reporting, atomic outputs.
+
+A stage's deck writes its outputs under temporary names (``<name>.part``); only when the engine
+exits cleanly and its log has no ERROR are they renamed to their final names. A failed or killed
+run therefore never leaves a plausible-looking output behind, and never overwrites one.
+
+While the engine runs, :func:`run_deck` follows its log file and reports progress (steps, and
+periods for the shake stage) with an estimate of the time left, both to the Python logger (the
+rule's log) and to ``progress.json`` beside the outputs, which ``python -m nutshake status``
+reads.
+"""
+from __future__ import annotations
+
+import json
+import logging
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable
+
+log = logging.getLogger("nutshake.engine")
+
+# engine -> (environment variable that may name its executable, default executable)
+ENGINE_BINARIES = {"liggghts": ("NUTSHAKE_LIGGGHTS", "liggghts"), "lammps": ("NUTSHAKE_LAMMPS", "lmp")}
+# Warnings the engine prints that say nothing about the run (checked by hand, see README).
+# Errors of the engine, and what to do about them.
+HINTS = {
+    "Lost atoms": "a grain left the simulation box (thrown above it, or out through the "
+                  "container): raise container.headroom, or close the container with "
+                  "container.lid",
+    "Mesh elements have been lost": "the container moved out of the simulation box",
+}
+SPURIOUS_WARNINGS = (
+    # LIGGGHTS 3.8 counts viblin's arguments with wiggle's rule; the motion is right (tested).
+    "Movement type wiggle requires only",
+)
+PART = ".part"
+
+
+class EngineError(RuntimeError):
+    """The simulator failed; the message says how, with the lines of its log that tell why."""
+
+
+def engine_binary(engine: str) -> str:
+    if engine not in ENGINE_BINARIES:
+        raise ValueError(f"unknown engine {engine!r}")
+    env, default = ENGINE_BINARIES[engine]
+    exe = os.environ.get(env, default)
+    path = shutil.which(exe)
+    if path is None:
+        raise EngineError(f"the {engine} executable '{exe}' is not on PATH "
+                          f"(install it with `bash scripts/setup.sh`, or set {env})")
+    return path
+
+
+def command_line(engine: str, deck: str, log_file: str, ranks: int = 1,
+                 launcher: str | None = None) -> list[str]:
+    """The engine's command line; ``ranks > 1`` runs it under ``mpirun -np ranks`` (or
+    ``srun -n ranks`` when the launcher, e.g. a SLURM profile's ``mpi`` resource, is srun)."""
+    # -screen none crashes LIGGGHTS 3.8 when it reads a mesh (it prints to a NULL screen).
+    screen = "/dev/null" if engine == "liggghts" else "none"
+    # The shake's early-stop check runs nutshake in this interpreter (deck: ${nutshake_python}).
+    cmd = [engine_binary(engine), "-in", deck, "-log", log_file, "-screen", screen,
+           "-var", "nutshake_python", sys.executable]
+    launcher = launcher or os.environ.get("NUTSHAKE_MPI_LAUNCHER", "mpirun")
+    if ranks > 1 and Path(launcher).name == "srun":
+        return [launcher, "-n", str(ranks), *cmd]
+    if ranks > 1:
+        mpirun = shutil.which(launcher)
+        if mpirun is None:
+            raise EngineError("mpirun is not on PATH (Debian package openmpi-bin)")
+        extra = ["--allow-run-as-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
+        cmd = [mpirun, "-np", str(ranks), "--bind-to", "none", *extra, *cmd]
+    return cmd
+
+
+def _die_with_parent() -> None:
+    """In the engine's process: get SIGTERM when the Python parent dies, even by SIGKILL, so that
+    a killed pipeline leaves no simulation running on its own (Linux prctl PR_SET_PDEATHSIG)."""
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass
+
+
+class Terminated(BaseException):
+    """SIGTERM reached the stage (Snakemake cancelling the job): the engine is stopped."""
+
+
+def _raise_on_sigterm():
+    def handler(signum, frame):
+        raise Terminated(f"signal {signum}")
+    try:
+        return signal.signal(signal.SIGTERM, handler)
+    except ValueError:      # not the main thread
+        return None
+
+
+def _restore_sigterm(previous) -> None:
+    if previous is not None:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def last_thermo_step(log_text: str) -> int | None:
+    """The step of the last thermo line (a line whose first two fields are integers)."""
+    for line in reversed(log_text.splitlines()):
+        parts = line.split()
+        if len(parts) >= 2 and parts[0].isdigit() and parts[1].isdigit():
+            return int(parts[0])
+    return None
+
+
+def error_lines(log_text: str) -> list[str]:
+    return [ln.strip() for ln in log_text.splitlines() if ln.lstrip().startswith("ERROR")]
+
+
+def warning_lines(log_text: str) -> list[str]:
+    return [ln.strip() for ln in log_text.splitlines() if ln.lstrip().startswith("WARNING")]
+
+
+# Progress lines: to the rule's log like every other line, and to the terminal of a pipeline run
+# (nutshake.workflow.rule_logging gives this logger a handler on the job's stderr).
+progress_log = logging.getLogger("nutshake.progress")
+
+
+def _where(workdir: Path) -> str:
+    """The stage's folder as the user knows it: relative to the working directory if inside."""
+    try:
+        return str(workdir.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(workdir)
+
+
+def _fmt_duration(seconds: float | None) -> str:
+    if seconds is None:
+        return "?"
+    seconds = int(round(seconds))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}h{m:02d}m{s:02d}s" if h else (f"{m}m{s:02d}s" if m else f"{s}s")
+
+
+@dataclass
+class Progress:
+    """What a running stage reports; written as JSON to ``progress.json``."""
+    stage: str
+    run: str
+    total_steps: int
+    steps_per_period: int | None = None
+    status: str = "running"
+    step: int = 0
+    started: float = field(default_factory=time.time)
+    updated: float = 0.0
+    pid: int | None = None
+    message: str = ""
+    cpu_time: float | None = None     # CPU seconds of the engine, once it has ended
+
+    @property
+    def elapsed(self) -> float:
+        return (self.updated or time.time()) - self.started
+
+    @property
+    def fraction(self) -> float:
+        return min(1.0, self.step / self.total_steps) if self.total_steps else 0.0
+
+    @property
+    def eta(self) -> float | None:
+        if self.status != "running" or self.step <= 0:
+            return None
+        return self.elapsed * (self.total_steps - self.step) / self.step
+
+    def line(self) -> str:
+        text = f"{self.stage}: step {self.step}/{self.total_steps} ({100 * self.fraction:.1f} %)"
+        if self.steps_per_period:
+            text += (f", {self.step / self.steps_per_period:.2f}/"
+                     f"{self.total_steps / self.steps_per_period:.0f} periods")
+        text += f", elapsed {_fmt_duration(self.elapsed)}, time left {_fmt_duration(self.eta)}"
+        return text
+
+    def to_dict(self) -> dict:
+        d = {k: getattr(self, k) for k in ("stage", "run", "total_steps", "steps_per_period",
+                                           "status", "step", "started", "updated", "pid",
+                                           "message", "cpu_time")}
+        d["elapsed"] = self.elapsed
+        d["eta"] = self.eta
+        return d
+
+    def write(self, path: Path) -> None:
+        self.updated = time.time()
+        tmp = path.with_name(path.name + PART)
+        tmp.write_text(json.dumps(self.to_dict(), indent=1))
+        os.replace(tmp, path)
+
+
+def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, run: str,
+             outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
+             ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
+             report_every: float = 30.0, keep_partial: Iterable[str] = (),
+             optional: Iterable[str] = (), launcher: str | None = None) -> dict:
+    """Write ``deck_text`` to ``workdir`` and run it; rename each ``<output>.part`` it writes to
+    ``<output>`` on success. Returns a summary (wall time, steps, warnings).
+
+    ``keep_partial`` names outputs whose partial file is kept when the run fails (a resumable
+    stage's series), instead of being removed; ``optional`` outputs are renamed like the others
+    but not required."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    deck_name = deck_name or f"in.{stage}"
+    (workdir / deck_name).write_text(deck_text)
+    engine_log = workdir / f"{engine}.log"
+    progress_path = workdir / "progress.json"
+    outputs = list(outputs)
+    keep_partial = set(keep_partial)
+    for name in outputs:  # stale partial outputs of an earlier, interrupted run
+        if name not in keep_partial:
+            (workdir / (name + PART)).unlink(missing_ok=True)
+
+    cmd = command_line(engine, deck_name, engine_log.name, ranks, launcher)
+    log.info("running %s in %s: %s", stage, workdir, " ".join(cmd))
+    where = _where(workdir)
+    progress_log.info("%s: %s started (%s steps%s)", where, stage, total_steps,
+                      f", {total_steps / steps_per_period:.0f} periods" if steps_per_period
+                      else "")
+    progress = Progress(stage=stage, run=run, total_steps=total_steps,
+                        steps_per_period=steps_per_period)
+    start = time.time()
+    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            preexec_fn=_die_with_parent)
+    previous = _raise_on_sigterm()
+    progress.pid = proc.pid
+    progress.write(progress_path)
+    last_report = start
+    child_usage = None
+    try:
+        while child_usage is None:
+            # wait4: this child's own CPU time (and that of the processes it waited for: MPI
+            # ranks, the early-stop checks), whatever other threads of this process run.
+            until = time.time() + poll
+            while time.time() < until:
+                pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+                if pid:
+                    proc.returncode = os.waitstatus_to_exitcode(status)
+                    child_usage = usage
+                    break
+                time.sleep(min(0.05, poll))
+            if child_usage is not None:
+                break
+            text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
+            step = last_thermo_step(text)
+            if step is not None:
+                progress.step = step
+            progress.write(progress_path)
+            if time.time() - last_report >= report_every:
+                progress_log.info("%s: %s", where, progress.line())
+                last_report = time.time()
+    except BaseException:
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        progress.status, progress.message = "failed", "interrupted"
+        progress.write(progress_path)
+        raise
+    finally:
+        _restore_sigterm(previous)
+    stdout = proc.stdout.read().decode(errors="replace") if proc.stdout else ""
+    wall = time.time() - start
+    # CPU seconds of the engine (every rank of it: waited-for descendants are counted).
+    progress.cpu_time = child_usage.ru_utime + child_usage.ru_stime
+    text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
+    errors = error_lines(text) + error_lines(stdout)
+    warnings = warning_lines(text)
+    step = last_thermo_step(text)
+    if step is not None:
+        progress.step = step
+    missing = [n for n in outputs if not (workdir / (n + PART)).exists()]
+    dangerous = [int(n) for n in re.findall(r"^Dangerous builds = (\d+)", text, re.M)]
+    if any(dangerous) and not errors:
+        errors = [f"ERROR (nutshake): {sum(dangerous)} dangerous neighbour-list builds: grains "
+                  f"moved more than half the skin between two checks, contacts may be missed "
+                  f"(raise numerics.skin or lower the time step)"]
+    if proc.returncode != 0 or errors or missing:
+        for name in outputs:
+            if name not in keep_partial:
+                (workdir / (name + PART)).unlink(missing_ok=True)
+        progress.status = "failed"
+        why = errors[:5] or [ln for ln in (stdout.strip().splitlines()[-10:])] or []
+        why += [f"hint: {hint}" for key, hint in HINTS.items() if any(key in e for e in errors)]
+        reason = (f"{engine} {stage} failed (exit code {proc.returncode})"
+                  + (f", missing outputs {missing}" if missing and proc.returncode == 0
+                     and not errors else ""))
+        progress.message = "; ".join([reason] + why)[:2000]
+        progress.write(progress_path)
+        raise EngineError(reason + (":\n  " + "\n  ".join(why) if why else "")
+                          + f"\n  (engine log: {engine_log})")
+    for name in outputs:
+        os.replace(workdir / (name + PART), workdir / name)
+    for name in optional:
+        if (workdir / (name + PART)).exists():
+            os.replace(workdir / (name + PART), workdir / name)
+    progress.status, progress.step = "done", max(progress.step, 0)
+    progress.message = f"finished in {_fmt_duration(wall)}"
+    progress.write(progress_path)
+    for w in warnings:
+        if any(k in w for k in SPURIOUS_WARNINGS):
+            log.info("%s (known spurious): %s", engine, w)
+        else:
+            log.warning("%s: %s", engine, w)
+    log.info("%s finished in %.1f s", stage, wall)
+    progress_log.info("%s: %s finished in %s (%s steps)", where, stage, _fmt_duration(wall),
+                      progress.step)
+    return {"wall_time": wall, "cpu_time": progress.cpu_time, "step": progress.step,
+            "warnings": warnings, "command": cmd}

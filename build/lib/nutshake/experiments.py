@@ -1,0 +1,268 @@
+"""Sweeps from config: experiments expanded into runs, and runs grouped onto shared beds.
+
+An experiment names overrides of the base scene (``set``) and lists to sweep (``sweep``, dotted
+keys such as ``vibration.gamma``); every combination is a run. An experiment may also name
+``variants``, settings that each change several keys at once (one knob of the trade-off study:
+``dt_1_20: {numerics: {timestep_fraction: 0.05}}``); every variant is crossed with the sweep
+and its name is the run's ``variant`` value. Runs whose pack and relax stages
+would be identical (a Gamma or amplitude sweep on one bed) share one settled bed, so that the
+swept values start from the same grains, as in the reference study. The simulation box of a
+shared bed is sized for the lowest and highest floor positions of every run of the experiment.
+
+Names are readable: a run is named by its swept values (``tracer3_gamma2_seed1``), a bed by the
+swept values that stay constant over the runs on it (``tracer3_seed1``, or ``base``).
+"""
+from __future__ import annotations
+
+import copy
+import itertools
+import json
+import re
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+from .config import ConfigError, check_finite, resolve_config
+from .scene import derive_scene, displacement_range, stage_view
+
+SHORT = {
+    "vibration.gamma": "gamma", "vibration.amplitude": "A", "vibration.frequency": "f",
+    "vibration.phase": "phase", "tracer.diameter": "tracer", "large.grain_diameter": "large",
+    "contact.friction_grain_grain": "mu_gg", "contact.friction_grain_wall": "mu_gw",
+    "bed.grain_count": "n", "bed.size_spread": "spread", "container.diameter": "D",
+    "seed": "seed",
+}
+GROUP_KEYS = ("tracer.diameter", "large.grain_diameter")
+
+
+@dataclass
+class Run:
+    experiment: str
+    name: str
+    bed: str
+    values: dict
+    scene: dict
+
+
+@dataclass
+class Experiment:
+    name: str
+    description: str
+    scene_kind: str
+    swept: list
+    runs: list = field(default_factory=list)
+    beds: dict = field(default_factory=dict)     # bed name -> scene (pack/relax use it)
+    reference: str | None = None                 # the reference variant of a trade-off study
+
+    @property
+    def x_key(self) -> str | None:
+        """The swept variable figures put on their x axis."""
+        for k in self.swept:
+            if k not in GROUP_KEYS and k not in ("seed", "variant"):
+                return k
+        return None
+
+    @property
+    def group_key(self) -> str | None:
+        return next((k for k in self.swept if k in GROUP_KEYS), None)
+
+
+def short_name(key: str) -> str:
+    return SHORT.get(key, key.split(".")[-1])
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)
+
+
+def _set(cfg: dict, dotted: str, value: Any) -> None:
+    parts = dotted.split(".")
+    node = cfg
+    for p in parts[:-1]:
+        node = node.setdefault(p, {})
+        if not isinstance(node, dict):
+            raise ConfigError(dotted, value, f"'{p}' is not a section")
+    node[parts[-1]] = value
+
+
+def _merge(base: dict, over: Mapping) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def _bed_key(scene: Mapping) -> str:
+    views = {st: {k: v for k, v in stage_view(scene, st).items() if k != "name"}
+             for st in ("pack", "relax")}
+    return json.dumps(views, sort_keys=True, default=str)
+
+
+NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+NAME_LENGTH = 64          # experiment names (a folder under results/)
+RUN_NAME_LENGTH = 120     # run names, made of the swept values (a folder too)
+SPEC_KEYS = {"description", "set", "sweep", "variants", "reference"}
+
+
+def _check_specs(specs: Any, limits: Mapping) -> None:
+    """The experiments' names and shapes, and the number of runs they make, before any run is
+    resolved."""
+    if not isinstance(specs, Mapping):
+        raise ConfigError("experiments", specs, "experiments map a name to a sweep")
+    total = 0
+    for exp_name, spec in specs.items():
+        key = f"experiments.{exp_name}"
+        if not isinstance(exp_name, str) or not NAME.match(exp_name) or \
+                len(exp_name) > NAME_LENGTH or exp_name.endswith("."):
+            raise ConfigError(key, exp_name, f"an experiment name is a folder under results/: "
+                              f"letters, digits, '_', '.', '-', starting with a letter or a "
+                              f"digit, at most {NAME_LENGTH} characters")
+        if not isinstance(spec, Mapping) or "sweep" not in spec:
+            raise ConfigError(key, spec, "an experiment needs a 'sweep' mapping (it may be "
+                              "empty)")
+        extra = sorted(set(spec) - SPEC_KEYS)
+        if extra:
+            raise ConfigError(f"{key}.{extra[0]}", spec[extra[0]],
+                              f"unknown key; allowed here: {', '.join(sorted(SPEC_KEYS))}")
+        sweep = spec.get("sweep") or {}
+        if not isinstance(sweep, Mapping):
+            raise ConfigError(f"{key}.sweep", sweep, "a sweep maps dotted keys to lists")
+        count = 1
+        for k, values in sweep.items():
+            if not isinstance(values, list) or not values:
+                raise ConfigError(f"{key}.sweep.{k}", values,
+                                  "a sweep is a non-empty list of values")
+            count *= len(values)
+            seen: dict[str, Any] = {}
+            for v in values:
+                text = _fmt(v)
+                if text in seen:
+                    raise ConfigError(f"{key}.sweep.{k}", values,
+                                      f"the values {seen[text]!r} and {v!r} give the same run "
+                                      f"name '{short_name(k)}{text}' (so the same results "
+                                      f"folder); make them distinct")
+                seen[text] = v
+        variants = spec.get("variants")
+        count *= len(variants) if isinstance(variants, Mapping) and variants else 1
+        total += count
+        if total > limits["max_runs"]:
+            raise ConfigError(f"{key}.sweep", f"{count} runs",
+                              f"the experiments make more than limits.max_runs "
+                              f"({limits['max_runs']}) runs; raise it on purpose")
+
+
+def expand(config: Mapping) -> dict[str, Experiment]:
+    """Every experiment of a raw config with its runs and beds (derived scenes)."""
+    if not isinstance(config, Mapping):
+        raise ConfigError("<root>", type(config).__name__, "a config is a mapping of keys")
+    raw = copy.deepcopy(dict(config))
+    specs = raw.pop("experiments", None) or {}
+    base = resolve_config(raw)          # validates the base scene
+    check_finite(specs, "experiments")
+    _check_specs(specs, base["limits"])
+    if not specs:
+        specs = {base["name"]: {"description": "the configured scene", "sweep": {}}}
+    raw_base = {k: v for k, v in raw.items()}
+    out = {}
+    for exp_name, spec in specs.items():
+        sweep = dict(spec.get("sweep") or {})
+        start = _merge(raw_base, spec.get("set") or {})
+        variants = spec.get("variants")
+        if variants is not None:
+            if not isinstance(variants, Mapping) or not variants or not all(
+                    isinstance(v, Mapping) or v is None for v in variants.values()):
+                raise ConfigError(f"experiments.{exp_name}.variants", variants,
+                                  "variants map a name to the config keys it changes")
+            sweep = {"variant": list(variants), **sweep}
+        reference = spec.get("reference")
+        if reference is not None and (variants is None or reference not in variants):
+            raise ConfigError(f"experiments.{exp_name}.reference", reference,
+                              "the reference must name one of the experiment's variants")
+        keys = list(sweep)
+        combos = list(itertools.product(*(sweep[k] for k in keys))) or [()]
+        resolved = []
+        names: dict[str, dict] = {}
+        for combo in combos:
+            cfg = copy.deepcopy(start)
+            values = dict(zip(keys, combo))
+            for k, v in values.items():
+                if k == "variant":
+                    cfg = _merge(cfg, variants[v] or {})
+                else:
+                    _set(cfg, k, v)
+            run_name = "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
+                                for k, v in values.items()) or "base"
+            if run_name in names:
+                differ = next((k for k in keys if names[run_name][k] != values[k]
+                               or type(names[run_name][k]) is not type(values[k])), None)
+                raise ConfigError(f"experiments.{exp_name}.sweep"
+                                  + (f".{differ}" if differ else ""), run_name,
+                                  f"two runs would share the name '{run_name}' (and its "
+                                  f"results): {names[run_name]} and {values}; make the swept "
+                                  f"values distinct")
+            names[run_name] = values
+            if len(run_name) > RUN_NAME_LENGTH or not NAME.match(run_name):
+                raise ConfigError(f"experiments.{exp_name}.sweep", run_name,
+                                  f"the run name made of the swept values is not a usable "
+                                  f"folder name (at most {RUN_NAME_LENGTH} characters of "
+                                  f"letters, digits, '_', '.', '-')")
+            cfg["name"] = run_name
+            try:
+                resolved.append((run_name, values, resolve_config(cfg)))
+            except ConfigError as exc:
+                raise ConfigError(exc.key, exc.value,
+                                  f"{exc.reason} (experiment '{exp_name}', run {run_name})"
+                                  ) from None
+        # One box for every run of the experiment: beds can be shared across amplitudes.
+        lows, highs = [], []
+        for run_name, values, cfg in resolved:
+            try:
+                v = derive_scene(cfg, resolved=True)["vibration"]
+            except ConfigError as exc:
+                raise ConfigError(exc.key, exc.value,
+                                  f"{exc.reason} (experiment '{exp_name}', run {run_name})"
+                                  ) from None
+            lo, hi = displacement_range(v)
+            lows.append(lo)
+            highs.append(hi)
+        envelope = (min(lows), max(highs))
+        exp = Experiment(name=exp_name, description=spec.get("description", ""),
+                         scene_kind=resolved[0][2]["scene"], swept=keys, reference=reference)
+        groups: dict[str, list] = {}
+        scenes = {}
+        for run_name, values, cfg in resolved:
+            scene = derive_scene(cfg, resolved=True, envelope=envelope)
+            scenes[run_name] = (values, scene)
+            groups.setdefault(_bed_key(scene), []).append(run_name)
+        for members in groups.values():
+            constant = [k for k in keys
+                        if len({_fmt(scenes[m][0][k]) for m in members}) == 1 and len(members)
+                        < len(resolved)]
+            first = scenes[members[0]][0]
+            bed_name = "_".join(_fmt(first[k]) if k == "variant" else
+                                f"{short_name(k)}{_fmt(first[k])}" for k in constant) or "base"
+            if bed_name in exp.beds:      # two groups with the same constant values
+                bed_name = f"{bed_name}_{len(exp.beds)}"
+            bed_scene = copy.deepcopy(scenes[members[0]][1])
+            bed_scene["name"] = bed_name
+            exp.beds[bed_name] = bed_scene
+            for m in members:
+                exp.runs.append(Run(experiment=exp_name, name=m, bed=bed_name,
+                                    values=scenes[m][0], scene=scenes[m][1]))
+        order = {v: i for i, v in enumerate(variants or [])}
+        exp.runs.sort(key=lambda r: [f"{order[r.values[k]]:06d}" if k == "variant" else
+                                     str(type(r.values[k])) + _fmt(r.values[k]).zfill(12)
+                                     for k in keys])
+        out[exp_name] = exp
+    return out
+
+
+def simulation_count(experiments: Mapping[str, Experiment]) -> dict:
+    """How many pack, relax and shake jobs the experiments make."""
+    beds = sum(len(e.beds) for e in experiments.values())
+    runs = sum(len(e.runs) for e in experiments.values())
+    return {"pack": beds, "relax": beds, "shake": runs}

@@ -1,0 +1,98 @@
+"""Random sequential placement of a polydisperse cloud of grains, without overlap, in Python.
+
+Used where the engine has no reliable insertion of its own (LAMMPS's fix pour places a
+polydisperse cloud slowly, a few hundred grains per batch): the cloud is written as a LAMMPS data
+file, deterministic in the seed, and falls from rest as LIGGGHTS's insert/pack cloud does.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+
+
+def random_cloud(diameters: np.ndarray, radius: float, zlo: float, zhi: float, seed: int,
+                 max_tries: int = 2000, gap: float = 0.01) -> np.ndarray:
+    """Centres (n, 3) for spheres of ``diameters`` inside the cylinder r < radius - d/2,
+    zlo + d/2 < z < zhi - d/2, none overlapping; the largest are placed first."""
+    rng = np.random.default_rng(seed)
+    order = np.argsort(-diameters, kind="stable")
+    d_max = float(diameters.max())
+    cell = d_max + gap
+    grid: dict[tuple[int, int, int], list[int]] = {}
+    centres = np.zeros((len(diameters), 3))
+    placed = np.zeros(len(diameters), dtype=bool)
+    for i in order:
+        d = float(diameters[i])
+        r_in = radius - 0.5 * d
+        for _ in range(max_tries):
+            rr = r_in * math.sqrt(rng.random())
+            th = 2 * math.pi * rng.random()
+            p = np.array([rr * math.cos(th), rr * math.sin(th),
+                          rng.uniform(zlo + 0.5 * d, zhi - 0.5 * d)])
+            key = tuple((p // cell).astype(int))
+            ok = True
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    for dz in (-1, 0, 1):
+                        for j in grid.get((key[0] + dx, key[1] + dy, key[2] + dz), ()):
+                            if np.sum((centres[j] - p) ** 2) < (0.5 * (d + diameters[j]) + gap) ** 2:
+                                ok = False
+                                break
+                        if not ok:
+                            break
+                    if not ok:
+                        break
+                if not ok:
+                    break
+            if ok:
+                centres[i] = p
+                placed[i] = True
+                grid.setdefault(key, []).append(i)
+                break
+        else:
+            raise ValueError(f"no free place for grain {int(placed.sum()) + 1} of "
+                             f"{len(diameters)} in the cloud: lower run.insertion_fraction")
+    return centres
+
+
+def bed_diameters(scene: Mapping) -> np.ndarray:
+    """The bed's diameters in equal numbers per class (the remainder to the first classes),
+    shuffled deterministically."""
+    classes = scene["bed"]["classes"]
+    n = scene["bed"]["grain_count"]
+    counts = [n // len(classes) + (1 if k < n % len(classes) else 0) for k in range(len(classes))]
+    d = np.concatenate([np.full(c, cl["diameter"]) for c, cl in zip(counts, classes)])
+    np.random.default_rng(scene["seeds"]["distribution"]).shuffle(d)
+    return d
+
+
+def write_lammps_data(scene: Mapping, path: str | Path) -> int:
+    """A LAMMPS data file (atom_style sphere) with the tracer or the large family and the bed's
+    cloud; returns the number of atoms."""
+    box = scene["box"]
+    atoms = []   # (type, diameter, density, x, y, z)
+    if scene["scene"] == "tracer":
+        t = scene["tracer"]
+        atoms.append((scene["types"]["tracer"], t["diameter"], t["density"], t["x"], t["y"], t["z"]))
+    else:
+        for a in scene["pack"]["large_region"]["atoms"]:
+            atoms.append((scene["types"]["tracer"], a["diameter"], scene["large"]["density"],
+                          a["x"], a["y"], a["z"]))
+    region = scene["pack"]["insertion_region"]
+    d = bed_diameters(scene)
+    centres = random_cloud(d, region["radius"] + 0.5 * float(d.max()), region["zlo"],
+                           region["zhi"], scene["seeds"]["insertion"])
+    for di, (x, y, z) in zip(d, centres):
+        atoms.append((scene["types"]["bed"], float(di), scene["bed"]["density"], x, y, z))
+    lines = [f"nutshake {scene['name']}: {len(atoms)} grains placed by nutshake.placement", "",
+             f"{len(atoms)} atoms", f"{scene['types']['count']} atom types", "",
+             f"{box['xlo']:.10g} {box['xhi']:.10g} xlo xhi",
+             f"{box['ylo']:.10g} {box['yhi']:.10g} ylo yhi",
+             f"{box['zlo']:.10g} {box['zhi']:.10g} zlo zhi", "", "Atoms # sphere", ""]
+    for i, (ty, di, rho, x, y, z) in enumerate(atoms, 1):
+        lines.append(f"{i} {ty} {di:.10g} {rho:.10g} {x:.10g} {y:.10g} {z:.10g}")
+    Path(path).write_text("\n".join(lines) + "\n")
+    return len(atoms)

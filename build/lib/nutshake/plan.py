@@ -1,0 +1,282 @@
+"""A study's cost before it runs: steps and CPU hours of every simulation, and the wall time of
+the whole study with ``snakemake -jN`` here or with the SLURM profile.
+
+The cost model is throughput in particle-steps per CPU second, measured on this project's
+machine (2 cores; LIGGGHTS 3.8 and LAMMPS 2021 from Debian), for a bed at rest (pack, relax,
+the settling after the shake, a shake at Gamma <= 1) and for a shaken bed (Gamma > 1: part of
+every period in flight, fewer contacts), with analytic walls or a moving STL mesh. ``python -m
+nutshake plan --calibrate`` measures the two analytic rates again on this machine (a minute of
+short runs) and stores them in ``results/calibration.json``, which the plan then uses.
+
+Estimates: the pack and the shake are counted in full (an early stop can only shorten the shake:
+the plan is an upper bound for it), except a shake at Gamma <= 1 with the stall test
+(``run.stall_stop_periods``): a bed whose floor never pulls away from it faster than g does not
+move, and the stall test ends it after its window (tested on a real run); the relaxation is
+counted for ``RELAX_TIME_EXPECTED`` time units (the beds of this project settled within 8-30,
+checked every run.relax_check_interval). Given the results folder of a study under way, the plan
+counts every simulation that has finished at its measured CPU seconds (and periods), the others
+as above: the remaining time, re-planned as the study goes.
+"""
+from __future__ import annotations
+
+import heapq
+import json
+import math
+from pathlib import Path
+from typing import Mapping
+
+# Particle-steps per CPU second of one rank, with two jobs at a time on this project's 2-core
+# machine (as snakemake -j2 runs them), per engine, walls and bed size ("small" below LARGE_BED
+# atoms: shallow beds that spend much of a period in flight, few contacts; "large": the
+# reference study's 6400-grain bed). A shaken bed's rate is given at the time step
+# ``shaken_at`` (a fraction of the smallest collision time) and scales with the step as
+# (1 + STEP_COST f_ref) / (1 + STEP_COST f): a larger step moves the grains further, and the
+# neighbour lists are rebuilt more often per step. Measured here:
+# - LIGGGHTS, analytic walls, small: the 15 thesis-mini tracer_gamma runs (600 grains,
+#   dt t_c/25): 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1;
+# - LIGGGHTS, analytic walls, large: the full-size validation's co-moving runs (6400 grains,
+#   t_c/10, Gamma 3, three seeds): 7.9e6 over the shake and its settling; at rest the
+#   relaxation of a 6400-grain bed at t_c/10: 1.5e7;
+# - LIGGGHTS, 64-facet moving mesh, large: the validation's runs at t_c/10: 6.3e6; at 1e-4
+#   (t_c/54): 8.9e6, which sets STEP_COST; at rest (relaxation at 1e-4): 1.3e7;
+# - mesh, small: the trade-off study (the co-moving frame 1.6-1.8x cheaper than the mesh);
+# - LAMMPS: 1.5x LIGGGHTS on the same analytic walls (thesis-mini scene, 30 periods).
+RATES = {
+    ("liggghts", "analytic", "small"): {"rest": 7.6e6, "shaken": 1.4e7, "shaken_at": 0.04},
+    ("liggghts", "analytic", "large"): {"rest": 1.5e7, "shaken": 7.9e6, "shaken_at": 0.1},
+    ("liggghts", "mesh", "small"): {"rest": 5.0e6, "shaken": 8.0e6, "shaken_at": 0.04},
+    ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 6.3e6, "shaken_at": 0.1},
+    ("lammps", "analytic", "small"): {"rest": 1.1e7, "shaken": 2.1e7, "shaken_at": 0.04},
+    ("lammps", "analytic", "large"): {"rest": 2.2e7, "shaken": 1.2e7, "shaken_at": 0.1},
+}
+LARGE_BED = 2000
+STEP_COST = 5.6     # per unit of dt / t_c: 6.3e6 at t_c/10 against 8.9e6 at t_c/54, the mesh
+EFFICIENCY_PER_DOUBLING = 0.9        # MPI: 2 ranks 1.8x (measured 1.68-1.87x)
+RELAX_TIME_EXPECTED = 30.0           # time units of relaxation counted by the plan
+CALIBRATION_FILE = Path("results") / "calibration.json"
+
+
+def rates(calibration: Mapping | None = None) -> dict:
+    """The rate table, with a calibration's entries ("engine/walls/size": {state: rate}) over
+    the project's."""
+    out = {k: dict(v) for k, v in RATES.items()}
+    for key, value in (calibration or {}).items():
+        k = tuple(key.split("/"))
+        out[k] = {**out.get(k, {}), **value}
+    return out
+
+
+def load_calibration(path: str | Path = CALIBRATION_FILE) -> dict | None:
+    path = Path(path)
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def n_atoms(scene: Mapping) -> int:
+    big = 1 if scene["scene"] == "tracer" else scene["large"]["grain_count"]
+    return int(scene["bed"]["grain_count"]) + int(big)
+
+
+def stage_steps(scene: Mapping, stage: str, bound: bool = False) -> int:
+    """Steps of a stage: the pack in full; the relaxation for RELAX_TIME_EXPECTED (``bound``:
+    run.relax_max_time); the shake in full and its settling checks."""
+    if stage == "pack":
+        return int(scene["pack"]["steps"])
+    if stage == "relax":
+        if bound:
+            return int(scene["relax"]["max_steps"])
+        return min(int(scene["relax"]["max_steps"]),
+                   int(math.ceil(RELAX_TIME_EXPECTED / scene["numerics"]["timestep"])))
+    if stage == "shake":
+        return int(scene["shake"]["steps"])
+    if stage == "settle":
+        return int(scene["shake"]["settle_checks"]) * int(scene["relax"]["check_steps"]) // 4
+    raise ValueError(stage)
+
+
+def speed(scene: Mapping, state: str, ranks: int | None = None,
+          table: Mapping | None = None) -> float:
+    """Particle-steps per second of a scene's engine, walls and state on ``ranks`` ranks."""
+    table = table or RATES
+    size = "large" if n_atoms(scene) >= LARGE_BED else "small"
+    key = (scene["engine"], scene["container"]["walls"], size)
+    entry = table.get(key, table[("liggghts", "analytic", size)])
+    rate = entry[state]
+    if state == "shaken" and "shaken_at" in entry:
+        f = scene["numerics"]["timestep_over_min_collision_time"]
+        rate *= (1 + STEP_COST * entry["shaken_at"]) / (1 + STEP_COST * f)
+    ranks = int(ranks or scene["numerics"]["mpi_ranks"])
+    return rate * ranks * EFFICIENCY_PER_DOUBLING ** math.log2(max(1, ranks))
+
+
+def planned_periods(scene: Mapping) -> tuple[int, str]:
+    """Periods the plan counts for a shake, and why: all of them (an early stop can only
+    shorten the run), or the stall test's window (and the period it needs to decide) at
+    Gamma <= 1."""
+    early = scene["shake"]["early_stop"] or {}
+    periods = int(scene["shake"]["periods"])
+    if early.get("stall_periods") and scene["vibration"]["gamma"] <= 1.0 + 1e-6:
+        return min(periods, int(early["stall_periods"]) + 1), "stall test, Gamma <= 1"
+    return periods, "early stop" if early.get("stay_periods") else "all"
+
+
+def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
+                  ranks: int | None = None, bound: bool = False) -> float:
+    """Wall seconds of one stage on its ranks (CPU seconds = this x ranks)."""
+    # A bed at Gamma <= 1 never leaves the floor: it costs what a bed at rest costs.
+    shaken = stage == "shake" and scene["vibration"]["gamma"] > 1.0 + 1e-6
+    steps = stage_steps(scene, stage, bound)
+    if stage == "shake" and not bound:
+        steps = planned_periods(scene)[0] * int(scene["shake"]["steps_per_period"])
+    seconds = steps * n_atoms(scene) / speed(
+        scene, "shaken" if shaken else "rest", ranks, table)
+    if stage == "shake":
+        seconds += stage_steps(scene, "settle") * n_atoms(scene) / speed(
+            scene, "rest", ranks, table)
+    return seconds
+
+
+def schedule(jobs: list[tuple[str, float, str | None]], workers: int) -> float:
+    """Makespan of jobs (name, seconds, the job it waits for) on ``workers`` slots: longest
+    first among the jobs that are ready (the shakes of a bed once it has settled)."""
+    done_at: dict[str, float] = {}
+    pending = sorted(jobs, key=lambda j: -j[1])
+    free = [0.0] * workers
+    heapq.heapify(free)
+    while pending:
+        t = heapq.heappop(free)
+        ready = [j for j in pending if j[2] is None or done_at.get(j[2], math.inf) <= t]
+        if not ready:
+            nxt = min(done_at[j[2]] for j in pending if j[2] in done_at)
+            heapq.heappush(free, max(t, nxt))
+            continue
+        job = ready[0]
+        pending.remove(job)
+        done_at[job[0]] = t + job[1]
+        heapq.heappush(free, t + job[1])
+    return max(done_at.values()) if done_at else 0.0
+
+
+def measured(stage_dir: Path, scene: Mapping | None = None) -> dict | None:
+    """A finished simulation's CPU seconds (and, for a shake, the periods it ran) from its
+    ``progress.json`` (and the run's ``post/segregation.csv``); None if it has not finished,
+    or if the run's ``scene.json`` is not that of ``scene`` (another config's run of the same
+    name: thesis and thesis-mini share their experiments' names)."""
+    progress = stage_dir / "progress.json"
+    if not progress.exists():
+        return None
+    if scene is not None:
+        recorded = stage_dir.parent / "scene.json"
+        try:
+            other = json.loads(recorded.read_text())
+        except (OSError, ValueError):
+            return None
+        same = all(other.get(a, {}).get(b) == scene[a][b] for a, b in (
+            ("shake", "steps_per_period"), ("shake", "periods"), ("bed", "grain_count"),
+            ("numerics", "timestep")))
+        if not same:
+            return None
+    try:
+        p = json.loads(progress.read_text())
+    except ValueError:
+        return None
+    if p.get("status") != "done" or p.get("cpu_time") is None:
+        return None
+    out = {"cpu_s": float(p["cpu_time"])}
+    if p.get("steps_per_period"):
+        out["periods"] = min(p["step"], p["total_steps"]) / p["steps_per_period"]
+        row = stage_dir.parent / "post" / "segregation.csv"
+        if row.exists():
+            import csv
+            with open(row) as fh:
+                first = next(csv.DictReader(fh), None)
+            if first and first.get("periods_run"):
+                out["periods"] = float(first["periods_run"])
+    return out
+
+
+def plan(experiments: Mapping, table: Mapping | None = None,
+         results: str | Path | None = None) -> dict:
+    """Every simulation of the experiments with its steps and CPU hours, and the totals.
+    ``results``: the results folder of the study under way; finished simulations count at
+    their measured CPU seconds."""
+    rows, jobs = [], []
+    results = Path(results) if results is not None else None
+
+    def done(*parts, scene=None) -> dict | None:
+        return measured(results.joinpath(*parts), scene) if results is not None else None
+
+    for exp in experiments.values():
+        for bed_name, bed in exp.beds.items():
+            total = 0.0
+            for stage in ("pack", "relax"):
+                ranks = int(bed["numerics"]["mpi_ranks"])
+                m = done(exp.name, "beds", bed_name, stage)
+                sec = m["cpu_s"] / ranks if m else stage_seconds(bed, stage, table)
+                total += sec
+                rows.append({"experiment": exp.name, "run": bed_name, "stage": stage,
+                             "grains": n_atoms(bed), "steps": stage_steps(bed, stage),
+                             "ranks": ranks, "wall_h": sec / 3600, "measured": bool(m),
+                             "cpu_h": sec * ranks / 3600})
+            jobs.append((f"{exp.name}/{bed_name}", 0.0 if results is not None and all(
+                done(exp.name, "beds", bed_name, st) for st in ("pack", "relax")) else total,
+                None))
+        for run in exp.runs:
+            s = run.scene
+            ranks = int(s["numerics"]["mpi_ranks"])
+            m = done(exp.name, "runs", run.name, "shake", scene=s)
+            periods, basis = planned_periods(s)
+            if m:
+                sec, periods, basis = m["cpu_s"] / ranks, m.get("periods", periods), "measured"
+            else:
+                sec = stage_seconds(s, "shake", table)
+            rows.append({"experiment": exp.name, "run": run.name, "stage": "shake",
+                         "grains": n_atoms(s),
+                         "steps": int(round(periods * s["shake"]["steps_per_period"])),
+                         "periods": periods, "of_periods": int(s["shake"]["periods"]),
+                         "basis": basis, "ranks": ranks,
+                         "early_stop": bool(s["shake"]["early_stop"]), "wall_h": sec / 3600,
+                         "measured": bool(m), "cpu_h": sec * ranks / 3600})
+            jobs.append((f"{exp.name}/{run.name}", 0.0 if m else sec, f"{exp.name}/{run.bed}"))
+    return {"rows": rows, "jobs": jobs,
+            "cpu_h": sum(r["cpu_h"] for r in rows),
+            "measured_cpu_h": sum(r["cpu_h"] for r in rows if r["measured"]),
+            "shake_cpu_h": sum(r["cpu_h"] for r in rows if r["stage"] == "shake")}
+
+
+def wall_hours(result: Mapping, cores: int, ranks: int = 1) -> float:
+    """Wall hours of the study with ``snakemake -j cores`` (each job takes ``ranks`` cores)."""
+    return schedule(result["jobs"], max(1, cores // max(1, ranks))) / 3600
+
+
+def cluster_hours(result: Mapping, jobs_limit: int = 200) -> float:
+    """Wall hours with the SLURM profile: up to ``jobs_limit`` jobs at once, each on its own
+    cores (queue waits not counted)."""
+    return schedule(result["jobs"], jobs_limit) / 3600
+
+
+def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
+    """Measure the rest and shaken rates of LIGGGHTS with analytic walls for a small bed here: a
+    600-grain thesis-mini bed settled, then shaken for 3 periods at Gamma 3 (about a minute).
+    The large-bed rates stay the project's (measuring them takes a full-size run)."""
+    import yaml
+
+    from .config import resolve_config
+    from .scene import derive_scene
+    from .stages import run_scene
+    root = Path(__file__).resolve().parent.parent
+    cfg = yaml.safe_load((root / "config" / "thesis-mini.yaml").read_text())
+    cfg.pop("experiments", None)
+    cfg.update(name="calibration")
+    cfg["run"].update(periods=3, early_stop_periods=None, checkpoint_interval=3)
+    scene = derive_scene(resolve_config(cfg), resolved=True)
+    run_scene(scene, work)
+    work = Path(work)
+    grains = n_atoms(scene)
+    relax = json.loads((work / "relax" / "progress.json").read_text())
+    shake = json.loads((work / "shake" / "progress.json").read_text())
+    result = {"liggghts/analytic/small": {
+        "rest": relax["step"] * grains / relax["cpu_time"],
+        "shaken": shake["step"] * grains / shake["cpu_time"]}}
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    Path(out).write_text(json.dumps(result, indent=1) + "\n")
+    return result

@@ -1,0 +1,69 @@
+"""Rendering simulator decks from the Jinja templates in ``templates/<engine>/``."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping
+
+import jinja2
+
+def _template_root() -> Path:
+    """templates/ of the checkout, or nutshake/templates of an installed package."""
+    installed = Path(__file__).resolve().parent / "templates"
+    return installed if installed.is_dir() else Path(__file__).resolve().parent.parent / "templates"
+
+
+TEMPLATE_ROOT = _template_root()
+STAGES = ("pack", "relax", "shake")
+
+
+def _num(value: float, digits: int = 10) -> str:
+    """A number as the deck prints it: ``digits`` significant digits, no trailing noise."""
+    if isinstance(value, bool):
+        raise TypeError("a boolean is not a number in a deck")
+    if isinstance(value, int):
+        return str(value)
+    return f"{value:.{digits}g}"
+
+
+def _nums(values, digits: int = 10) -> str:
+    return " ".join(_num(v, digits) for v in values)
+
+
+def environment(template_root: str | Path = TEMPLATE_ROOT) -> jinja2.Environment:
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(template_root)),
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        trim_blocks=False,
+        lstrip_blocks=False,
+    )
+    env.filters["num"] = _num
+    env.filters["nums"] = _nums
+    return env
+
+
+def template_path(engine: str, stage: str) -> Path:
+    return TEMPLATE_ROOT / engine / f"{stage}.in.j2"
+
+
+def render_deck(engine: str, stage: str, scene: Mapping[str, Any], **files: str) -> str:
+    """Render the ``stage`` deck of ``engine`` for a scene (or a stage view of one).
+
+    ``files`` are the paths the deck reads and writes (mesh_file, restart_in, restart_out, ...),
+    relative to the directory the engine runs in."""
+    if stage not in STAGES:
+        raise ValueError(f"unknown stage {stage!r}; stages are {', '.join(STAGES)}")
+    template = environment().get_template(f"{engine}/{stage}.in.j2")
+    text = template.render(s=scene, **files)
+    # One blank line at most between blocks, one newline at the end.
+    lines, blank = [], False
+    for line in text.splitlines():
+        line = line.rstrip()
+        if not line:
+            if blank:
+                continue
+            blank = True
+        else:
+            blank = False
+        lines.append(line)
+    return "\n".join(lines).strip() + "\n"

@@ -1,0 +1,464 @@
+"""The pipeline's stages as plain functions (the Snakemake scripts only call these).
+
+Every stage takes the stage's view of the scene (``nutshake.scene.stage_view``) and explicit
+paths, so pytest can run it without Snakemake. Outputs are written atomically: a failed or
+interrupted stage leaves nothing that looks finished.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import os
+import re
+from pathlib import Path
+from typing import Mapping
+
+from . import analysis, mesh, plot, readers, sampling
+import numpy as np
+
+from .engine import PART, EngineError, run_deck
+from .render import render_deck
+
+log = logging.getLogger("nutshake.stages")
+
+
+class PhysicsError(RuntimeError):
+    """A run finished but its physics is wrong (grains missing, bed not at rest, ...)."""
+
+
+def _rel(path: str | Path | None, start: Path) -> str | None:
+    if path is None:
+        return None
+    return os.path.relpath(Path(path).resolve(), start.resolve())
+
+
+def needs_mesh(scene: Mapping) -> bool:
+    """Whether the scene's container is an STL mesh (LIGGGHTS in the lab frame)."""
+    return scene["container"]["walls"] == "mesh"
+
+
+def _write_json(path: Path, data: Mapping) -> None:
+    tmp = path.with_name(path.name + ".part")
+    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    os.replace(tmp, path)
+
+
+def _ranks(scene: Mapping, ranks: int | None) -> int:
+    """MPI ranks of a run: the configured ranks, capped by the job's threads when given (in a
+    SLURM allocation: its tasks)."""
+    from .cluster import ranks_for_job
+    return ranks_for_job(scene["numerics"]["mpi_ranks"], ranks)
+
+
+def write_mesh(scene: Mapping, out: str | Path) -> None:
+    c = scene["container"]
+    if c["walls"] != "mesh":
+        raise ValueError(f"the container of scene {scene.get('name')!r} has analytic walls "
+                         f"({scene.get('engine')}, vibration frame): there is no mesh to write")
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(str(out) + ".part")
+    mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"], c["lid"])
+    os.replace(tmp, out)
+
+
+def write_scene(scene: Mapping, out: str | Path) -> None:
+    _write_json(Path(out), scene)
+
+
+def pack(scene: Mapping, mesh_file: str | Path | None, restart_out: str | Path,
+         ranks: int | None = None, launcher: str | None = None) -> dict:
+    """Place the tracer, pour the bed onto it, write a restart file."""
+    workdir = Path(restart_out).parent
+    workdir.mkdir(parents=True, exist_ok=True)
+    name = Path(restart_out).name
+    files = {}
+    if scene["engine"] == "lammps":
+        from .placement import write_lammps_data
+        write_lammps_data(scene, workdir / "cloud.data")
+        files["data_file"] = "cloud.data"
+    deck = render_deck(scene["engine"], "pack", scene, mesh_file=_rel(mesh_file, workdir),
+                       restart_out=name + ".part", **files)
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="pack", run=scene["name"],
+                      outputs=[name], total_steps=scene["pack"]["steps"],
+                      ranks=_ranks(scene, ranks), launcher=launcher)
+    text = (workdir / f"{scene['engine']}.log").read_text()
+    for family in ("bed", "large"):
+        m = re.findall(rf"^NUTSHAKE pack {family}_grains (\d+) expected (\d+)", text, re.M)
+        if not m or m[-1][0] != m[-1][1]:
+            Path(restart_out).unlink(missing_ok=True)
+            got, want = m[-1] if m else ("?", "?")
+            raise PhysicsError(f"pack inserted {got} {family} grains instead of {want}: the "
+                               f"insertion region is too crowded (lower run.insertion_fraction "
+                               f"or widen the container)")
+    return result
+
+
+def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
+          restart_out: str | Path, bed_dump: str | Path, summary_out: str | Path,
+          ranks: int | None = None, launcher: str | None = None) -> dict:
+    """Let the bed settle until its kinetic energy per grain falls below the threshold."""
+    workdir = Path(restart_out).parent
+    names = [Path(restart_out).name, Path(bed_dump).name]
+    deck = render_deck(scene["engine"], "relax", scene, mesh_file=_rel(mesh_file, workdir),
+                       restart_in=_rel(restart_in, workdir), restart_out=names[0] + ".part",
+                       bed_dump=names[1] + ".part")
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="relax", run=scene["name"],
+                      outputs=names, total_steps=scene["relax"]["max_steps"],
+                      ranks=_ranks(scene, ranks), launcher=launcher)
+    text = (workdir / f"{scene['engine']}.log").read_text()
+    checks = re.findall(r"^NUTSHAKE relax check (\d+) ke_per_mass (\S+)", text, re.M)
+    final = re.findall(r"^NUTSHAKE relax final ke_per_mass (\S+)", text, re.M)
+    threshold = scene["relax"]["ke_threshold"]
+    if not final or float(final[-1]) >= threshold:
+        for p in (restart_out, bed_dump):
+            Path(p).unlink(missing_ok=True)
+        raise PhysicsError(f"the bed is not at rest after {len(checks)} checks "
+                           f"(kinetic energy per unit mass {final[-1] if final else '?'} >= "
+                           f"{threshold:g}); raise run.relax_max_time")
+    frame = readers.DumpReader(bed_dump)[-1]
+    summary = analysis.bed_summary(frame, scene)
+    summary.update(ke_per_mass=float(final[-1]), ke_threshold=threshold,
+                   relax_checks=len(checks),
+                   relax_time=len(checks) * scene["relax"]["check_steps"]
+                   * scene["numerics"]["timestep"],
+                   wall_time=result["wall_time"])
+    n_large = 1 if scene["scene"] == "tracer" else scene["large"]["grain_count"]
+    if summary["n_bed"] != scene["bed"]["grain_count"] or summary["n_large"] != n_large:
+        raise PhysicsError(f"the settled bed holds {summary['n_bed']} small and "
+                           f"{summary['n_large']} large grains, expected "
+                           f"{scene['bed']['grain_count']} and {n_large}")
+    _write_json(Path(summary_out), summary)
+    log.info("settled bed: height %.2f d, packing fraction %.3f (bulk %.3f), KE/mass %.2e",
+             summary["bed_height"], summary["packing_fraction"],
+             summary["packing_fraction_bulk"], summary["ke_per_mass"])
+    return summary
+
+
+CHECKPOINT = "checkpoint.*.restart"
+
+
+def _checkpoint_key(scene: Mapping, restart_in: str | Path) -> str:
+    """What a checkpoint belongs to: the shake stage's scene and the restart it started from."""
+    st = Path(restart_in).stat()
+    blob = json.dumps({"scene": scene, "restart_in": [st.st_size, st.st_mtime_ns]},
+                      sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def _checkpoints(workdir: Path) -> dict[int, Path]:
+    found = {}
+    for p in workdir.glob(CHECKPOINT):
+        m = re.fullmatch(r"checkpoint\.(\d+)\.restart", p.name)
+        if m:
+            found[int(m.group(1))] = p
+    return found
+
+
+def _clear_checkpoints(workdir: Path) -> None:
+    for p in _checkpoints(workdir).values():
+        p.unlink(missing_ok=True)
+    (workdir / "checkpoint.json").unlink(missing_ok=True)
+
+
+def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
+                 series_part: Path) -> int | None:
+    """The step to resume a killed shake from, or None to start over.
+
+    A checkpoint counts only if it belongs to this scene and restart, and the series written
+    after it proves the engine went past it (so the file was written whole)."""
+    manifest = workdir / "checkpoint.json"
+    if not manifest.exists() or not series_part.exists():
+        return None
+    try:
+        if json.loads(manifest.read_text()).get("key") != _checkpoint_key(scene, restart_in):
+            return None
+        series = readers.read_series(series_part)
+    except (ValueError, OSError, json.JSONDecodeError):
+        return None
+    if series.empty:
+        return None
+    dt = scene["shake"]["timestep"]
+    last_step = round(series["time"].iloc[-1] / dt)
+    good = [step for step in _checkpoints(workdir) if step < last_step]
+    return max(good) if good else None
+
+
+def _truncate_series(path: Path, upto_time: float, dt: float) -> None:
+    """Keep the header and the rows up to ``upto_time``: a resumed run writes the rest."""
+    keep = []
+    for line in path.read_text().splitlines(keepends=True):
+        if line.startswith("#") or not line.strip():
+            keep.append(line)
+        elif float(line.split()[0]) <= upto_time + 0.5 * dt:
+            keep.append(line)
+    path.write_text("".join(keep))
+
+
+SURFACE_RECORD = "surface.dump"
+EARLY_STOP_PLAN = "early_stop.plan.json"
+
+
+def early_stop_plan(scene: Mapping, resume: int | None) -> dict | None:
+    """What the shake deck's early-stop loop prints: the step of the first check (one period
+    after the start or the resume step), the number of checks, and the check's files."""
+    if not scene["shake"]["early_stop"] and scene["checks"]["escapes"] != "remove":
+        return None     # no check a period: neither an early stop nor escapes to count
+    spp = scene["shake"]["steps_per_period"]
+    first = (resume or 0) + spp
+    return {"first_check": first,
+            "n_checks": max(1, (scene["shake"]["steps"] - first) // spp + 1),
+            "plan": EARLY_STOP_PLAN, "verdict": "early_stop.in"}
+
+
+def surface_plan(scene: Mapping, bed: Mapping | None, record: str) -> dict | None:
+    """The upper-layer record of a tracer shake: its file and where it starts, relative to the
+    bed's centre of mass (from the settled bed; the render preview, which has none, prints 0)."""
+    if scene["scene"] != "tracer":
+        return None
+    offset = (sampling.surface_window_offset(bed, scene["analysis"]["surface_window"])
+              if bed else 0.0)
+    return {"record": record, "window_offset": offset}
+
+
+def _gzip(src: Path, dst: Path) -> None:
+    """Compress ``src`` into ``dst`` atomically and remove ``src`` (nothing when it is absent)."""
+    import gzip
+    import shutil
+    if not src.exists():
+        return
+    tmp = Path(str(dst) + PART)
+    with open(src, "rb") as fin, gzip.open(tmp, "wb") as fout:
+        shutil.copyfileobj(fin, fout)
+    os.replace(tmp, dst)
+    src.unlink()
+
+
+def check_series(series, scene: Mapping) -> None:
+    """Fail a shaken run whose physics went wrong, with the first output where it did."""
+    chk = scene["checks"]
+    t_per = series["time"] / scene["vibration"]["period"]
+
+    def first(mask):
+        i = int(np.asarray(mask).argmax())
+        return f"at t = {series['time'].iloc[i]:.4g} ({t_per.iloc[i]:.2f} periods)"
+
+    if chk["escapes"] == "remove":
+        escaped = sampling.escaped_grains(series, scene)
+        if (escaped > chk["max_escapes"]).any():
+            bad = escaped > chk["max_escapes"]
+            raise PhysicsError(f"{int(escaped.max())} grains left the container, more than "
+                               f"checks.max_escapes ({chk['max_escapes']}), {first(bad)}")
+    elif "n_outside" in series and (series["n_outside"] > 0).any():
+        bad = series["n_outside"] > 0
+        raise PhysicsError(f"{int(series['n_outside'].max())} grains left the container "
+                           f"through its wall {first(bad)} (centre beyond the wall's radius "
+                           f"{chk['escape_radius']:g} d): thrown over the rim or through the mesh")
+    if "z_lowest" in series:
+        below = series["z_lowest"] < series["wall_z"] - 1e-9
+        if below.any():
+            raise PhysicsError(f"a grain fell through the floor {first(below)}: lowest centre "
+                               f"{series['z_lowest'][below].iloc[0]:.4g}, floor "
+                               f"{series['wall_z'][below].iloc[0]:.4g}")
+    for col, what in (("pair_overlap", "grain-grain"), ("wall_overlap", "grain-wall")):
+        if col in series and (series[col] > chk["max_overlap"]).any():
+            bad = series[col] > chk["max_overlap"]
+            raise PhysicsError(f"{what} overlap {series[col].max():.4g} d exceeds "
+                               f"checks.max_overlap ({chk['max_overlap']:.4g} d) {first(bad)}: "
+                               f"contacts too soft for this shaking, or the time step too large")
+    if "ke_per_mass" in series:
+        ke = series["ke_per_mass"]
+        if (~np.isfinite(ke)).any() or (ke > chk["max_kinetic_energy"]).any():
+            bad = (~np.isfinite(ke)) | (ke > chk["max_kinetic_energy"])
+            raise PhysicsError(f"kinetic energy per unit mass {ke.max():.4g} exceeds the bound "
+                               f"{chk['max_kinetic_energy']:.4g} {first(bad)}: the integration "
+                               f"is unstable (time step too large?)")
+
+
+def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
+          series_out: str | Path, final_dump: str | Path, restart_out: str | Path,
+          ranks: int | None = None, mesh_dump_dir: str | Path | None = None,
+          launcher: str | None = None, bed_file: str | Path | None = None,
+          surface_out: str | Path | None = None) -> dict:
+    """Shake the container for the configured number of periods; write the tracer series, the
+    upper-layer record of a tracer scene (``surface_out``, gzip) and a snapshot of the bed at
+    the end. A restart file is written every
+    ``run.checkpoint_interval`` periods; a shake that was killed resumes from the last one."""
+    workdir = Path(series_out).parent
+    workdir.mkdir(parents=True, exist_ok=True)
+    bed_summary = json.loads(Path(bed_file).read_text()) if bed_file else None
+    tracer = scene["scene"] == "tracer"
+    if (tracer or scene["shake"]["early_stop"]) and bed_summary is None:
+        raise ValueError("a tracer shake, or one that stops early, needs the settled bed "
+                         "(bed_file)")
+    if tracer and surface_out is None:
+        surface_out = workdir / (SURFACE_RECORD + ".gz")
+    record_part = workdir / (SURFACE_RECORD + PART)
+    names = [Path(series_out).name, Path(final_dump).name, Path(restart_out).name]
+    series_part = workdir / (names[0] + PART)
+    resume = resume_point(scene, workdir, restart_in, series_part)
+    if resume is None:
+        _clear_checkpoints(workdir)
+        series_part.unlink(missing_ok=True)
+        record_part.unlink(missing_ok=True)
+        (workdir / ("snapshots.dump" + PART)).unlink(missing_ok=True)
+        (workdir / "checkpoint.json").write_text(
+            json.dumps({"key": _checkpoint_key(scene, restart_in)}) + "\n")
+        start_file = _rel(restart_in, workdir)
+    else:
+        dt = scene["shake"]["timestep"]
+        _truncate_series(series_part, resume * dt, dt)
+        for step, p in _checkpoints(workdir).items():
+            if step > resume:
+                p.unlink()
+        for part in (workdir / ("snapshots.dump" + PART), record_part):
+            if part.exists():
+                readers.truncate_dump(part, resume)
+        start_file = f"checkpoint.{resume}.restart"
+        log.info("resuming the shake from its checkpoint at step %d (%.2f periods)", resume,
+                 resume / scene["shake"]["steps_per_period"])
+    files = dict(mesh_file=_rel(mesh_file, workdir), restart_in=start_file,
+                 series_out=names[0] + PART, final_dump=names[1] + PART,
+                 restart_out=names[2] + PART, checkpoint=CHECKPOINT, resume_step=resume,
+                 snapshots="snapshots.dump" + PART)
+    if scene["shake"]["mesh_dump_every"]:
+        mdir = Path(mesh_dump_dir or workdir / "mesh")
+        mdir.mkdir(parents=True, exist_ok=True)
+        files["mesh_dump"] = _rel(mdir, workdir) + "/container_*.stl"
+    files["es"] = early_stop_plan(scene, resume)
+    files["sr"] = surface_plan(scene, bed_summary, SURFACE_RECORD + PART)
+    if files["es"]:
+        # The check's inputs; its state (surfaces already computed) starts afresh, also on a
+        # resume (the record was cut back to the checkpoint).
+        (workdir / "early_stop.state.json").unlink(missing_ok=True)
+        (workdir / "early_stop.log").unlink(missing_ok=True)
+        _write_json(workdir / EARLY_STOP_PLAN, {
+            "scene": dict(scene), "bed": bed_summary,
+            "files": {"series": names[0] + PART, "record": SURFACE_RECORD + PART,
+                      "state": "early_stop.state.json", "verdict": files["es"]["verdict"],
+                      "log": "early_stop.log"}})
+    deck = render_deck(scene["engine"], "shake", scene, **files)
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
+                      outputs=names + ([SURFACE_RECORD] if tracer else []), total_steps=scene["shake"]["steps"],
+                      steps_per_period=scene["shake"]["steps_per_period"],
+                      ranks=_ranks(scene, ranks), launcher=launcher,
+                      keep_partial=[names[0], "snapshots.dump", SURFACE_RECORD],
+                      optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [])
+    try:
+        series = readers.read_series(series_out)
+        text = (workdir / f"{scene['engine']}.log").read_text(errors="replace")
+        stopped = re.findall(r"^NUTSHAKE shake stopped early at step (\d+)", text, re.M)
+        end = int(stopped[-1]) if stopped else scene["shake"]["steps"]
+        expected = end // scene["shake"]["steps_per_output"]
+        if len(series) != expected:
+            raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
+        check_series(series, scene)       # a stop for too many escapes fails here
+        if stopped:
+            result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
+            verdicts = re.findall(r"^NUTSHAKE early_stop period .* stalled (\d) .* stop 1", text,
+                                  re.M)
+            why = ("the run had stalled (run.stall_stop_periods)"
+                   if verdicts and verdicts[-1] == "1" else "the answer held")
+            result["stop_reason"] = why
+            log.info("early stop at %.3f periods of %d: %s",
+                     end / scene["shake"]["steps_per_period"], scene["shake"]["periods"], why)
+        if tracer and not (workdir / SURFACE_RECORD).exists():
+            raise PhysicsError("the engine wrote no upper-layer record (surface.dump)")
+    except Exception:
+        for name in names + [SURFACE_RECORD]:
+            (workdir / name).unlink(missing_ok=True)
+        raise
+    failed_checks = workdir / "early_stop.log"
+    if failed_checks.exists():
+        log.warning("an early-stop check failed (the run went on): %s",
+                    failed_checks.read_text()[-2000:])
+    _clear_checkpoints(workdir)
+    # LIGGGHTS 3.8 from Debian has no dump custom/gz: compress here.
+    _gzip(workdir / "snapshots.dump", workdir / "snapshots.dump.gz")
+    if tracer:
+        record = workdir / SURFACE_RECORD
+        result["surface_record_bytes"] = record.stat().st_size
+        _gzip(record, Path(surface_out))
+        result["surface_record_gz_bytes"] = Path(surface_out).stat().st_size
+    result["resumed_from"] = resume
+    return result
+
+
+def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
+         table_out: str | Path, result_out: str | Path,
+         final_dump: str | Path | None = None, surface_file: str | Path | None = None) -> dict:
+    """The trajectory table (heights from the floor) and the one-row segregation result: the
+    tracer's rise times (both definitions, from the rest samples and the free surface of the
+    upper-layer record ``surface_file``), or the families' crossing time and final separation."""
+    import pandas as pd
+    series = readers.read_series(series_file)
+    bed = json.loads(Path(bed_file).read_text())
+    if scene["scene"] == "tracer":
+        if surface_file is None:
+            surface_file = Path(series_file).with_name(SURFACE_RECORD + ".gz")
+        surfaces = analysis.record_surfaces(surface_file, series, scene, bed)
+        table = analysis.tracer_table(series, scene, bed, surfaces)
+        result = analysis.rise_time(table, scene)
+    else:
+        table = analysis.family_table(series, scene, bed)
+        result = analysis.crossing(table, scene, bed)
+    if "n_outside" in series:
+        result["escaped_grains"] = int(sampling.escaped_grains(series, scene).max()) \
+            if len(series) else 0
+    result.update(bed_height_before=bed["bed_height"],
+                  packing_fraction_before=bed["packing_fraction"],
+                  packing_fraction_bulk_before=bed["packing_fraction_bulk"])
+    if final_dump is not None:
+        after = analysis.bed_summary(readers.DumpReader(final_dump)[-1], scene)
+        result.update(bed_height_after=after["bed_height"],
+                      packing_fraction_after=after["packing_fraction"],
+                      packing_fraction_bulk_after=after["packing_fraction_bulk"])
+    for df, out in ((table, table_out), (pd.DataFrame([result]), result_out)):
+        tmp = Path(str(out) + PART)
+        df.to_csv(tmp, index=False, float_format="%.6g")
+        os.replace(tmp, out)
+    log.info("segregation: %s", result["result"])
+    return result
+
+
+def figure(scene: Mapping, table_file: str | Path, result_file: str | Path,
+           out: str | Path) -> None:
+    """z(t) of the tracer with the surface, or of both families' centres of mass."""
+    import pandas as pd
+    table = pd.read_csv(table_file)
+    result = pd.read_csv(result_file).iloc[0].to_dict()
+    tmp = Path(out).with_name(Path(out).stem + ".part" + Path(out).suffix)
+    if scene["scene"] == "tracer":
+        plot.tracer_height(table, result, scene, tmp)
+    else:
+        plot.family_heights(table, result, scene, tmp)
+    os.replace(tmp, out)
+
+
+__all__ = ["EngineError", "PhysicsError", "needs_mesh", "write_mesh", "write_scene", "pack", "relax",
+           "shake", "post", "figure"]
+
+
+def run_scene(scene: Mapping, root: str | Path, *, ranks: int | None = None) -> dict:
+    """Every stage of one scene in ``root`` (``results/<run>`` layout), without Snakemake: for
+    tools and tests that run many small scenes. Returns the settled bed and the rise row."""
+    from .scene import stage_view
+    root = Path(root)
+    for sub in ("pack", "relax", "shake", "post"):
+        (root / sub).mkdir(parents=True, exist_ok=True)
+    mesh_file = root / "container.stl" if needs_mesh(scene) else None
+    if mesh_file:
+        write_mesh(scene, mesh_file)
+    pack(stage_view(scene, "pack"), mesh_file, root / "pack" / "pack.restart", ranks=ranks)
+    bed = relax(stage_view(scene, "relax"), mesh_file, root / "pack" / "pack.restart",
+                root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                root / "relax" / "bed.json", ranks=ranks)
+    shaken = shake(stage_view(scene, "shake"), mesh_file,
+                   root / "relax" / "relax.restart", root / "shake" / "series.dat",
+                   root / "shake" / "final.dump", root / "shake" / "shake.restart", ranks=ranks,
+                   bed_file=root / "relax" / "bed.json")
+    rise = post(stage_view(scene, "post"), root / "shake" / "series.dat",
+                root / "relax" / "bed.json", root / "post" / "trajectory.csv",
+                root / "post" / "segregation.csv", root / "shake" / "final.dump",
+                root / "shake" / "surface.dump.gz" if scene["scene"] == "tracer" else None)
+    return {"bed": bed, "result": rise, "shake": shaken}

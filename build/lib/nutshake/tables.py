@@ -1,0 +1,119 @@
+"""Experiment tables: one row per run with the swept values, and the summary over seeds."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+# The columns that measure segregation, per scene.
+MEASURES = ["rise_time_surface_periods", "rise_time_fixed_height_periods",
+            "crossing_time_periods", "final_separation_rel"]
+# (answered column, measure column) of each definition, per scene.
+DEFINITIONS = {"tracer": [("arrived_surface", "rise_time_surface_periods"),
+                          ("reached_fixed_height", "rise_time_fixed_height_periods")],
+               "bidisperse": [("crossed", "crossing_time_periods")]}
+
+
+def experiment_table(result_files: Sequence[str], runs: Sequence, swept: Sequence[str],
+                     table_out: str | Path, summary_out: str | Path) -> pd.DataFrame:
+    """``runs`` are [name, bed, {swept key: value}] in the order of ``result_files``."""
+    rows = []
+    for path, (name, bed, values) in zip(result_files, runs):
+        row = pd.read_csv(path).iloc[0].to_dict()
+        row["run"] = name
+        row["bed"] = bed
+        for k in swept:
+            row[k] = values[k]
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    front = ["run", "bed", *swept]
+    table = table[front + [c for c in table.columns if c not in front]]
+    summary = summarise(table, swept)
+    for df, out in ((table, table_out), (summary, summary_out)):
+        tmp = Path(str(out) + ".part")
+        df.to_csv(tmp, index=False, float_format="%.6g")
+        os.replace(tmp, out)
+    return table
+
+
+def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
+    """Mean and spread over the seeds of each setting; censored runs (no arrival or crossing
+    within the run) are counted, not averaged as numbers."""
+    keys = [k for k in swept if k != "seed"]
+    defs = DEFINITIONS["tracer" if "arrived_surface" in table else "bidisperse"]
+    groups = table.groupby(keys, sort=False) if keys else [((), table)]
+    rows = []
+    for key, g in groups:
+        key = key if isinstance(key, tuple) else (key,)
+        row = dict(zip(keys, key))
+        row["runs"] = len(g)
+        row["periods_run"] = int(g["periods_run"].max())
+        words = []
+        for arrived, measure in defs:
+            done = g[g[arrived].astype(bool)]
+            row.update({
+                arrived: len(done),
+                f"{measure}_mean": float(done[measure].mean()) if len(done) else np.nan,
+                f"{measure}_std": float(done[measure].std(ddof=1)) if len(done) > 1 else np.nan,
+                f"{measure}_min": float(done[measure].min()) if len(done) else np.nan,
+                f"{measure}_max": float(done[measure].max()) if len(done) else np.nan,
+            })
+            n_out = len(g) - len(done)
+            words.append(f"{measure.replace('_periods', '')}: {len(done)}/{len(g)} within "
+                         f"{row['periods_run']} periods"
+                         + (f", mean {row[f'{measure}_mean']:.1f} T" if len(done) else "")
+                         + (f" ({n_out} not within)" if n_out else ""))
+        row["result"] = "; ".join(words)
+        if "final_separation_rel" in g:
+            row["final_separation_rel_mean"] = float(g["final_separation_rel"].mean())
+            row["final_separation_rel_std"] = (float(g["final_separation_rel"].std(ddof=1))
+                                               if len(g) > 1 else np.nan)
+            row["inverted"] = int(g["inverted"].astype(bool).sum())
+        if "stays" in g:
+            row["stays"] = int(g["stays"].astype(bool).sum())
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def cell_text(row: Mapping, definition: str = "surface") -> str:
+    """One run's answer in words, for a table in the study's units; ``definition`` picks the
+    tracer's rise-time rule ("surface" or "fixed_height")."""
+    periods = int(row["periods_run"])
+    if "rise_time_surface_periods" in row:
+        gain = float(row["final_height"]) - float(row["start_height"])
+        if definition == "surface":
+            if bool(row["arrived_surface"]):
+                return (f"{float(row['rise_time_surface_periods']):.1f} T"
+                        f"{'' if bool(row['stays']) else ' (does not stay)'}")
+            return f"not within {periods} T (rose {gain:.2f} d)"
+        if bool(row["reached_fixed_height"]):
+            return f"{float(row['rise_time_fixed_height_periods']):.1f} T"
+        return f"not within {periods} T (centre at {float(row['final_height']):.2f} d)"
+    sep = float(row["final_separation_rel"])
+    if bool(row["crossed"]):
+        return f"{float(row['crossing_time_periods']):.1f} T ({sep:+.2f} h)"
+    return f"no crossing in {periods} T ({sep:+.2f} h)"
+
+
+def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None,
+                   definition: str = "surface") -> str:
+    """The runs of an experiment as a markdown table: a row per group value (tracer or large
+    diameter), a column per swept value; runs of several seeds share a cell. A tracer
+    experiment's table gives the rise time by ``definition`` ("surface" or "fixed_height")."""
+    groups = sorted(table[group_key].unique()) if group_key else [None]
+    xs = sorted(table[x_key].unique()) if x_key else [None]
+    head = [group_key.split(".")[-1] if group_key else ""] + [
+        f"{x_key.split('.')[-1]} {x:g}" if x_key else "result" for x in xs]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for gv in groups:
+        sel = table if gv is None else table[table[group_key] == gv]
+        cells = [f"{gv:g} d" if gv is not None else ""]
+        for xv in xs:
+            runs = sel if xv is None else sel[sel[x_key] == xv]
+            cells.append("; ".join(cell_text(r, definition) for _, r in runs.iterrows())
+                         or "-")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -1,0 +1,65 @@
+"""Two-body checks of the contact law in the real engine.
+
+One head-on collision of two mean bed grains (or of a grain with a flat mesh wall), with the
+scene's contact law and no gravity, measured in LIGGGHTS: the contact lasts from the moment the
+overlap becomes positive to the moment it returns to zero (both interpolated between steps), the
+restitution is the ratio of the approach speeds after and before. Compared with the scene
+derivation's closed forms (nutshake.contact).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+
+from . import mesh
+from .engine import run_deck
+from .readers import read_series
+from .render import environment
+
+PAIRS = ("grain-grain", "grain-wall")
+
+
+def _crossing(t, y, i):
+    """Time at which y crosses zero between samples i-1 and i (linear interpolation)."""
+    return t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i])
+
+
+def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collision: int = 400,
+            speed: float = 0.1) -> dict:
+    if pair not in PAIRS:
+        raise ValueError(f"pair must be one of {PAIRS}")
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    predicted = next(p for p in scene["contact"]["pairs"] if p["name"] == pair)
+    t_c = predicted["collision_time"]
+    dt = t_c / steps_per_collision
+    gap = 0.2 * speed * t_c * 5        # a few collision times of free flight first
+    steps = int(round((gap / speed + 3.0 * t_c) / dt))
+    if pair == "grain-wall" and scene["engine"] == "liggghts":
+        plate = np.array([[[0, -1, -1], [0, 1, -1], [0, 1, 1]], [[0, -1, -1], [0, 1, 1],
+                                                                    [0, -1, 1]]], float)
+        mesh.write_stl(workdir / "plate.stl", plate, "plate")
+    deck = environment().get_template(f"{scene['engine']}/twobody.in.j2").render(
+        s=scene, pair=pair, predicted=predicted, dt=dt, steps_per_collision=steps_per_collision,
+        diameter=scene["bed"]["mean_diameter"], density=scene["bed"]["density"], speed=speed,
+        gap=gap, steps=steps, mesh_file="plate.stl", series_out="collision.dat.part")
+    run_deck(deck, workdir, engine=scene["engine"], stage="twobody", run=pair,
+             outputs=["collision.dat"], total_steps=steps, poll=0.2)
+    data = read_series(workdir / "collision.dat")
+    t, g, v = (data[c].to_numpy() for c in ("time", "gap", "approach"))
+    touching = np.flatnonzero(g < 0)
+    if len(touching) == 0:
+        raise RuntimeError(f"{pair}: the bodies never touched")
+    start, end = touching[0], touching[-1] + 1
+    if end >= len(g):
+        raise RuntimeError(f"{pair}: the contact did not end within the run")
+    duration = _crossing(t, g, end) - _crossing(t, g, start)
+    restitution = -v[-1] / v[0]
+    return {"pair": pair, "damping": scene["contact"]["damping"],
+            "limit_force": scene["contact"]["limit_force"],
+            "collision_time": duration, "restitution": restitution,
+            "predicted_collision_time": t_c, "predicted_restitution": predicted["restitution"],
+            "collision_time_error": duration / t_c - 1.0,
+            "restitution_error": restitution / predicted["restitution"] - 1.0}
