@@ -10,6 +10,10 @@ if not workflow.overwrite_configfiles:
     configfile: "config/params.yaml"
 
 
+# The HTML report (snakemake --report): the workflow's description above its categories.
+report: "report/workflow.rst"
+
+
 include: "rules/common.smk"
 include: "rules/pack.smk"
 include: "rules/relax.smk"

@@ -154,21 +154,28 @@ def _runs_frame(table_file, trajectory_files, experiment):
     return table, trajectories
 
 
+NAMES = {"vibration.gamma": "Gamma", "vibration.amplitude": "A", "vibration.frequency": "f",
+         "tracer.diameter": "tracer", "large.grain_diameter": "large d",
+         "contact.friction_grain_wall": "mu wall", "contact.friction_grain_grain": "mu grains"}
+
+
+def _name(key: str | None) -> str:
+    """A swept key in the field's words (Gamma, A, mu wall, ...)."""
+    return "" if key is None else NAMES.get(key, key.split(".")[-1])
+
+
 def _label(key: str | None, value) -> str:
     if key is None:
         return ""
-    names = {"vibration.gamma": "Gamma", "vibration.amplitude": "A",
-             "vibration.frequency": "f", "tracer.diameter": "tracer",
-             "large.grain_diameter": "large d", "contact.friction_grain_wall": "mu wall",
-             "contact.friction_grain_grain": "mu grains"}
     unit = " d" if key in ("vibration.amplitude", "tracer.diameter",
                            "large.grain_diameter") else ""
-    return f"{names.get(key, key.split('.')[-1])} {value:g}{unit}"
+    return f"{_name(key)} {value:g}{unit}"
 
 
 def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_files,
-                      out: str | Path) -> None:
-    """The study's figures for one experiment: 'trajectories', 'segregation_time', 'paths'."""
+                      out: str | Path) -> list[dict] | None:
+    """The study's figures for one experiment: 'trajectories', 'segregation_time', 'paths'.
+    For 'trajectories' and 'paths', returns each panel's limits and legend labels."""
     table, traj = _runs_frame(table_file, trajectory_files, experiment)
     gkey, xkey = experiment["group"], experiment["x"]
     groups = sorted(table[gkey].unique()) if gkey else [None]
@@ -201,7 +208,7 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
         ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
         ax.text(ax.get_xlim()[0], table["periods_run"].max(), " open triangles: not within the run",
                 fontsize=7, va="bottom", color="0.4")
-        ax.set_xlabel(_label(xkey, 0).rsplit(" ", 2)[0] if xkey else "")
+        ax.set_xlabel(_name(xkey))
         ax.set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
         ax.set_ylim(bottom=0)
         if gkey or tracer:
@@ -240,11 +247,24 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
                         label=label if first else None)
                 ax.set_xlabel("x (d)")
                 ax.set_ylabel("tracer height above the floor (d)")
-                ax.set_aspect("equal", adjustable="datalim")
+        if kind == "paths" and experiment.get("radius"):
+            # The container's wall and floor, the tracer's path inside them.
+            R = float(experiment["radius"])
+            top = max(float(traj[r]["z"].max()) for r in sub["run"]) + 1.0
+            ax.plot([-R, -R, R, R], [top, 0, 0, top], color="0.3", lw=1.2)
+            ax.set_xlim(-R - 0.5, R + 0.5)
+            ax.set_ylim(-0.5, top)
+            ax.set_aspect("equal")
         ax.set_title(_label(gkey, g) if g is not None else experiment["name"], fontsize=9)
-        ax.legend(fontsize=6)
+        if xkey:     # the runs named by their swept values (one run: nothing to tell apart)
+            ax.legend(fontsize=8)
     fig.suptitle(f"{experiment['name']}: " + {"trajectories": "trajectories at the rest samples",
                                               "paths": "tracer paths (central channel)"}[kind],
                  fontsize=9)
     fig.savefig(out, dpi=130)
+    panels = [{"xlim": ax.get_xlim(), "ylim": ax.get_ylim(),
+               "labels": [t.get_text() for t in (ax.get_legend().get_texts()
+                                                 if ax.get_legend() else [])]}
+              for ax in axes[0]]
     plt.close(fig)
+    return panels

@@ -1,101 +1,101 @@
-"""Snapshots for ParaView and OVITO: one frame as legacy VTK polydata (points with radius, type,
-id and velocity), and a whole snapshot dump as a ParaView time series (a .pvd collection of VTK
-XML PolyData files, one a frame, each at its time). In ParaView, a Glyph filter (sphere, scale
-by 'radius', factor 2) draws the grains; the time series plays with the animation controls."""
+"""Snapshots for ParaView and OVITO, written with meshio (no hand-written VTK):
+
+* one frame (the settled bed, the bed after shaking) as a legacy ``.vtk`` file: the grains as
+  vertices with radius, type, id and velocity;
+* a whole snapshot dump (``run.snapshot_interval``) as a ParaView time series: ``.pvd`` (the
+  collection index) over one ``.vtu`` file of grains and one of the container a frame, both in
+  the lab frame (a co-moving run's grains are moved back by the floor's height), the container
+  at the floor's height at that time (nutshake.scene.wall_height, as in the series).
+
+In ParaView, open the ``.pvd``, add a Glyph filter (sphere, scale by 'radius', factor 2) to the
+grains; the animation controls play the shake with the container moving.
+"""
 from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Mapping
+from xml.sax.saxutils import quoteattr
 
+import meshio
 import numpy as np
 
+from .mesh import cylinder_facets
 from .readers import DumpReader, Frame
+from .scene import floor_in_run_frame, wall_height
+
+# Facets of the container drawn for analytic (exact) walls, which have no mesh of their own.
+DISPLAY_SEGMENTS = 64
+
+
+def grains_mesh(frame: Frame, dz: float = 0.0) -> meshio.Mesh:
+    """The grains of a frame as vertices, ``dz`` added to their heights."""
+    n = frame.n_atoms
+    pos = np.array(frame.positions(), float)
+    pos[:, 2] += dz
+    data = {}
+    if "radius" in frame.columns:
+        data["radius"] = np.asarray(frame["radius"], float)
+    for name in ("type", "id"):
+        if name in frame.columns:
+            data[name] = np.asarray(frame[name]).astype(np.int32)
+    if all(c in frame.columns for c in ("vx", "vy", "vz")):
+        data["velocity"] = np.stack([frame["vx"], frame["vy"], frame["vz"]], axis=1).astype(float)
+    return meshio.Mesh(pos, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
+
+
+def container_mesh(scene: Mapping, floor: float) -> meshio.Mesh:
+    """The container's triangles with its floor at height ``floor``: the run's own facets
+    (container.mesh_segments) for a mesh container, DISPLAY_SEGMENTS for exact walls."""
+    c = scene["container"]
+    segments = c["mesh_segments"] if c.get("walls") == "mesh" else DISPLAY_SEGMENTS
+    tris = cylinder_facets(c["diameter"], c["height"], segments, c.get("lid", False))
+    points = tris.reshape(-1, 3) + np.array([0.0, 0.0, floor])
+    return meshio.Mesh(points, [("triangle", np.arange(len(points)).reshape(-1, 3))])
+
+
+def _write(mesh: meshio.Mesh, out: str | Path, fmt: str) -> None:
+    out = Path(out)
+    tmp = out.with_name(out.name + ".part")
+    meshio.write(str(tmp), mesh, file_format=fmt, **({"binary": False} if fmt == "vtk" else {}))
+    os.replace(tmp, out)
 
 
 def write_vtk(frame: Frame, out: str | Path) -> None:
-    n = frame.n_atoms
-    pos = frame.positions()
-    lines = ["# vtk DataFile Version 3.0", f"nutshake snapshot step {frame.step}", "ASCII",
-             "DATASET POLYDATA", f"POINTS {n} double"]
-    lines += [f"{x:.9g} {y:.9g} {z:.9g}" for x, y, z in pos]
-    lines += [f"VERTICES {n} {2 * n}"] + [f"1 {i}" for i in range(n)]
-    lines += [f"POINT_DATA {n}"]
-    for name in ("radius", "type", "id"):
-        if name in frame.columns:
-            kind = "double" if name == "radius" else "int"
-            fmt = "{:.9g}" if name == "radius" else "{:d}"
-            lines += [f"SCALARS {name} {kind} 1", "LOOKUP_TABLE default"]
-            lines += [fmt.format(v if name == "radius" else int(v)) for v in frame[name]]
-    if all(c in frame.columns for c in ("vx", "vy", "vz")):
-        lines += ["VECTORS velocity double"]
-        lines += [f"{a:.9g} {b:.9g} {c:.9g}" for a, b, c in
-                  np.stack([frame["vx"], frame["vy"], frame["vz"]], axis=1)]
-    tmp = Path(str(out) + ".part")
-    tmp.write_text("\n".join(lines) + "\n")
-    os.replace(tmp, out)
+    """One frame as a legacy VTK file (ASCII)."""
+    _write(grains_mesh(frame), out, "vtk")
 
 
 def dump_to_vtk(dump: str | Path, out: str | Path, frame: int = -1) -> None:
     write_vtk(DumpReader(dump)[frame], out)
 
 
-def write_vtp(frame: Frame, out: str | Path) -> None:
-    """One frame as VTK XML PolyData (ASCII): the grains as vertices, with radius, type, id and
-    velocity; the format ParaView's .pvd time series reads."""
-    n = frame.n_atoms
-    pos = frame.positions()
-
-    def array(name, kind, values, components=1):
-        body = " ".join(values)
-        comp = f' NumberOfComponents="{components}"' if components > 1 else ""
-        return (f'<DataArray type="{kind}" Name="{name}"{comp} format="ascii">{body}'
-                f'</DataArray>')
-
-    point_data = []
-    if "radius" in frame.columns:
-        point_data.append(array("radius", "Float64", (f"{v:.9g}" for v in frame["radius"])))
-    for name in ("type", "id"):
-        if name in frame.columns:
-            point_data.append(array(name, "Int32", (str(int(v)) for v in frame[name])))
-    if all(c in frame.columns for c in ("vx", "vy", "vz")):
-        vel = np.stack([frame["vx"], frame["vy"], frame["vz"]], axis=1).ravel()
-        point_data.append(array("velocity", "Float64", (f"{v:.9g}" for v in vel), 3))
-    text = "\n".join([
-        '<?xml version="1.0"?>',
-        '<VTKFile type="PolyData" version="0.1" byte_order="LittleEndian">',
-        "<PolyData>",
-        f'<Piece NumberOfPoints="{n}" NumberOfVerts="{n}" NumberOfLines="0" '
-        f'NumberOfStrips="0" NumberOfPolys="0">',
-        '<PointData Scalars="radius">', *point_data, "</PointData>",
-        "<Points>", array("Points", "Float64", (f"{v:.9g}" for v in pos.ravel()), 3),
-        "</Points>",
-        "<Verts>", array("connectivity", "Int64", (str(i) for i in range(n))),
-        array("offsets", "Int64", (str(i + 1) for i in range(n))), "</Verts>",
-        "</Piece>", "</PolyData>", "</VTKFile>", ""])
-    tmp = Path(str(out) + ".part")
-    tmp.write_text(text)
-    os.replace(tmp, out)
-
-
-def dump_to_pvd(dump: str | Path, out: str | Path, timestep: float) -> list[float]:
-    """Every frame of a (gzip) dump as a ParaView time series: ``out`` (a .pvd collection) and
-    one .vtp file a frame in the folder ``<out without .pvd>/``, each at its time (step x
-    ``timestep``, in sqrt(d/g)). Returns the times."""
+def dump_to_pvd(dump: str | Path, scene: Mapping, out: str | Path) -> list[float]:
+    """Every frame of a snapshot dump as a ParaView time series in the lab frame: ``out`` (.pvd)
+    and, in the folder ``<out without .pvd>/``, ``grains_<step>.vtu`` and ``container_<step>.vtu``
+    a frame (two parts of one time step). Times in sqrt(d/g) since shaking began. Returns them."""
     out = Path(out)
     folder = out.with_suffix("")
     folder.mkdir(parents=True, exist_ok=True)
+    dt = scene["shake"]["timestep"]
+    vib = scene["vibration"]
     entries, times = [], []
     for frame in DumpReader(dump):
-        name = f"frame_{frame.step:010d}.vtp"
-        write_vtp(frame, folder / name)
-        t = frame.step * timestep
+        t = frame.step * dt
+        floor = float(wall_height(vib, t))
+        to_lab = floor - float(floor_in_run_frame(vib, t))
+        for part, (name, mesh) in enumerate((
+                ("grains", grains_mesh(frame, to_lab)),
+                ("container", container_mesh(scene, floor)))):
+            file = f"{name}_{frame.step:010d}.vtu"
+            _write(mesh, folder / file, "vtu")
+            entries.append(f'<DataSet timestep="{t:.9g}" group="" part="{part}" '
+                           f'name={quoteattr(name)} file={quoteattr(folder.name + "/" + file)}/>')
         times.append(t)
-        entries.append(f'<DataSet timestep="{t:.9g}" group="" part="0" '
-                       f'file="{folder.name}/{name}"/>')
-    text = "\n".join(['<?xml version="1.0"?>',
-                      '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
-                      "<Collection>", *entries, "</Collection>", "</VTKFile>", ""])
-    tmp = Path(str(out) + ".part")
-    tmp.write_text(text)
+    index = "\n".join(['<?xml version="1.0"?>',
+                       '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
+                       "<Collection>", *entries, "</Collection>", "</VTKFile>", ""])
+    tmp = out.with_name(out.name + ".part")
+    tmp.write_text(index)
     os.replace(tmp, out)
     return times

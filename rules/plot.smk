@@ -35,7 +35,8 @@ def experiment_info(w):
     e = EXPERIMENTS[w.exp]
     return {"name": e.name, "kind": e.scene_kind, "swept": e.swept, "x": e.x_key,
             "group": e.group_key, "runs": [r.name for r in e.runs],
-            "periods": max(r.scene["shake"]["periods"] for r in e.runs)}
+            "periods": max(r.scene["shake"]["periods"] for r in e.runs),
+            "radius": max(r.scene["container"]["radius"] for r in e.runs)}
 
 
 rule experiment_trajectories:
@@ -106,7 +107,7 @@ rule snapshots_to_pvd:
         frames=directory(f"{RUN_DIR}/shake/snapshots"),
     params:
         snapshots=lambda w: f"{RESULTS}/{w.exp}/runs/{w.run}/shake/snapshots.dump.gz",
-        timestep=lambda w: run_scene(w)["shake"]["timestep"],
+        scene=run_params("post"),
     log:
         f"{RUN_DIR}/shake/snapshots.pvd.log",
     script:

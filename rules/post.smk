@@ -24,10 +24,12 @@ rule experiment_table:
     input:
         results=lambda w: experiment_runs(w.exp, "post/segregation.csv"),
     output:
-        table=report(f"{RESULTS}/{{exp}}/segregation.csv", category="Tables",
-                     caption="../report/segregation.rst"),
-        summary=report(f"{RESULTS}/{{exp}}/summary.csv", category="Tables",
-                       caption="../report/summary.rst"),
+        table=report(f"{RESULTS}/{{exp}}/segregation.csv", category="Results tables",
+                     subcategory="{exp}", caption="../report/segregation.rst",
+                     labels={"table": "a row per run"}),
+        summary=report(f"{RESULTS}/{{exp}}/summary.csv", category="Results tables",
+                       subcategory="{exp}", caption="../report/summary.rst",
+                       labels={"table": "over the seeds"}),
     params:
         swept=lambda w: EXPERIMENTS[w.exp].swept,
         runs=lambda w: [[r.name, r.bed, r.values] for r in EXPERIMENTS[w.exp].runs],

@@ -1,6 +1,5 @@
 """nutshake installs as a package: a wheel built from the checkout carries the schema and the
 deck templates, and an installed nutshake renders the same decks away from the checkout."""
-import os
 import subprocess
 import sys
 import zipfile
@@ -14,18 +13,32 @@ TINY = ROOT / "tests" / "configs" / "tiny.yaml"
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
+    """A scratch virtual environment with nutshake installed from the checkout, not editable
+    (`pip install .`); its dependencies are this environment's packages (a .pth line), so the
+    install resolves them without downloading them again."""
+    import site
+    import sysconfig
     tmp = tmp_path_factory.mktemp("package")
+    venv = tmp / "venv"
+    made = subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)],
+                          capture_output=True, text=True)
+    assert made.returncode == 0, made.stderr
+    python = venv / "bin" / "python"
+    target = Path(subprocess.run([str(python), "-c", "import sysconfig; "
+                                  "print(sysconfig.get_paths()['purelib'])"],
+                                 capture_output=True, text=True).stdout.strip())
+    ours = sysconfig.get_paths()["purelib"]
+    (target / "deps.pth").write_text(ours + "\n")
+    inst = subprocess.run([str(python), "-m", "pip", "install", "-q",
+                           "--disable-pip-version-check", str(ROOT)],
+                          capture_output=True, text=True, timeout=600)
+    assert inst.returncode == 0, inst.stderr[-3000:]
     build = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps",
                             "--disable-pip-version-check", "-w", str(tmp / "wheel"), str(ROOT)],
                            capture_output=True, text=True, timeout=600)
     assert build.returncode == 0, build.stderr[-3000:]
     wheel = next((tmp / "wheel").glob("nutshake-*.whl"))
-    target = tmp / "site"
-    inst = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
-                           "--disable-pip-version-check", "--target", str(target), str(wheel)],
-                          capture_output=True, text=True, timeout=600)
-    assert inst.returncode == 0, inst.stderr[-3000:]
-    return wheel, target, tmp
+    return wheel, python, target
 
 
 def test_wheel_carries_schema_and_templates(installed):
@@ -38,19 +51,21 @@ def test_wheel_carries_schema_and_templates(installed):
 
 
 def test_installed_package_renders_the_checkouts_decks(installed, tmp_path):
-    _, target, _ = installed
+    _, python, target = installed
     away = tmp_path / "elsewhere"
     away.mkdir()
-    env = {**os.environ, "PYTHONPATH": str(target)}
-    where = subprocess.run([sys.executable, "-c", "import nutshake.render as r; "
+    where = subprocess.run([str(python), "-c", "import nutshake.render as r; "
                             "print(r.__file__); print(r.TEMPLATE_ROOT)"],
-                           cwd=away, env=env, capture_output=True, text=True)
+                           cwd=away, capture_output=True, text=True)
+    assert where.returncode == 0, where.stderr
     module, root = where.stdout.split()
-    assert module.startswith(str(target)) and root.startswith(str(target))
+    assert module.startswith(str(target)) and root.startswith(str(target))   # not the checkout
     for stage in ("pack", "relax", "shake"):
         args = ["-m", "nutshake", "render", stage, str(TINY)]
-        there = subprocess.run([sys.executable, *args], cwd=away, env=env, capture_output=True,
-                               text=True)
+        there = subprocess.run([str(python), *args], cwd=away, capture_output=True, text=True)
         here = subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True)
         assert there.returncode == 0, there.stderr[-2000:]
         assert there.stdout == here.stdout and "nutshake" in there.stdout
+    version = subprocess.run([str(target.parent.parent.parent / "bin" / "nutshake"),
+                              "--version"], cwd=away, capture_output=True, text=True)
+    assert version.returncode == 0 and version.stdout.startswith("nutshake ")

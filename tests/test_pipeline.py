@@ -269,30 +269,49 @@ def test_html_report(pipeline):
     html = (work / "report.html").read_text(errors="replace")
     for name in ("trajectory.png", "slice.png", "trajectories.png", "segregation.csv"):
         assert name in html, name
+    # The workflow's description, and the tables under their named category.
+    assert "measures the Brazil-nut effect" in html
+    for category in ("Results tables", "Runs", "Bed slices", "Experiments"):
+        assert category in html, category
 
 
 def test_vtk_target_writes_snapshots(pipeline):
-    work, res, _ = pipeline
+    """`snakemake vtk`: the settled bed and the bed after shaking as VTK files, and the shake's
+    snapshots as a ParaView time series with the moving container, read back with meshio."""
+    import xml.etree.ElementTree as ET
+
+    import meshio
+    work, res, scene = pipeline
     proc = snakemake(work, "-j1", "vtk")
     assert proc.returncode == 0, proc.stderr[-2000:]
-    for path in (res.bed / "relax" / "bed.vtk", res.run / "shake" / "final.vtk"):
-        head = path.read_text().splitlines()[:5]
-        assert head[0].startswith("# vtk DataFile") and head[4] == "POINTS 251 double"
-    # The snapshots as a ParaView time series: one XML PolyData file a frame, at its time.
-    import xml.etree.ElementTree as ET
+    for path, dump in ((res.bed / "relax" / "bed.vtk", res.bed / "relax" / "bed.dump"),
+                       (res.run / "shake" / "final.vtk", res.run / "shake" / "final.dump")):
+        mesh = meshio.read(path)
+        frame = DumpReader(dump)[-1]
+        assert len(mesh.points) == frame.n_atoms == 251
+        assert_allclose(mesh.points, frame.positions(), rtol=1e-8)
+        assert_allclose(mesh.point_data["radius"], frame["radius"], rtol=1e-8)
     frames = list(DumpReader(res.run / "shake" / "snapshots.dump.gz"))
     pvd = ET.parse(res.run / "shake" / "snapshots.pvd").getroot()
     sets = pvd.findall("./Collection/DataSet")
-    assert len(sets) == len(frames) > 1
-    times = [float(d.get("timestep")) for d in sets]
-    assert times == sorted(times)
-    dt = derive_scene(load_config(TINY))["shake"]["timestep"]
-    assert_allclose(times, [f.step * dt for f in frames], rtol=1e-8)
-    last = ET.parse(res.run / "shake" / sets[-1].get("file")).getroot()
-    piece = last.find("./PolyData/Piece")
-    assert piece.get("NumberOfPoints") == str(frames[-1].n_atoms)
-    radius = next(a for a in piece.iter("DataArray") if a.get("Name") == "radius")
-    assert_allclose([float(v) for v in radius.text.split()], frames[-1]["radius"], rtol=1e-8)
-    points = next(a for a in piece.iter("DataArray") if a.get("Name") == "Points")
-    assert_allclose(np.array(points.text.split(), float).reshape(-1, 3),
-                    frames[-1].positions(), rtol=1e-8)
+    grains = [d for d in sets if d.get("name") == "grains"]
+    walls = [d for d in sets if d.get("name") == "container"]
+    assert len(grains) == len(walls) == len(frames) > 1
+    times = [float(d.get("timestep")) for d in grains]
+    assert_allclose(times, [f.step * scene["shake"]["timestep"] for f in frames], rtol=1e-8)
+    series = pd.read_csv(res.run / "post" / "trajectory.csv")
+    for g, w, f, t in list(zip(grains, walls, frames, times))[-3:]:
+        bed = meshio.read(res.run / "shake" / g.get("file"))
+        assert len(bed.points) == f.n_atoms
+        assert_allclose(bed.point_data["radius"], f["radius"], rtol=1e-8)
+        assert set(bed.point_data) >= {"radius", "type", "id", "velocity"}
+        # The container's floor sits at the floor height the series records at that time.
+        wall = meshio.read(res.run / "shake" / w.get("file"))
+        floor = wall.points[:, 2].min()
+        row = series.iloc[(series["time"] - t).abs().argmin()]
+        assert abs(row["time"] - t) < 1e-4          # the series prints 4 decimals of time
+        assert floor == pytest.approx(row["wall_z"], abs=1e-3)
+        # and the grains lie above it, inside the container's radius.
+        lowest = (bed.points[:, 2] - bed.point_data["radius"]).min()
+        assert lowest > floor - 0.05
+        assert np.hypot(bed.points[:, 0], bed.points[:, 1]).max() < scene["container"]["radius"]

@@ -63,3 +63,38 @@ def test_bidisperse_slice_through_the_axis(dumps, tmp_path):
     assert [p["plane_y"] for p in panels] == [0.0, 0.0]
     assert panels[0]["grains_cut"] == 1                     # only grain 3 (y = 0) is cut
     assert panels[0]["types_cut"] == [1]                    # the off-axis tracer is not
+
+
+def _experiment(tmp_path, x_values, radius=5.0):
+    import pandas as pd
+    runs, files = [], []
+    for i, g in enumerate(x_values):
+        name = f"tracer3_gamma{g:g}"
+        t = pd.DataFrame({"time_periods": [0.5, 1.0, 1.5, 2.0], "x": [0.0, 0.3, -0.2, 0.1],
+                          "z": [1.5, 2.0, 2.5, 3.0 + i], "separation": 0.0,
+                          "rest_sample": [False, True, False, True]})
+        path = tmp_path / f"{name}.csv"
+        t.to_csv(path, index=False)
+        runs.append(name)
+        files.append(path)
+    table = pd.DataFrame({"run": runs, "tracer.diameter": 3.0, "vibration.gamma": x_values})
+    table.to_csv(tmp_path / "segregation.csv", index=False)
+    exp = {"name": "tracer_gamma", "kind": "tracer", "x": "vibration.gamma",
+           "group": "tracer.diameter", "runs": runs, "periods": 2, "radius": radius}
+    return exp, tmp_path / "segregation.csv", files
+
+
+def test_paths_show_the_container_and_name_the_runs(tmp_path):
+    exp, table, files = _experiment(tmp_path, [3.0, 5.0])
+    panels = plot.experiment_figure("paths", exp, table, files, tmp_path / "paths.png")
+    assert panels[0]["xlim"] == pytest.approx((-5.5, 5.5))       # a 10 d cylinder, not +-10 d
+    assert panels[0]["labels"] == ["Gamma 3", "Gamma 5"]          # by the swept value
+    panels = plot.experiment_figure("trajectories", exp, table, files, tmp_path / "t.png")
+    assert panels[0]["labels"] == ["Gamma 3", "Gamma 5"]
+
+
+def test_one_run_experiment_has_no_legend_of_base(tmp_path):
+    exp, table, files = _experiment(tmp_path, [3.0])
+    exp.update(x=None, group=None)
+    panels = plot.experiment_figure("paths", exp, table, files, tmp_path / "paths.png")
+    assert panels[0]["labels"] == []

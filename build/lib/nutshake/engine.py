@@ -28,7 +28,7 @@ log = logging.getLogger("nutshake.engine")
 
 # engine -> (environment variable that may name its executable, default executable)
 ENGINE_BINARIES = {"liggghts": ("NUTSHAKE_LIGGGHTS", "liggghts"), "lammps": ("NUTSHAKE_LAMMPS", "lmp")}
-# Warnings the engine prints that say nothing about the run (checked by hand, see README).
+# Warnings the engine prints that say nothing about the run (checked by hand, see docs/engines.md).
 # Errors of the engine, and what to do about them.
 HINTS = {
     "Lost atoms": "a grain left the simulation box (thrown above it, or out through the "

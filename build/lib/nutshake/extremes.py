@@ -3,7 +3,7 @@
 Each case either runs clean (no lost or escaped grain, overlaps within the bound, kinetic energy
 bounded, the tracer and the wall doing what the physics says), or is refused before anything
 runs, or, where no up-front estimate is reliable (grains thrown over an open rim, collective
-impact overlaps of soft contacts), is stopped by the run's own checks with a clear message. ``python -m nutshake extremes`` runs them all and prints the table of the README.
+impact overlaps of soft contacts), is stopped by the run's own checks with a clear message. ``python -m nutshake extremes`` runs them all and prints the table of docs/tradeoff.md.
 """
 from __future__ import annotations
 
