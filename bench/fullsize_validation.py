@@ -73,6 +73,13 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
         cfg["run"]["output_interval"] = fast["run"]["output_interval"]
     if setting == "comoving":       # the fast time step in the co-moving frame: exact cylinder
         cfg["vibration"]["frame"] = "comoving"
+    # Every setting handles grains thrown over the open rim as config/thesis-fast.yaml does
+    # (counted and removed, at most 10): at full size a bidisperse bed's large grains at the
+    # surface launch small ones over it (in the first attempt one seed of each setting lost a
+    # grain out of the box),
+    # and bounds the overlaps as it does (a 4 d grain reaches 0.10 d with either time step).
+    fast_checks = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())["checks"]
+    cfg["checks"] = {**cfg.get("checks", {}), **fast_checks}
     cfg["run"].update(periods=periods, checkpoint_interval=periods,
                       early_stop_periods=early_stop)
     cfg["name"] = f"{setting}_{_tag(case, seed)}"

@@ -74,9 +74,14 @@ run:
 
 # A grain thrown over the open rim (seen at ordinary Gamma once a heavy tracer rides the
 # surface) is counted and removed instead of ending hours of work; more than 10 stop the run.
+# The study's stiffness lets a 4 d grain (64 times a small grain's mass) overlap the floor or
+# another grain by up to 0.10 d (2.5 % of its radius) when the floor strikes it, with the
+# study's time step as with t_c/10 (full-size bidisperse validation): the overlap bound is
+# 0.2 d instead of the default 0.1 d, which the size-ratio-4 beds would trip.
 checks:
   escapes: remove
   max_escapes: 10
+  max_overlap: 0.2
 
 seed: 1
 

@@ -56,6 +56,12 @@ run:
   periods: 512
   output_interval: 0.125
 
+# A 4 d grain (64 times a small grain's mass) overlaps the floor or another grain by up to
+# 0.10 d (2.5 % of its radius) at the study's stiffness when the floor strikes it (full-size
+# bidisperse validation, docs/fullsize.md): the overlap bound is 0.2 d, not the default 0.1 d.
+checks:
+  max_overlap: 0.2
+
 seed: 1
 
 # The seven experiments of the study (docs/reference.md). Runs of one experiment that differ

@@ -68,7 +68,10 @@ def command_line(engine: str, deck: str, log_file: str, ranks: int = 1,
     # The shake's early-stop check runs nutshake in this interpreter (deck: ${nutshake_python}).
     cmd = [engine_binary(engine), "-in", deck, "-log", log_file, "-screen", screen,
            "-var", "nutshake_python", sys.executable]
-    launcher = launcher or os.environ.get("NUTSHAKE_MPI_LAUNCHER", "mpirun")
+    # The MPI launcher: as given (a profile's `mpi` resource), NUTSHAKE_MPI_LAUNCHER, srun inside
+    # a SLURM job (its allocation holds the ranks as tasks), mpirun elsewhere.
+    launcher = (launcher or os.environ.get("NUTSHAKE_MPI_LAUNCHER")
+                or ("srun" if os.environ.get("SLURM_JOB_ID") else "mpirun"))
     if ranks > 1 and Path(launcher).name == "srun":
         return [launcher, "-n", str(ranks), *cmd]
     if ranks > 1:

@@ -7,7 +7,7 @@ sys.path.insert(0, workflow.basedir)
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from nutshake.cluster import mem_mb, runtime_minutes
+from nutshake.cluster import mem_mb, mpi_resource, runtime_minutes
 from nutshake.config import SCHEMA_PATH, ConfigError, load_yaml, resolve_config
 from nutshake.experiments import expand
 from nutshake.render import template_path

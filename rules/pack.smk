@@ -23,8 +23,8 @@ rule pack:
     threads: bed_ranks
     resources:
         tasks=bed_ranks,
-        mpi="mpirun",
-        runtime=lambda w: runtime_minutes(bed_scene(w), "pack"),
+        mpi=lambda w: mpi_resource(bed_scene(w)),
+        runtime=lambda w, attempt: runtime_minutes(bed_scene(w), "pack", attempt),
         mem_mb=lambda w: mem_mb(bed_scene(w)),
     log:
         f"{BED_DIR}/pack/rule.log",

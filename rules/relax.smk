@@ -15,8 +15,8 @@ rule relax:
     threads: bed_ranks
     resources:
         tasks=bed_ranks,
-        mpi="mpirun",
-        runtime=lambda w: runtime_minutes(bed_scene(w), "relax"),
+        mpi=lambda w: mpi_resource(bed_scene(w)),
+        runtime=lambda w, attempt: runtime_minutes(bed_scene(w), "relax", attempt),
         mem_mb=lambda w: mem_mb(bed_scene(w)),
     log:
         f"{BED_DIR}/relax/rule.log",

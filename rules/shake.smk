@@ -19,8 +19,8 @@ rule shake:
     threads: run_ranks
     resources:
         tasks=run_ranks,
-        mpi="mpirun",
-        runtime=lambda w: runtime_minutes(run_scene(w), "shake"),
+        mpi=lambda w: mpi_resource(run_scene(w)),
+        runtime=lambda w, attempt: runtime_minutes(run_scene(w), "shake", attempt),
         mem_mb=lambda w: mem_mb(run_scene(w)),
     log:
         f"{RUN_DIR}/shake/rule.log",

@@ -3,5 +3,4 @@ from nutshake.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
     stages.pack(snakemake.params.scene, snakemake.input.mesh or None, snakemake.output.restart,
-                ranks=snakemake.threads,
-                launcher=snakemake.resources.get("mpi"))
+                ranks=snakemake.threads)

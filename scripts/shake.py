@@ -5,5 +5,5 @@ with rule_logging(snakemake.log[0]):
     stages.shake(snakemake.params.scene, snakemake.input.mesh or None, snakemake.input.restart,
                  snakemake.output.series, snakemake.output.final_dump,
                  snakemake.output.restart, ranks=snakemake.threads,
-                 launcher=snakemake.resources.get("mpi"), bed_file=snakemake.input.bed,
+                 bed_file=snakemake.input.bed,
                  surface_out=snakemake.output.get("surface"))

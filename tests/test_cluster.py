@@ -37,7 +37,15 @@ def test_slurm_profile_plans_mpi_tasks_and_runtimes(tmp_path):
         runtime = int(re.search(r"runtime=(\d+)", res).group(1))
         assert runtime > 60          # full-size runs take hours
     packs = [b for name, b in blocks if name == "pack"]
-    assert len(packs) == 35 and all("mpi=srun" in b for b in packs)
+    assert len(packs) == 35 and all("tasks=2" in b and "mpi=srun" in b for b in packs)
+    # A one-rank config (thesis-mini): plain one-task jobs, no MPI job of one task (which the
+    # executor refuses).
+    proc = dry_run(tmp_path, "--profile", str(ROOT / "profiles" / "slurm"), "--configfile",
+                   str(ROOT / "config" / "thesis-mini.yaml"))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    shakes = re.findall(r"^rule shake(?:_tracer)?:\n.*?resources: ([^\n]*)", proc.stdout,
+                        re.S | re.M)
+    assert len(shakes) == 75 and all("tasks=1" in r and "mpi=srun" not in r for r in shakes)
     assert runtime_minutes(scene, "shake") > runtime_minutes(scene, "relax")
 
 
@@ -61,12 +69,29 @@ def test_runtime_grows_with_steps_and_grains():
 
 
 def test_ranks_follow_threads_locally_and_tasks_on_slurm(monkeypatch):
-    monkeypatch.delenv("SLURM_NTASKS", raising=False)
+    monkeypatch.delenv("SLURM_JOB_ID", raising=False)
     assert ranks_for_job(2, 2) == 2
     assert ranks_for_job(2, 1) == 1          # -j1: never more ranks than the job's cores
     assert ranks_for_job(4, None) == 4
-    monkeypatch.setenv("SLURM_NTASKS", "8")
-    assert ranks_for_job(2, 1) == 8
+    monkeypatch.setenv("SLURM_JOB_ID", "8")      # a SLURM job asked for its ranks as tasks
+    assert ranks_for_job(2, 1) == 2
+
+
+def test_inside_a_slurm_job_the_engine_runs_under_srun(monkeypatch):
+    monkeypatch.delenv("NUTSHAKE_MPI_LAUNCHER", raising=False)
+    monkeypatch.setenv("SLURM_JOB_ID", "42")
+    assert command_line("liggghts", "in.shake", "liggghts.log", 2)[:3] == ["srun", "-n", "2"]
+    assert "srun" not in command_line("liggghts", "in.shake", "liggghts.log", 1)
+    monkeypatch.delenv("SLURM_JOB_ID")
+    assert "srun" not in command_line("liggghts", "in.shake", "liggghts.log", 2)
+
+
+def test_a_retry_asks_for_four_times_the_runtime(monkeypatch):
+    scene = derive_scene({"run": {"periods": 10}})
+    first = runtime_minutes(scene, "shake")
+    assert runtime_minutes(scene, "shake", attempt=2) == 4 * first
+    monkeypatch.setenv("NUTSHAKE_RUNTIME_SCALE", "0.001")
+    assert runtime_minutes(scene, "shake") == 1      # at least a minute
 
 
 def test_srun_command_line(monkeypatch):

@@ -25,6 +25,8 @@ def test_tracer_run_stops_once_the_answer_is_known(tmp_path):
     assert stopped == int(stopped)
     row = out["result"]
     assert row["arrived_surface"] and row["stays"]
+    # The stall test is on as well: a run that arrives stops because its answer held.
+    assert out["shake"]["stop_reason"] == "the answer held" and not row["stalled"]
     assert row["periods_run"] == pytest.approx(stopped)
     # The check and the analysis read the same samples: the run stopped at the rest sample
     # that made the configured number in a row at the surface.
@@ -58,19 +60,3 @@ def test_stalled_run_stops_after_its_window(tmp_path):
     assert "stalled" in row["result_surface"] and f"not within {stopped:g} periods" in row["result"]
     log = (tmp_path / "shake" / "liggghts.log").read_text()
     assert "stalled 1" in log and "NUTSHAKE shake stopped early" in log
-
-
-def test_a_run_that_arrives_is_never_stalled(tmp_path):
-    """The early_stop scene again, now with the stall test too: it arrives, and stops because
-    its answer held, not because it stalled."""
-    if shutil.which("liggghts") is None:
-        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
-    import yaml
-    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "early_stop.yaml").read_text())
-    cfg["run"]["stall_stop_periods"] = 8
-    path = tmp_path / "cfg.yaml"
-    path.write_text(yaml.safe_dump(cfg))
-    scene = derive_scene(load_config(path))
-    out = run_scene(scene, tmp_path / "run")
-    assert out["shake"]["stop_reason"] == "the answer held"
-    assert out["result"]["arrived_surface"] and not out["result"]["stalled"]

@@ -1,0 +1,174 @@
+"""The cluster path for real: the SLURM profile against a one-node SLURM started on this
+machine by tests/cluster/start-slurm.sh (skipped, with the reason, where it cannot start).
+
+One pipeline run of tests/configs/slurm.yaml (the tiny scene on 2 MPI ranks) through
+profiles/slurm, with the site's values the profile asks for given on the command line and
+NUTSHAKE_RUNTIME_SCALE making every first time limit one minute: the pack and the relaxation
+fit in it, the shake does not. Checked: every simulation ran as a SLURM job and the light jobs
+did not; the engine ran under `srun -n 2`; SLURM killed the shake at its limit, Snakemake
+resubmitted it once with 4 times the runtime, and the shake resumed from its last checkpoint;
+the settled bed matches a local run of the same config; the runtime estimates are printed
+beside the measured job times.
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from nutshake.cluster import runtime_minutes
+from nutshake.config import load_config
+from nutshake.scene import derive_scene, stage_view
+
+ROOT = Path(__file__).resolve().parent.parent
+CONFIG = ROOT / "tests" / "configs" / "slurm.yaml"
+START = ROOT / "tests" / "cluster" / "start-slurm.sh"
+STOP = ROOT / "tests" / "cluster" / "stop-slurm.sh"
+
+pytestmark = pytest.mark.engine
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    if os.environ.get("NUTSHAKE_NO_SLURM"):
+        pytest.skip("NUTSHAKE_NO_SLURM is set")
+    if os.geteuid() != 0:
+        pytest.skip("starting a SLURM cluster needs root (apt-get and the daemons)")
+    if shutil.which("apt-get") is None and shutil.which("slurmctld") is None:
+        pytest.skip("no apt-get to install SLURM, and no SLURM installed")
+    pytest.importorskip("snakemake_executor_plugin_slurm")
+    start = subprocess.run(["bash", str(START)], capture_output=True, text=True, timeout=900)
+    if start.returncode != 0:
+        pytest.skip(f"a one-node SLURM could not start here: {start.stderr.strip()[-500:]}")
+    yield start.stdout.strip()
+    subprocess.run(["bash", str(STOP)], capture_output=True, text=True, timeout=120)
+
+
+def scontrol(job: str) -> dict:
+    out = subprocess.run(["scontrol", "show", "job", job], capture_output=True,
+                         text=True).stdout
+    return dict(re.findall(r"(\w+)=(\S+)", out))
+
+
+def minutes(text: str) -> float:
+    """A SLURM duration (days-hh:mm:ss, hh:mm:ss or mm:ss) in minutes."""
+    days, _, rest = text.rpartition("-")
+    parts = [int(p) for p in rest.split(":")]
+    while len(parts) < 3:
+        parts.insert(0, 0)
+    h, m, s = parts
+    return (int(days or 0) * 24 + h) * 60 + m + s / 60
+
+
+@pytest.fixture(scope="module")
+def run(cluster, tmp_path_factory):
+    work = tmp_path_factory.mktemp("slurm")
+    (work / "config").mkdir()
+    shutil.copy(CONFIG, work / "config" / "params.yaml")
+    env = {**os.environ, "NUTSHAKE_RUNTIME_SCALE": "0.001"}
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(work),
+           "--profile", str(ROOT / "profiles" / "slurm"),
+           "--default-resources", "slurm_account=nutshake", "slurm_partition=debug",
+           "mem_mb=500", "runtime=5",
+           "--slurm-init-seconds-before-status-checks", "5",
+           "--slurm-logdir", str(work / "slurm-logs"), "all"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=1500, env=env, cwd=work)
+    log = proc.stdout + proc.stderr
+    (work / "snakemake.out").write_text(log)
+    assert proc.returncode == 0, log[-4000:]
+    scene = derive_scene(load_config(CONFIG))
+    return work, log, scene
+
+
+def submitted(log: str) -> dict[str, list[str]]:
+    """SLURM job ids per rule, in submission order, from the Snakemake log."""
+    jobs: dict[str, list[str]] = {}
+    for rule, job in re.findall(r"rule_(\w+)/\S+?/(\d+)\.log", log):
+        if job not in jobs.setdefault(rule, []):
+            jobs[rule].append(job)
+    return jobs
+
+
+def test_every_simulation_is_a_slurm_job_and_the_light_jobs_are_not(run):
+    work, log, _ = run
+    jobs = submitted(log)
+    assert set(jobs) == {"pack", "relax", "shake_tracer"}, jobs
+    assert len(re.findall(r"has been submitted with SLURM jobid", log)) == 4   # shake twice
+    for rule in ("run_scene", "container_mesh", "post", "plot_trajectory", "experiment_table"):
+        assert re.search(rf"localrule {rule}:", log), rule
+    for rule, ids in jobs.items():
+        for job in ids:
+            info = scontrol(job)
+            assert info.get("JobId") == job, f"scontrol does not know job {job} ({rule})"
+            assert info["NumTasks"] == "2" and info["Partition"] == "debug"
+
+
+def test_the_engine_ran_its_two_ranks_under_srun(run):
+    work, _, scene = run
+    shake = work / "results" / scene["name"] / "runs" / "base" / "shake"
+    rule_log = (shake / "rule.log").read_text()
+    assert re.search(r"running shake in \S+: srun -n 2 \S*liggghts", rule_log), rule_log[-2000:]
+    assert "1 by 2 by 1 MPI processor grid" in (shake / "liggghts.log").read_text() or \
+        "2 by 1 by 1 MPI processor grid" in (shake / "liggghts.log").read_text()
+
+
+def test_a_shake_killed_at_its_limit_is_retried_with_more_time_and_resumes(run):
+    work, log, scene = run
+    first, second = submitted(log)["shake_tracer"]
+    a, b = scontrol(first), scontrol(second)
+    assert a["JobState"] == "TIMEOUT", a
+    assert b["JobState"] == "COMPLETED", b
+    assert minutes(a["TimeLimit"]) == 1 and minutes(b["TimeLimit"]) == 4
+    shake = work / "results" / scene["name"] / "runs" / "base" / "shake"
+    assert "resuming the shake from its checkpoint at step" in (shake / "rule.log").read_text()
+    # Nothing lost or doubled: one row per output, in time order.
+    series = pd.read_csv(shake / "series.dat", sep=r"\s+", comment="#", header=None)
+    assert len(series) == scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
+    assert series[0].is_monotonic_increasing
+
+
+def test_outputs_match_a_local_run(run, tmp_path):
+    """The same config run here without SLURM (pack and relaxation, 2 ranks): the same grain
+    count, and the settled bed's height within the cross-engine tests' 2 %."""
+    from nutshake import stages
+    work, _, scene = run
+    bed = json.loads((work / "results" / scene["name"] / "beds" / "base" / "relax"
+                      / "bed.json").read_text())
+    stages.write_mesh(scene, tmp_path / "container.stl")
+    stages.pack(stage_view(scene, "pack"), tmp_path / "container.stl",
+                tmp_path / "pack" / "pack.restart", ranks=2)
+    stages.relax(stage_view(scene, "relax"), tmp_path / "container.stl",
+                 tmp_path / "pack" / "pack.restart", tmp_path / "relax" / "relax.restart",
+                 tmp_path / "relax" / "bed.dump", tmp_path / "relax" / "bed.json", ranks=2)
+    local = json.loads((tmp_path / "relax" / "bed.json").read_text())
+    assert bed["n_bed"] == local["n_bed"] == scene["bed"]["grain_count"]
+    assert abs(bed["bed_height"] / local["bed_height"] - 1) < 0.02
+    result = pd.read_csv(work / "results" / scene["name"] / "runs" / "base" / "post"
+                         / "segregation.csv").iloc[0]
+    assert result["periods_run"] == scene["shake"]["periods"]
+
+
+def test_runtime_estimates_beside_the_measured_job_times(run, capsys):
+    work, log, scene = run
+    rows = []
+    for rule, ids in submitted(log).items():
+        stage = "shake" if rule.startswith("shake") else rule
+        for attempt, job in enumerate(ids, start=1):
+            info = scontrol(job)
+            est = runtime_minutes(scene, stage, attempt)
+            rows.append((rule, job, attempt, info["JobState"], minutes(info["RunTime"]),
+                         est, minutes(info["TimeLimit"])))
+    with capsys.disabled():
+        print("\n| rule | SLURM job | attempt | state | run time (min) | nutshake.cluster "
+              "estimate, unscaled (min) | time limit given (min, scale 0.001) |")
+        for r in rows:
+            print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.2f} | {r[5]} | {r[6]:.0f} |")
+    for rule, job, attempt, state, used, est, limit in rows:
+        if state == "COMPLETED":
+            assert used <= limit
+            assert used < est        # the unscaled estimate bounds the job (2x + 10 min)
