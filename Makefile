@@ -5,7 +5,7 @@ run: setup
 	.venv/bin/snakemake -j2 all
 
 test: setup
-	.venv/bin/python -m pytest -ra
+	.venv/bin/python -m pytest -ra --durations=15
 
 setup:
 	bash scripts/setup.sh

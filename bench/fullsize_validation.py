@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -126,7 +127,15 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
     progress = json.loads((out / "shake" / "progress.json").read_text())
     table = pd.read_csv(out / "post" / "trajectory.csv")
     rest = table[table["rest_sample"]]
+    # The plan's estimate for the periods this run shook (nutshake.plan, the same model as
+    # `nutshake plan`), to set beside the measured CPU seconds.
+    from nutshake import plan as planning
+    ran = setting_config(seed, setting, max(1, int(math.ceil(row["periods_run"] - 1e-6))),
+                         case, early_stop)
+    planned = planning.stage_seconds(derive_scene(resolve_config(ran), resolved=True), "shake",
+                                     bound=True)
     common = {"case": case, "seed": seed, "setting": setting, "periods": periods,
+              "plan_cpu_s": planned,
               "periods_run": row["periods_run"],
               "dt": scene["shake"]["timestep"], "frame": scene["vibration"]["frame"],
               "walls": scene["container"]["walls"],
@@ -185,12 +194,13 @@ def main() -> None:
     answer = "separation gained (d)" if bidisperse else "rise in the run (d)"
     timing = "crossing time (T)" if bidisperse else "rise time, surface rule (T)"
     lines = [f"| setting | seed | dt | frame, walls | periods run | shake steps | CPU s | "
-             f"rest samples | {answer} | {timing} |", "|---" * 10 + "|"]
+             f"plan's CPU s | rest samples | {answer} | {timing} |", "|---" * 11 + "|"]
     for _, r in df.iterrows():
         rt = r["rise_time_surface_periods"]
         lines.append(f"| {r['setting']} | {r['seed']} | {r['dt']:.3g} | {r['frame']}, "
                      f"{r['walls']} | {r['periods_run']:g} | {r['shake_steps']} | "
-                     f"{r['cpu_s']:.0f} | {r['rest_samples']} | {r['rise']:.2f} | "
+                     f"{r['cpu_s']:.0f} | {r['plan_cpu_s']:.0f} ({r['plan_cpu_s'] / r['cpu_s'] - 1:+.0%}) | "
+                     f"{r['rest_samples']} | {r['rise']:.2f} | "
                      f"{'%.1f' % rt if np.isfinite(rt) else 'not within %g T' % r['periods_run']} |")
     summary = df.groupby("setting").agg(cpu_s=("cpu_s", "mean"), rise=("rise", "mean"),
                                         rise_sd=("rise", "std"),

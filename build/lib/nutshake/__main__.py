@@ -1,4 +1,0 @@
-import sys
-from nutshake.cli import main
-
-sys.exit(main())
