@@ -88,14 +88,15 @@ def test_read_series_errors(tmp_path):
 
 
 def test_vtk_snapshot(tmp_path):
+    """The last frame as a legacy VTK file (written by meshio), read back by meshio."""
+    import meshio
     from nutshake.vtk import dump_to_vtk
     out = tmp_path / "bed.vtk"
     dump_to_vtk(DATA / "two_frames.dump", out)
-    text = out.read_text().splitlines()
-    assert text[0] == "# vtk DataFile Version 3.0" and "step 5922" in text[1]
-    i = text.index("POINTS 4 double")
-    pts = np.array([list(map(float, ln.split())) for ln in text[i + 1:i + 5]])
-    assert_allclose(pts[0], [0.1, 0.0, 1.9])
-    j = text.index("SCALARS radius double 1")
-    assert_allclose([float(v) for v in text[j + 2:j + 6]], [1.5, 0.5, 0.42, 0.58])
-    assert "VECTORS velocity double" in text and "POINT_DATA 4" in text
+    assert out.read_text().startswith("# vtk DataFile")
+    mesh = meshio.read(out)
+    assert len(mesh.points) == 4
+    assert_allclose(mesh.points[0], [0.1, 0.0, 1.9])
+    assert_allclose(mesh.point_data["radius"], [1.5, 0.5, 0.42, 0.58])
+    assert mesh.point_data["velocity"].shape == (4, 3)
+    assert list(mesh.point_data["type"]) == [2, 1, 1, 1]
