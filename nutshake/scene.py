@@ -329,6 +329,14 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
     else:
         kn, kt, gamma_n, gamma_t = con["kn"], con["kt"], con["gamma_n"], con["gamma_t"]
     values = {"kn_value": kn, "gamma_n_value": gamma_n}
+    # LAMMPS's granular pair style takes the tangential damping as a ratio to the normal one:
+    # a tangential dashpot without a normal one cannot be written there.
+    if gamma_n == 0 and gamma_t != 0 and cfg["engine"] == "lammps":
+        raise ConfigError("contact.gamma_t", gamma_t,
+                          "LAMMPS (pair_style granular) sets the tangential damping as a ratio "
+                          "to gamma_n, which is 0 here: give gamma_n > 0 or gamma_t = 0, or use "
+                          "engine: liggghts")
+    gamma_t_over_gamma_n = gamma_t / gamma_n if gamma_n else 0.0
 
     big = "tracer" if kind == "tracer" else "large"
     pairs = [
@@ -353,6 +361,7 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         "absolute_damping": absolute,
         "limit_force": limit,
         "kn": kn, "kt": kt, "gamma_n": gamma_n, "gamma_t": gamma_t,
+        "gamma_t_over_gamma_n": gamma_t_over_gamma_n,
         "friction_grain_grain": mu_gg, "friction_grain_wall": mu_gw,
         "matrix": {"kn": _matrix(same(kn)), "kt": _matrix(same(kt)),
                    "gamman": _matrix(same(gamma_n)), "gammat": _matrix(same(gamma_t)),

@@ -208,3 +208,16 @@ def test_a_thousand_run_sweep_expands():
                    "seed": list(range(1, 11))})
     runs = expand(raw)["e"].runs
     assert len(runs) == 1000 and len({r.name for r in runs}) == 1000
+
+
+def test_lammps_refuses_a_tangential_dashpot_without_a_normal_one():
+    """LAMMPS writes gamma_t as a ratio to gamma_n: with gamma_n = 0 it would silently vanish."""
+    from nutshake.config import ConfigError
+    from nutshake.scene import derive_scene
+    cfg = {"engine": "lammps", "contact": {"specify": "stiffness", "kn": 1.0e5, "kt": 5.0e4,
+                                           "gamma_n": 0.0, "gamma_t": 8.0}}
+    with pytest.raises(ConfigError) as err:
+        derive_scene(cfg)
+    assert "contact.gamma_t" in str(err.value) and "ratio" in str(err.value)
+    cfg["engine"] = "liggghts"       # LIGGGHTS takes both dashpots as they are
+    assert derive_scene(cfg)["contact"]["gamma_t_over_gamma_n"] == 0.0
