@@ -352,6 +352,12 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
     t_c_min = min(p["collision_time"] for p in pairs)
 
     mu_gg, mu_gw = con["friction_grain_grain"], con["friction_grain_wall"]
+    # materials_min (YADE's rule): the two values are the materials' frictions, and a
+    # grain-wall contact takes the smaller (tan is monotonic: tan(min phi) = min tan phi).
+    rule = con["friction_rule"]
+    wall_material = mu_gw
+    if rule == "materials_min":
+        mu_gw = min(mu_gg, mu_gw)
     friction = {(1, 1): mu_gg, (1, 2): mu_gg, (2, 2): mu_gg,
                 (1, 3): mu_gw, (2, 3): mu_gw, (3, 3): mu_gw}
     same = lambda v: {k: v for k in friction}  # noqa: E731  (one spring for every pair type)
@@ -363,6 +369,7 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
         "kn": kn, "kt": kt, "gamma_n": gamma_n, "gamma_t": gamma_t,
         "gamma_t_over_gamma_n": gamma_t_over_gamma_n,
         "friction_grain_grain": mu_gg, "friction_grain_wall": mu_gw,
+        "friction_rule": rule, "friction_wall_material": wall_material,
         "matrix": {"kn": _matrix(same(kn)), "kt": _matrix(same(kt)),
                    "gamman": _matrix(same(gamma_n)), "gammat": _matrix(same(gamma_t)),
                    "friction": _matrix(friction)},

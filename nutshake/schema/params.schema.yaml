@@ -284,6 +284,17 @@ properties:
         type: number
         minimum: 0
         default: 0.5
+      friction_rule:
+        description: >
+          How the two friction values become contact frictions. pair: as configured, grain-grain
+          and grain-wall. materials_min: YADE's rule with the reference study's materials
+          (Ip2_ViscElMat_ViscElMat_ViscElPhys without a friction MatchMaker gives a contact
+          tan(min(phi_1, phi_2)) of its two materials): friction_grain_grain is the grains'
+          material and friction_grain_wall the wall's, so a grain-wall contact gets the smaller
+          of the two (a wall friction of 0.7 or 0.9 against grains of 0.5 is really 0.5).
+        unit: "-"
+        enum: [pair, materials_min]
+        default: pair
       limit_force:
         description: Remove the attractive normal force at the end of a contact (LIGGGHTS limitForce).
         unit: "-"
