@@ -76,6 +76,25 @@ def n_atoms(scene: Mapping) -> int:
     return int(scene["bed"]["grain_count"]) + int(big)
 
 
+# A large grain costs more than a small one: its neighbour list holds the many small grains
+# around it, about (D/d)^2 of them. The cost counts each large grain as
+# 1 + LARGE_GRAIN_PAIRS (D/d)^2 small ones, LARGE_GRAIN_PAIRS fitted on the full-size
+# bidisperse validation (size ratio 4, 3200 small and 50 large grains: 1.40 times the
+# particle-steps cost of the tracer bed, with either time step; docs/study/fullsize-validation).
+# Size ratios 2 and 3 follow from the same law, not measured.
+LARGE_GRAIN_PAIRS = 1.69
+
+
+def cost_particles(scene: Mapping) -> float:
+    """The particles a step costs, large grains weighted by their neighbours."""
+    if scene["scene"] == "tracer":
+        n_big, ratio = 1, scene["tracer"]["diameter"] / scene["bed"]["mean_diameter"]
+    else:
+        n_big = scene["large"]["grain_count"]
+        ratio = scene["large"]["mean_diameter"] / scene["bed"]["mean_diameter"]
+    return float(scene["bed"]["grain_count"]) + n_big * (1 + LARGE_GRAIN_PAIRS * ratio ** 2)
+
+
 def stage_steps(scene: Mapping, stage: str, bound: bool = False) -> int:
     """Steps of a stage: the pack in full; the relaxation for RELAX_TIME_EXPECTED (``bound``:
     run.relax_max_time); the shake in full and its settling checks."""
@@ -127,10 +146,10 @@ def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
     steps = stage_steps(scene, stage, bound)
     if stage == "shake" and not bound:
         steps = planned_periods(scene)[0] * int(scene["shake"]["steps_per_period"])
-    seconds = steps * n_atoms(scene) / speed(
+    seconds = steps * cost_particles(scene) / speed(
         scene, "shaken" if shaken else "rest", ranks, table)
     if stage == "shake":
-        seconds += stage_steps(scene, "settle") * n_atoms(scene) / speed(
+        seconds += stage_steps(scene, "settle") * cost_particles(scene) / speed(
             scene, "rest", ranks, table)
     return seconds
 
