@@ -211,16 +211,19 @@ def main() -> None:
                  f"{timing}, mean ± sd |")
     lines.append("|---|---|---|---|")
     for st, r in summary.iterrows():
+        time = (f"{r['time']:.1f} ± {r['time_sd']:.1f}" if np.isfinite(r["time"])
+                else "none within the run")
         lines.append(f"| {st} | {r['cpu_s']:.0f} | {r['rise']:.2f} ± {r['rise_sd']:.2f} | "
-                     f"{r['time']:.1f} ± {r['time_sd']:.1f} |")
+                     f"{time} |")
     if {"fast", "study"} <= set(summary.index):
         f, st = summary.loc["fast"], summary.loc["study"]
         lines.append("")
         lines.append(f"fast - study: {f['rise'] - st['rise']:+.2f} d against a combined seed "
                      f"spread of {float(np.hypot(f['rise_sd'], st['rise_sd'])):.2f} d; "
-                     f"{timing} {f['time'] - st['time']:+.1f} T against "
-                     f"{float(np.hypot(f['time_sd'], st['time_sd'])):.1f} T; CPU ratio "
-                     f"study / fast {st['cpu_s'] / f['cpu_s']:.2f}")
+                     + (f"{timing} {f['time'] - st['time']:+.1f} T against "
+                        f"{float(np.hypot(f['time_sd'], st['time_sd'])):.1f} T; "
+                        if np.isfinite(f["time"]) and np.isfinite(st["time"]) else "")
+                     + f"CPU ratio study / fast {st['cpu_s'] / f['cpu_s']:.2f}")
     (args.out / f"table{suffix}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
