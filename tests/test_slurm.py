@@ -3,8 +3,8 @@ machine by tests/cluster/start-slurm.sh (skipped, with the reason, where it cann
 
 One pipeline run of tests/configs/slurm.yaml (the tiny scene on 2 MPI ranks) through
 profiles/slurm, with the site's values the profile asks for given on the command line and
-NUTSHAKE_RUNTIME_SCALE making every first time limit one minute: the pack and the relaxation
-fit in it, the shake does not. Checked: every simulation ran as a SLURM job and the light jobs
+NUTSHAKE_RUNTIME_SCALE making the shake's first time limit one minute, too short for it (the
+pack and the relaxation get 10). Checked: every simulation ran as a SLURM job and the light jobs
 did not; the engine ran under `srun -n 2`; SLURM killed the shake at its limit, Snakemake
 resubmitted it once with 4 times the runtime, and the shake resumed from its last checkpoint;
 the settled bed matches a local run of the same config; the runtime estimates are printed
@@ -30,7 +30,8 @@ CONFIG = ROOT / "tests" / "configs" / "slurm.yaml"
 START = ROOT / "tests" / "cluster" / "start-slurm.sh"
 STOP = ROOT / "tests" / "cluster" / "stop-slurm.sh"
 
-pytestmark = pytest.mark.engine
+# `slurm`: make test runs these alone, after the rest (their time limits assume quiet cores).
+pytestmark = [pytest.mark.engine, pytest.mark.slurm]
 
 
 @pytest.fixture(scope="module")
@@ -75,6 +76,9 @@ def run(cluster, tmp_path_factory):
            "--profile", str(ROOT / "profiles" / "slurm"),
            "--default-resources", "slurm_account=nutshake", "slurm_partition=debug",
            "mem_mb=500", "runtime=5",
+           # The pack and the relaxation get 10 minutes (they take well under one, but the
+           # tests may share the cores); only the shake runs on the scaled, one-minute limit.
+           "--set-resources", "pack:runtime=10", "relax:runtime=10",
            "--slurm-init-seconds-before-status-checks", "5",
            "--slurm-logdir", str(work / "slurm-logs"), "all"]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=1500, env=env, cwd=work)
@@ -163,11 +167,18 @@ def test_runtime_estimates_beside_the_measured_job_times(run, capsys):
             est = runtime_minutes(scene, stage, attempt)
             rows.append((rule, job, attempt, info["JobState"], minutes(info["RunTime"]),
                          est, minutes(info["TimeLimit"])))
+    table = "\n".join(
+        ["SLURM jobs of the test run: measured against nutshake.cluster's estimates",
+         "| rule | SLURM job | attempt | state | run time (min) | nutshake.cluster estimate, "
+         "unscaled (min) | time limit given (min) |"]
+        + [f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.2f} | {r[5]} | {r[6]:.0f} |"
+           for r in rows])
+    (work / "estimates.md").write_text(table + "\n")
     with capsys.disabled():
-        print("\n| rule | SLURM job | attempt | state | run time (min) | nutshake.cluster "
-              "estimate, unscaled (min) | time limit given (min, scale 0.001) |")
-        for r in rows:
-            print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.2f} | {r[5]} | {r[6]:.0f} |")
+        print("\n" + table)
+    # Also in the warnings summary, which pytest shows however the tests were distributed.
+    import warnings
+    warnings.warn(UserWarning(table))
     for rule, job, attempt, state, used, est, limit in rows:
         if state == "COMPLETED":
             assert used <= limit
