@@ -111,7 +111,7 @@ def bed_slices(scene: Mapping, before: str | Path, after: str | Path,
     R = scene["container"]["radius"]
     H = scene["container"]["height"]
     top = max(float((f["z"] + f["radius"]).max() - fl) for _, f, fl in frames)
-    fig, axes = plt.subplots(1, 2, figsize=(7.6, 0.5 + 3.2 * max(1.0, top / (2 * R))),
+    fig, axes = plt.subplots(1, 2, figsize=(7.6, 1.1 + 3.2 * max(1.0, top / (2 * R))),
                              constrained_layout=True, sharey=True)
     radii = np.concatenate([f["radius"][f["type"] == 1] for _, f, _ in frames])
     norm = matplotlib.colors.Normalize(radii.min() - 1e-9, radii.max() + 1e-9)
