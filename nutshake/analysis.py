@@ -78,7 +78,7 @@ def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, z
 
 def bed_summary(frame: Frame, scene: Mapping) -> dict:
     """Settled-bed figures from a snapshot: counts, heights, packing fractions, size stats."""
-    bed_type, tracer_type = scene["types"]["bed"], scene["types"]["tracer"]
+    bed_type, tracer_type = scene["types"]["bed"], scene["types"]["large"]
     radius_c = scene["container"]["radius"]
     types, r = frame["type"], frame["radius"]
     x, y, z = frame["x"], frame["y"], frame["z"]

@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 from .config import ConfigError, iter_leaves, load_config, load_schema
+from .files import format_duration
 from .render import STAGES, render_deck
 from .scene import derive_scene, stage_view
 from .stages import early_stop_plan, surface_plan
@@ -29,15 +30,6 @@ def _alive(pid) -> bool:
     except (OSError, ValueError):
         return False
     return True
-
-
-def _duration(seconds) -> str:
-    if seconds is None:
-        return "-"
-    seconds = int(round(seconds))
-    h, rem = divmod(seconds, 3600)
-    m, s = divmod(rem, 60)
-    return f"{h}h{m:02d}m" if h else f"{m}m{s:02d}s"
 
 
 def simulation_status(results: str | Path = "results") -> list[dict]:
@@ -79,7 +71,7 @@ def cmd_status(args) -> int:
           f"{'elapsed':>8} {'left':>8}")
     for r in rows:
         print(f"{r['path']:<{width}}  {r['status']:<8} {_bar(r['fraction'])} {r['periods']:>9} "
-              f"{_duration(r['elapsed']):>8} {_duration(r['eta']):>8}")
+              f"{format_duration(r['elapsed']):>8} {format_duration(r['eta']):>8}")
         if r["status"] == "failed" and r["message"]:
             print(f"{'':<{width}}    {r['message'][:200]}")
     return 0

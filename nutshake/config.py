@@ -201,6 +201,18 @@ def _defaults_cached() -> dict:
     return json.loads(_defaults_frozen())
 
 
+def deep_merge(base: Mapping, over: Mapping) -> dict:
+    """``base`` with ``over`` laid on it, mapping by mapping (neither is changed): an
+    experiment's ``set`` and ``variants`` on the base config, a second config on a first."""
+    out = copy.deepcopy(dict(base))
+    for k, v in over.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
 def _merge(defaults: Any, given: Any) -> Any:
     if isinstance(defaults, dict) and isinstance(given, dict):
         out = {k: _merge(v, given[k]) if k in given else v for k, v in defaults.items()}

@@ -16,12 +16,12 @@ bed's figures and the file names (relative to the deck's folder). A check that f
 from __future__ import annotations
 
 import json
-import os
 import sys
 import traceback
 from pathlib import Path
 
-from . import readers, sampling
+from . import markers, readers, sampling
+from .files import atomic_write_text
 
 
 def verdict(plan: dict, workdir: Path) -> dict:
@@ -58,9 +58,7 @@ def verdict(plan: dict, workdir: Path) -> dict:
     too_many = bool(len(escaped) and escaped.max() > scene["checks"]["max_escapes"]
                     and scene["checks"]["escapes"] == "remove")
     state["surfaces"] = {str(k): v for k, v in surfaces.items()}
-    tmp = state_file.with_name(state_file.name + ".part")
-    tmp.write_text(json.dumps(state))
-    os.replace(tmp, state_file)
+    atomic_write_text(state_file, json.dumps(state))
     run = 0
     for f in flags:
         run = run + 1 if f else 0
@@ -78,16 +76,14 @@ def main(argv: list[str] | None = None) -> int:
     try:
         v = verdict(plan, workdir)
         text = (f"variable stop equal {int(v['stop'])}\n"
-                f"print \"NUTSHAKE early_stop period {v['periods']} rest_samples {v['samples']} "
-                f"streak {v['streak']} stalled {int(v['stalled'])} escaped {v['escaped']} "
-                f"stop {int(v['stop'])}\"\n")
+                + markers.EARLY_STOP_CHECK.print(
+                    periods=v["periods"], samples=v["samples"], streak=v["streak"],
+                    stalled=int(v["stalled"]), escaped=v["escaped"], stop=int(v["stop"])) + "\n")
     except Exception:       # the run goes on; the stage reports the failed check
         with open(workdir / plan["files"]["log"], "a") as fh:
             traceback.print_exc(file=fh)
-        text = "variable stop equal 0\nprint \"NUTSHAKE early_stop failed (see early_stop.log)\"\n"
-    tmp = out.with_name(out.name + ".part")
-    tmp.write_text(text)
-    os.replace(tmp, out)
+        text = "variable stop equal 0\n" + markers.EARLY_STOP_FAILED.print() + "\n"
+    atomic_write_text(out, text)
     return 0
 
 

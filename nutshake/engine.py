@@ -11,7 +11,6 @@ reads.
 """
 from __future__ import annotations
 
-import json
 import logging
 import os
 import re
@@ -23,6 +22,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
+
+from .files import PART, atomic_write_json, format_duration
 
 log = logging.getLogger("nutshake.engine")
 
@@ -40,7 +41,6 @@ SPURIOUS_WARNINGS = (
     # LIGGGHTS 3.8 counts viblin's arguments with wiggle's rule; the motion is right (tested).
     "Movement type wiggle requires only",
 )
-PART = ".part"
 
 
 class EngineError(RuntimeError):
@@ -141,15 +141,6 @@ def _where(workdir: Path) -> str:
         return str(workdir)
 
 
-def _fmt_duration(seconds: float | None) -> str:
-    if seconds is None:
-        return "?"
-    seconds = int(round(seconds))
-    h, rem = divmod(seconds, 3600)
-    m, s = divmod(rem, 60)
-    return f"{h}h{m:02d}m{s:02d}s" if h else (f"{m}m{s:02d}s" if m else f"{s}s")
-
-
 @dataclass
 class Progress:
     """What a running stage reports; written as JSON to ``progress.json``."""
@@ -184,7 +175,7 @@ class Progress:
         if self.steps_per_period:
             text += (f", {self.step / self.steps_per_period:.2f}/"
                      f"{self.total_steps / self.steps_per_period:.0f} periods")
-        text += f", elapsed {_fmt_duration(self.elapsed)}, time left {_fmt_duration(self.eta)}"
+        text += f", elapsed {format_duration(self.elapsed)}, time left {format_duration(self.eta)}"
         return text
 
     def to_dict(self) -> dict:
@@ -197,9 +188,7 @@ class Progress:
 
     def write(self, path: Path) -> None:
         self.updated = time.time()
-        tmp = path.with_name(path.name + PART)
-        tmp.write_text(json.dumps(self.to_dict(), indent=1))
-        os.replace(tmp, path)
+        atomic_write_json(path, self.to_dict(), sort_keys=False)
 
 
 def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, run: str,
@@ -311,7 +300,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         if (workdir / (name + PART)).exists():
             os.replace(workdir / (name + PART), workdir / name)
     progress.status, progress.step = "done", max(progress.step, 0)
-    progress.message = f"finished in {_fmt_duration(wall)}"
+    progress.message = f"finished in {format_duration(wall)}"
     progress.write(progress_path)
     for w in warnings:
         if any(k in w for k in SPURIOUS_WARNINGS):
@@ -319,7 +308,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         else:
             log.warning("%s: %s", engine, w)
     log.info("%s finished in %.1f s", stage, wall)
-    progress_log.info("%s: %s finished in %s (%s steps)", where, stage, _fmt_duration(wall),
+    progress_log.info("%s: %s finished in %s (%s steps)", where, stage, format_duration(wall),
                       progress.step)
     return {"wall_time": wall, "cpu_time": progress.cpu_time, "step": progress.step,
             "warnings": warnings, "command": cmd}

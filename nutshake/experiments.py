@@ -14,6 +14,7 @@ swept values that stay constant over the runs on it (``tracer3_seed1``, or ``bas
 """
 from __future__ import annotations
 
+import contextlib
 import copy
 import itertools
 import json
@@ -21,8 +22,9 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from .config import ConfigError, check_finite, resolve_config
-from .scene import derive_scene, displacement_range, stage_view
+from .config import ConfigError, check_finite, deep_merge, resolve_config
+from .scene import derive_scene, stage_view
+from .vibration import derive_vibration, displacement_range
 
 SHORT = {
     "vibration.gamma": "gamma", "vibration.amplitude": "A", "vibration.frequency": "f",
@@ -86,16 +88,6 @@ def _set(cfg: dict, dotted: str, value: Any) -> None:
     node[parts[-1]] = value
 
 
-def _merge(base: dict, over: Mapping) -> dict:
-    out = copy.deepcopy(base)
-    for k, v in over.items():
-        if isinstance(v, Mapping) and isinstance(out.get(k), dict):
-            out[k] = _merge(out[k], v)
-        else:
-            out[k] = copy.deepcopy(v)
-    return out
-
-
 def _bed_key(scene: Mapping) -> str:
     views = {st: {k: v for k, v in stage_view(scene, st).items() if k != "name"}
              for st in ("pack", "relax")}
@@ -155,6 +147,16 @@ def _check_specs(specs: Any, limits: Mapping) -> None:
                               f"({limits['max_runs']}) runs; raise it on purpose")
 
 
+@contextlib.contextmanager
+def _run_context(experiment: str, run: str):
+    """A config error raised for one run names the experiment and the run."""
+    try:
+        yield
+    except ConfigError as exc:
+        raise ConfigError(exc.key, exc.value,
+                          f"{exc.reason} (experiment '{experiment}', run {run})") from None
+
+
 def expand(config: Mapping) -> dict[str, Experiment]:
     """Every experiment of a raw config with its runs and beds (derived scenes)."""
     if not isinstance(config, Mapping):
@@ -170,7 +172,7 @@ def expand(config: Mapping) -> dict[str, Experiment]:
     out = {}
     for exp_name, spec in specs.items():
         sweep = dict(spec.get("sweep") or {})
-        start = _merge(raw_base, spec.get("set") or {})
+        start = deep_merge(raw_base, spec.get("set") or {})
         variants = spec.get("variants")
         if variants is not None:
             if not isinstance(variants, Mapping) or not variants or not all(
@@ -191,7 +193,7 @@ def expand(config: Mapping) -> dict[str, Experiment]:
             values = dict(zip(keys, combo))
             for k, v in values.items():
                 if k == "variant":
-                    cfg = _merge(cfg, variants[v] or {})
+                    cfg = deep_merge(cfg, variants[v] or {})
                 else:
                     _set(cfg, k, v)
             run_name = "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
@@ -211,22 +213,13 @@ def expand(config: Mapping) -> dict[str, Experiment]:
                                   f"folder name (at most {RUN_NAME_LENGTH} characters of "
                                   f"letters, digits, '_', '.', '-')")
             cfg["name"] = run_name
-            try:
+            with _run_context(exp_name, run_name):
                 resolved.append((run_name, values, resolve_config(cfg)))
-            except ConfigError as exc:
-                raise ConfigError(exc.key, exc.value,
-                                  f"{exc.reason} (experiment '{exp_name}', run {run_name})"
-                                  ) from None
         # One box for every run of the experiment: beds can be shared across amplitudes.
         lows, highs = [], []
         for run_name, values, cfg in resolved:
-            try:
-                v = derive_scene(cfg, resolved=True)["vibration"]
-            except ConfigError as exc:
-                raise ConfigError(exc.key, exc.value,
-                                  f"{exc.reason} (experiment '{exp_name}', run {run_name})"
-                                  ) from None
-            lo, hi = displacement_range(v)
+            with _run_context(exp_name, run_name):
+                lo, hi = displacement_range(derive_vibration(cfg["vibration"]))
             lows.append(lo)
             highs.append(hi)
         envelope = (min(lows), max(highs))
@@ -235,7 +228,8 @@ def expand(config: Mapping) -> dict[str, Experiment]:
         groups: dict[str, list] = {}
         scenes = {}
         for run_name, values, cfg in resolved:
-            scene = derive_scene(cfg, resolved=True, envelope=envelope)
+            with _run_context(exp_name, run_name):
+                scene = derive_scene(cfg, resolved=True, envelope=envelope)
             scenes[run_name] = (values, scene)
             groups.setdefault(_bed_key(scene), []).append(run_name)
         for members in groups.values():

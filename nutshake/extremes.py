@@ -7,7 +7,6 @@ impact overlaps of soft contacts), is stopped by the run's own checks with a cle
 """
 from __future__ import annotations
 
-import copy
 import math
 import time
 from pathlib import Path
@@ -15,9 +14,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .config import ConfigError, resolve_config
+from .config import ConfigError, deep_merge, resolve_config
 from .readers import read_series
-from .scene import derive_scene, wall_height
+from .scene import derive_scene
+from .vibration import wall_height
 from .stages import PhysicsError, run_scene
 from .engine import EngineError
 
@@ -29,13 +29,6 @@ BASE = {
     "run": {"periods": 2, "relax_max_time": 100.0},
     "seed": 11,
 }
-def _merge(base: dict, over: dict) -> dict:
-    out = copy.deepcopy(base)
-    for k, v in over.items():
-        out[k] = _merge(out.get(k, {}), v) if isinstance(v, dict) else v
-    return out
-
-
 SEED_E, SEED_TC = 0.8914233, 7.0298489e-3     # the seed's grain-grain contact (limitForce on)
 
 
@@ -78,7 +71,7 @@ CASES = {
 
 def case_config(name: str) -> dict:
     over, _ = CASES[name]
-    cfg = _merge(BASE, over)
+    cfg = deep_merge(BASE, over)
     cfg["name"] = "extreme"
     return cfg
 

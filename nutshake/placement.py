@@ -76,10 +76,10 @@ def write_lammps_data(scene: Mapping, path: str | Path) -> int:
     atoms = []   # (type, diameter, density, x, y, z)
     if scene["scene"] == "tracer":
         t = scene["tracer"]
-        atoms.append((scene["types"]["tracer"], t["diameter"], t["density"], t["x"], t["y"], t["z"]))
+        atoms.append((scene["types"]["large"], t["diameter"], t["density"], t["x"], t["y"], t["z"]))
     else:
         for a in scene["pack"]["large_region"]["atoms"]:
-            atoms.append((scene["types"]["tracer"], a["diameter"], scene["large"]["density"],
+            atoms.append((scene["types"]["large"], a["diameter"], scene["large"]["density"],
                           a["x"], a["y"], a["z"]))
     region = scene["pack"]["insertion_region"]
     d = bed_diameters(scene)

@@ -108,7 +108,9 @@ def stage_steps(scene: Mapping, stage: str, bound: bool = False) -> int:
     if stage == "shake":
         return int(scene["shake"]["steps"])
     if stage == "settle":
-        return int(scene["shake"]["settle_checks"]) * int(scene["relax"]["check_steps"]) // 4
+        # Expected: a sixteenth of the settling's budget (the relaxation's), as measured on
+        # full-size beds (31 000 - 230 000 steps).
+        return int(scene["shake"]["settle_checks"]) * int(scene["relax"]["check_steps"]) // 16
     raise ValueError(stage)
 
 

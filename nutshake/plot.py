@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from .scene import floor_in_run_frame  # noqa: E402
+from .vibration import floor_in_run_frame  # noqa: E402
 
 
 def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str | Path) -> None:

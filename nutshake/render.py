@@ -6,6 +6,8 @@ from typing import Any, Mapping
 
 import jinja2
 
+from . import markers
+
 def _template_root() -> Path:
     """templates/ of the checkout, or nutshake/templates of an installed package."""
     installed = Path(__file__).resolve().parent / "templates"
@@ -39,11 +41,32 @@ def environment(template_root: str | Path = TEMPLATE_ROOT) -> jinja2.Environment
     )
     env.filters["num"] = _num
     env.filters["nums"] = _nums
+    env.globals["markers"] = markers.ALL     # {{ markers.relax_final.print(...) }}
     return env
 
 
 def template_path(engine: str, stage: str) -> Path:
     return TEMPLATE_ROOT / engine / f"{stage}.in.j2"
+
+
+def template_files(engine: str, stage: str) -> list[Path]:
+    """The template of a stage and every template it imports, directly or through another
+    (what a rule lists as input, so that editing any of them re-runs the stage)."""
+    env = environment()
+    seen: list[str] = []
+    todo = [f"{engine}/{stage}.in.j2"]
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.append(name)
+        source = env.loader.get_source(env, name)[0]
+        ast = env.parse(source)
+        for node in ast.find_all((jinja2.nodes.Import, jinja2.nodes.FromImport,
+                                  jinja2.nodes.Include)):
+            if isinstance(node.template, jinja2.nodes.Const):
+                todo.append(node.template.value)
+    return [TEMPLATE_ROOT / n for n in seen]
 
 
 def render_deck(engine: str, stage: str, scene: Mapping[str, Any], **files: str) -> str:

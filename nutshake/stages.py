@@ -1,8 +1,11 @@
-"""The pipeline's stages as plain functions (the Snakemake scripts only call these).
+"""The pipeline's simulation and post-processing stages as plain functions.
 
-Every stage takes the stage's view of the scene (``nutshake.scene.stage_view``) and explicit
-paths, so pytest can run it without Snakemake. Outputs are written atomically: a failed or
-interrupted stage leaves nothing that looks finished.
+The Snakemake scripts of pack, relax, shake, post and the run figure call these (the other
+scripts call the package's table, plot, mesh, vtk and trade-off functions the same way). Every
+stage takes the stage's view of the scene (``nutshake.scene.stage_view``) and explicit paths, so
+pytest can run it without Snakemake; it reads what the deck reports through
+:mod:`nutshake.markers`. Outputs are written atomically: a failed or interrupted stage leaves
+nothing that looks finished.
 """
 from __future__ import annotations
 
@@ -14,10 +17,11 @@ import re
 from pathlib import Path
 from typing import Mapping
 
-from . import analysis, mesh, plot, readers, sampling
+from . import analysis, markers, mesh, plot, readers, sampling
 import numpy as np
 
-from .engine import PART, EngineError, run_deck
+from .engine import EngineError, run_deck
+from .files import PART, atomic_path, atomic_write_json
 from .render import render_deck
 
 log = logging.getLogger("nutshake.stages")
@@ -38,12 +42,6 @@ def needs_mesh(scene: Mapping) -> bool:
     return scene["container"]["walls"] == "mesh"
 
 
-def _write_json(path: Path, data: Mapping) -> None:
-    tmp = path.with_name(path.name + ".part")
-    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
-    os.replace(tmp, path)
-
-
 def _ranks(scene: Mapping, ranks: int | None) -> int:
     """MPI ranks of a run: the configured ranks, capped by the job's threads when given (in a
     SLURM allocation: its tasks)."""
@@ -57,13 +55,12 @@ def write_mesh(scene: Mapping, out: str | Path) -> None:
         raise ValueError(f"the container of scene {scene.get('name')!r} has analytic walls "
                          f"({scene.get('engine')}, vibration frame): there is no mesh to write")
     Path(out).parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(str(out) + ".part")
-    mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"], c["lid"])
-    os.replace(tmp, out)
+    with atomic_path(out) as tmp:
+        mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"], c["lid"])
 
 
 def write_scene(scene: Mapping, out: str | Path) -> None:
-    _write_json(Path(out), scene)
+    atomic_write_json(Path(out), scene)
 
 
 def pack(scene: Mapping, mesh_file: str | Path | None, restart_out: str | Path,
@@ -83,11 +80,12 @@ def pack(scene: Mapping, mesh_file: str | Path | None, restart_out: str | Path,
                       outputs=[name], total_steps=scene["pack"]["steps"],
                       ranks=_ranks(scene, ranks), launcher=launcher)
     text = (workdir / f"{scene['engine']}.log").read_text()
+    counts = {m["family"]: m for m in markers.PACK_GRAINS.find(text)}
     for family in ("bed", "large"):
-        m = re.findall(rf"^NUTSHAKE pack {family}_grains (\d+) expected (\d+)", text, re.M)
-        if not m or m[-1][0] != m[-1][1]:
+        m = counts.get(family)
+        if m is None or m["count"] != m["expected"]:
             Path(restart_out).unlink(missing_ok=True)
-            got, want = m[-1] if m else ("?", "?")
+            got, want = (m["count"], m["expected"]) if m else ("?", "?")
             raise PhysicsError(f"pack inserted {got} {family} grains instead of {want}: the "
                                f"insertion region is too crowded (lower run.insertion_fraction "
                                f"or widen the container)")
@@ -107,18 +105,19 @@ def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
                       outputs=names, total_steps=scene["relax"]["max_steps"],
                       ranks=_ranks(scene, ranks), launcher=launcher)
     text = (workdir / f"{scene['engine']}.log").read_text()
-    checks = re.findall(r"^NUTSHAKE relax check (\d+) ke_per_mass (\S+)", text, re.M)
-    final = re.findall(r"^NUTSHAKE relax final ke_per_mass (\S+)", text, re.M)
+    checks = markers.RELAX_CHECK.find(text)
+    final = markers.RELAX_FINAL.last(text)
     threshold = scene["relax"]["ke_threshold"]
-    if not final or float(final[-1]) >= threshold:
+    if final is None or not float(final["ke_per_mass"]) < threshold:
         for p in (restart_out, bed_dump):
             Path(p).unlink(missing_ok=True)
         raise PhysicsError(f"the bed is not at rest after {len(checks)} checks "
-                           f"(kinetic energy per unit mass {final[-1] if final else '?'} >= "
-                           f"{threshold:g}); raise run.relax_max_time")
+                           f"(kinetic energy per unit mass "
+                           f"{final['ke_per_mass'] if final else '?'} >= {threshold:g}); raise "
+                           f"run.relax_max_time")
     frame = readers.DumpReader(bed_dump)[-1]
     summary = analysis.bed_summary(frame, scene)
-    summary.update(ke_per_mass=float(final[-1]), ke_threshold=threshold,
+    summary.update(ke_per_mass=float(final["ke_per_mass"]), ke_threshold=threshold,
                    relax_checks=len(checks),
                    relax_time=len(checks) * scene["relax"]["check_steps"]
                    * scene["numerics"]["timestep"],
@@ -128,7 +127,7 @@ def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         raise PhysicsError(f"the settled bed holds {summary['n_bed']} small and "
                            f"{summary['n_large']} large grains, expected "
                            f"{scene['bed']['grain_count']} and {n_large}")
-    _write_json(Path(summary_out), summary)
+    atomic_write_json(Path(summary_out), summary)
     log.info("settled bed: height %.2f d, packing fraction %.3f (bulk %.3f), KE/mass %.2e",
              summary["bed_height"], summary["packing_fraction"],
              summary["packing_fraction_bulk"], summary["ke_per_mass"])
@@ -227,11 +226,35 @@ def _gzip(src: Path, dst: Path) -> None:
     import shutil
     if not src.exists():
         return
-    tmp = Path(str(dst) + PART)
-    with open(src, "rb") as fin, gzip.open(tmp, "wb") as fout:
+    with atomic_path(dst) as tmp, open(src, "rb") as fin, gzip.open(tmp, "wb") as fout:
         shutil.copyfileobj(fin, fout)
-    os.replace(tmp, dst)
     src.unlink()
+
+
+def shake_report(log_text: str, scene: Mapping) -> dict:
+    """What a shake deck reported in its log (nutshake.markers), checked: where the shake ended
+    (at its last step, or stopped early at a period's end), whether the early stop's last
+    verdict was a stall, and whether the bed settled afterwards as a relaxed bed must (below
+    the relaxation's threshold, else its final snapshot is not a bed at rest)."""
+    spp, steps = scene["shake"]["steps_per_period"], scene["shake"]["steps"]
+    stopped = markers.SHAKE_STOPPED.last(log_text)
+    end = int(stopped["step"]) if stopped else steps
+    done = markers.SHAKE_DONE.last(log_text)
+    if done is None or abs(float(done["periods"]) - end / spp) > 1e-6:
+        raise PhysicsError(f"the shake reported {done['periods'] if done else 'no'} periods "
+                           f"done, expected {end / spp:g}")
+    verdicts = [v for v in markers.EARLY_STOP_CHECK.find(log_text) if v["stop"] == "1"]
+    settle = markers.SETTLE_FINAL.last(log_text)
+    threshold = scene["relax"]["ke_threshold"]
+    if settle is None or not float(settle["ke_per_mass"]) < threshold:
+        raise PhysicsError(f"the bed is not at rest after the shake's {scene['shake']['settle_checks']} "
+                           f"settling checks (kinetic energy per unit mass "
+                           f"{settle['ke_per_mass'] if settle else '?'} >= {threshold:g}): its "
+                           f"final snapshot would not be a bed at rest; raise run.relax_max_time")
+    return {"end_step": end, "stopped_early": stopped is not None,
+            "stalled": bool(verdicts and verdicts[-1]["stalled"] == "1"),
+            "failed_checks": len(markers.EARLY_STOP_FAILED.find(log_text)),
+            "settle_ke_per_mass": float(settle["ke_per_mass"])}
 
 
 def check_series(series, scene: Mapping) -> None:
@@ -332,7 +355,7 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         # resume (the record was cut back to the checkpoint).
         (workdir / "early_stop.state.json").unlink(missing_ok=True)
         (workdir / "early_stop.log").unlink(missing_ok=True)
-        _write_json(workdir / EARLY_STOP_PLAN, {
+        atomic_write_json(workdir / EARLY_STOP_PLAN, {
             "scene": dict(scene), "bed": bed_summary,
             "files": {"series": names[0] + PART, "record": SURFACE_RECORD + PART,
                       "state": "early_stop.state.json", "verdict": files["es"]["verdict"],
@@ -347,18 +370,17 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
     try:
         series = readers.read_series(series_out)
         text = (workdir / f"{scene['engine']}.log").read_text(errors="replace")
-        stopped = re.findall(r"^NUTSHAKE shake stopped early at step (\d+)", text, re.M)
-        end = int(stopped[-1]) if stopped else scene["shake"]["steps"]
+        report = shake_report(text, scene)
+        end = report["end_step"]
         expected = end // scene["shake"]["steps_per_output"]
         if len(series) != expected:
             raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
         check_series(series, scene)       # a stop for too many escapes fails here
-        if stopped:
+        result["settle_ke_per_mass"] = report["settle_ke_per_mass"]
+        if report["stopped_early"]:
             result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
-            verdicts = re.findall(r"^NUTSHAKE early_stop period .* stalled (\d) .* stop 1", text,
-                                  re.M)
-            why = ("the run had stalled (run.stall_stop_periods)"
-                   if verdicts and verdicts[-1] == "1" else "the answer held")
+            why = ("the run had stalled (run.stall_stop_periods)" if report["stalled"]
+                   else "the answer held")
             result["stop_reason"] = why
             log.info("early stop at %.3f periods of %d: %s",
                      end / scene["shake"]["steps_per_period"], scene["shake"]["periods"], why)
@@ -368,10 +390,10 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         for name in names + [SURFACE_RECORD]:
             (workdir / name).unlink(missing_ok=True)
         raise
-    failed_checks = workdir / "early_stop.log"
-    if failed_checks.exists():
-        log.warning("an early-stop check failed (the run went on): %s",
-                    failed_checks.read_text()[-2000:])
+    if report["failed_checks"]:
+        failed_log = workdir / "early_stop.log"
+        log.warning("%d early-stop checks failed (the run went on): %s", report["failed_checks"],
+                    failed_log.read_text()[-2000:] if failed_log.exists() else "no log")
     _clear_checkpoints(workdir)
     # LIGGGHTS 3.8 from Debian has no dump custom/gz: compress here.
     _gzip(workdir / "snapshots.dump", workdir / "snapshots.dump.gz")
@@ -414,9 +436,8 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
                       packing_fraction_after=after["packing_fraction"],
                       packing_fraction_bulk_after=after["packing_fraction_bulk"])
     for df, out in ((table, table_out), (pd.DataFrame([result]), result_out)):
-        tmp = Path(str(out) + PART)
-        df.to_csv(tmp, index=False, float_format="%.6g")
-        os.replace(tmp, out)
+        with atomic_path(out) as tmp:
+            df.to_csv(tmp, index=False, float_format="%.6g")
     log.info("segregation: %s", result["result"])
     return result
 
@@ -427,12 +448,11 @@ def figure(scene: Mapping, table_file: str | Path, result_file: str | Path,
     import pandas as pd
     table = pd.read_csv(table_file)
     result = pd.read_csv(result_file).iloc[0].to_dict()
-    tmp = Path(out).with_name(Path(out).stem + ".part" + Path(out).suffix)
-    if scene["scene"] == "tracer":
-        plot.tracer_height(table, result, scene, tmp)
-    else:
-        plot.family_heights(table, result, scene, tmp)
-    os.replace(tmp, out)
+    with atomic_path(out, keep_suffix=True) as tmp:
+        if scene["scene"] == "tracer":
+            plot.tracer_height(table, result, scene, tmp)
+        else:
+            plot.family_heights(table, result, scene, tmp)
 
 
 __all__ = ["EngineError", "PhysicsError", "needs_mesh", "write_mesh", "write_scene", "pack", "relax",

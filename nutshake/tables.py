@@ -1,12 +1,13 @@
 """Experiment tables: one row per run with the swept values, and the summary over seeds."""
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
+
+from .files import atomic_path
 
 # The columns that measure segregation, per scene.
 MEASURES = ["rise_time_surface_periods", "rise_time_fixed_height_periods",
@@ -33,9 +34,8 @@ def experiment_table(result_files: Sequence[str], runs: Sequence, swept: Sequenc
     table = table[front + [c for c in table.columns if c not in front]]
     summary = summarise(table, swept)
     for df, out in ((table, table_out), (summary, summary_out)):
-        tmp = Path(str(out) + ".part")
-        df.to_csv(tmp, index=False, float_format="%.6g")
-        os.replace(tmp, out)
+        with atomic_path(out) as tmp:
+            df.to_csv(tmp, index=False, float_format="%.6g")
     return table
 
 

@@ -17,12 +17,13 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
+
+from .files import atomic_path, atomic_write_text
 
 STAGES = ("pack", "relax", "shake")
 
@@ -188,12 +189,10 @@ def tradeoff_report(runs: Sequence[Mapping], reference: str, runs_out: str | Pat
     table = variant_table(rows, reference)
     measure = "rise time" if runs[0].get("scene", "tracer") == "tracer" else "crossing time"
     for df, out in ((rows, runs_out), (table, table_out)):
-        tmp = Path(str(out) + ".part")
-        df.to_csv(tmp, index=False, float_format="%.6g")
-        os.replace(tmp, out)
-    tmp = Path(str(figure_out) + ".part.png")
-    pareto_figure(table, reference, tmp, measure)
-    os.replace(tmp, figure_out)
+        with atomic_path(out) as tmp:
+            df.to_csv(tmp, index=False, float_format="%.6g")
+    with atomic_path(figure_out, keep_suffix=True) as tmp:
+        pareto_figure(table, reference, tmp, measure)
     best = recommended(table, reference)
     ref = table[table["variant"] == reference].iloc[0]
     lines = [f"reference {reference}: {measure} {ref['time_mean']:.2f} +- "
@@ -206,7 +205,5 @@ def tradeoff_report(runs: Sequence[Mapping], reference: str, runs_out: str | Pat
         lines.append(f"recommended fast setting: {best['variant']} ({best['speedup']:.2f}x "
                      f"faster; {measure} error {best['time_error']:+.2f} periods, packing error "
                      f"{best['packing_error']:+.4f})")
-    tmp = Path(str(summary_out) + ".part")
-    tmp.write_text("\n".join(lines) + "\n")
-    os.replace(tmp, summary_out)
+    atomic_write_text(summary_out, "\n".join(lines) + "\n")
     return table

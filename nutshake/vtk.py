@@ -5,14 +5,13 @@
 * a whole snapshot dump (``run.snapshot_interval``) as a ParaView time series: ``.pvd`` (the
   collection index) over one ``.vtu`` file of grains and one of the container a frame, both in
   the lab frame (a co-moving run's grains are moved back by the floor's height), the container
-  at the floor's height at that time (nutshake.scene.wall_height, as in the series).
+  at the floor's height at that time (nutshake.vibration.wall_height, as in the series).
 
 In ParaView, open the ``.pvd``, add a Glyph filter (sphere, scale by 'radius', factor 2) to the
 grains; the animation controls play the shake with the container moving.
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Mapping
 from xml.sax.saxutils import quoteattr
@@ -20,9 +19,10 @@ from xml.sax.saxutils import quoteattr
 import meshio
 import numpy as np
 
+from .files import atomic_path, atomic_write_text
 from .mesh import cylinder_facets
 from .readers import DumpReader, Frame
-from .scene import floor_in_run_frame, wall_height
+from .vibration import floor_in_run_frame, wall_height
 
 # Facets of the container drawn for analytic (exact) walls, which have no mesh of their own.
 DISPLAY_SEGMENTS = 64
@@ -55,10 +55,9 @@ def container_mesh(scene: Mapping, floor: float) -> meshio.Mesh:
 
 
 def _write(mesh: meshio.Mesh, out: str | Path, fmt: str) -> None:
-    out = Path(out)
-    tmp = out.with_name(out.name + ".part")
-    meshio.write(str(tmp), mesh, file_format=fmt, **({"binary": False} if fmt == "vtk" else {}))
-    os.replace(tmp, out)
+    with atomic_path(out) as tmp:
+        meshio.write(str(tmp), mesh, file_format=fmt,
+                     **({"binary": False} if fmt == "vtk" else {}))
 
 
 def write_vtk(frame: Frame, out: str | Path) -> None:
@@ -95,7 +94,5 @@ def dump_to_pvd(dump: str | Path, scene: Mapping, out: str | Path) -> list[float
     index = "\n".join(['<?xml version="1.0"?>',
                        '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
                        "<Collection>", *entries, "</Collection>", "</VTKFile>", ""])
-    tmp = out.with_name(out.name + ".part")
-    tmp.write_text(index)
-    os.replace(tmp, out)
+    atomic_write_text(out, index)
     return times

@@ -1,9 +1,100 @@
-"""Helpers for the thin scripts that Snakemake rules call."""
+"""What the Snakemake rule files use, as plain tested functions: the experiments of the
+configs (with the trade-off study's config laid beside the main one), the trade-off report's
+inputs per run, and the logging of the thin scripts the rules call."""
 from __future__ import annotations
 
 import contextlib
 import logging
 import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable, Mapping
+
+from .config import SCHEMA_PATH, ConfigError, load_yaml, resolve_config
+from .experiments import Experiment, expand
+
+
+@dataclass
+class Experiments:
+    main: dict[str, Experiment]       # the config's experiments (target `all`)
+    tradeoff: dict[str, Experiment]   # the trade-off study's (target `tradeoff`)
+
+    @property
+    def all(self) -> dict[str, Experiment]:
+        return {**self.tradeoff, **self.main}
+
+
+def load_experiments(config: Mapping, configfiles: Iterable[str | Path] = (),
+                     tradeoff_config: str | Path | None = None) -> Experiments:
+    """The experiments of the workflow's config and of the trade-off study's own config.
+
+    ``configfiles`` (the files Snakemake read ``config`` from, keeping the last of a key given
+    twice) are read again with nutshake's loader, which refuses a duplicate key and names its
+    line. The base scene is validated against the JSON schema as well. An experiment named in
+    both configs must be the same experiment. Raises :class:`ConfigError`."""
+    import jsonschema
+    for path in configfiles:
+        load_yaml(path)
+    base = resolve_config({k: v for k, v in config.items() if k != "experiments"})
+    import yaml
+    schema = yaml.safe_load(Path(SCHEMA_PATH).read_text())
+    try:
+        jsonschema.validate(base, schema)
+    except jsonschema.ValidationError as exc:
+        key = ".".join(str(p) for p in exc.absolute_path) or "<root>"
+        raise ConfigError(key, exc.instance, exc.message) from None
+    main = expand(config)
+    tradeoff: dict[str, Experiment] = {}
+    if tradeoff_config is not None and Path(tradeoff_config).exists():
+        try:
+            tradeoff = expand(load_yaml(tradeoff_config))
+        except ConfigError as exc:
+            raise ConfigError(exc.key, exc.value, f"{exc.reason} (in {tradeoff_config})") from None
+    for name, exp in tradeoff.items():
+        other = main.get(name)
+        if other is not None and [(r.name, r.scene) for r in other.runs] != \
+                [(r.name, r.scene) for r in exp.runs]:
+            raise ConfigError(f"experiments.{name}", name,
+                              f"the experiment is defined both by the config and by "
+                              f"{tradeoff_config}, differently; rename one")
+    return Experiments(main=main, tradeoff=tradeoff)
+
+
+# The knobs of the trade-off study, as the report's columns: column -> (section, key) of the
+# derived scene.
+TRADEOFF_SETTINGS = {
+    "setting_timestep": ("shake", "timestep"),
+    "setting_dt_over_tc": ("numerics", "timestep_over_min_collision_time"),
+    "setting_kn": ("contact", "kn"),
+    "setting_walls": ("container", "walls"),
+    "setting_mesh_segments": ("container", "mesh_segments"),
+    "setting_diameter": ("container", "diameter"),
+    "setting_grains": ("bed", "grain_count"),
+    "setting_outputs_per_period": ("shake", "outputs_per_period"),
+    "setting_skin": ("numerics", "skin"),
+    "setting_shake_steps": ("shake", "steps"),
+}
+
+
+def tradeoff_runs(experiment: Experiment, results: str = "results") -> list[dict]:
+    """What the trade-off report reads for each run of a trade-off experiment: its result,
+    its series and bed, the progress and benchmark files of its three simulations, and the
+    knobs' values."""
+    out = []
+    for r in experiment.runs:
+        bed = f"{results}/{experiment.name}/beds/{r.bed}"
+        run = f"{results}/{experiment.name}/runs/{r.name}"
+        stages = {"pack": bed, "relax": bed, "shake": run}
+        out.append({
+            "run": r.name, "variant": r.values["variant"], "seed": r.values.get("seed"),
+            "scene": r.scene["scene"], "result": f"{run}/post/segregation.csv",
+            "series": f"{run}/shake/series.dat", "bed": f"{bed}/relax/bed.json",
+            "progress": {s: f"{d}/{s}/progress.json" for s, d in stages.items()},
+            "benchmarks": {s: f"{d}/{s}/benchmark.tsv" for s, d in stages.items()},
+            "settings": {col: r.scene[section][key]
+                         for col, (section, key) in TRADEOFF_SETTINGS.items()},
+        })
+    return out
 
 
 @contextlib.contextmanager

@@ -5,38 +5,22 @@ from pathlib import Path
 sys.path.insert(0, workflow.basedir)
 
 from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
 
 from nutshake.cluster import mem_mb, mpi_resource, runtime_minutes
-from nutshake.config import SCHEMA_PATH, ConfigError, load_yaml, resolve_config
-from nutshake.experiments import expand
-from nutshake.render import template_path
+from nutshake.config import ConfigError
+from nutshake.render import template_files
 from nutshake.scene import stage_view
+from nutshake.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
 
 try:
-    # Snakemake has read the config files itself, keeping the last of a key given twice: read
-    # them again with nutshake's loader, which refuses that (and names the file's line).
-    for _path in (getattr(workflow, "configfiles", None) or []):
-        load_yaml(_path)
-    validate({k: v for k, v in resolve_config(
-        {k: v for k, v in config.items() if k != "experiments"}).items()}, str(SCHEMA_PATH))
-    MAIN_EXPERIMENTS = expand(config)
+    # The trade-off study has a config of its own (target `tradeoff`, not part of `all`).
+    _EXPERIMENTS = load_experiments(config, getattr(workflow, "configfiles", None) or [],
+                                    Path(workflow.basedir) / "config" / "tradeoff.yaml")
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None
-
-# The trade-off study has a config of its own (target `tradeoff`, not part of `all`).
-TRADEOFF_CONFIG = Path(workflow.basedir) / "config" / "tradeoff.yaml"
-try:
-    TRADEOFF_EXPERIMENTS = expand(load_yaml(TRADEOFF_CONFIG)) if TRADEOFF_CONFIG.exists() else {}
-except ConfigError as exc:
-    raise WorkflowError(f"invalid trade-off config {TRADEOFF_CONFIG}: {exc}") from None
-for _name, _exp in TRADEOFF_EXPERIMENTS.items():
-    _main = MAIN_EXPERIMENTS.get(_name)
-    if _main is not None and [(r.name, r.scene) for r in _main.runs] != \
-            [(r.name, r.scene) for r in _exp.runs]:
-        raise WorkflowError(f"experiment '{_name}' is defined both by the config and by "
-                            f"{TRADEOFF_CONFIG}, differently; rename one")
-EXPERIMENTS = {**TRADEOFF_EXPERIMENTS, **MAIN_EXPERIMENTS}
+MAIN_EXPERIMENTS = _EXPERIMENTS.main
+TRADEOFF_EXPERIMENTS = _EXPERIMENTS.tradeoff
+EXPERIMENTS = _EXPERIMENTS.all
 
 def _one_of(names):
     """A wildcard constraint matching exactly these names (nothing when there are none)."""
@@ -99,14 +83,11 @@ def run_mesh(wildcards):
 
 
 def templates(stage):
-    """The deck template of a stage and the shared macros, so a template edit re-runs it."""
+    """The deck template of a stage and the macros it imports, so a template edit re-runs it."""
     def inputs(wildcards):
         key = (wildcards.exp, wildcards.run) if hasattr(wildcards, "run") else None
         scene = RUNS[key].scene if key else BEDS[(wildcards.exp, wildcards.bed)]
-        path = template_path(scene["engine"], stage)
-        shared = [path.parent.parent / "sampling.j2", path.parent.parent / "comoving.j2"]
-        return [str(path), str(path.with_name("_common.j2"))] + (
-            [str(p) for p in shared] if stage == "shake" else [])
+        return [str(p) for p in template_files(scene["engine"], stage)]
     return inputs
 
 
@@ -150,33 +131,5 @@ def vtk_targets():
 
 
 def tradeoff_runs(name):
-    """What the trade-off report reads for each run of a trade-off experiment: its result,
-    its bed, the benchmark files of its three simulations, and the knobs' values."""
-    out = []
-    for r in EXPERIMENTS[name].runs:
-        bed = f"{RESULTS}/{name}/beds/{r.bed}"
-        run = f"{RESULTS}/{name}/runs/{r.name}"
-        s = r.scene
-        out.append({
-            "run": r.name, "variant": r.values["variant"], "seed": r.values.get("seed"),
-            "scene": s["scene"], "result": f"{run}/post/segregation.csv",
-            "series": f"{run}/shake/series.dat",
-            "bed": f"{bed}/relax/bed.json",
-            "progress": {"pack": f"{bed}/pack/progress.json",
-                         "relax": f"{bed}/relax/progress.json",
-                         "shake": f"{run}/shake/progress.json"},
-            "benchmarks": {"pack": f"{bed}/pack/benchmark.tsv",
-                           "relax": f"{bed}/relax/benchmark.tsv",
-                           "shake": f"{run}/shake/benchmark.tsv"},
-            "settings": {"setting_timestep": s["shake"]["timestep"],
-                         "setting_dt_over_tc": s["numerics"]["timestep_over_min_collision_time"],
-                         "setting_kn": s["contact"]["kn"],
-                         "setting_walls": s["container"]["walls"],
-                         "setting_mesh_segments": s["container"]["mesh_segments"],
-                         "setting_diameter": s["container"]["diameter"],
-                         "setting_grains": s["bed"]["grain_count"],
-                         "setting_outputs_per_period": s["shake"]["outputs_per_period"],
-                         "setting_skin": s["numerics"]["skin"],
-                         "setting_shake_steps": s["shake"]["steps"]},
-        })
-    return out
+    """What the trade-off report reads for each run (nutshake.workflow.tradeoff_runs)."""
+    return _tradeoff_runs(EXPERIMENTS[name], RESULTS)

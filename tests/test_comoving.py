@@ -12,12 +12,11 @@ import shutil
 
 import numpy as np
 import pytest
-import yaml
 from numpy.testing import assert_allclose
 
-from nutshake.config import resolve_config
 from nutshake.readers import read_series
-from nutshake.scene import derive_scene, stage_view, wall_height
+from nutshake.scene import stage_view
+from nutshake.vibration import wall_height
 from nutshake.stages import needs_mesh, run_scene, shake
 
 from pathlib import Path
@@ -26,16 +25,13 @@ ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.engine
 
 
-def tiny(engine, frame, **run):
-    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "tiny.yaml").read_text())
-    cfg["engine"] = engine
-    cfg["run"].pop("mesh_dump_interval")
-    cfg["run"].update(run)
-    cfg["vibration"]["frame"] = frame
-    return derive_scene(resolve_config(cfg), resolved=True)
+@pytest.fixture
+def tiny(tiny_scene):
+    return lambda engine, frame, **run: tiny_scene(engine=engine, run=run,
+                                                   vibration={"frame": frame})
 
 
-def test_lammps_frames_agree_step_for_step(tmp_path):
+def test_lammps_frames_agree_step_for_step(tmp_path, tiny):
     if shutil.which("lmp") is None:
         pytest.fail("LAMMPS is not installed: run `bash scripts/setup.sh`")
     lab = tiny("lammps", "lab", periods=1, output_interval=1 / 64, snapshot_interval=None,
@@ -63,7 +59,7 @@ def test_lammps_frames_agree_step_for_step(tmp_path):
     assert out["result"]["periods_run"] == 1
 
 
-def test_liggghts_comoving_scene_runs_clean(tmp_path):
+def test_liggghts_comoving_scene_runs_clean(tmp_path, tiny):
     scene = tiny("liggghts", "comoving")
     assert scene["container"]["walls"] == "analytic" and scene["box"]["zlo"] == -1.0
     out = run_scene(scene, tmp_path)

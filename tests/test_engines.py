@@ -11,7 +11,8 @@ from numpy.testing import assert_allclose
 
 from nutshake.config import resolve_config
 from nutshake.readers import DumpReader, read_series
-from nutshake.scene import derive_scene, wall_height
+from nutshake.scene import derive_scene
+from nutshake.vibration import wall_height
 from nutshake.stages import run_scene
 
 from pathlib import Path
@@ -20,17 +21,10 @@ ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.engine
 
 
-def tiny(engine):
-    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "tiny.yaml").read_text())
-    cfg["engine"] = engine
-    cfg["run"].pop("mesh_dump_interval")
-    return derive_scene(resolve_config(cfg), resolved=True)
-
-
-def test_lammps_tiny_scene_runs_clean(tmp_path):
+def test_lammps_tiny_scene_runs_clean(tmp_path, tiny_scene):
     if shutil.which("lmp") is None:
         pytest.fail("LAMMPS is not installed: run `bash scripts/setup.sh`")
-    scene = tiny("lammps")
+    scene = tiny_scene(engine="lammps")
     out = run_scene(scene, tmp_path)
     bed = out["bed"]
     assert bed["n_bed"] == 250 and bed["n_large"] == 1

@@ -5,7 +5,8 @@ import shutil
 
 import pytest
 
-from nutshake.extremes import BASE, _merge
+from nutshake.config import deep_merge
+from nutshake.extremes import BASE
 from nutshake.readers import read_series
 from nutshake.scene import derive_scene
 from nutshake.stages import PhysicsError, run_scene
@@ -14,7 +15,7 @@ pytestmark = pytest.mark.engine
 
 
 def scene(**checks):
-    cfg = _merge(BASE, {"vibration": {"gamma": 9.0, "amplitude": 6.0},
+    cfg = deep_merge(BASE, {"vibration": {"gamma": 9.0, "amplitude": 6.0},
                         "container": {"height": 20.0, "headroom": 10.0},
                         "run": {"periods": 3, "checkpoint_interval": 3},
                         "checks": checks})

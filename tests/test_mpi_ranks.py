@@ -11,9 +11,7 @@ import shutil
 
 import numpy as np
 import pytest
-import yaml
 
-from nutshake.config import resolve_config
 from nutshake.readers import read_series
 from nutshake.scene import derive_scene
 from nutshake.stages import run_scene
@@ -24,16 +22,17 @@ ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.engine
 
 
-def scene(ranks):
-    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "tiny.yaml").read_text())
-    cfg["run"].update(periods=4, snapshot_interval=None)
-    cfg["run"].pop("mesh_dump_interval")
-    cfg["numerics"] = {"mpi_ranks": ranks}
-    cfg["vibration"]["frame"] = "comoving"
-    return derive_scene(resolve_config(cfg), resolved=True)
+@pytest.fixture
+def scene(tiny_config):
+    def make(ranks):
+        cfg = tiny_config(run={"periods": 4, "snapshot_interval": None},
+                          vibration={"frame": "comoving"})
+        cfg["numerics"] = {"mpi_ranks": ranks}
+        return derive_scene(cfg)
+    return make
 
 
-def test_one_and_two_ranks_give_the_same_statistics(tmp_path):
+def test_one_and_two_ranks_give_the_same_statistics(tmp_path, scene):
     if shutil.which("mpirun") is None:
         pytest.fail("Open MPI is not installed: run `bash scripts/setup.sh`")
     out, series = {}, {}

@@ -243,7 +243,7 @@ def test_snapshots_read_alike_with_both_readers(pipeline):
     the same heights above the floor once MDAnalysis's box shift is undone."""
     import MDAnalysis as mda
 
-    from nutshake.scene import floor_in_run_frame
+    from nutshake.vibration import floor_in_run_frame
     from nutshake.readers import heights_from_floor
     _, res, scene = pipeline
     path = res / "shake" / "snapshots.dump.gz"

@@ -28,10 +28,10 @@ def snakemake_cmd(work, *args):
             *args]
 
 
-def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path):
+def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path, raw_config):
     if shutil.which("liggghts") is None:
         pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
-    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "tiny.yaml").read_text())
+    cfg = raw_config("tiny")
     cfg["name"] = "resume"
     cfg["run"].update(periods=6, checkpoint_interval=1, mesh_dump_interval=0.25)
     (tmp_path / "config").mkdir()

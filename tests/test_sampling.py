@@ -277,7 +277,7 @@ def test_record_surface_matches_full_dumps(tmp_path, gamma):
     for _, r in rest.iterrows():
         f = by_step[int(round(r["time"] / dt))]
         grains = f["type"] == s["types"]["bed"]
-        tracer = f["type"] == s["types"]["tracer"]
+        tracer = f["type"] == s["types"]["large"]
         floor = 0.0     # co-moving frame: the floor is at z = 0 in the run's frame
         full = sampling.surface_height(f["z"][grains] - floor, f["radius"][grains], area,
                                        bed["solid_fraction_reference"],

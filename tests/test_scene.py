@@ -6,7 +6,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from nutshake.contact import collision, stiffness_from_restitution
-from nutshake.scene import derive_scene, is_prime, prime_seeds, size_classes, stage_view
+from nutshake.grains import is_prime, prime_seeds, size_classes
+from nutshake.scene import derive_scene, stage_view
 
 
 def integrate_collision(kn, c, m_eff, limit_force, dt=None):

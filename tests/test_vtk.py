@@ -11,7 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from nutshake import vtk
-from nutshake.scene import wall_height
+from nutshake.vibration import derive_vibration, wall_height
 
 HEADER = """ITEM: TIMESTEP
 {step}
@@ -32,8 +32,9 @@ def scene(frame: str) -> dict:
     return {"scene": "tracer",
             "container": {"diameter": 8.0, "radius": 4.0, "height": 20.0, "mesh_segments": 16,
                           "lid": False, "walls": "mesh" if frame == "lab" else "analytic"},
-            "vibration": {"frame": frame, "law": "cosine", "amplitude": 1.0, "omega": omega,
-                          "phase": 0.0},
+            "vibration": derive_vibration({"frame": frame, "law": "cosine", "amplitude": 1.0,
+                                           "frequency": omega / (2 * math.pi), "gamma": None,
+                                           "phase": 0.0}),
             "shake": {"timestep": 0.01}}
 
 
