@@ -76,10 +76,20 @@ def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, z
     return hits / total if total else float("nan")
 
 
+def container_area(container: Mapping) -> float:
+    """The container's cross-section (pi R^2, or a periodic box's width^2)."""
+    if container.get("shape") == "periodic_box":
+        return float(container["width"]) ** 2
+    return math.pi * container["radius"] ** 2
+
+
 def bed_summary(frame: Frame, scene: Mapping) -> dict:
     """Settled-bed figures from a snapshot: counts, heights, packing fractions, size stats."""
     bed_type, tracer_type = scene["types"]["bed"], scene["types"]["large"]
-    radius_c = scene["container"]["radius"]
+    periodic = scene["container"].get("shape") == "periodic_box"
+    # The cylinder's radius; in a periodic box, half its side (the inscribed circle bounds
+    # the bulk's core; every cell of the cross-section is a full column of grains).
+    radius_c = scene["container"]["half_width" if periodic else "radius"]
     types, r = frame["type"], frame["radius"]
     x, y, z = frame["x"], frame["y"], frame["z"]
     bed = types == bed_type
@@ -97,11 +107,11 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
         cells[(a, b)] = max(cells.get((a, b), -np.inf), t)
     # Only cells whose centre is well inside the cylinder (full columns of grains).
     inner = [v for (a, b), v in cells.items()
-             if math.hypot((a + 0.5) * cell - radius_c, (b + 0.5) * cell - radius_c)
+             if periodic or math.hypot((a + 0.5) * cell - radius_c, (b + 0.5) * cell - radius_c)
              < radius_c - cell]
     height = float(np.mean(inner if inner else list(cells.values())))
 
-    area = math.pi * radius_c ** 2
+    area = container_area(scene["container"])
     solid = float(volume.sum())
     phi_global = solid / (area * height)
     # Bulk: the solid fraction of a core away from the wall, the floor and the surface, by

@@ -251,9 +251,47 @@ def resolve_config(raw: Mapping | None) -> dict:
             raise ConfigError(f"{section}.{present[-1] if len(present) > count else keys[0]}",
                               shown, f"give exactly {what} of {', '.join(keys)} "
                               f"(the others null); got {len(present)}")
+    for key, value, refused, why in INAPPLICABLE:
+        section, name = key.split(".")
+        if config[section][name] != value:
+            continue
+        for other in refused:
+            s, n = other.split(".")
+            if (raw.get(s) or {}).get(n) is not None:
+                raise ConfigError(other, raw[s][n], f"does not apply with {key} = {value}: {why}")
+            config[s][n] = None      # not part of this scene (its default does not apply)
+    for key, value, needed in REQUIRED:
+        section, name = key.split(".")
+        if config[section][name] == value:
+            for other in needed:
+                s, n = other.split(".")
+                if config[s][n] is None:
+                    raise ConfigError(other, None, f"required with {key} = {value}")
     # The defaults filled in satisfy the schema by themselves (tests/test_config.py), and the
-    # schema has no rule across keys: the merged config needs no second validation.
+    # schema has no other rule across keys: the merged config needs no second validation.
     return config
+
+
+# Keys a scene needs, which may be null in others: (the key that decides, its value, the keys).
+REQUIRED = [
+    ("container.shape", "cylinder", ["container.diameter", "container.mesh_segments"]),
+    ("container.shape", "periodic_box", ["container.width"]),
+    ("tracer.start", "floor", ["tracer.start_height"]),
+]
+
+# Keys that do not apply to some scenes, refused when given (and null in the resolved config):
+# (the key that decides, its value, the keys refused, why).
+INAPPLICABLE = [
+    ("container.shape", "periodic_box",
+     ["container.diameter", "container.mesh_segments", "run.mesh_dump_interval"],
+     "a periodic box has no cylinder wall and no mesh; its size is container.width"),
+    ("container.shape", "cylinder", ["container.width"],
+     "container.width is the side of a periodic box; a cylinder's size is container.diameter"),
+    ("tracer.start", "top", ["tracer.start_height", "run.early_stop_periods",
+                             "run.stall_stop_periods"],
+     "a tracer dropped onto the bed starts at its surface: it has arrived at once, so there is "
+     "no start height and no early stop or stall test (the run shakes all its periods)"),
+]
 
 
 def load_config(path: str | Path) -> dict:

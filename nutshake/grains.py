@@ -68,11 +68,12 @@ def prime_seeds(seed: int, count: int) -> list[int]:
 
 
 def lattice_positions(count: int, radius: float, spacing: float, z0: float,
-                      seed: int) -> list[list[float]]:
+                      seed: int, square: bool = False) -> list[list[float]]:
     """``count`` sites of a stacked triangular lattice of ``spacing`` inside a cylinder of
-    ``radius`` (centres at least spacing / 2 from the wall), filled layer by layer from ``z0``
-    up, shifted by a small random jitter (deterministic in ``seed``) so that the grains do not
-    settle as a crystal. Each layer takes the lattice offset that fits most sites."""
+    ``radius`` (``square``: inside the square |x|, |y| <= radius) with centres at least
+    spacing / 2 from its edge, filled layer by layer from ``z0`` up, shifted by a small random
+    jitter (deterministic in ``seed``) so that the grains do not settle as a crystal. Each
+    layer takes the lattice offset that fits most sites."""
     rng = random.Random(seed)
     reach = radius - 0.5 * spacing
     h = spacing * math.sqrt(3.0) / 2.0
@@ -84,7 +85,7 @@ def lattice_positions(count: int, radius: float, spacing: float, z0: float,
             for i in range(-n, n + 1):
                 x = (i + 0.5 * (j % 2)) * spacing + ox
                 y = j * h + oy
-                if math.hypot(x, y) <= reach:
+                if (max(abs(x), abs(y)) if square else math.hypot(x, y)) <= reach:
                     pts.append((x, y))
         return pts
 

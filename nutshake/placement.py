@@ -14,9 +14,10 @@ import numpy as np
 
 
 def random_cloud(diameters: np.ndarray, radius: float, zlo: float, zhi: float, seed: int,
-                 max_tries: int = 2000, gap: float = 0.01) -> np.ndarray:
-    """Centres (n, 3) for spheres of ``diameters`` inside the cylinder r < radius - d/2,
-    zlo + d/2 < z < zhi - d/2, none overlapping; the largest are placed first."""
+                 max_tries: int = 2000, gap: float = 0.01, square: bool = False) -> np.ndarray:
+    """Centres (n, 3) for spheres of ``diameters`` inside the cylinder r < radius - d/2
+    (``square``: the square |x|, |y| < radius - d/2), zlo + d/2 < z < zhi - d/2, none
+    overlapping; the largest are placed first."""
     rng = np.random.default_rng(seed)
     order = np.argsort(-diameters, kind="stable")
     d_max = float(diameters.max())
@@ -28,10 +29,13 @@ def random_cloud(diameters: np.ndarray, radius: float, zlo: float, zhi: float, s
         d = float(diameters[i])
         r_in = radius - 0.5 * d
         for _ in range(max_tries):
-            rr = r_in * math.sqrt(rng.random())
-            th = 2 * math.pi * rng.random()
-            p = np.array([rr * math.cos(th), rr * math.sin(th),
-                          rng.uniform(zlo + 0.5 * d, zhi - 0.5 * d)])
+            if square:
+                x, y = rng.uniform(-r_in, r_in), rng.uniform(-r_in, r_in)
+            else:
+                rr = r_in * math.sqrt(rng.random())
+                th = 2 * math.pi * rng.random()
+                x, y = rr * math.cos(th), rr * math.sin(th)
+            p = np.array([x, y, rng.uniform(zlo + 0.5 * d, zhi - 0.5 * d)])
             key = tuple((p // cell).astype(int))
             ok = True
             for dx in (-1, 0, 1):
@@ -83,8 +87,10 @@ def write_lammps_data(scene: Mapping, path: str | Path) -> int:
                           a["x"], a["y"], a["z"]))
     region = scene["pack"]["insertion_region"]
     d = bed_diameters(scene)
-    centres = random_cloud(d, region["radius"] + 0.5 * float(d.max()), region["zlo"],
-                           region["zhi"], scene["seeds"]["insertion"])
+    square = region.get("shape") == "block"
+    half = region["half_width"] if square else region["radius"]
+    centres = random_cloud(d, half + 0.5 * float(d.max()), region["zlo"], region["zhi"],
+                           scene["seeds"]["insertion"], square=square)
     for di, (x, y, z) in zip(d, centres):
         atoms.append((scene["types"]["bed"], float(di), scene["bed"]["density"], x, y, z))
     lines = [f"nutshake {scene['name']}: {len(atoms)} grains placed by nutshake.placement", "",

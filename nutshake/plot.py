@@ -108,7 +108,8 @@ def bed_slices(scene: Mapping, before: str | Path, after: str | Path,
               ("after shaking", DumpReader(after)[-1],
                float(floor_in_run_frame(scene["vibration"],
                                  scene["shake"]["steps"] * scene["shake"]["timestep"])))]
-    R = scene["container"]["radius"]
+    periodic = scene["container"].get("shape") == "periodic_box"
+    R = scene["container"]["half_width"] if periodic else scene["container"]["radius"]
     H = scene["container"]["height"]
     top = max(float((f["z"] + f["radius"]).max() - fl) for _, f, fl in frames)
     fig, axes = plt.subplots(1, 2, figsize=(7.6, 1.1 + 3.2 * max(1.0, top / (2 * R))),
@@ -128,8 +129,13 @@ def bed_slices(scene: Mapping, before: str | Path, after: str | Path,
             colours.append("tab:red" if t == 2 else plt.cm.viridis(norm(r)))
         ax.add_collection(PatchCollection(patches, facecolors=colours, edgecolors="k",
                                           linewidths=0.2))
-        half = float(np.sqrt(max(R * R - y0 * y0, 0.0)))     # the wall where the plane cuts it
-        ax.plot([-half, -half, half, half], [H, 0, 0, H], color="0.3", lw=1.0)
+        if periodic:   # the floor, and the periodic sides (no wall) dashed
+            ax.plot([-R, R], [0, 0], color="0.3", lw=1.0)
+            for side in (-R, R):
+                ax.plot([side, side], [0, H], color="0.5", lw=0.8, ls="--")
+        else:
+            half = float(np.sqrt(max(R * R - y0 * y0, 0.0)))   # the wall where the plane cuts it
+            ax.plot([-half, -half, half, half], [H, 0, 0, H], color="0.3", lw=1.0)
         ax.set_xlim(-R - 0.5, R + 0.5)
         ax.set_ylim(-0.5, top + 1.0)
         ax.set_aspect("equal")
@@ -251,7 +257,12 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
             # The container's wall and floor, the tracer's path inside them.
             R = float(experiment["radius"])
             top = max(float(traj[r]["z"].max()) for r in sub["run"]) + 1.0
-            ax.plot([-R, -R, R, R], [top, 0, 0, top], color="0.3", lw=1.2)
+            if experiment.get("periodic"):   # no side wall: the periodic sides dashed
+                ax.plot([-R, R], [0, 0], color="0.3", lw=1.2)
+                for side in (-R, R):
+                    ax.plot([side, side], [0, top], color="0.5", lw=0.8, ls="--")
+            else:
+                ax.plot([-R, -R, R, R], [top, 0, 0, top], color="0.3", lw=1.2)
             ax.set_xlim(-R - 0.5, R + 0.5)
             ax.set_ylim(-0.5, top)
             ax.set_aspect("equal")

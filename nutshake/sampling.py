@@ -277,7 +277,9 @@ def record_surfaces(frames, series: Mapping, scene: Mapping, bed: Mapping,
     readers.Frame with columns ``v_grain_height`` and ``radius``). ``only_steps`` limits the
     work to the steps that are needed (the rest samples)."""
     dt = scene["shake"]["timestep"]
-    area = math.pi * scene["container"]["radius"] ** 2
+    c = scene["container"]
+    area = (float(c["width"]) ** 2 if c.get("shape") == "periodic_box"
+            else math.pi * c["radius"] ** 2)
     times = np.asarray(series["time"], float)
     steps = np.rint(times / dt).astype(int)
     row_of = {int(s): i for i, s in enumerate(steps)}

@@ -70,6 +70,7 @@ class Tracer(TypedDict):
     y: float
     z: float                      # centre at insertion
     size_ratio: float
+    start: str                    # 'floor' (under the bed) | 'top' (dropped onto it)
 
 
 class Large(TypedDict):
@@ -136,7 +137,12 @@ def derive_grains(cfg: Mapping) -> Grains:
     """The bed's size classes and grain count, and the tracer or the large family."""
     cont, bed, tr = cfg["container"], cfg["bed"], cfg["tracer"]
     kind = cfg["scene"]
-    radius = 0.5 * cont["diameter"]
+    periodic = cont["shape"] == "periodic_box"
+    # The container's size across: the cylinder's diameter, or the periodic box's side.
+    span = cont["width"] if periodic else cont["diameter"]
+    size_key = "container.width" if periodic else "container.diameter"
+    what = f"{span:g} d periodic box" if periodic else f"{span:g} d container"
+    radius = 0.5 * span
     d_mean = bed["grain_diameter"]
     classes = family_classes(bed)
     d_min = min(c["diameter"] for c in classes)
@@ -144,12 +150,19 @@ def derive_grains(cfg: Mapping) -> Grains:
     v_mean = mean_volume(classes)
     if d_max >= radius:
         raise ConfigError("bed.grain_diameter", d_mean,
-                          f"grains up to {d_max:g} d do not fit a {cont['diameter']:g} d container")
-    area = math.pi * radius ** 2
+                          f"grains up to {d_max:g} d do not fit a {what}")
+    area = cross_section(cont)
     phi = bed["packing_fraction"]
 
     tracer = large = None
-    if kind == "tracer":
+    if kind == "tracer" and periodic:
+        d_t = tr["diameter"]
+        if d_t > radius:
+            raise ConfigError("tracer.diameter", d_t,
+                              f"a tracer wider than half the {what} meets its own periodic "
+                              f"image's neighbours across the box: at most {radius:g} d (or "
+                              f"raise {size_key})")
+    if kind == "tracer" and not periodic:
         d_t = tr["diameter"]
         if d_t >= cont["diameter"] - d_max:
             raise ConfigError("tracer.diameter", d_t,
@@ -163,9 +176,12 @@ def derive_grains(cfg: Mapping) -> Grains:
                               f"to the wall, less than the smallest grain ({d_min:.3g} d): no "
                               f"grain can pass it (at most "
                               f"{cont['diameter'] - 2 * d_min:.3g} d)")
+    if kind == "tracer":
+        # A tracer dropped on top gets its height from the pack (derive_pack).
         tracer = Tracer(diameter=d_t, radius=0.5 * d_t, density=tr["density"],
                         mass=sphere_mass(d_t, tr["density"]), x=0.0, y=0.0,
-                        z=tr["start_height"] + 0.5 * d_t, size_ratio=d_t / d_mean)
+                        z=(tr["start_height"] or 0.0) + 0.5 * d_t, size_ratio=d_t / d_mean,
+                        start=tr["start"])
         v_t = sphere_volume(d_t)
     else:
         lg = cfg["large"]
@@ -173,8 +189,7 @@ def derive_grains(cfg: Mapping) -> Grains:
         d_lmax = max(c["diameter"] for c in large_classes)
         if d_lmax >= radius:
             raise ConfigError("large.grain_diameter", lg["grain_diameter"],
-                              f"large grains up to {d_lmax:g} d do not fit a "
-                              f"{cont['diameter']:g} d container")
+                              f"large grains up to {d_lmax:g} d do not fit a {what}")
         v_large = mean_volume(large_classes)
         d_t = lg["grain_diameter"]
         v_t = 0.0
@@ -326,11 +341,40 @@ def derive_contact(cfg: Mapping, grains: Grains) -> Contact:
 
 # --- container -----------------------------------------------------------------------------
 
+def cross_section(cont: Mapping) -> float:
+    """The container's horizontal cross-section: pi R^2, or the periodic box's width^2."""
+    if cont["shape"] == "periodic_box":
+        return cont["width"] ** 2
+    return math.pi * (0.5 * cont["diameter"]) ** 2
+
+
 def derive_container(cfg: Mapping, vibration: Vibration) -> dict:
     """The container and its walls. LIGGGHTS moves an STL mesh in the lab frame; primitive
     walls cannot move, so the co-moving frame uses them (no mesh at all). LAMMPS's walls are
-    always analytic, moved by ``fix wall/gran ... wiggle``."""
+    always analytic, moved by ``fix wall/gran ... wiggle``. A periodic box has a floor (and a
+    lid) and no side wall: analytic planes, in a box periodic in x and y."""
     cont, engine, frame = cfg["container"], cfg["engine"], vibration["frame"]
+    if cont["shape"] == "periodic_box":
+        if engine == "liggghts" and frame == "lab":
+            raise ConfigError("vibration.frame", frame,
+                              "a periodic box's floor is an analytic plane, which LIGGGHTS "
+                              "cannot move (and a mesh floor cannot span a periodic box): use "
+                              "vibration.frame 'comoving' (the floor stands still, gravity "
+                              "carries the vibration) or engine lammps")
+        if engine == "lammps" and frame == "lab" and cont["lid"]:
+            raise ConfigError("container.lid", True,
+                              "the LAMMPS decks do not support a moving lid; use "
+                              "vibration.frame 'comoving' or an open box")
+        if engine == "lammps" and frame == "lab" and (vibration["law"] != "cosine"
+                                                      or vibration["phase"] != 0.0):
+            raise ConfigError("vibration.law", vibration["law"],
+                              "the LAMMPS decks move the floor with fix wall/gran wiggle: the "
+                              "cosine law with phase 0 only")
+        w = cont["width"]
+        return {"shape": "periodic_box", "width": w, "half_width": 0.5 * w, "diameter": None,
+                "radius": None, "area": w * w, "height": cont["height"],
+                "mesh_segments": None, "headroom": cont["headroom"], "lid": cont["lid"],
+                "walls": "analytic"}
     walls = "mesh" if (engine == "liggghts" and frame == "lab") else "analytic"
     if engine == "lammps" and frame == "lab":
         if cont["lid"]:
@@ -349,7 +393,8 @@ def derive_container(cfg: Mapping, vibration: Vibration) -> dict:
             raise ConfigError("vibration.phase", vibration["phase"],
                               "the LAMMPS decks move the walls with fix wall/gran wiggle, "
                               "which has no phase")
-    return {"diameter": cont["diameter"], "radius": 0.5 * cont["diameter"],
+    return {"shape": "cylinder", "diameter": cont["diameter"], "radius": 0.5 * cont["diameter"],
+            "half_width": 0.5 * cont["diameter"], "area": cross_section(cont),
             "height": cont["height"],
             "mesh_segments": cont["mesh_segments"] if walls == "mesh" else None,
             "headroom": cont["headroom"], "lid": cont["lid"], "walls": walls}
@@ -472,15 +517,18 @@ def derive_box(cfg: Mapping, vibration: Vibration,
     lowest and highest floor positions of every run sharing the bed, or this run's own) and
     the headroom above the rim. The co-moving container stands still."""
     cont = cfg["container"]
-    radius, margin = 0.5 * cont["diameter"], 1.0
+    periodic = cont["shape"] == "periodic_box"
+    # A periodic box is the container itself across; a cylinder gets a margin around it.
+    half, margin = ((0.5 * cont["width"], 0.0) if periodic else (0.5 * cont["diameter"], 1.0))
     own = (vibration["displacement_min"], vibration["displacement_max"])
     lo, hi = envelope if envelope is not None else own
     lo, hi = min(lo, own[0]), max(hi, own[1], 0.0)
     if vibration["frame"] == "comoving":
         lo = hi = 0.0
-    return {"xlo": -radius - margin, "xhi": radius + margin,
-            "ylo": -radius - margin, "yhi": radius + margin,
-            "zlo": lo - margin, "zhi": cont["height"] + hi + cont["headroom"]}
+    return {"xlo": -half - margin, "xhi": half + margin,
+            "ylo": -half - margin, "yhi": half + margin,
+            "zlo": lo - 1.0, "zhi": cont["height"] + hi + cont["headroom"],
+            "boundary": "p p f" if periodic else "f f f"}
 
 
 def derive_pack(cfg: Mapping, grains: Grains, box: Mapping, timestep: float) -> dict:
@@ -490,17 +538,22 @@ def derive_pack(cfg: Mapping, grains: Grains, box: Mapping, timestep: float) -> 
     above it, and they fall together. Large classes are dealt in a shuffled, equal-number
     order."""
     cont, run, bed = cfg["container"], cfg["run"], grains["bed"]
-    radius, d_max = 0.5 * cont["diameter"], bed["max_diameter"]
+    periodic = cont["shape"] == "periodic_box"
+    radius = 0.5 * (cont["width"] if periodic else cont["diameter"])
+    d_max = bed["max_diameter"]
     n_grains = bed["grain_count"]
     large_region = None
-    if grains["tracer"] is not None:
-        ins_zlo = cfg["tracer"]["start_height"] + grains["tracer"]["diameter"] + 0.05
+    tracer = grains["tracer"]
+    if tracer is not None and tracer["start"] == "top":
+        ins_zlo = 0.05
+    elif tracer is not None:
+        ins_zlo = cfg["tracer"]["start_height"] + tracer["diameter"] + 0.05
     else:
         lg = grains["large"]
         classes = lg["classes"]
         spacing = 1.1 * max(c["diameter"] for c in classes)
         sites = lattice_positions(lg["grain_count"], radius - 0.05, spacing,
-                                  0.5 * spacing + 0.05, cfg["seed"])
+                                  0.5 * spacing + 0.05, cfg["seed"], square=periodic)
         order = [i % len(classes) for i in range(lg["grain_count"])]
         random.Random(cfg["seed"] + 1).shuffle(order)
         atoms = [{"x": x, "y": y, "z": z, "diameter": classes[c]["diameter"]}
@@ -509,23 +562,34 @@ def derive_pack(cfg: Mapping, grains: Grains, box: Mapping, timestep: float) -> 
         large_region = {"zhi": l_zhi, "atoms": atoms}
         ins_zlo = l_zhi + 0.5 * d_max + 0.05
     frac = run["insertion_fraction"]
+    # The cloud's cross-section: a cylinder, or a square whose grains stay clear of their
+    # periodic images across the box's sides.
     ins_radius = radius - 0.5 * d_max - 0.05
-    ins_zhi = ins_zlo + n_grains * bed["mean_volume"] / (frac * math.pi * ins_radius ** 2)
+    cloud = frac * (2.0 * ins_radius) ** 2 if periodic else frac * math.pi * ins_radius ** 2
+    ins_zhi = ins_zlo + n_grains * bed["mean_volume"] / cloud
+    top = ins_zhi
+    tracer_z = None
+    if tracer is not None and tracer["start"] == "top":
+        # Dropped just above the cloud, the tracer falls with it and lands on the bed.
+        tracer_z = ins_zhi + 0.5 * tracer["diameter"] + 0.05
+        top = tracer_z + 0.5 * tracer["diameter"]
     # The cloud may reach above the rim of an open cylinder (it falls inside), not out of the
     # box; under a lid it must stay below the lid.
     ceiling = cont["height"] - d_max if cont["lid"] else box["zhi"] - d_max
-    if ins_zhi > ceiling:
+    if top > ceiling:
         raise ConfigError(_count_key(cfg), n_grains,
                           f"too many grains for the fill region: {n_grains} grains at insertion "
-                          f"fraction {frac:g} need a cloud up to {ins_zhi:.1f} d, above "
+                          f"fraction {frac:g} need a cloud up to {top:.1f} d, above "
                           f"{'the lid' if cont['lid'] else 'the top of the box'} "
                           f"({ceiling:.1f} d) "
                           f"(raise container.height, container.headroom or "
                           f"run.insertion_fraction)")
-    fall_time = math.sqrt(2.0 * ins_zhi / GRAVITY) + 2.0
+    fall_time = math.sqrt(2.0 * top / GRAVITY) + 2.0
     steps = math.ceil(fall_time / timestep)
-    return {"insertion_region": {"radius": ins_radius, "zlo": ins_zlo, "zhi": ins_zhi},
-            "large_region": large_region, "insertion_fraction": frac, "time": fall_time,
+    region = ({"shape": "block", "half_width": ins_radius} if periodic
+              else {"shape": "cylinder", "radius": ins_radius})
+    return {"insertion_region": {**region, "zlo": ins_zlo, "zhi": ins_zhi},
+            "tracer_z": tracer_z, "large_region": large_region, "insertion_fraction": frac, "time": fall_time,
             "steps": steps, "thermo_every": (steps // 20) or 1,
             "expected_large": 1 if grains["tracer"] is not None
             else grains["large"]["grain_count"]}
@@ -555,7 +619,10 @@ def derive_checks(cfg: Mapping, grains: Grains, vibration: Vibration) -> dict:
     return {"max_overlap": chk["max_overlap"] * bed["mean_diameter"],
             "max_kinetic_energy": chk["max_kinetic_energy"] * 0.5
             * (vibration["amplitude"] * vibration["omega"]) ** 2,
-            "escape_radius": 0.5 * cfg["container"]["diameter"], "escapes": chk["escapes"],
+            # No side wall to leave through in a periodic box (grains leave over the top only).
+            "escape_radius": (None if cfg["container"]["shape"] == "periodic_box"
+                              else 0.5 * cfg["container"]["diameter"]),
+            "escapes": chk["escapes"],
             "max_escapes": chk["max_escapes"], "atoms": bed["grain_count"] + n_big}
 
 
@@ -585,6 +652,10 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
     dt = cadence["numerics"]["timestep"]
     box = derive_box(cfg, vibration, envelope)
     pack = derive_pack(cfg, grains, box, dt)
+    if pack["tracer_z"] is not None:
+        grains = Grains(bed=grains["bed"], tracer=Tracer(**{**grains["tracer"],
+                                                              "z": pack["tracer_z"]}),
+                        large=grains["large"])
     relax = derive_relax(cfg, dt)
     # The bed settles after the shake with the relaxation's budget and threshold.
     shake = {**cadence["shake"], "settle_checks": relax["max_checks"]}

@@ -44,12 +44,23 @@ def grains_mesh(frame: Frame, dz: float = 0.0) -> meshio.Mesh:
     return meshio.Mesh(pos, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
 
 
+def square_facets(width: float, height: float, lid: bool) -> np.ndarray:
+    """The floor (and the lid) of a periodic box: two triangles each, no side wall."""
+    h = 0.5 * width
+    planes = [0.0] + ([height] if lid else [])
+    return np.array([[[-h, -h, z], [h, -h, z], [h, h, z]] for z in planes]
+                    + [[[-h, -h, z], [h, h, z], [-h, h, z]] for z in planes], float)
+
+
 def container_mesh(scene: Mapping, floor: float) -> meshio.Mesh:
     """The container's triangles with its floor at height ``floor``: the run's own facets
     (container.mesh_segments) for a mesh container, DISPLAY_SEGMENTS for exact walls."""
     c = scene["container"]
-    segments = c["mesh_segments"] if c.get("walls") == "mesh" else DISPLAY_SEGMENTS
-    tris = cylinder_facets(c["diameter"], c["height"], segments, c.get("lid", False))
+    if c.get("shape") == "periodic_box":
+        tris = square_facets(c["width"], c["height"], c.get("lid", False))
+    else:
+        segments = c["mesh_segments"] if c.get("walls") == "mesh" else DISPLAY_SEGMENTS
+        tris = cylinder_facets(c["diameter"], c["height"], segments, c.get("lid", False))
     points = tris.reshape(-1, 3) + np.array([0.0, 0.0, floor])
     return meshio.Mesh(points, [("triangle", np.arange(len(points)).reshape(-1, 3))])
 

@@ -36,7 +36,8 @@ def experiment_info(w):
     return {"name": e.name, "kind": e.scene_kind, "swept": e.swept, "x": e.x_key,
             "group": e.group_key, "runs": [r.name for r in e.runs],
             "periods": max(r.scene["shake"]["periods"] for r in e.runs),
-            "radius": max(r.scene["container"]["radius"] for r in e.runs)}
+            "radius": max(r.scene["container"]["half_width"] for r in e.runs),
+            "periodic": any(r.scene["container"]["shape"] == "periodic_box" for r in e.runs)}
 
 
 rule experiment_trajectories:

@@ -38,15 +38,33 @@ properties:
     default: liggghts
 
   container:
-    description: Vertical cylinder with a closed bottom and an open top (or a lid), an STL mesh or analytic walls (see vibration.frame).
+    description: >
+      Vertical cylinder with a closed bottom and an open top (or a lid), an STL mesh or analytic
+      walls (see vibration.frame); or a box periodic in x and y with a floor and no side wall
+      (shape periodic_box: the study's "infinite width").
     type: object
     additionalProperties: false
     default: {}
     properties:
-      diameter:
-        description: Inner diameter of the cylinder.
+      shape:
+        description: >
+          cylinder (the study's container) or periodic_box (a square box of side width, periodic
+          in x and y: no side wall, so no wall-driven convection; container.diameter and
+          mesh_segments do not apply and are refused; LIGGGHTS needs vibration.frame comoving,
+          where the floor stands still).
+        unit: "-"
+        enum: [cylinder, periodic_box]
+        default: cylinder
+      width:
+        description: Side of the periodic box (shape periodic_box, where it is required; refused for a cylinder).
         unit: d
-        type: number
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      diameter:
+        description: Inner diameter of the cylinder (shape cylinder only; null in a periodic box).
+        unit: d
+        type: [number, "null"]
         exclusiveMinimum: 0
         default: 10.0
       height:
@@ -56,9 +74,9 @@ properties:
         exclusiveMinimum: 0
         default: 40.0
       mesh_segments:
-        description: Number of flat facets around the cylinder wall (the floor is a fan of as many triangles); mesh containers only (LIGGGHTS in the lab frame).
+        description: Number of flat facets around the cylinder wall (the floor is a fan of as many triangles); mesh containers only (LIGGGHTS in the lab frame; null in a periodic box).
         unit: "-"
-        type: integer
+        type: [integer, "null"]
         minimum: 8
         maximum: 1024
         default: 32
@@ -191,11 +209,20 @@ properties:
         exclusiveMinimum: 0
         default: 1.91
       start_height:
-        description: Gap between the tracer's bottom and the floor when it is placed (0 = on the bottom).
+        description: Gap between the tracer's bottom and the floor when it is placed (0 = on the bottom; start floor only, null for start top).
         unit: d
-        type: number
+        type: [number, "null"]
         minimum: 0
         default: 0.0
+      start:
+        description: >
+          Where the tracer starts: floor (placed before the bed is poured onto it, the study's
+          start) or top (dropped after the bed's cloud, so it lands on the settled surface: the
+          start from which a heavy tracer can sink, the reverse Brazil-nut effect). A tracer
+          that starts at the surface has arrived at once: no early stop or stall test.
+        unit: "-"
+        enum: [floor, top]
+        default: floor
 
   contact:
     description: >
