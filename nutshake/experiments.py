@@ -31,6 +31,8 @@ SHORT = {
     "vibration.phase": "phase", "tracer.diameter": "tracer", "large.grain_diameter": "large",
     "contact.friction_grain_grain": "mu_gg", "contact.friction_grain_wall": "mu_gw",
     "bed.grain_count": "n", "bed.size_spread": "spread", "container.diameter": "D",
+    "container.width": "W", "container.shape": "", "tracer.density": "rho",
+    "tracer.start": "start_", "bed.fill_height": "H",
     "seed": "seed",
 }
 GROUP_KEYS = ("tracer.diameter", "large.grain_diameter")
@@ -54,6 +56,7 @@ class Experiment:
     runs: list = field(default_factory=list)
     beds: dict = field(default_factory=dict)     # bed name -> scene (pack/relax use it)
     reference: str | None = None                 # the reference variant of a trade-off study
+    figure: str | None = None                    # a figure against a derived quantity
 
     @property
     def x_key(self) -> str | None:
@@ -97,7 +100,8 @@ def _bed_key(scene: Mapping) -> str:
 NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 NAME_LENGTH = 64          # experiment names (a folder under results/)
 RUN_NAME_LENGTH = 120     # run names, made of the swept values (a folder too)
-SPEC_KEYS = {"description", "set", "sweep", "variants", "reference"}
+SPEC_KEYS = {"description", "set", "sweep", "variants", "reference", "figure"}
+FIGURES = ("aspect_ratio", "density_ratio")
 
 
 def _check_specs(specs: Any, limits: Mapping) -> None:
@@ -120,6 +124,9 @@ def _check_specs(specs: Any, limits: Mapping) -> None:
         if extra:
             raise ConfigError(f"{key}.{extra[0]}", spec[extra[0]],
                               f"unknown key; allowed here: {', '.join(sorted(SPEC_KEYS))}")
+        if spec.get("figure") is not None and spec["figure"] not in FIGURES:
+            raise ConfigError(f"{key}.figure", spec["figure"],
+                              f"one of {', '.join(FIGURES)}")
         sweep = spec.get("sweep") or {}
         if not isinstance(sweep, Mapping):
             raise ConfigError(f"{key}.sweep", sweep, "a sweep maps dotted keys to lists")
@@ -224,7 +231,8 @@ def expand(config: Mapping) -> dict[str, Experiment]:
             highs.append(hi)
         envelope = (min(lows), max(highs))
         exp = Experiment(name=exp_name, description=spec.get("description", ""),
-                         scene_kind=resolved[0][2]["scene"], swept=keys, reference=reference)
+                         scene_kind=resolved[0][2]["scene"], swept=keys, reference=reference,
+                         figure=spec.get("figure"))
         groups: dict[str, list] = {}
         scenes = {}
         for run_name, values, cfg in resolved:
@@ -252,6 +260,18 @@ def expand(config: Mapping) -> dict[str, Experiment]:
                                      str(type(r.values[k])) + _fmt(r.values[k]).zfill(12)
                                      for k in keys])
         out[exp_name] = exp
+    for i, name in enumerate(base.get("collapse") or []):
+        exp = out.get(name)
+        if exp is None or exp.scene_kind != "tracer" or not (
+                {"vibration.gamma", "vibration.amplitude", "vibration.frequency"} & set(exp.swept)):
+            raise ConfigError(f"collapse[{i}]", name,
+                              "the collapse puts tracer rise times against A omega and Gamma: "
+                              "name tracer experiments of this config that sweep "
+                              "vibration.gamma, amplitude or frequency")
+    for name, exp in out.items():
+        if exp.figure and exp.scene_kind != "tracer":
+            raise ConfigError(f"experiments.{name}.figure", exp.figure,
+                              "the figure is of a tracer's rise: a tracer experiment only")
     return out
 
 

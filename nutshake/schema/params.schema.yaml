@@ -694,7 +694,25 @@ properties:
           type: object
         reference:
           type: string
+        figure:
+          description: >
+            A figure of the experiment's rise times against a derived quantity:
+            aspect_ratio (the settled bed's height over the container's size across) or
+            density_ratio (the tracer's density over the bed's; with variants floor and top,
+            also how deep a tracer dropped onto the bed ends).
+          enum: [aspect_ratio, density_ratio]
       required: [sweep]
+
+  collapse:
+    description: >
+      Tracer experiments (sweeps of vibration.gamma or vibration.amplitude) whose rise times
+      the target `collapse` puts against the vibration velocity A omega and against Gamma, each
+      with a fitted power law and the scatter about it (results/collapse/).
+    unit: "-"
+    type: array
+    items:
+      type: string
+    default: []
 
   seed:
     description: >

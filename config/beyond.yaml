@@ -1,0 +1,71 @@
+# Beyond the reference study (docs/beyond.md): the next steps its conclusion proposes, at the
+# scale of thesis-mini (600-grain beds about 8 d deep, the co-moving frame, 1/25 of the
+# collision time, a lid), with seeds:
+#   walls         the 10 d cylinder against a periodic box of the same cross-section (8.86 d
+#                 side, no side wall: no wall-driven convection rolls);
+#   aspect_ratio  the cylinder's diameter at a fixed bed depth (fill height 8 d);
+#   density       the tracer's density from 1/4 to 4 times the bed's, from the floor (its rise)
+#                 and dropped onto the surface (does it sink? the reverse Brazil-nut effect);
+#   collapse_gamma, collapse_amplitude
+#                 the Gamma and amplitude sweeps of the study (experiments 1 and 2) for the 4 d
+#                 tracer, whose rise times target `collapse` puts against A omega and Gamma.
+# `snakemake -j2 --configfile config/beyond.yaml all` runs them (about an hour on 2 cores:
+# `python -m nutshake plan config/beyond.yaml`).
+name: beyond
+
+container: {height: 50.0, lid: true}
+bed: {grain_diameter: 1.0, size_spread: 0.2, size_classes: 5, density: 1.91, grain_count: 600}
+tracer: {diameter: 3.0, density: 1.91}
+contact: {specify: stiffness, damping: absolute, kn: 1.0e+5, kt: 5.0e+4, gamma_n: 16.75,
+          gamma_t: 8.375, friction_grain_grain: 0.5, friction_grain_wall: 0.5, limit_force: true}
+vibration: {gamma: 3.0, amplitude: 2.0, phase: 0.0, law: cosine, frame: comoving}
+numerics: {timestep_fraction: 0.04, skin: 0.3, mpi_ranks: 1}
+# A run ends once its answer has held for 5 periods, or when at its rate over the last 24
+# periods (times 4) it could not arrive in the periods left.
+run: {periods: 60, output_interval: 0.125, relax_max_time: 200.0, early_stop_periods: 5,
+      stall_stop_periods: 24}
+analysis: {rise_height: 8.0}
+seed: 1
+
+# The experiments whose tracer rise times the target `collapse` puts against A omega and
+# against Gamma (results/collapse/).
+collapse: [collapse_gamma, collapse_amplitude]
+
+experiments:
+  walls:
+    description: "Tracer 3 and 4 d, Gamma 3, A = 2 d: the 10 d cylinder against a periodic box of the same cross-section"
+    variants:
+      cylinder: {container: {shape: cylinder, diameter: 10.0}}
+      periodic_box: {container: {shape: periodic_box, width: 8.8623}}
+    sweep:
+      tracer.diameter: [3.0, 4.0]
+      seed: [1, 2, 3]
+  aspect_ratio:
+    description: "Tracer 3 d, Gamma 3, A = 2 d: cylinder diameter 6 to 14 d at a fixed fill height of 8 d"
+    figure: aspect_ratio
+    set: {bed: {grain_count: null, fill_height: 8.0}}
+    sweep:
+      container.diameter: [6.0, 8.0, 10.0, 14.0]
+      seed: [1, 2]
+  density:
+    description: "Tracer 3 d, Gamma 3, A = 2 d in the 10 d cylinder: tracer density 1/4 to 4 times the bed's, from the floor and from the surface"
+    figure: density_ratio
+    variants:
+      floor: {tracer: {start: floor}}
+      top: {tracer: {start: top}, run: {periods: 30, early_stop_periods: null,
+                                        stall_stop_periods: null}}
+    sweep:
+      tracer.density: [0.4775, 0.955, 1.91, 3.82, 7.64]
+      seed: [1, 2]
+  collapse_gamma:
+    description: "Tracer 4 d in the 10 d cylinder; Gamma 2, 3, 5, 9 at A = 2 d"
+    set: {tracer: {diameter: 4.0}}
+    sweep:
+      vibration.gamma: [2.0, 3.0, 5.0, 9.0]
+      seed: [1, 2]
+  collapse_amplitude:
+    description: "Tracer 4 d in the 10 d cylinder; Gamma 3 at A = 1.2, 2.0, 2.7, 6.0 d"
+    set: {tracer: {diameter: 4.0}}
+    sweep:
+      vibration.amplitude: [1.2, 2.0, 2.7, 6.0]
+      seed: [1, 2]
