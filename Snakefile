@@ -41,6 +41,8 @@ localrules:
     experiment_paths,
     dump_to_vtk,
     snapshots_to_pvd,
+    experiment_derived_figure,
+    collapse,
 
 
 rule all:

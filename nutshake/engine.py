@@ -28,7 +28,8 @@ from .files import PART, atomic_write_json, format_duration
 log = logging.getLogger("nutshake.engine")
 
 # engine -> (environment variable that may name its executable, default executable)
-ENGINE_BINARIES = {"liggghts": ("NUTSHAKE_LIGGGHTS", "liggghts"), "lammps": ("NUTSHAKE_LAMMPS", "lmp")}
+ENGINE_BINARIES = {"liggghts": ("NUTSHAKE_LIGGGHTS", "liggghts"),
+                   "lammps": ("NUTSHAKE_LAMMPS", "lmp"), "yade": ("NUTSHAKE_YADE", "yade")}
 # Warnings the engine prints that say nothing about the run (checked by hand, see docs/engines.md).
 # Errors of the engine, and what to do about them.
 HINTS = {
@@ -63,6 +64,10 @@ def command_line(engine: str, deck: str, log_file: str, ranks: int = 1,
                  launcher: str | None = None) -> list[str]:
     """The engine's command line; ``ranks > 1`` runs it under ``mpirun -np ranks`` (or
     ``srun -n ranks`` when the launcher, e.g. a SLURM profile's ``mpi`` resource, is srun)."""
+    if engine == "yade":
+        # YADE runs the script in its Python (-n: no GUI, -x: exit at its end) on `ranks`
+        # OpenMP threads; the script writes its own log (yade.log) and reads NUTSHAKE_PYTHON.
+        return [engine_binary(engine), "-n", "-x", "-j", str(max(1, ranks)), deck]
     # -screen none crashes LIGGGHTS 3.8 when it reads a mesh (it prints to a NULL screen).
     screen = "/dev/null" if engine == "liggghts" else "none"
     # The shake's early-stop check runs nutshake in this interpreter (deck: ${nutshake_python}).
@@ -166,11 +171,14 @@ class Progress:
 
     @property
     def eta(self) -> float | None:
-        if self.status != "running" or self.step <= 0:
-            return None
+        if self.status != "running" or self.step <= 0 or self.step >= self.total_steps:
+            return None     # past the planned steps (the bed settling after a shake): unknown
         return self.elapsed * (self.total_steps - self.step) / self.step
 
     def line(self) -> str:
+        if self.total_steps and self.step > self.total_steps:
+            return (f"{self.stage}: the {self.total_steps} steps done, the bed settling (step "
+                    f"{self.step}), elapsed {format_duration(self.elapsed)}")
         text = f"{self.stage}: step {self.step}/{self.total_steps} ({100 * self.fraction:.1f} %)"
         if self.steps_per_period:
             text += (f", {self.step / self.steps_per_period:.2f}/"
@@ -204,7 +212,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     but not required."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    deck_name = deck_name or f"in.{stage}"
+    deck_name = deck_name or (f"{stage}.py" if engine == "yade" else f"in.{stage}")
     (workdir / deck_name).write_text(deck_text)
     engine_log = workdir / f"{engine}.log"
     progress_path = workdir / "progress.json"
@@ -223,8 +231,16 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     progress = Progress(stage=stage, run=run, total_steps=total_steps,
                         steps_per_period=steps_per_period)
     start = time.time()
-    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            preexec_fn=_die_with_parent)
+    # The engine's own output (LIGGGHTS and LAMMPS log to their -log file; YADE's banner and a
+    # script's traceback; mpirun's messages) goes to a file, never to a pipe that could fill.
+    out_path = workdir / f"{engine}.out"
+    out_file = open(out_path, "wb")
+    env = {**os.environ, "NUTSHAKE_PYTHON": sys.executable}
+    try:
+        proc = subprocess.Popen(cmd, cwd=workdir, stdout=out_file, stderr=subprocess.STDOUT,
+                                preexec_fn=_die_with_parent, env=env)
+    finally:
+        out_file.close()
     previous = _raise_on_sigterm()
     progress.pid = proc.pid
     progress.write(progress_path)
@@ -264,7 +280,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         raise
     finally:
         _restore_sigterm(previous)
-    stdout = proc.stdout.read().decode(errors="replace") if proc.stdout else ""
+    stdout = out_path.read_text(errors="replace") if out_path.exists() else ""
     wall = time.time() - start
     # CPU seconds of the engine (every rank of it: waited-for descendants are counted).
     progress.cpu_time = child_usage.ru_utime + child_usage.ru_stime

@@ -117,6 +117,9 @@ def _check_specs(specs: Any, limits: Mapping) -> None:
             raise ConfigError(key, exp_name, f"an experiment name is a folder under results/: "
                               f"letters, digits, '_', '.', '-', starting with a letter or a "
                               f"digit, at most {NAME_LENGTH} characters")
+        if exp_name == "collapse":
+            raise ConfigError(key, exp_name, "results/collapse/ holds the collapse of the "
+                              "config's `collapse` experiments: name the experiment otherwise")
         if not isinstance(spec, Mapping) or "sweep" not in spec:
             raise ConfigError(key, spec, "an experiment needs a 'sweep' mapping (it may be "
                               "empty)")

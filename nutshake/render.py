@@ -45,8 +45,13 @@ def environment(template_root: str | Path = TEMPLATE_ROOT) -> jinja2.Environment
     return env
 
 
+def template_name(engine: str, stage: str) -> str:
+    """A stage's template: an input deck (``<stage>.in.j2``), a Python script for YADE."""
+    return f"{engine}/{stage}.py.j2" if engine == "yade" else f"{engine}/{stage}.in.j2"
+
+
 def template_path(engine: str, stage: str) -> Path:
-    return TEMPLATE_ROOT / engine / f"{stage}.in.j2"
+    return TEMPLATE_ROOT / template_name(engine, stage)
 
 
 def template_files(engine: str, stage: str) -> list[Path]:
@@ -54,7 +59,7 @@ def template_files(engine: str, stage: str) -> list[Path]:
     (what a rule lists as input, so that editing any of them re-runs the stage)."""
     env = environment()
     seen: list[str] = []
-    todo = [f"{engine}/{stage}.in.j2"]
+    todo = [template_name(engine, stage)]
     while todo:
         name = todo.pop()
         if name in seen:
@@ -76,7 +81,7 @@ def render_deck(engine: str, stage: str, scene: Mapping[str, Any], **files: str)
     relative to the directory the engine runs in."""
     if stage not in STAGES:
         raise ValueError(f"unknown stage {stage!r}; stages are {', '.join(STAGES)}")
-    template = environment().get_template(f"{engine}/{stage}.in.j2")
+    template = environment().get_template(template_name(engine, stage))
     text = template.render(s=scene, **files)
     # One blank line at most between blocks, one newline at the end.
     lines, blank = [], False

@@ -310,6 +310,15 @@ def derive_contact(cfg: Mapping, grains: Grains) -> Contact:
                           "LAMMPS (pair_style granular) sets the tangential damping as a ratio "
                           "to gamma_n, which is 0 here: give gamma_n > 0 or gamma_t = 0, or use "
                           "engine: liggghts")
+    if cfg["engine"] == "yade" and not con["limit_force"]:
+        raise ConfigError("contact.limit_force", con["limit_force"],
+                          "YADE's Law2_ScGeom_ViscElPhys_Basic never pulls two bodies together "
+                          "(measured: its restitution is the clamped law's, tests/test_twobody.py)"
+                          ": use limit_force true")
+    if cfg["engine"] == "yade" and con["damping"] != "absolute":
+        raise ConfigError("contact.damping", con["damping"],
+                          "YADE's ViscElMat dashpot is absolute (cn, cs): use damping "
+                          "'absolute'")
     big = big_family(kind)
     pair = lambda name, types, m1, m2: _pair(name, types, m1, m2, kn, gamma_n,  # noqa: E731
                                              absolute, limit)
@@ -323,6 +332,18 @@ def derive_contact(cfg: Mapping, grains: Grains) -> Contact:
         pair("smallest grain-grain", (BED, BED), m_min, m_min),
     ]
     mu_gg, mu_gw = pair_friction(con)
+    yade = None
+    if cfg["engine"] == "yade":
+        # ViscElMat combines the two materials of a contact in series (k = k1 k2 / (k1 + k2)):
+        # materials of twice the contact's values give every contact exactly kn, kt, gamma_n,
+        # gamma_t. Friction: the pair values through a frictAngle MatchMaker ('pair'), or the
+        # materials' angles and YADE's own rule, the smaller of the two ('materials_min').
+        yade = {"material_kn": 2.0 * kn, "material_ks": 2.0 * kt,
+                "material_cn": 2.0 * gamma_n, "material_cs": 2.0 * gamma_t,
+                "friction_angle_grains": math.atan(mu_gg),
+                "friction_angle_walls": math.atan(mu_gw),
+                "friction_angle_wall_material": math.atan(con["friction_grain_wall"]),
+                "match_maker": con["friction_rule"] == "pair"}
     friction = {(1, 1): mu_gg, (1, 2): mu_gg, (2, 2): mu_gg,
                 (1, 3): mu_gw, (2, 3): mu_gw, (3, 3): mu_gw}
     same = lambda v: {k: v for k in friction}  # noqa: E731  (one spring for every pair type)
@@ -336,7 +357,8 @@ def derive_contact(cfg: Mapping, grains: Grains) -> Contact:
         matrix={"kn": _matrix(same(kn)), "kt": _matrix(same(kt)),
                 "gamman": _matrix(same(gamma_n)), "gammat": _matrix(same(gamma_t)),
                 "friction": _matrix(friction)},
-        pairs=pairs, min_collision_time=min(p["collision_time"] for p in pairs))
+        pairs=pairs, min_collision_time=min(p["collision_time"] for p in pairs),
+        **({"yade": yade} if yade else {}))
 
 
 # --- container -----------------------------------------------------------------------------
@@ -354,6 +376,22 @@ def derive_container(cfg: Mapping, vibration: Vibration) -> dict:
     always analytic, moved by ``fix wall/gran ... wiggle``. A periodic box has a floor (and a
     lid) and no side wall: analytic planes, in a box periodic in x and y."""
     cont, engine, frame = cfg["container"], cfg["engine"], vibration["frame"]
+    if engine == "yade":
+        # The study's own set-up: facets (geom.facetCylinder) moved by a HarmonicMotionEngine.
+        if cont["shape"] != "cylinder":
+            raise ConfigError("container.shape", cont["shape"],
+                              "the YADE scripts build the study's facet cylinder only")
+        if frame != "lab":
+            raise ConfigError("vibration.frame", frame,
+                              "the YADE scripts move the facets (HarmonicMotionEngine) in the "
+                              "lab frame, as the study did")
+        if cfg["run"]["mesh_dump_interval"] is not None:
+            raise ConfigError("run.mesh_dump_interval", cfg["run"]["mesh_dump_interval"],
+                              "the YADE scripts write no mesh dumps")
+        if cfg["checks"]["escapes"] != "stop":
+            raise ConfigError("checks.escapes", cfg["checks"]["escapes"],
+                              "the YADE scripts stop at the first grain that leaves (no box "
+                              "holds YADE's grains to remove them from)")
     if cont["shape"] == "periodic_box":
         if engine == "liggghts" and frame == "lab":
             raise ConfigError("vibration.frame", frame,
@@ -375,7 +413,7 @@ def derive_container(cfg: Mapping, vibration: Vibration) -> dict:
                 "radius": None, "area": w * w, "height": cont["height"],
                 "mesh_segments": None, "headroom": cont["headroom"], "lid": cont["lid"],
                 "walls": "analytic"}
-    walls = "mesh" if (engine == "liggghts" and frame == "lab") else "analytic"
+    walls = "mesh" if (engine in ("liggghts", "yade") and frame == "lab") else "analytic"
     if engine == "lammps" and frame == "lab":
         if cont["lid"]:
             # Seen here: with a wiggling lid (fix wall/gran zplane NULL h) LAMMPS lost 56 of 201

@@ -70,7 +70,7 @@ def pack(scene: Mapping, mesh_file: str | Path | None, restart_out: str | Path,
     workdir.mkdir(parents=True, exist_ok=True)
     name = Path(restart_out).name
     files = {}
-    if scene["engine"] == "lammps":
+    if scene["engine"] in ("lammps", "yade"):
         from .placement import write_lammps_data
         write_lammps_data(scene, workdir / "cloud.data")
         files["data_file"] = "cloud.data"

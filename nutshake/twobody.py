@@ -16,7 +16,7 @@ import numpy as np
 from . import mesh
 from .engine import run_deck
 from .readers import read_series
-from .render import environment
+from .render import environment, template_name
 
 PAIRS = ("grain-grain", "grain-wall")
 
@@ -41,7 +41,7 @@ def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collisi
         plate = np.array([[[0, -1, -1], [0, 1, -1], [0, 1, 1]], [[0, -1, -1], [0, 1, 1],
                                                                     [0, -1, 1]]], float)
         mesh.write_stl(workdir / "plate.stl", plate, "plate")
-    deck = environment().get_template(f"{scene['engine']}/twobody.in.j2").render(
+    deck = environment().get_template(template_name(scene["engine"], "twobody")).render(
         s=scene, pair=pair, predicted=predicted, dt=dt, steps_per_collision=steps_per_collision,
         diameter=scene["bed"]["mean_diameter"], density=scene["bed"]["density"], speed=speed,
         gap=gap, steps=steps, mesh_file="plate.stl", series_out="collision.dat.part")

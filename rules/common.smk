@@ -19,6 +19,8 @@ try:
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None
 MAIN_EXPERIMENTS = _EXPERIMENTS.main
+# The experiments whose rise times the target `collapse` puts against A omega and Gamma.
+COLLAPSE = list(config.get("collapse") or [])
 TRADEOFF_EXPERIMENTS = _EXPERIMENTS.tradeoff
 EXPERIMENTS = _EXPERIMENTS.all
 
@@ -116,7 +118,20 @@ def all_targets():
             out.append(f"{RESULTS}/{name}/figures/segregation_time.png")
         if exp.scene_kind == "tracer":
             out.append(f"{RESULTS}/{name}/figures/paths.png")
+        if exp.figure:
+            out.append(f"{RESULTS}/{name}/figures/{exp.figure}.png")
+    if COLLAPSE:
+        out.append(f"{RESULTS}/collapse/collapse.png")
     return out
+
+
+def derived_info(name):
+    """Per run of an experiment: what its derived figure needs (nutshake.collapse)."""
+    return {r.name: {"size_across": r.scene["container"]["half_width"] * 2.0,
+                     "density_ratio": r.scene["tracer"]["density"] / r.scene["bed"]["density"],
+                     "tracer_radius": r.scene["tracer"]["radius"],
+                     "start": r.scene["tracer"]["start"]}
+            for r in EXPERIMENTS[name].runs}
 
 
 def vtk_targets():

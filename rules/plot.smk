@@ -113,3 +113,44 @@ rule snapshots_to_pvd:
         f"{RUN_DIR}/shake/snapshots.pvd.log",
     script:
         "../scripts/pvd.py"
+
+
+rule experiment_derived_figure:
+    """Rise times against a derived quantity (the experiment's `figure`: aspect_ratio or
+    density_ratio), with the rows drawn as a table beside the figure."""
+    input:
+        table=f"{RESULTS}/{{exp}}/segregation.csv",
+    output:
+        figure=report(f"{RESULTS}/{{exp}}/figures/{{figure}}.png", category="Experiments",
+                      subcategory="{exp}", caption="../report/derived.rst"),
+        table=f"{RESULTS}/{{exp}}/{{figure}}.csv",
+    wildcard_constraints:
+        figure="aspect_ratio|density_ratio",
+    params:
+        runs=lambda w: derived_info(w.exp),
+        title=lambda w: f"{w.exp}: {EXPERIMENTS[w.exp].description}",
+    log:
+        f"{RESULTS}/{{exp}}/figures/{{figure}}.log",
+    script:
+        "../scripts/derived_figure.py"
+
+
+rule collapse:
+    """The tracer rise times of the experiments named by the config's `collapse` against the
+    vibration velocity A omega and against Gamma, with a power law fitted to each."""
+    input:
+        tables=[f"{RESULTS}/{name}/segregation.csv" for name in COLLAPSE],
+    output:
+        table=f"{RESULTS}/collapse/collapse.csv",
+        fits=report(f"{RESULTS}/collapse/collapse_fits.csv", category="Results tables"),
+        figure=report(f"{RESULTS}/collapse/collapse.png", category="Experiments",
+                      subcategory="collapse", caption="../report/collapse.rst"),
+    params:
+        experiments=COLLAPSE,
+        vibrations={name: {r.name: {k: r.scene["vibration"][k]
+                                    for k in ("gamma", "amplitude", "omega")}
+                           for r in EXPERIMENTS[name].runs} for name in COLLAPSE},
+    log:
+        f"{RESULTS}/collapse/collapse.log",
+    script:
+        "../scripts/collapse.py"

@@ -100,7 +100,7 @@ INVALID = [
      "run.mesh_dump_interval", "no mesh to dump"),
     ({"vibration": {"frame": "moving"}}, "vibration.frame", "is not one of"),
     ({"engine": "lammps", "vibration": {"law": "sine"}}, "vibration.law", "cosine law only"),
-    ({"engine": "yade"}, "engine", "is not one of"),
+    ({"engine": "gromacs"}, "engine", "is not one of"),
     ({"container": {"height": 0}}, "container.height", "minimum"),
     ({"container": {"lid": True, "height": 20.0}}, "bed.grain_count", "the lid"),
     ({"bed": {"size_classes": 0}}, "bed.size_classes", "minimum"),

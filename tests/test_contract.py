@@ -248,3 +248,13 @@ def test_atomic_path_keeps_the_old_file_on_failure(tmp_path):
 def test_format_duration():
     assert [format_duration(s) for s in (None, 7, 245, 3723)] == ["-", "7s", "4m05s",
                                                                    "1h02m03s"]
+
+
+def test_progress_line_past_the_planned_steps_says_settling():
+    from nutshake.engine import Progress
+    p = Progress(stage="shake", run="r", total_steps=1000, steps_per_period=100)
+    p.step, p.updated, p.started = 500, 110.0, 100.0
+    assert p.eta == pytest.approx(10.0) and "time left 10s" in p.line()
+    p.step = 1200
+    assert p.eta is None
+    assert p.line() == "shake: the 1000 steps done, the bed settling (step 1200), elapsed 10s"

@@ -58,3 +58,28 @@ def test_materials_min_makes_the_studys_high_wall_friction_runs_the_05_run():
     decks = {mu: _render(scene("materials_min", 0.5, mu)) for mu in (0.5, 0.7, 0.9)}
     strip = lambda d: "\n".join(l for l in d.splitlines() if "wall material" not in l)  # noqa: E731
     assert strip(decks[0.7]) == strip(decks[0.5]) == strip(decks[0.9])
+
+
+def _yade_pack(s):
+    return render_deck("yade", "pack", stage_view(s, "pack"), restart_out="pack.restart.part",
+                       data_file="cloud.data")
+
+
+def test_yade_script_carries_the_rule():
+    """YADE: 'pair' sets each pair's angle with a frictAngle MatchMaker; 'materials_min' gives the
+    materials their own angles and leaves the contact to YADE's rule, the smaller one."""
+    import math
+    pair = _yade_pack(scene("pair", 0.5, 0.9, engine="yade"))
+    assert "IP2 = Ip2_ViscElMat_ViscElMat_ViscElPhys(frictAngle=FRICTION)" in pair
+    matches = re.search(r"MatchMaker\(matches=\((.*?)\)\)\n", pair, re.S).group(1)
+    angles = {tuple(m[:2]): float(m[2]) for m in
+              re.findall(r"\((\w+), (\w+), ([-\d.e]+)\)", matches)}
+    assert angles[("GRAIN", "GRAIN")] == pytest.approx(math.atan(0.5), rel=1e-9)
+    assert angles[("GRAIN", "WALL")] == pytest.approx(math.atan(0.9), rel=1e-9)
+    assert angles[("LARGE", "WALL")] == pytest.approx(math.atan(0.9), rel=1e-9)
+    low = _yade_pack(scene("materials_min", 0.5, 0.9, engine="yade"))
+    assert "MatchMaker" not in low and "IP2 = Ip2_ViscElMat_ViscElMat_ViscElPhys()" in low
+    wall = re.search(r"^WALL = .*frictionAngle=([-\d.e]+)", low, re.M).group(1)
+    grain = re.search(r"^GRAIN = .*frictionAngle=([-\d.e]+)", low, re.M).group(1)
+    assert float(wall) == pytest.approx(math.atan(0.9)) and float(grain) == pytest.approx(
+        math.atan(0.5))

@@ -18,7 +18,8 @@ from nutshake.stages import early_stop_plan, surface_plan
 
 HERE = Path(__file__).resolve().parent
 CONFIGS = ["golden_reference", "golden_restitution", "golden_lammps", "golden_comoving",
-           "golden_lammps_comoving", "golden_periodic", "golden_lammps_periodic"]
+           "golden_lammps_comoving", "golden_periodic", "golden_lammps_periodic", "golden_yade",
+           "golden_yade_bidisperse"]
 FILES = {"mesh_file": "../container.stl", "restart_in": "in.restart",
          "restart_out": "out.restart.part", "bed_dump": "bed.dump.part",
          "series_out": "tracer.dat.part", "final_dump": "final.dump.part",

@@ -31,10 +31,12 @@ properties:
       Simulator that runs the decks: 'liggghts' (LIGGGHTS 3.8: the container is an STL mesh
       moved by fix move/mesh, or primitive walls at rest in the co-moving frame) or 'lammps'
       (LAMMPS with the GRANULAR package: analytic cylinder and floor moved by fix wall/gran
-      wiggle, cosine law with phase 0 only, or at rest in the co-moving frame).
+      wiggle, cosine law with phase 0 only, or at rest in the co-moving frame) or 'yade' (YADE
+      2023.02a, the reference study's engine: ViscElMat materials, a facetCylinder moved by a
+      HarmonicMotionEngine; lab frame, cylinder, absolute damping).
     unit: "-"
     type: string
-    enum: [liggghts, lammps]
+    enum: [liggghts, lammps, yade]
     default: liggghts
 
   container:

@@ -1,0 +1,95 @@
+"""The vibration-velocity collapse and the derived figures, on synthetic rise times."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from nutshake import collapse
+
+
+def _vibration(gamma, amplitude):
+    omega = math.sqrt(gamma / amplitude)
+    return {"gamma": gamma, "amplitude": amplitude, "omega": omega}
+
+
+def _sweeps(law, noise=0.0, seed=0):
+    """A Gamma sweep at A = 2 and an amplitude sweep at Gamma = 3, rise times from ``law``
+    (of the vibration), with multiplicative noise."""
+    rng = np.random.default_rng(seed)
+    settings = {"gamma_sweep": [(g, 2.0) for g in (2.0, 3.0, 5.0, 9.0)],
+                "amplitude_sweep": [(3.0, a) for a in (1.2, 2.0, 2.7, 6.0)]}
+    results, vibrations = {}, {}
+    for exp, pairs in settings.items():
+        rows, vib = [], {}
+        for i, (g, a) in enumerate(pairs):
+            v = _vibration(g, a)
+            t = law(v) * math.exp(noise * rng.standard_normal())
+            rows.append({"run": f"r{i}", "arrived_surface": True,
+                         "rise_time_surface_periods": t, "periods_run": 60})
+            vib[f"r{i}"] = v
+        results[exp] = pd.DataFrame(rows)
+        vibrations[exp] = vib
+    return results, vibrations
+
+
+def test_power_law_fit_recovers_the_law():
+    x = np.array([0.5, 1.0, 2.0, 4.0, 8.0])
+    fit = collapse.power_law_fit(x, 30.0 * x ** -1.2)
+    assert fit["exponent"] == pytest.approx(-1.2) and fit["prefactor"] == pytest.approx(30.0)
+    assert fit["scatter_factor"] == pytest.approx(1.0, abs=1e-9) and fit["points"] == 5
+    assert math.isnan(collapse.power_law_fit([1.0, 2.0], [1.0, 2.0])["exponent"])
+
+
+def test_rise_times_set_by_the_velocity_collapse_against_it_and_not_against_gamma():
+    results, vib = _sweeps(lambda v: 40.0 * (v["amplitude"] * v["omega"]) ** -1.5, noise=0.02)
+    table = collapse.collapse_table(results, vib)
+    fits = collapse.collapse(table).set_index("variable")
+    assert fits.loc["A omega", "exponent"] == pytest.approx(-1.5, abs=0.1)
+    assert fits.loc["A omega", "scatter_factor"] < 1.05
+    assert fits.loc["Gamma", "scatter_factor"] > 1.3          # the amplitude sweep spreads out
+    # And the other way round: rise times set by Gamma collapse against Gamma.
+    results, vib = _sweeps(lambda v: 50.0 * v["gamma"] ** -1.0, noise=0.02, seed=1)
+    fits = collapse.collapse(collapse.collapse_table(results, vib)).set_index("variable")
+    assert fits.loc["Gamma", "scatter_factor"] < fits.loc["A omega", "scatter_factor"]
+
+
+def test_censored_runs_are_counted_not_fitted(tmp_path):
+    results, vib = _sweeps(lambda v: 40.0 / (v["amplitude"] * v["omega"]))
+    results["gamma_sweep"].loc[0, "arrived_surface"] = False
+    results["gamma_sweep"].loc[0, "rise_time_surface_periods"] = float("nan")
+    paths = {}
+    for exp, df in results.items():
+        paths[exp] = tmp_path / f"{exp}.csv"
+        df.to_csv(paths[exp], index=False)
+    fits = collapse.write_collapse(paths, vib, tmp_path / "c.csv", tmp_path / "f.csv",
+                                   tmp_path / "c.png")
+    assert set(fits["censored"]) == {1} and set(fits["points"]) == {7}
+    assert (tmp_path / "c.png").stat().st_size > 10_000
+    table = pd.read_csv(tmp_path / "c.csv")
+    assert len(table) == 8 and table["velocity"].iloc[0] == pytest.approx(2.0 * 1.0)
+
+
+def test_derived_rows_and_figure(tmp_path):
+    table = pd.DataFrame({
+        "run": ["a", "b", "c", "d"], "arrived_surface": [True, True, False, True],
+        "rise_time_surface_periods": [20.0, 30.0, float("nan"), 0.0],
+        "periods_run": [60, 60, 60, 30], "bed_height_before": [8.0, 8.0, 8.0, 8.0],
+        "final_surface": [8.0, 8.0, 8.0, 8.0], "final_height": [6.5, 6.4, 2.0, 4.0]})
+    runs = {"a": {"size_across": 10.0, "density_ratio": 1.0, "tracer_radius": 1.5,
+                  "start": "floor"},
+            "b": {"size_across": 10.0, "density_ratio": 1.0, "tracer_radius": 1.5,
+                  "start": "floor"},
+            "c": {"size_across": 10.0, "density_ratio": 4.0, "tracer_radius": 1.5,
+                  "start": "floor"},
+            "d": {"size_across": 10.0, "density_ratio": 4.0, "tracer_radius": 1.5,
+                  "start": "top"}}
+    rows = collapse.derived_figure("density_ratio", table, runs, "t", tmp_path / "d.png")
+    assert rows["aspect_ratio"].tolist() == pytest.approx([0.8] * 4)
+    # The top of a tracer centred at 4 d (radius 1.5) under a surface at 8 d: 2.5 d deep.
+    assert rows.set_index("run").loc["d", "final_depth"] == pytest.approx(2.5)
+    assert (tmp_path / "d.png").stat().st_size > 10_000
+    collapse.derived_figure("aspect_ratio", table, runs, "t", tmp_path / "a.png")
+    assert (tmp_path / "a.png").exists()
