@@ -11,7 +11,8 @@ from numpy.testing import assert_allclose
 from nutshake.config import ConfigError
 from nutshake.readers import DumpReader, read_series
 from nutshake.scene import derive_scene
-from nutshake.stages import run_scene
+from nutshake import stages
+from nutshake.scene import stage_view
 from nutshake.twobody import measure
 from nutshake.vibration import wall_height
 
@@ -49,31 +50,69 @@ def _need_yade():
         pytest.fail("YADE is not installed: run `bash scripts/setup.sh`")
 
 
+def _shake_until_killed(args, kwargs, workdir, checkpoints=2):
+    """Run the shake stage in a child process and kill it once it has written ``checkpoints``
+    checkpoints (as a cluster's time limit would)."""
+    import multiprocessing
+    import os
+    import signal
+    import time
+    proc = multiprocessing.get_context("fork").Process(target=stages.shake, args=args,
+                                                       kwargs=kwargs)
+    proc.start()
+    deadline = time.time() + 300
+    while len(list(workdir.glob("checkpoint.*.restart"))) < checkpoints:
+        assert proc.is_alive() and time.time() < deadline, "the shake ended before its checkpoints"
+        time.sleep(0.5)
+    time.sleep(1.0)
+    os.kill(proc.pid, signal.SIGTERM)
+    proc.join()
+
+
 @pytest.mark.engine
-def test_yade_tiny_scene_runs_clean(tmp_path, tiny_scene):
+def test_yade_tiny_scene_runs_clean_and_resumes(tmp_path, tiny_scene):
+    """The tiny scene through pack, relax and a shake killed after two periods and resumed from
+    its checkpoint: the same stages and checks as the other engines, no row lost or doubled."""
     _need_yade()
-    s = tiny_scene(engine="yade", run={"periods": 2, "early_stop_periods": 5})
-    out = run_scene(s, tmp_path)
-    bed = out["bed"]
+    s = tiny_scene(engine="yade", run={"periods": 4, "early_stop_periods": 5,
+                                       "checkpoint_interval": 1})
+    root = tmp_path
+    for sub in ("pack", "relax", "shake", "post"):
+        (root / sub).mkdir()
+    stages.pack(stage_view(s, "pack"), None, root / "pack" / "pack.restart")
+    bed = stages.relax(stage_view(s, "relax"), None, root / "pack" / "pack.restart",
+                       root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                       root / "relax" / "bed.json")
     assert bed["n_bed"] == 250 and bed["n_large"] == 1
     assert 0.45 < bed["packing_fraction"] < 0.64
-    frame = DumpReader(tmp_path / "shake" / "final.dump")[-1]
+    args = (stage_view(s, "shake"), None, root / "relax" / "relax.restart",
+            root / "shake" / "series.dat", root / "shake" / "final.dump",
+            root / "shake" / "shake.restart")
+    kwargs = {"bed_file": root / "relax" / "bed.json"}
+    _shake_until_killed(args, kwargs, root / "shake")
+    shaken = stages.shake(*args, **kwargs)
+    assert shaken["resumed_from"] == 2 * s["shake"]["steps_per_period"]
+    frame = DumpReader(root / "shake" / "final.dump")[-1]
     assert frame.n_atoms == 251
     R = s["container"]["radius"]
     assert np.all(np.hypot(frame["x"], frame["y"]) + frame["radius"] <= R + 0.02)
-    series = read_series(tmp_path / "shake" / "series.dat")
+    series = read_series(root / "shake" / "series.dat")
     assert len(series) == s["shake"]["periods"] * s["shake"]["outputs_per_period"]
-    # The facets follow the floor law; the HarmonicMotionEngine sets their velocity from the
-    # time at the start of the step, so they lag it by at most one step.
+    assert_allclose(np.diff(series["time"]), series["time"].iloc[0], atol=1e-7)
+    # The facets follow the floor law, across the resume too; the HarmonicMotionEngine sets
+    # their velocity from the time at the start of the step, so they lag it by at most a step.
     v = s["vibration"]
     lag = v["amplitude"] * v["omega"] * s["shake"]["timestep"]
     assert_allclose(series["wall_z"], wall_height(v, series["time"].to_numpy()), atol=1.5 * lag)
     assert np.ptp(series["wall_z"]) == pytest.approx(2 * v["amplitude"], rel=1e-3)
     assert np.ptp(series["z"]) > 1.5 * v["amplitude"]       # the tracer rides the floor
-    log = (tmp_path / "shake" / "yade.log").read_text()
-    assert "NUTSHAKE early_stop period 1" in log and "NUTSHAKE settle final" in log
-    assert out["result"]["periods_run"] == s["shake"]["periods"]
-    assert (tmp_path / "shake" / "surface.dump.gz").exists()
+    log = (root / "shake" / "yade.log").read_text()
+    assert "NUTSHAKE early_stop period 3" in log and "NUTSHAKE settle final" in log
+    rise = stages.post(stage_view(s, "post"), root / "shake" / "series.dat",
+                       root / "relax" / "bed.json", root / "post" / "trajectory.csv",
+                       root / "post" / "segregation.csv", root / "shake" / "final.dump",
+                       root / "shake" / "surface.dump.gz")
+    assert rise["periods_run"] == s["shake"]["periods"]
 
 
 @pytest.mark.engine

@@ -1,0 +1,119 @@
+"""LIGGGHTS, LAMMPS and YADE on one small scene, side by side (#13's three-engine table).
+
+    .venv/bin/python bench/three_engines.py [--seeds 1 2 3] [--periods 12] [--jobs 2]
+        [--work /tmp/three-engines] [--out docs/study/three-engines]
+
+The scene: tests/configs/tiny.yaml's bed in a taller 8 d cylinder (a 2 d tracer under 400
+polydisperse grains, Gamma 3, A = 1 d, the lab frame, the study's contact with 1/25 of the
+collision time), the same config for the three engines but `engine`. Each engine packs its own
+bed from the run seed (LAMMPS and YADE from the same Python-placed cloud, LIGGGHTS from its
+insertion), settles it and shakes it for `--periods` periods. The runs of all engines and seeds
+are dealt to `--jobs` workers in an interleaved order, so that the engines share the machine
+alike; speeds are from each engine's own CPU seconds (getrusage). The table gives, per engine,
+the mean and seed spread of the settled height and packing fraction, the tracer's rise in the
+periods run (and its rise time where it arrives), and steps/s and particle-steps/s of the shake.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from nutshake.scene import derive_scene  # noqa: E402
+from nutshake.stages import run_scene  # noqa: E402
+
+ENGINES = ("liggghts", "lammps", "yade")
+
+
+def config(engine: str, seed: int, periods: int) -> dict:
+    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "tiny.yaml").read_text())
+    cfg["run"].pop("mesh_dump_interval")
+    cfg.update(name=f"{engine}_seed{seed}", engine=engine, seed=seed)
+    cfg["container"] = {"diameter": 8.0, "height": 30.0, "mesh_segments": 32, "headroom": 10.0}
+    cfg["bed"]["grain_count"] = 400
+    cfg["numerics"] = {"timestep_fraction": 0.04}
+    cfg["run"].update(periods=periods, snapshot_interval=None, checkpoint_interval=periods)
+    return cfg
+
+
+def one(args) -> dict:
+    engine, seed, periods, work = args
+    root = Path(work) / f"{engine}_seed{seed}"
+    if root.exists():
+        shutil.rmtree(root)
+    scene = derive_scene(config(engine, seed, periods))
+    start = time.time()
+    out = run_scene(scene, root)
+    progress = {s: json.loads((root / s / "progress.json").read_text())
+                for s in ("pack", "relax", "shake")}
+    r, bed = out["result"], out["bed"]
+    steps = scene["shake"]["steps"]
+    cpu = progress["shake"]["cpu_time"]
+    atoms = scene["checks"]["atoms"]
+    return {"engine": engine, "seed": seed, "grains": atoms, "periods": periods,
+            "bed_height": bed["bed_height"], "packing_fraction": bed["packing_fraction"],
+            "packing_fraction_bulk": bed["packing_fraction_bulk"],
+            "rise_d": float(r["final_height"]) - float(r["start_height"]),
+            "arrived": bool(r["arrived_surface"]),
+            "rise_time_periods": (float(r["rise_time_surface_periods"])
+                                  if bool(r["arrived_surface"]) else float("nan")),
+            "shake_steps": steps, "shake_cpu_s": cpu,
+            "steps_per_s": steps / cpu, "particle_steps_per_s": steps * atoms / cpu,
+            "pack_cpu_s": progress["pack"]["cpu_time"],
+            "relax_cpu_s": progress["relax"]["cpu_time"], "wall_s": time.time() - start}
+
+
+def table(runs: pd.DataFrame) -> str:
+    def ms(col, fmt):
+        return lambda g: (f"{g[col].mean():{fmt}} ± {g[col].std(ddof=1):{fmt}}"
+                          if len(g) > 1 else f"{g[col].mean():{fmt}}")
+    lines = ["| engine | seeds | settled height (d) | packing fraction | rise in "
+             f"{int(runs['periods'].max())} T (d) | arrived | shake steps/s | particle-steps/s |",
+             "|---|---|---|---|---|---|---|---|"]
+    for engine in ENGINES:
+        g = runs[runs["engine"] == engine]
+        if not len(g):
+            continue
+        arrived = g[g["arrived"]]
+        when = (f"{int(g['arrived'].sum())}/{len(g)}"
+                + (f" ({arrived['rise_time_periods'].mean():.1f} T)" if len(arrived) else ""))
+        lines.append(f"| {engine} | {len(g)} | {ms('bed_height', '.2f')(g)} | "
+                     f"{ms('packing_fraction', '.3f')(g)} | {ms('rise_d', '.2f')(g)} | {when} | "
+                     f"{g['steps_per_s'].mean():.0f} | {g['particle_steps_per_s'].mean():.3g} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--periods", type=int, default=12)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--work", default="/tmp/three-engines")
+    ap.add_argument("--out", default=str(ROOT / "docs" / "study" / "three-engines"))
+    args = ap.parse_args(argv)
+    jobs = [(e, s, args.periods, args.work) for s in args.seeds for e in ENGINES]
+    with ProcessPoolExecutor(args.jobs) as pool:
+        rows = list(pool.map(one, jobs))
+    runs = pd.DataFrame(rows)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs.to_csv(out / "runs.csv", index=False, float_format="%.6g")
+    text = table(runs)
+    (out / "table.md").write_text(text + "\n")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
