@@ -58,8 +58,13 @@ def collapse_table(results: Mapping[str, pd.DataFrame],
                          "velocity": v["amplitude"] * v["omega"],
                          "arrived": bool(r[ARRIVED]),
                          "rise_time_periods": float(r[RISE]) if bool(r[ARRIVED]) else math.nan,
-                         "periods_run": float(r["periods_run"])})
-    return pd.DataFrame(rows)
+                         "periods_run": float(r["periods_run"]),
+                         "seed": r.get("seed", math.nan)})
+    table = pd.DataFrame(rows)
+    # The setting both sweeps share (Gamma 3 at A = 2 d, say) is one run per seed, not two: the
+    # same setting and seed render the same decks, so the copies are dropped.
+    key = ["gamma", "amplitude", "seed", "rise_time_periods", "periods_run"]
+    return table[~table.round(9).duplicated(subset=key)].reset_index(drop=True)
 
 
 def collapse(table: pd.DataFrame) -> pd.DataFrame:
@@ -136,10 +141,13 @@ def derived_rows(table: pd.DataFrame, runs: Mapping[str, Mapping]) -> pd.DataFra
     return t
 
 
-def _means(rows: pd.DataFrame, x: str, y: str) -> pd.DataFrame:
-    g = rows.groupby(x)[y]
-    return pd.DataFrame({x: list(g.groups), "mean": g.mean().values,
-                         "std": g.std(ddof=1).fillna(0.0).values, "runs": g.size().values})
+def _means(rows: pd.DataFrame, x: str, y: str, by: str) -> pd.DataFrame:
+    """Mean and spread of ``y`` over the seeds of each setting (``by``, the swept key), drawn at
+    the mean ``x`` of its runs (an aspect ratio differs a little from seed to seed)."""
+    g = rows.groupby(by)
+    return pd.DataFrame({x: g[x].mean().values, "mean": g[y].mean().values,
+                         "std": g[y].std(ddof=1).fillna(0.0).values,
+                         "runs": g.size().values}).sort_values(x)
 
 
 def derived_figure(kind: str, table: pd.DataFrame, runs: Mapping[str, Mapping], title: str,
@@ -148,6 +156,8 @@ def derived_figure(kind: str, table: pd.DataFrame, runs: Mapping[str, Mapping], 
     of the tracers that start on the floor, and the final depth of those dropped onto the
     surface, against the density ratio. Returns the rows drawn."""
     rows = derived_rows(table, runs)
+    by = {"aspect_ratio": "container.diameter", "density_ratio": "tracer.density"}[kind]
+    by = by if by in rows else kind
     floor = rows[rows["start"] == "floor"]
     top = rows[rows["start"] == "top"]
     panels = 2 if (kind == "density_ratio" and len(top)) else 1
@@ -159,7 +169,7 @@ def derived_figure(kind: str, table: pd.DataFrame, runs: Mapping[str, Mapping], 
     cens = floor[~floor[ARRIVED].astype(bool)]
     ax.plot(done[x], done[RISE], "o", color="tab:blue", alpha=0.45, label="runs")
     if len(done):
-        m = _means(done, x, RISE)
+        m = _means(done, x, RISE, by)
         ax.errorbar(m[x], m["mean"], yerr=m["std"], marker="s", color="tab:blue", capsize=3,
                     label="mean over seeds")
     ax.plot(cens[x], cens["periods_run"], "^", mfc="none", color="tab:red",
@@ -176,17 +186,18 @@ def derived_figure(kind: str, table: pd.DataFrame, runs: Mapping[str, Mapping], 
     if panels == 2:
         ax2 = axes[0][1]
         ax2.plot(top[x], top["final_depth"], "o", color="tab:green", alpha=0.45, label="runs")
-        m = _means(top, x, "final_depth")
+        m = _means(top, x, "final_depth", by)
         ax2.errorbar(m[x], m["mean"], yerr=m["std"], marker="s", color="tab:green", capsize=3,
                      label="mean over seeds")
         ax2.axhline(0, color="0.5", lw=0.8)
         ax2.set_xscale("log", base=2)
         ax2.set_xlabel("tracer density / bed density")
-        ax2.set_ylabel("depth of the tracer's top below the surface at the end (d)")
+        ax2.set_ylabel("tracer's top below the surface (d)")
         ax2.set_title(f"tracer dropped onto the surface, after "
                       f"{int(top['periods_run'].max())} periods", fontsize=9)
         ax2.legend(fontsize=7)
-    fig.suptitle(title, fontsize=9)
+    import textwrap
+    fig.suptitle("\n".join(textwrap.wrap(title, 95 if panels == 2 else 70)), fontsize=8)
     with atomic_path(out, keep_suffix=True) as tmp:
         fig.savefig(tmp, dpi=130)
     plt.close(fig)

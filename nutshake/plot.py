@@ -173,6 +173,8 @@ def _name(key: str | None) -> str:
 def _label(key: str | None, value) -> str:
     if key is None:
         return ""
+    if isinstance(value, str):
+        return value
     unit = " d" if key in ("vibration.amplitude", "tracer.diameter",
                            "large.grain_diameter") else ""
     return f"{_name(key)} {value:g}{unit}"
@@ -226,6 +228,8 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
 
     fig, axes = plt.subplots(1, len(groups), figsize=(3.4 * len(groups) + 0.6, 3.8),
                              constrained_layout=True, squeeze=False)
+    if xkey is None and "variant" in table:
+        xkey = "variant"      # variants only (a cylinder against a periodic box): one colour each
     xvals = sorted(table[xkey].unique()) if xkey else [None]
     cmap = plt.cm.viridis
     for ax, g in zip(axes[0], groups):

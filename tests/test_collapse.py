@@ -66,10 +66,11 @@ def test_censored_runs_are_counted_not_fitted(tmp_path):
         df.to_csv(paths[exp], index=False)
     fits = collapse.write_collapse(paths, vib, tmp_path / "c.csv", tmp_path / "f.csv",
                                    tmp_path / "c.png")
-    assert set(fits["censored"]) == {1} and set(fits["points"]) == {7}
+    assert set(fits["censored"]) == {1} and set(fits["points"]) == {6}
     assert (tmp_path / "c.png").stat().st_size > 10_000
     table = pd.read_csv(tmp_path / "c.csv")
-    assert len(table) == 8 and table["velocity"].iloc[0] == pytest.approx(2.0 * 1.0)
+    # Gamma 3 at A = 2 is in both sweeps: the same run, counted once.
+    assert len(table) == 7 and table["velocity"].iloc[0] == pytest.approx(2.0 * 1.0)
 
 
 def test_derived_rows_and_figure(tmp_path):
