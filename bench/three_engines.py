@@ -3,9 +3,9 @@
     .venv/bin/python bench/three_engines.py [--seeds 1 2 3] [--periods 12] [--jobs 2]
         [--work /tmp/three-engines] [--out docs/study/three-engines]
 
-The scene: tests/configs/tiny.yaml's bed in a taller 8 d cylinder (a 2 d tracer under 400
-polydisperse grains, Gamma 3, A = 1 d, the lab frame, the study's contact with 1/25 of the
-collision time), the same config for the three engines but `engine`. Each engine packs its own
+The scene (``config``): thesis-mini's tracer scene in the lab frame, a 4 d tracer under 600
+polydisperse grains, Gamma 3 at A = 2.7 d, the study's contact with 1/25 of the collision time,
+no early stop; the same config for the three engines but `engine`. Each engine packs its own
 bed from the run seed (LAMMPS and YADE from the same Python-placed cloud, LIGGGHTS from its
 insertion), settles it and shakes it for `--periods` periods. The runs of all engines and seeds
 are dealt to `--jobs` workers in an interleaved order, so that the engines share the machine
@@ -37,13 +37,20 @@ ENGINES = ("liggghts", "lammps", "yade")
 
 
 def config(engine: str, seed: int, periods: int) -> dict:
-    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "tiny.yaml").read_text())
-    cfg["run"].pop("mesh_dump_interval")
+    """thesis-mini's tracer scene in the lab frame (the frame all three engines have), open: a 4 d
+    tracer under 600 grains in a 10 d x 50 d cylinder of 32 facets, Gamma 3 at A = 2.7 d (a rise of
+    about 20 periods in config/beyond.yaml's runs), 1/25 of the collision time."""
+    cfg = yaml.safe_load((ROOT / "config" / "thesis-mini.yaml").read_text())
+    cfg.pop("experiments")
     cfg.update(name=f"{engine}_seed{seed}", engine=engine, seed=seed)
-    cfg["container"] = {"diameter": 8.0, "height": 30.0, "mesh_segments": 32, "headroom": 10.0}
-    cfg["bed"]["grain_count"] = 400
-    cfg["numerics"] = {"timestep_fraction": 0.04}
-    cfg["run"].update(periods=periods, snapshot_interval=None, checkpoint_interval=periods)
+    cfg["container"] = {"diameter": 10.0, "height": 50.0, "mesh_segments": 32, "lid": False,
+                        "headroom": 20.0}
+    cfg["tracer"]["diameter"] = 4.0
+    cfg["vibration"] = {"gamma": 3.0, "amplitude": 2.7, "phase": 0.0, "law": "cosine",
+                        "frame": "lab"}
+    # No early stop: every run shakes the same number of steps, so that the engines' speeds
+    # compare like with like (the shake's CPU seconds include the settling after it).
+    cfg["run"].update(periods=periods, checkpoint_interval=periods, early_stop_periods=None)
     return cfg
 
 
@@ -78,18 +85,20 @@ def table(runs: pd.DataFrame) -> str:
     def ms(col, fmt):
         return lambda g: (f"{g[col].mean():{fmt}} ± {g[col].std(ddof=1):{fmt}}"
                           if len(g) > 1 else f"{g[col].mean():{fmt}}")
-    lines = ["| engine | seeds | settled height (d) | packing fraction | rise in "
-             f"{int(runs['periods'].max())} T (d) | arrived | shake steps/s | particle-steps/s |",
+    lines = ["| engine | seeds | settled height (d) | packing fraction | rise time (T) | "
+             "height gained (d) | shake steps/s | particle-steps/s |",
              "|---|---|---|---|---|---|---|---|"]
     for engine in ENGINES:
         g = runs[runs["engine"] == engine]
         if not len(g):
             continue
         arrived = g[g["arrived"]]
-        when = (f"{int(g['arrived'].sum())}/{len(g)}"
-                + (f" ({arrived['rise_time_periods'].mean():.1f} T)" if len(arrived) else ""))
+        when = (", ".join(f"{v:.1f}" for v in arrived["rise_time_periods"])
+                + (f" ({ms('rise_time_periods', '.1f')(arrived)})" if len(arrived) > 1 else "")
+                + (f"; {len(g) - len(arrived)} not within {int(g['periods'].max())} T"
+                   if len(arrived) < len(g) else ""))
         lines.append(f"| {engine} | {len(g)} | {ms('bed_height', '.2f')(g)} | "
-                     f"{ms('packing_fraction', '.3f')(g)} | {ms('rise_d', '.2f')(g)} | {when} | "
+                     f"{ms('packing_fraction', '.3f')(g)} | {when} | {ms('rise_d', '.2f')(g)} | "
                      f"{g['steps_per_s'].mean():.0f} | {g['particle_steps_per_s'].mean():.3g} |")
     return "\n".join(lines)
 
@@ -97,7 +106,7 @@ def table(runs: pd.DataFrame) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    ap.add_argument("--periods", type=int, default=12)
+    ap.add_argument("--periods", type=int, default=30)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--work", default="/tmp/three-engines")
     ap.add_argument("--out", default=str(ROOT / "docs" / "study" / "three-engines"))
