@@ -48,6 +48,11 @@ RATES = {
     ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 6.3e6, "shaken_at": 0.1},
     ("lammps", "analytic", "small"): {"rest": 1.1e7, "shaken": 2.1e7, "shaken_at": 0.04},
     ("lammps", "analytic", "large"): {"rest": 2.2e7, "shaken": 1.2e7, "shaken_at": 0.1},
+    # YADE 2023.02a: small from bench/three_engines.py (401 grains, 32 facets: pack and relax
+    # 1.3-2.4e6 with the start-up, shake 2.4e6 at t_c/25); large from ../shared/ENGINE-NOTES.md
+    # (6400 grains at rest 180 steps/s; 1500 grains shaken 1020 steps/s at dt 1e-4 = t_c/54).
+    ("yade", "mesh", "small"): {"rest": 1.8e6, "shaken": 2.4e6, "shaken_at": 0.04},
+    ("yade", "mesh", "large"): {"rest": 1.15e6, "shaken": 1.5e6, "shaken_at": 0.0185},
 }
 LARGE_BED = 2000
 STEP_COST = 5.6     # per unit of dt / t_c: 6.3e6 at t_c/10 against 8.9e6 at t_c/54, the mesh
