@@ -4,7 +4,7 @@
         [--work /tmp/three-engines] [--out docs/study/three-engines]
 
 The scene (``config``): thesis-mini's tracer scene in the lab frame, a 4 d tracer under 600
-polydisperse grains, Gamma 3 at A = 2.7 d, the study's contact with 1/25 of the collision time,
+polydisperse grains, Gamma 3 at A = 2 d, the study's contact with 1/25 of the collision time,
 no early stop; the same config for the three engines but `engine`. Each engine packs its own
 bed from the run seed (LAMMPS and YADE from the same Python-placed cloud, LIGGGHTS from its
 insertion), settles it and shakes it for `--periods` periods. The runs of all engines and seeds
@@ -23,7 +23,6 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import yaml
 
@@ -38,15 +37,17 @@ ENGINES = ("liggghts", "lammps", "yade")
 
 def config(engine: str, seed: int, periods: int) -> dict:
     """thesis-mini's tracer scene in the lab frame (the frame all three engines have), open: a 4 d
-    tracer under 600 grains in a 10 d x 50 d cylinder of 32 facets, Gamma 3 at A = 2.7 d (a rise of
-    about 20 periods in config/beyond.yaml's runs), 1/25 of the collision time."""
+    tracer under 600 grains in a 10 d x 50 d cylinder of 32 facets, Gamma 3 at A = 2 d (a rise of
+    18-27 periods in config/beyond.yaml's runs, with a lid), 1/25 of the collision time."""
     cfg = yaml.safe_load((ROOT / "config" / "thesis-mini.yaml").read_text())
     cfg.pop("experiments")
     cfg.update(name=f"{engine}_seed{seed}", engine=engine, seed=seed)
+    # Open (LAMMPS's lab frame has no lid), with room above the rim for the grains the
+    # tracer launches once it rides the surface (at A = 2.7 d one left a 20 d headroom).
     cfg["container"] = {"diameter": 10.0, "height": 50.0, "mesh_segments": 32, "lid": False,
-                        "headroom": 20.0}
+                        "headroom": 50.0}
     cfg["tracer"]["diameter"] = 4.0
-    cfg["vibration"] = {"gamma": 3.0, "amplitude": 2.7, "phase": 0.0, "law": "cosine",
+    cfg["vibration"] = {"gamma": 3.0, "amplitude": 2.0, "phase": 0.0, "law": "cosine",
                         "frame": "lab"}
     # No early stop: every run shakes the same number of steps, so that the engines' speeds
     # compare like with like (the shake's CPU seconds include the settling after it).
