@@ -62,7 +62,10 @@ def one(args) -> dict:
         shutil.rmtree(root)
     scene = derive_scene(config(engine, seed, periods))
     start = time.time()
-    out = run_scene(scene, root)
+    try:
+        out = run_scene(scene, root)
+    except Exception as exc:      # one failed run is a row that says so, not a lost table
+        return {"engine": engine, "seed": seed, "failed": f"{type(exc).__name__}: {exc}"[:300]}
     progress = {s: json.loads((root / s / "progress.json").read_text())
                 for s in ("pack", "relax", "shake")}
     r, bed = out["result"], out["bed"]
@@ -89,6 +92,8 @@ def table(runs: pd.DataFrame) -> str:
     lines = ["| engine | seeds | settled height (d) | packing fraction | rise time (T) | "
              "height gained (d) | shake steps/s | particle-steps/s |",
              "|---|---|---|---|---|---|---|---|"]
+    failed = runs[runs["failed"].notna()] if "failed" in runs else runs.iloc[:0]
+    runs = runs.drop(failed.index)
     for engine in ENGINES:
         g = runs[runs["engine"] == engine]
         if not len(g):
@@ -101,6 +106,7 @@ def table(runs: pd.DataFrame) -> str:
         lines.append(f"| {engine} | {len(g)} | {ms('bed_height', '.2f')(g)} | "
                      f"{ms('packing_fraction', '.3f')(g)} | {when} | {ms('rise_d', '.2f')(g)} | "
                      f"{g['steps_per_s'].mean():.0f} | {g['particle_steps_per_s'].mean():.3g} |")
+    lines += [f"\n{r['engine']} seed {r['seed']} failed: {r['failed']}" for _, r in failed.iterrows()]
     return "\n".join(lines)
 
 
