@@ -38,6 +38,7 @@ import numpy as np
 import pandas as pd
 
 from . import readers, sampling
+from .grains import cross_section
 from .readers import Frame
 
 
@@ -76,13 +77,6 @@ def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, z
     return hits / total if total else float("nan")
 
 
-def container_area(container: Mapping) -> float:
-    """The container's cross-section (pi R^2, or a periodic box's width^2)."""
-    if container.get("shape") == "periodic_box":
-        return float(container["width"]) ** 2
-    return math.pi * container["radius"] ** 2
-
-
 def bed_summary(frame: Frame, scene: Mapping) -> dict:
     """Settled-bed figures from a snapshot: counts, heights, packing fractions, size stats."""
     bed_type, tracer_type = scene["types"]["bed"], scene["types"]["large"]
@@ -111,7 +105,7 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
              < radius_c - cell]
     height = float(np.mean(inner if inner else list(cells.values())))
 
-    area = container_area(scene["container"])
+    area = cross_section(scene["container"])
     solid = float(volume.sum())
     phi_global = solid / (area * height)
     # Bulk: the solid fraction of a core away from the wall, the floor and the surface, by

@@ -294,6 +294,15 @@ INAPPLICABLE = [
 ]
 
 
+def validate_resolved(config: Mapping) -> None:
+    """Check a resolved config against the schema once more (what the workflow does before it
+    expands the experiments); the first error, as the other schema errors read."""
+    errors = sorted(_validator().iter_errors(dict(config)),
+                    key=lambda e: (len(e.absolute_path), e.path))
+    if errors:
+        raise _schema_error(errors[0])
+
+
 def load_config(path: str | Path) -> dict:
     """Read a YAML config file and resolve it (see :func:`resolve_config`)."""
     return resolve_config(load_yaml(path))

@@ -14,6 +14,15 @@ def sphere_volume(diameter: float) -> float:
     return math.pi * diameter ** 3 / 6.0
 
 
+def cross_section(container: Mapping) -> float:
+    """The container's horizontal cross-section, of a config's container or a derived one:
+    pi R^2 for the cylinder, width^2 for a periodic box."""
+    if container.get("shape", "cylinder") == "periodic_box":
+        return float(container["width"]) ** 2
+    radius = container.get("radius") or 0.5 * container["diameter"]
+    return math.pi * radius ** 2
+
+
 def size_classes(mean_diameter: float, spread: float, n_classes: int) -> list[dict]:
     """Discrete diameters approximating radii uniform in [r(1-s), r(1+s)], equal number weights.
 

@@ -33,6 +33,8 @@ from typing import Mapping
 
 import numpy as np
 
+from .grains import cross_section
+
 TOUCH_SLACK = 0.05      # d: a grain whose centre is within r_max + this of the floor touches it
 PROFILE_STEP = 0.02     # d: grid of the solid-fraction profile
 
@@ -277,9 +279,7 @@ def record_surfaces(frames, series: Mapping, scene: Mapping, bed: Mapping,
     readers.Frame with columns ``v_grain_height`` and ``radius``). ``only_steps`` limits the
     work to the steps that are needed (the rest samples)."""
     dt = scene["shake"]["timestep"]
-    c = scene["container"]
-    area = (float(c["width"]) ** 2 if c.get("shape") == "periodic_box"
-            else math.pi * c["radius"] ** 2)
+    area = cross_section(scene["container"])
     times = np.asarray(series["time"], float)
     steps = np.rint(times / dt).astype(int)
     row_of = {int(s): i for i, s in enumerate(steps)}

@@ -36,7 +36,7 @@ from typing import Any, Mapping, TypedDict
 
 from .config import ConfigError, resolve_config
 from .contact import collision, reduced_mass, stiffness_from_restitution
-from .grains import (family_classes, lattice_positions, mean_volume, prime_seeds, sphere_mass,
+from .grains import (cross_section, family_classes, lattice_positions, mean_volume, prime_seeds, sphere_mass,
                      sphere_volume)
 from .vibration import GRAVITY, Vibration, derive_vibration
 
@@ -362,13 +362,6 @@ def derive_contact(cfg: Mapping, grains: Grains) -> Contact:
 
 
 # --- container -----------------------------------------------------------------------------
-
-def cross_section(cont: Mapping) -> float:
-    """The container's horizontal cross-section: pi R^2, or the periodic box's width^2."""
-    if cont["shape"] == "periodic_box":
-        return cont["width"] ** 2
-    return math.pi * (0.5 * cont["diameter"]) ** 2
-
 
 def derive_container(cfg: Mapping, vibration: Vibration) -> dict:
     """The container and its walls. LIGGGHTS moves an STL mesh in the lab frame; primitive

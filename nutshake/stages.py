@@ -108,13 +108,12 @@ def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
     checks = markers.RELAX_CHECK.find(text)
     final = markers.RELAX_FINAL.last(text)
     threshold = scene["relax"]["ke_threshold"]
-    if final is None or not float(final["ke_per_mass"]) < threshold:
+    try:
+        _at_rest(final, threshold, f"{len(checks)} checks")
+    except PhysicsError:
         for p in (restart_out, bed_dump):
             Path(p).unlink(missing_ok=True)
-        raise PhysicsError(f"the bed is not at rest after {len(checks)} checks "
-                           f"(kinetic energy per unit mass "
-                           f"{final['ke_per_mass'] if final else '?'} >= {threshold:g}); raise "
-                           f"run.relax_max_time")
+        raise
     frame = readers.DumpReader(bed_dump)[-1]
     summary = analysis.bed_summary(frame, scene)
     summary.update(ke_per_mass=float(final["ke_per_mass"]), ke_threshold=threshold,
@@ -231,6 +230,15 @@ def _gzip(src: Path, dst: Path) -> None:
     src.unlink()
 
 
+def _at_rest(final: Mapping | None, threshold: float, after: str) -> None:
+    """The bed is at rest once its last reported kinetic energy per unit mass (a relax or
+    settle marker) is below the relaxation's threshold; else its snapshot is no bed at rest."""
+    if final is None or not float(final["ke_per_mass"]) < threshold:
+        raise PhysicsError(f"the bed is not at rest after {after} (kinetic energy per unit mass "
+                           f"{final['ke_per_mass'] if final else '?'} >= {threshold:g}); raise "
+                           f"run.relax_max_time")
+
+
 def shake_report(log_text: str, scene: Mapping) -> dict:
     """What a shake deck reported in its log (nutshake.markers), checked: where the shake ended
     (at its last step, or stopped early at a period's end), whether the early stop's last
@@ -245,12 +253,8 @@ def shake_report(log_text: str, scene: Mapping) -> dict:
                            f"done, expected {end / spp:g}")
     verdicts = [v for v in markers.EARLY_STOP_CHECK.find(log_text) if v["stop"] == "1"]
     settle = markers.SETTLE_FINAL.last(log_text)
-    threshold = scene["relax"]["ke_threshold"]
-    if settle is None or not float(settle["ke_per_mass"]) < threshold:
-        raise PhysicsError(f"the bed is not at rest after the shake's {scene['shake']['settle_checks']} "
-                           f"settling checks (kinetic energy per unit mass "
-                           f"{settle['ke_per_mass'] if settle else '?'} >= {threshold:g}): its "
-                           f"final snapshot would not be a bed at rest; raise run.relax_max_time")
+    _at_rest(settle, scene["relax"]["ke_threshold"],
+             f"the shake's {scene['shake']['settle_checks']} settling checks")
     return {"end_step": end, "stopped_early": stopped is not None,
             "stalled": bool(verdicts and verdicts[-1]["stalled"] == "1"),
             "failed_checks": len(markers.EARLY_STOP_FAILED.find(log_text)),

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping
 
-from .config import SCHEMA_PATH, ConfigError, load_yaml, resolve_config
+from .config import ConfigError, load_yaml, resolve_config, validate_resolved
 from .experiments import Experiment, expand
 
 
@@ -32,17 +32,9 @@ def load_experiments(config: Mapping, configfiles: Iterable[str | Path] = (),
     twice) are read again with nutshake's loader, which refuses a duplicate key and names its
     line. The base scene is validated against the JSON schema as well. An experiment named in
     both configs must be the same experiment. Raises :class:`ConfigError`."""
-    import jsonschema
     for path in configfiles:
         load_yaml(path)
-    base = resolve_config({k: v for k, v in config.items() if k != "experiments"})
-    import yaml
-    schema = yaml.safe_load(Path(SCHEMA_PATH).read_text())
-    try:
-        jsonschema.validate(base, schema)
-    except jsonschema.ValidationError as exc:
-        key = ".".join(str(p) for p in exc.absolute_path) or "<root>"
-        raise ConfigError(key, exc.instance, exc.message) from None
+    validate_resolved(resolve_config({k: v for k, v in config.items() if k != "experiments"}))
     main = expand(config)
     tradeoff: dict[str, Experiment] = {}
     if tradeoff_config is not None and Path(tradeoff_config).exists():
