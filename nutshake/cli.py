@@ -188,28 +188,51 @@ def cmd_plan(args) -> int:
           f"{'calibrated here (' + str(args.calibration) + ')' if calibration else 'as measured for this project (nutshake.plan.RATES)'}"
           + (f"; finished simulations as measured in {args.results}" if args.results else ""))
     if not args.quiet:
-        print("| experiment | run | stage | grains | steps | periods | ranks | CPU h |")
-        print("|---|---|---|---|---|---|---|---|")
+        print("| experiment | run | stage | grains | steps | periods | ranks | CPU h | "
+              "CPU h, to the last period |")
+        print("|---|---|---|---|---|---|---|---|---|")
         for r in result["rows"]:
             if "periods" in r:
-                periods = f"{r['periods']:g} of {r['of_periods']} ({r['basis']})"
+                periods = f"{r['periods']:.0f} of {r['of_periods']} ({r['basis']})"
             else:
                 periods = "(measured)" if r["measured"] else ""
             print(f"| {r['experiment']} | {r['run']} | {r['stage']} | {r['grains']} | "
-                  f"{r['steps']:.3g} | {periods} | {r['ranks']} | {r['cpu_h']:.2f} |")
+                  f"{r['steps']:.3g} | {periods} | {r['ranks']} | {r['cpu_h']:.2f} | "
+                  f"{r['bound_cpu_h']:.2f} |")
     ranks = max(int(e.runs[0].scene["numerics"]["mpi_ranks"]) for e in experiments.values())
-    stalls = sum(1 for r in result["rows"] if r.get("basis", "").startswith("stall"))
-    print(f"\ntotal CPU: {result['cpu_h']:.1f} h (shakes {result['shake_cpu_h']:.1f} h: counted "
-          f"in full, an early stop only shortens them"
-          + (f"; {stalls} at Gamma <= 1 for the stall test's window" if stalls else "") + ")")
+    shakes = [r for r in result["rows"] if r["stage"] == "shake" and not r["measured"]]
+    modelled = sum(1 for r in shakes if not r["basis"].startswith(("all", "stall test")))
+    stalls = sum(1 for r in shakes if r["basis"].startswith("stall test"))
+    print(f"\ntotal CPU, as expected: {result['cpu_h']:.1f} h (shakes "
+          f"{result['shake_cpu_h']:.1f} h: {modelled} ended by the early stop or the stall test "
+          f"at the answer time model's periods (nutshake.plan.ANSWER_MODEL), {stalls} at "
+          f"Gamma <= 1 at the stall test's window, {len(shakes) - modelled - stalls} to their "
+          f"last period)")
+    print(f"total CPU, every shake to its last period: {result['bound_cpu_h']:.1f} h (the bound)")
     if args.results:
         print(f"of which finished, as measured: {result['measured_cpu_h']:.1f} h; the wall "
               f"times below are for what is left")
+        checked = [r for r in result["rows"] if r.get("planned")]
+        if checked:
+            print("\nfinished shakes against the plan (as it would have planned them):\n")
+            print("| experiment | run | periods | planned periods | CPU s | planned CPU s "
+                  "| planned CPU s for the periods run |")
+            print("|---|---|---|---|---|---|---|")
+            for r in checked:
+                c = r["planned"]
+                rate = (f"{3600 * c['cpu_h_for_periods']:.0f} "
+                        f"({c['cpu_h_for_periods'] / r['cpu_h'] - 1:+.0%})"
+                        if "cpu_h_for_periods" in c else "")
+                print(f"| {r['experiment']} | {r['run']} | {r['periods']:.1f} | "
+                      f"{c['periods']:.0f} ({c['basis']}) | {3600 * r['cpu_h']:.0f} | "
+                      f"{3600 * c['cpu_h']:.0f} ({c['cpu_h'] / r['cpu_h'] - 1:+.0%}) | {rate} |")
     for cores in sorted({1, 2, args.cores}):
         print(f"wall time with snakemake -j{cores} here: "
-              f"{planning.wall_hours(result, cores, ranks):.1f} h")
+              f"{planning.wall_hours(result, cores, ranks):.1f} h as expected, "
+              f"{planning.wall_hours(result, cores, ranks, bound=True):.1f} h at most")
     print(f"wall time with the SLURM profile (200 jobs at once, no queue wait): "
-          f"{planning.cluster_hours(result):.1f} h")
+          f"{planning.cluster_hours(result):.1f} h as expected, "
+          f"{planning.cluster_hours(result, bound=True):.1f} h at most")
     return 0
 
 

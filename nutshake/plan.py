@@ -134,25 +134,111 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
     return rate * ranks * EFFICIENCY_PER_DOUBLING ** math.log2(max(1, ranks))
 
 
-def planned_periods(scene: Mapping) -> tuple[int, str]:
-    """Periods the plan counts for a shake, and why: all of them (an early stop can only
-    shorten the run), or the stall test's window (and the period it needs to decide) at
-    Gamma <= 1."""
+# How long a shake runs with the early stop. The early stop ends a run once its answer (the
+# tracer at the surface, the families crossed) has held at ``stay_periods`` rest samples in a row;
+# the stall test ends a run that has not arrived and, at ``stall_margin`` times its rate of the
+# last ``stall_periods`` periods, could not arrive in the periods left. For a steady climb that
+# needs tau periods in all, in a run of P periods with margin m, the stall test fires at
+# p = (m P - tau) / (m - 1) (and not before its window): a run ends at tau + stay if tau <= P,
+# else at p, else at P.
+#
+# tau is predicted from answer times measured at full size with config/thesis-fast.yaml at the
+# reference shaking and frictions (ANSWER_MODEL["reference"]), scaled to another Gamma and
+# amplitude by (Gamma / Gamma_ref)^-b_gamma (A / A_ref)^-b_A:
+# - tracer, from the floor of the 20 d x 60 d bed of 6400 grains (docs/study/fullsize-thesis-fast):
+#   4 d 54.9 T, 3 d FIXME T at Gamma 3, A 2 d; the exponents fitted on the same tracers at
+#   Gamma 2, 5 and 9 (FIXME), amplitude as Gamma (the A omega collapse: tau ~ (A omega)^-2,
+#   docs/beyond.md);
+# - bidisperse, 3200 small grains (docs/study/fullsize-validation): size ratio 4 crossed at
+#   14.2 T (3 seeds); Gamma barely matters (thesis-mini: 16.6, 13.9, 12.9, 15.0 T at Gamma 2-9),
+#   amplitude does (20.8, 13.9, 12.9, 6.9 T at A 1.2-6: b_A 0.69).
+# The study's findings make higher friction speed the answer (wall friction for the tracer,
+# grain friction for the bidisperse bed): a run with frictions at or above the reference's is
+# planned at the reference's time, an upper estimate. Every other run (a tracer size or size
+# ratio never measured at full size, lower friction, another bed or container, a tracer dropped
+# on top) is counted to its last period, as is the bound.
+ANSWER_MODEL = {
+    "reference": {"gamma": 3.0, "amplitude": 2.0, "friction_grain_grain": 0.5,
+                  "friction_grain_wall": 0.5, "container_diameter": 20.0,
+                  "grain_count": {"tracer": 6400, "bidisperse": 3200}},
+    "tracer": {"times": {4.0: 54.9, 3.0: 62.9}, "gamma_exponent": 1.0,
+               "amplitude_exponent": 1.0},
+    "bidisperse": {"times": {4.0: 14.2}, "gamma_exponent": 0.0, "amplitude_exponent": 0.69},
+}
+
+
+def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | None, str]:
+    """The periods a shake is expected to need to its answer (ANSWER_MODEL), or None and why
+    not."""
+    model = model or ANSWER_MODEL
+    ref, kind = model["reference"], scene["scene"]
+    con, vib = scene["contact"], scene["vibration"]
+    if scene["container"].get("shape", "cylinder") != "cylinder" or abs(
+            scene["container"].get("diameter", 0.0) - ref["container_diameter"]) > 1e-9:
+        return None, "no full-size answer time for this container"
+    if int(scene["bed"]["grain_count"]) != ref["grain_count"][kind]:
+        return None, "no full-size answer time for this bed"
+    if kind == "tracer":
+        if scene["tracer"]["start"] != "floor" or scene["tracer"]["z"] > scene["tracer"][
+                "radius"] + 1e-6:
+            return None, "no full-size answer time for this tracer start"
+        size = scene["tracer"]["diameter"]
+    else:
+        size = scene["large"]["mean_diameter"]
+    law = model[kind]
+    tau = next((t for s, t in law["times"].items() if abs(s - size) < 1e-9), None)
+    if tau is None:
+        return None, f"no full-size answer time for {size:g} d"
+    for key in ("friction_grain_grain", "friction_grain_wall"):
+        if con[key] < ref[key] - 1e-9:
+            return None, f"no full-size answer time below {key} {ref[key]:g}"
+    tau *= ((vib["gamma"] / ref["gamma"]) ** -law["gamma_exponent"]
+            * (vib["amplitude"] / ref["amplitude"]) ** -law["amplitude_exponent"])
+    return tau, "answer time model"
+
+
+def planned_periods(scene: Mapping, expected: bool = True,
+                    model: Mapping | None = None) -> tuple[float, str]:
+    """Periods the plan counts for a shake, and why. A shake at Gamma <= 1 with the stall test
+    is counted to the end of its window (and the period it needs to decide): a bed whose floor
+    never pulls away from it faster than g does not move (tested on a real run). Else the
+    expected length with the early stop (:func:`answer_time`, the stall test), or all of them
+    where the model does not apply; ``expected=False``: all of them, the bound (an early stop
+    can only shorten the run)."""
     early = scene["shake"]["early_stop"] or {}
     periods = int(scene["shake"]["periods"])
-    if early.get("stall_periods") and scene["vibration"]["gamma"] <= 1.0 + 1e-6:
-        return min(periods, int(early["stall_periods"]) + 1), "stall test, Gamma <= 1"
-    return periods, "early stop" if early.get("stay_periods") else "all"
+    window = early.get("stall_periods")
+    if window and scene["vibration"]["gamma"] <= 1.0 + 1e-6:
+        return min(periods, int(window) + 1), "stall test, Gamma <= 1"
+    if not expected or not early.get("stay_periods"):
+        return periods, "early stop" if early.get("stay_periods") else "all"
+    tau, why = answer_time(scene, model)
+    if tau is None:
+        return periods, f"all: {why}"
+    if tau <= periods:
+        end = min(periods, tau + early["stay_periods"])
+        return end, f"answer at {tau:.0f} T, then {early['stay_periods']} at rest"
+    if window:
+        m = early["stall_margin"]
+        stall = max(float(window) + 1, (m * periods - tau) / (m - 1))
+        if stall < periods:
+            return stall, f"stalls (answer at {tau:.0f} T)"
+    return periods, f"all: answer at {tau:.0f} T, after the run"
 
 
 def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
-                  ranks: int | None = None, bound: bool = False) -> float:
-    """Wall seconds of one stage on its ranks (CPU seconds = this x ranks)."""
+                  ranks: int | None = None, bound: bool = False,
+                  expected: bool = True, periods: float | None = None) -> float:
+    """Wall seconds of one stage on its ranks (CPU seconds = this x ranks). ``bound``: every
+    stage to its last step (the time a cluster job asks for); else the shake for
+    ``periods``, or for :func:`planned_periods` (``expected``)."""
     # A bed at Gamma <= 1 never leaves the floor: it costs what a bed at rest costs.
     shaken = stage == "shake" and scene["vibration"]["gamma"] > 1.0 + 1e-6
     steps = stage_steps(scene, stage, bound)
     if stage == "shake" and not bound:
-        steps = planned_periods(scene)[0] * int(scene["shake"]["steps_per_period"])
+        if periods is None:
+            periods = planned_periods(scene, expected)[0]
+        steps = periods * int(scene["shake"]["steps_per_period"])
     seconds = steps * cost_particles(scene) / speed(
         scene, "shaken" if shaken else "rest", ranks, table)
     if stage == "shake":
@@ -185,16 +271,23 @@ def schedule(jobs: list[tuple[str, float, str | None]], workers: int) -> float:
 def measured(stage_dir: Path, scene: Mapping | None = None) -> dict | None:
     """A finished simulation's CPU seconds (and, for a shake, the periods it ran) from its
     ``progress.json`` (and the run's ``post/segregation.csv``); None if it has not finished,
-    or if the run's ``scene.json`` is not that of ``scene`` (another config's run of the same
-    name: thesis and thesis-mini share their experiments' names)."""
+    or if the run's ``scene.json`` (or, without it, the scene the shake's early stop was given)
+    is not that of ``scene`` (another config's run of the same name: thesis and thesis-mini
+    share their experiments' names)."""
     progress = stage_dir / "progress.json"
     if not progress.exists():
         return None
     if scene is not None:
-        recorded = stage_dir.parent / "scene.json"
-        try:
-            other = json.loads(recorded.read_text())
-        except (OSError, ValueError):
+        other = None
+        for recorded, key in ((stage_dir.parent / "scene.json", None),
+                              (stage_dir / "early_stop.plan.json", "scene")):
+            try:
+                other = json.loads(recorded.read_text())
+            except (OSError, ValueError):
+                continue
+            other = other.get(key) if key else other
+            break
+        if not isinstance(other, dict):
             return None
         same = all(other.get(a, {}).get(b) == scene[a][b] for a, b in (
             ("shake", "steps_per_period"), ("shake", "periods"), ("bed", "grain_count"),
@@ -222,10 +315,11 @@ def measured(stage_dir: Path, scene: Mapping | None = None) -> dict | None:
 
 def plan(experiments: Mapping, table: Mapping | None = None,
          results: str | Path | None = None) -> dict:
-    """Every simulation of the experiments with its steps and CPU hours, and the totals.
-    ``results``: the results folder of the study under way; finished simulations count at
-    their measured CPU seconds."""
-    rows, jobs = [], []
+    """Every simulation of the experiments with its steps and CPU hours, and the totals: the
+    shakes as expected with the early stop (:func:`planned_periods`; ``cpu_h``, ``jobs``) and
+    to their last period (``bound_cpu_h``, ``bound_jobs``). ``results``: the results folder of
+    the study under way; finished simulations count at their measured CPU seconds."""
+    rows, jobs, bound_jobs = [], [], []
     results = Path(results) if results is not None else None
 
     def done(*parts, scene=None) -> dict | None:
@@ -242,42 +336,58 @@ def plan(experiments: Mapping, table: Mapping | None = None,
                 rows.append({"experiment": exp.name, "run": bed_name, "stage": stage,
                              "grains": n_atoms(bed), "steps": stage_steps(bed, stage),
                              "ranks": ranks, "wall_h": sec / 3600, "measured": bool(m),
-                             "cpu_h": sec * ranks / 3600})
-            jobs.append((f"{exp.name}/{bed_name}", 0.0 if results is not None and all(
+                             "cpu_h": sec * ranks / 3600, "bound_cpu_h": sec * ranks / 3600})
+            job = (f"{exp.name}/{bed_name}", 0.0 if results is not None and all(
                 done(exp.name, "beds", bed_name, st) for st in ("pack", "relax")) else total,
-                None))
+                None)
+            jobs.append(job)
+            bound_jobs.append(job)
         for run in exp.runs:
             s = run.scene
             ranks = int(s["numerics"]["mpi_ranks"])
             m = done(exp.name, "runs", run.name, "shake", scene=s)
             periods, basis = planned_periods(s)
+            bound_sec = stage_seconds(s, "shake", table, expected=False)
+            sec = stage_seconds(s, "shake", table)
+            check = None
             if m:
+                # The plan beside the measurement: its length and cost as expected, and its
+                # cost for the periods the run did shake (the throughput alone).
+                check = {"periods": periods, "basis": basis, "cpu_h": sec * ranks / 3600}
+                if "periods" in m:
+                    check["cpu_h_for_periods"] = ranks / 3600 * stage_seconds(
+                        s, "shake", table, periods=m["periods"])
                 sec, periods, basis = m["cpu_s"] / ranks, m.get("periods", periods), "measured"
-            else:
-                sec = stage_seconds(s, "shake", table)
+                bound_sec = sec
             rows.append({"experiment": exp.name, "run": run.name, "stage": "shake",
                          "grains": n_atoms(s),
                          "steps": int(round(periods * s["shake"]["steps_per_period"])),
                          "periods": periods, "of_periods": int(s["shake"]["periods"]),
                          "basis": basis, "ranks": ranks,
                          "early_stop": bool(s["shake"]["early_stop"]), "wall_h": sec / 3600,
-                         "measured": bool(m), "cpu_h": sec * ranks / 3600})
+                         "measured": bool(m), "cpu_h": sec * ranks / 3600,
+                         "bound_cpu_h": bound_sec * ranks / 3600, "planned": check})
             jobs.append((f"{exp.name}/{run.name}", 0.0 if m else sec, f"{exp.name}/{run.bed}"))
-    return {"rows": rows, "jobs": jobs,
+            bound_jobs.append((f"{exp.name}/{run.name}", 0.0 if m else bound_sec,
+                               f"{exp.name}/{run.bed}"))
+    return {"rows": rows, "jobs": jobs, "bound_jobs": bound_jobs,
             "cpu_h": sum(r["cpu_h"] for r in rows),
+            "bound_cpu_h": sum(r["bound_cpu_h"] for r in rows),
             "measured_cpu_h": sum(r["cpu_h"] for r in rows if r["measured"]),
             "shake_cpu_h": sum(r["cpu_h"] for r in rows if r["stage"] == "shake")}
 
 
-def wall_hours(result: Mapping, cores: int, ranks: int = 1) -> float:
-    """Wall hours of the study with ``snakemake -j cores`` (each job takes ``ranks`` cores)."""
-    return schedule(result["jobs"], max(1, cores // max(1, ranks))) / 3600
+def wall_hours(result: Mapping, cores: int, ranks: int = 1, bound: bool = False) -> float:
+    """Wall hours of the study with ``snakemake -j cores`` (each job takes ``ranks`` cores):
+    as expected, or (``bound``) with every shake to its last period."""
+    jobs = result["bound_jobs" if bound else "jobs"]
+    return schedule(jobs, max(1, cores // max(1, ranks))) / 3600
 
 
-def cluster_hours(result: Mapping, jobs_limit: int = 200) -> float:
+def cluster_hours(result: Mapping, jobs_limit: int = 200, bound: bool = False) -> float:
     """Wall hours with the SLURM profile: up to ``jobs_limit`` jobs at once, each on its own
     cores (queue waits not counted)."""
-    return schedule(result["jobs"], jobs_limit) / 3600
+    return schedule(result["bound_jobs" if bound else "jobs"], jobs_limit) / 3600
 
 
 def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:

@@ -1,9 +1,11 @@
 """The plan: steps and CPU hours per simulation, the study's wall time with -jN and on SLURM."""
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from nutshake import plan as planning
@@ -41,10 +43,15 @@ def test_thesis_fast_is_several_times_cheaper_than_the_study_settings():
     fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
     study = planning.plan(expand(load_yaml(ROOT / "config" / "thesis.yaml")))
     assert len([r for r in fast["rows"] if r["stage"] == "shake"]) == 75
-    # Upper bounds (every shake to its last period): 41 h against 191 h with -j2 here.
-    assert planning.wall_hours(fast, 2) < 48.0
-    assert planning.wall_hours(study, 2, ranks=2) > 4 * planning.wall_hours(fast, 2)
+    # Upper bounds (every shake to its last period): 43 h against 191 h with -j2 here.
+    assert planning.wall_hours(fast, 2, bound=True) < 48.0
+    assert planning.wall_hours(study, 2, ranks=2, bound=True) > 4 * planning.wall_hours(
+        fast, 2, bound=True)
     assert planning.cluster_hours(fast) < planning.wall_hours(fast, 2)
+    # As expected with the early stop (#11: the full-size study in a day on this machine).
+    assert planning.wall_hours(fast, 2) <= 24.0
+    assert planning.wall_hours(fast, 2) < 0.6 * planning.wall_hours(fast, 2, bound=True)
+    assert fast["cpu_h"] < fast["bound_cpu_h"]
 
 
 def test_shakes_at_gamma_1_count_the_stall_window_only():
@@ -53,9 +60,66 @@ def test_shakes_at_gamma_1_count_the_stall_window_only():
     window = runs["tracer4_gamma1"]["shake"]["early_stop"]["stall_periods"]
     assert planning.planned_periods(runs["tracer4_gamma1"]) == (window + 1,
                                                                  "stall test, Gamma <= 1")
-    assert planning.planned_periods(runs["tracer4_gamma3"]) == (512, "early stop")
+    assert planning.planned_periods(runs["tracer4_gamma3"], expected=False) == (512,
+                                                                                "early stop")
     full = planning.stage_seconds(runs["tracer4_gamma1"], "shake", bound=True)
     assert planning.stage_seconds(runs["tracer4_gamma1"], "shake") < 0.15 * full   # 65 of 512
+
+
+def _scenes(config, exp):
+    return {r.name: r.scene for r in expand(load_yaml(ROOT / "config" / config))[exp].runs}
+
+
+def test_expected_length_is_the_answer_time_then_the_rest_samples():
+    runs = _scenes("thesis-fast.yaml", "tracer_gamma")
+    stay = runs["tracer4_gamma3"]["shake"]["early_stop"]["stay_periods"]
+    tau = planning.ANSWER_MODEL["tracer"]["times"][4.0]
+    assert planning.answer_time(runs["tracer4_gamma3"]) == (pytest.approx(tau),
+                                                            "answer time model")
+    periods, basis = planning.planned_periods(runs["tracer4_gamma3"])
+    assert periods == pytest.approx(tau + stay) and basis.startswith("answer at 55 T")
+    # The rise time falls as Gamma grows (the study's finding), by the model's exponent.
+    b = planning.ANSWER_MODEL["tracer"]["gamma_exponent"]
+    assert planning.answer_time(runs["tracer4_gamma9"])[0] == pytest.approx(tau * 3.0 ** -b)
+    assert planning.stage_seconds(runs["tracer4_gamma3"], "shake") < 0.2 * (
+        planning.stage_seconds(runs["tracer4_gamma3"], "shake", expected=False))
+    # Where the model has no measured answer time, the run counts to its last period.
+    fric = _scenes("thesis-fast.yaml", "tracer_wall_friction")
+    assert planning.planned_periods(fric["tracer4_mu_gw0.1"])[0] == 512
+    assert "below friction_grain_wall" in planning.planned_periods(fric["tracer4_mu_gw0.1"])[1]
+    # Higher wall friction speeds the rise: the reference's time, an upper estimate.
+    assert planning.answer_time(fric["tracer4_mu_gw0.9"])[0] == pytest.approx(tau)
+    # Another bed (thesis-mini's 600 grains in a 10 d cylinder): no full-size answer time.
+    mini = _scenes("thesis-mini.yaml", "tracer_gamma")
+    assert planning.answer_time(mini["tracer4_gamma3"])[0] is None
+    assert planning.planned_periods(mini["tracer4_gamma3"])[0] == mini["tracer4_gamma3"][
+        "shake"]["periods"]
+
+
+def test_expected_stall_period_is_where_the_stall_test_fires_on_a_steady_climb():
+    """The plan's closed form for a run that would arrive after its last period against
+    sampling.stall, the function the early stop calls, on a steady climb."""
+    from nutshake import sampling
+    scene = _scenes("thesis-fast.yaml", "tracer_gamma")["tracer4_gamma3"]
+    early = scene["shake"]["early_stop"]
+    P = scene["shake"]["periods"]
+    for tau in (600.0, 900.0, 1400.0, 5000.0):
+        model = {**planning.ANSWER_MODEL,
+                 "tracer": {**planning.ANSWER_MODEL["tracer"], "times": {4.0: tau}}}
+        expected, basis = planning.planned_periods(scene, model=model)
+        assert basis.startswith("stalls") or expected == P
+        # One rest sample a period, climbing from 0 to the target 15 d in tau periods.
+        fired = None
+        for seen in range(1, P + 1):
+            t = np.arange(1, seen + 1, dtype=float)
+            verdict = sampling.stall(t, 15.0 * t / tau, 15.0, False, float(seen), scene)
+            if verdict and verdict["stalled"]:
+                fired = seen
+                break
+        fired = P if fired is None else fired
+        # The test decides once a period: the closed form's period, rounded up.
+        assert fired == pytest.approx(math.ceil(expected), abs=1), (tau, expected, fired)
+    assert early["stall_margin"] > 1
 
 
 def _finished(root, exp, run, scene, cpu_s, periods):
