@@ -12,7 +12,8 @@
 #     not arrived has stalled (run.stall_stop_periods: 64);
 #   - neighbour skin 0.3 d (4 % cheaper than 0.2 at full size; the lists are exact at any skin);
 #   - 8 outputs a period (the rest samples need them: a bed at Gamma 9 rests for less than T/4);
-#   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 10;
+#   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 64
+#     (1 % of the bed; at Gamma 9 the full-size bed lost 15-18 in 15-30 periods);
 #   - one MPI rank per run and two runs at once (snakemake -j2): measured on this bed, two
 #     1-rank runs at once do 1.90x the runs per hour of one alone, one run on 2 ranks 1.34x
 #     (bench/run.py section 7).
@@ -73,14 +74,17 @@ run:
   stall_stop_periods: 64
 
 # A grain thrown over the open rim (seen at ordinary Gamma once a heavy tracer rides the
-# surface) is counted and removed instead of ending hours of work; more than 10 stop the run.
+# surface) is counted and removed instead of ending hours of work. At Gamma 9 the full-size bed
+# loses grains from the tenth period on (15 and 18 of 6400 by the 15th and 30th periods with
+# the 3 d and 4 d tracers): up to 64 (1 % of the bed, 0.2 d of bed height) may leave before
+# the run stops.
 # The study's stiffness lets a 4 d grain (64 times a small grain's mass) overlap the floor or
 # another grain by up to 0.10 d (2.5 % of its radius) when the floor strikes it, with the
 # study's time step as with t_c/10 (full-size bidisperse validation): the overlap bound is
 # 0.2 d instead of the default 0.1 d, which the size-ratio-4 beds would trip.
 checks:
   escapes: remove
-  max_escapes: 10
+  max_escapes: 64
   max_overlap: 0.2
 
 seed: 1

@@ -167,6 +167,14 @@ ANSWER_MODEL = {
 }
 
 
+def scaled_model(factor: float, model: Mapping | None = None) -> dict:
+    """The answer time model with every measured answer time ``factor`` times as long: how
+    much the plan leans on it."""
+    model = model or ANSWER_MODEL
+    return {k: ({**v, "times": {s: t * factor for s, t in v["times"].items()}}
+                if isinstance(v, dict) and "times" in v else v) for k, v in model.items()}
+
+
 def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | None, str]:
     """The periods a shake is expected to need to its answer (ANSWER_MODEL), or None and why
     not."""
@@ -228,7 +236,8 @@ def planned_periods(scene: Mapping, expected: bool = True,
 
 def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
                   ranks: int | None = None, bound: bool = False,
-                  expected: bool = True, periods: float | None = None) -> float:
+                  expected: bool = True, periods: float | None = None,
+                  model: Mapping | None = None) -> float:
     """Wall seconds of one stage on its ranks (CPU seconds = this x ranks). ``bound``: every
     stage to its last step (the time a cluster job asks for); else the shake for
     ``periods``, or for :func:`planned_periods` (``expected``)."""
@@ -237,7 +246,7 @@ def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
     steps = stage_steps(scene, stage, bound)
     if stage == "shake" and not bound:
         if periods is None:
-            periods = planned_periods(scene, expected)[0]
+            periods = planned_periods(scene, expected, model)[0]
         steps = periods * int(scene["shake"]["steps_per_period"])
     seconds = steps * cost_particles(scene) / speed(
         scene, "shaken" if shaken else "rest", ranks, table)
@@ -314,11 +323,12 @@ def measured(stage_dir: Path, scene: Mapping | None = None) -> dict | None:
 
 
 def plan(experiments: Mapping, table: Mapping | None = None,
-         results: str | Path | None = None) -> dict:
+         results: str | Path | None = None, model: Mapping | None = None) -> dict:
     """Every simulation of the experiments with its steps and CPU hours, and the totals: the
     shakes as expected with the early stop (:func:`planned_periods`; ``cpu_h``, ``jobs``) and
     to their last period (``bound_cpu_h``, ``bound_jobs``). ``results``: the results folder of
-    the study under way; finished simulations count at their measured CPU seconds."""
+    the study under way; finished simulations count at their measured CPU seconds. ``model``:
+    another answer time model (default ANSWER_MODEL)."""
     rows, jobs, bound_jobs = [], [], []
     results = Path(results) if results is not None else None
 
@@ -346,9 +356,9 @@ def plan(experiments: Mapping, table: Mapping | None = None,
             s = run.scene
             ranks = int(s["numerics"]["mpi_ranks"])
             m = done(exp.name, "runs", run.name, "shake", scene=s)
-            periods, basis = planned_periods(s)
+            periods, basis = planned_periods(s, model=model)
             bound_sec = stage_seconds(s, "shake", table, expected=False)
-            sec = stage_seconds(s, "shake", table)
+            sec = stage_seconds(s, "shake", table, model=model)
             check = None
             if m:
                 # The plan beside the measurement: its length and cost as expected, and its
