@@ -13,6 +13,8 @@ from pathlib import Path
 from typing import Any, Iterator, Mapping
 
 PART = ".part"
+# What a stage that failed its checks leaves of its outputs, for a look (never an input).
+FAILED = ".failed"
 
 
 def part_path(path: str | Path, keep_suffix: bool = False) -> Path:

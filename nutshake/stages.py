@@ -21,7 +21,7 @@ from . import analysis, markers, mesh, plot, readers, sampling
 import numpy as np
 
 from .engine import EngineError, run_deck
-from .files import PART, atomic_path, atomic_write_json
+from .files import FAILED, PART, atomic_path, atomic_write_json
 from .render import render_deck
 
 log = logging.getLogger("nutshake.stages")
@@ -391,7 +391,11 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         if tracer and not (workdir / SURFACE_RECORD).exists():
             raise PhysicsError("the engine wrote no upper-layer record (surface.dump)")
     except Exception:
+        # Not outputs (snakemake must not take a failed run for a finished one), but kept for
+        # a look at what went wrong: the series and the record as <name>.failed.
         for name in names + [SURFACE_RECORD]:
+            if name in (names[0], SURFACE_RECORD) and (workdir / name).exists():
+                (workdir / name).replace(workdir / (name + FAILED))
             (workdir / name).unlink(missing_ok=True)
         raise
     if report["failed_checks"]:

@@ -50,3 +50,6 @@ def test_more_escapes_than_the_bound_stop_the_run(tmp_path):
     # It stopped at the first check after the escape, before the run's end.
     assert "NUTSHAKE shake stopped early" in log
     assert not (tmp_path / "shake" / "series.dat").exists()
+    # What it computed is kept beside, for a look: the series up to the stop, the lost grains.
+    kept = read_series(tmp_path / "shake" / "series.dat.failed")
+    assert len(kept) > 0 and kept["n_atoms"].min() < s["checks"]["atoms"]
