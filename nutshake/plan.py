@@ -3,19 +3,21 @@ the whole study with ``snakemake -jN`` here or with the SLURM profile.
 
 The cost model is throughput in particle-steps per CPU second, measured on this project's
 machine (2 cores; LIGGGHTS 3.8 and LAMMPS 2021 from Debian), for a bed at rest (pack, relax,
-the settling after the shake, a shake at Gamma <= 1) and for a shaken bed (Gamma > 1: part of
-every period in flight, fewer contacts), with analytic walls or a moving STL mesh. ``python -m
-nutshake plan --calibrate`` measures the two analytic rates again on this machine (a minute of
-short runs) and stores them in ``results/calibration.json``, which the plan then uses.
+the settling after the shake), for a bed shaken at Gamma <= 1 (it rides the floor, every
+contact closed) and for a shaken bed (Gamma > 1: part of every period in flight, fewer
+contacts), with analytic walls or a moving STL mesh. ``python -m nutshake plan --calibrate``
+measures the two analytic small-bed rates again on this machine (a minute of short runs) and
+stores them in ``results/calibration.json``, which the plan then uses.
 
-Estimates: the pack and the shake are counted in full (an early stop can only shorten the shake:
-the plan is an upper bound for it), except a shake at Gamma <= 1 with the stall test
-(``run.stall_stop_periods``): a bed whose floor never pulls away from it faster than g does not
-move, and the stall test ends it after its window (tested on a real run); the relaxation is
-counted for ``RELAX_TIME_EXPECTED`` time units (the beds of this project settled within 8-30,
-checked every run.relax_check_interval). Given the results folder of a study under way, the plan
-counts every simulation that has finished at its measured CPU seconds (and periods), the others
-as above: the remaining time, re-planned as the study goes.
+Lengths: the pack in full; the relaxation for ``RELAX_TIME_EXPECTED`` time units (the beds of
+this project settled within 8-30, checked every run.relax_check_interval); a shake as expected
+with the early stop and the stall test (:func:`planned_periods`: the answer time model
+``ANSWER_MODEL``, fitted on the full-size runs, where it applies; to its last period where it
+does not; a shake at Gamma <= 1 to the stall test's window), and beside that the bound, every
+shake to its last period. Given the results folder of a study under way, the plan counts every
+simulation that has finished at its measured CPU seconds (and periods), the others as above:
+the remaining time, re-planned as the study goes, with each finished shake printed against
+what the plan would have planned for it.
 """
 from __future__ import annotations
 
@@ -38,14 +40,18 @@ from typing import Mapping
 #   t_c/10, Gamma 3, three seeds): 7.9e6 over the shake and its settling; at rest the
 #   relaxation of a 6400-grain bed at t_c/10: 1.5e7;
 # - LIGGGHTS, 64-facet moving mesh, large: the validation's runs at t_c/10: 6.3e6; at 1e-4
-#   (t_c/54): 8.9e6, which sets STEP_COST; at rest (relaxation at 1e-4): 1.3e7;
+#   (t_c/54): 8.9e6, which sets STEP_COST; at rest (relaxation at 1e-4): 1.3e7; a shake at
+#   Gamma <= 1 ("unlifted": the bed rides the floor, every contact closed, the mesh moving)
+#   at t_c/10: 5.0e6 (experiment 1's Gamma 1 runs at full size, 1358 and FIXME CPU s; the
+#   relaxation's rate made the plan 60 % low for them);
 # - mesh, small: the trade-off study (the co-moving frame 1.6-1.8x cheaper than the mesh);
 # - LAMMPS: 1.5x LIGGGHTS on the same analytic walls (thesis-mini scene, 30 periods).
 RATES = {
     ("liggghts", "analytic", "small"): {"rest": 7.6e6, "shaken": 1.4e7, "shaken_at": 0.04},
     ("liggghts", "analytic", "large"): {"rest": 1.5e7, "shaken": 7.9e6, "shaken_at": 0.1},
     ("liggghts", "mesh", "small"): {"rest": 5.0e6, "shaken": 8.0e6, "shaken_at": 0.04},
-    ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 6.3e6, "shaken_at": 0.1},
+    ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 6.3e6, "shaken_at": 0.1,
+                                    "unlifted": 5.0e6, "unlifted_at": 0.1},
     ("lammps", "analytic", "small"): {"rest": 1.1e7, "shaken": 2.1e7, "shaken_at": 0.04},
     ("lammps", "analytic", "large"): {"rest": 2.2e7, "shaken": 1.2e7, "shaken_at": 0.1},
     # YADE 2023.02a: small from bench/three_engines.py (401 grains, 32 facets: pack and relax
@@ -126,10 +132,12 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
     size = "large" if n_atoms(scene) >= LARGE_BED else "small"
     key = (scene["engine"], scene["container"]["walls"], size)
     entry = table.get(key, table[("liggghts", "analytic", size)])
+    if state == "unlifted" and state not in entry:
+        state = "rest"
     rate = entry[state]
-    if state == "shaken" and "shaken_at" in entry:
+    if state in ("shaken", "unlifted") and f"{state}_at" in entry:
         f = scene["numerics"]["timestep_over_min_collision_time"]
-        rate *= (1 + STEP_COST * entry["shaken_at"]) / (1 + STEP_COST * f)
+        rate *= (1 + STEP_COST * entry[f"{state}_at"]) / (1 + STEP_COST * f)
     ranks = int(ranks or scene["numerics"]["mpi_ranks"])
     return rate * ranks * EFFICIENCY_PER_DOUBLING ** math.log2(max(1, ranks))
 
@@ -241,7 +249,7 @@ def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
     """Wall seconds of one stage on its ranks (CPU seconds = this x ranks). ``bound``: every
     stage to its last step (the time a cluster job asks for); else the shake for
     ``periods``, or for :func:`planned_periods` (``expected``)."""
-    # A bed at Gamma <= 1 never leaves the floor: it costs what a bed at rest costs.
+    # A bed at Gamma <= 1 never leaves the floor: "unlifted", every contact closed.
     shaken = stage == "shake" and scene["vibration"]["gamma"] > 1.0 + 1e-6
     steps = stage_steps(scene, stage, bound)
     if stage == "shake" and not bound:
@@ -249,7 +257,8 @@ def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
             periods = planned_periods(scene, expected, model)[0]
         steps = periods * int(scene["shake"]["steps_per_period"])
     seconds = steps * cost_particles(scene) / speed(
-        scene, "shaken" if shaken else "rest", ranks, table)
+        scene, "shaken" if shaken else "unlifted" if stage == "shake" else "rest", ranks,
+        table)
     if stage == "shake":
         seconds += stage_steps(scene, "settle") * cost_particles(scene) / speed(
             scene, "rest", ranks, table)

@@ -27,12 +27,13 @@ def test_cost_follows_steps_grains_and_state():
     exp = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"]
     runs = {r.name: r.scene for r in exp.runs}
     g1, g3 = runs["tracer4_gamma1"], runs["tracer4_gamma3"]
-    # Gamma 1: a bed at rest; Gamma 3: shaken. On the large bed at t_c/10 the shaken bed costs
-    # more per particle-step (neighbour lists rebuilt more often), on the small, shallow one
-    # less (much of a period in flight, few contacts): the measured rates.
+    # Gamma 1: the bed rides the floor, every contact closed; Gamma 3: shaken, part of every
+    # period in flight. On the large bed with its moving mesh at t_c/10 the bed at Gamma 1 costs
+    # more per particle-step (measured: 5.0e6 against 6.3e6 particle-steps/s); on the small,
+    # shallow one with analytic walls too (7.6e6 against 1.4e7): the measured rates.
     def per_step(s):
         return planning.stage_seconds(s, "shake", bound=True) / planning.stage_steps(s, "shake")
-    assert per_step(g3) > 1.5 * per_step(g1)
+    assert per_step(g1) > 1.2 * per_step(g3)
     assert planning.n_atoms(g3) == 6401
     mini = {r.name: r.scene for r in
             expand(load_yaml(ROOT / "config" / "thesis-mini.yaml"))["tracer_gamma"].runs}
@@ -171,7 +172,8 @@ def test_plan_command_prints_the_totals(tmp_path):
 
 def test_a_stored_calibration_is_used(tmp_path):
     cal = tmp_path / "cal.json"
-    cal.write_text(json.dumps({"liggghts/mesh/large": {"rest": 1.3e6, "shaken": 6.3e5}}))
+    cal.write_text(json.dumps({"liggghts/mesh/large": {"rest": 1.3e6, "shaken": 6.3e5,
+                                                     "unlifted": 5.0e5}}))
     exps = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
     slow = planning.plan(exps, planning.rates(planning.load_calibration(cal)))
     base = planning.plan(exps)
