@@ -70,6 +70,10 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
                                               row.get("segregation_time_periods")),
                     "fixed_height_periods": row.get("rise_time_fixed_height_periods"),
                     "stays": row.get("stays"), "escaped": row.get("escaped_grains"),
+                    "stopped_at_answer": bool(
+                        (row.get("arrived_surface") is True or row.get("crossed") is True)
+                        and m["periods"] < run.scene["shake"]["periods"]
+                        and not row.get("stalled", False)),
                     "cpu_s": m["cpu_s"], "planned_periods": periods, "planned_basis": basis,
                     "planned_cpu_s": planning.stage_seconds(run.scene, "shake"),
                     "planned_cpu_s_for_periods_run": planning.stage_seconds(
@@ -82,13 +86,17 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
     return table
 
 
-def fit_tracer_law(table: pd.DataFrame) -> dict:
-    """The answer time law of nutshake.plan.ANSWER_MODEL fitted on the tracer runs that arrived
-    at the reference frictions: log tau = log tau_d - b log(Gamma / 3) - b log(A / 2), one
-    tau_d per tracer size, one exponent b (least squares in log)."""
+def fit_tracer_law(table: pd.DataFrame, stay: int) -> dict:
+    """The answer time law of nutshake.plan.ANSWER_MODEL fitted on the tracer runs that the
+    early stop ended at their answer, at the reference frictions. What the plan needs is when
+    the answer starts to hold (the run ends ``stay`` rest samples later): the periods run less
+    ``stay``, which is the rise time for a tracer that stays, later for one that dips first.
+    log tau = log tau_d - b log(Gamma / 3) - b log(A / 2), one tau_d per tracer size, one
+    exponent b (least squares in log)."""
     import numpy as np
     ref = planning.ANSWER_MODEL["reference"]
     t = table[(table.scene == "tracer") & table.answer_periods.notna()
+              & table.stopped_at_answer
               & (table.friction_grain_wall == ref["friction_grain_wall"])]
     sizes = sorted(t["size"].unique())
     if len(t) < len(sizes) + 1:
@@ -97,12 +105,12 @@ def fit_tracer_law(table: pd.DataFrame) -> dict:
     for i, r in enumerate(t.itertuples()):
         x[i, sizes.index(r.size)] = 1.0
         x[i, -1] = -(np.log(r.gamma / ref["gamma"]) + np.log(r.amplitude / ref["amplitude"]))
-    y = np.log(t.answer_periods.to_numpy(float))
+    y = np.log(t.periods_run.to_numpy(float) - stay)
     coef, *_ = np.linalg.lstsq(x, y, rcond=None)
     fitted = np.exp(x @ coef)
     return {"times": {s: float(np.exp(c)) for s, c in zip(sizes, coef[:-1])},
             "exponent": float(coef[-1]),
-            "residuals": {r.run: float(f / r.answer_periods - 1)
+            "residuals": {r.run: float(f / (r.periods_run - stay) - 1)
                           for r, f in zip(t.itertuples(), fitted)}}
 
 
@@ -133,10 +141,12 @@ def main(argv=None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     table.drop(columns=["results"]).to_csv(args.out / "runs.csv", index=False)
     text = markdown(table)
-    fit = fit_tracer_law(table)
+    stay = int(next(iter(expand(load_yaml(args.config)).values())).runs[0].scene[
+        "shake"]["early_stop"]["stay_periods"])
+    fit = fit_tracer_law(table, stay)
     if fit:
-        text += ("\nThe answer time law fitted on the tracers that arrived (tau_d (Gamma/3)^-b "
-                 "(A/2)^-b): " + ", ".join(f"{s:g} d {t:.1f} T" for s, t in fit["times"].items())
+        text += ("\nThe answer time law fitted on the tracers the early stop ended at their "
+                 f"answer (periods run less {stay}; tau_d (Gamma/3)^-b (A/2)^-b): " + ", ".join(f"{s:g} d {t:.1f} T" for s, t in fit["times"].items())
                  + f", b = {fit['exponent']:.2f}; the fit against each run: "
                  + ", ".join(f"{k} {v:+.0%}" for k, v in fit["residuals"].items()) + "\n")
     (args.out / "table.md").write_text(text)

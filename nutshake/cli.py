@@ -208,9 +208,10 @@ def cmd_plan(args) -> int:
           f"at the answer time model's periods (nutshake.plan.ANSWER_MODEL), {stalls} at "
           f"Gamma <= 1 at the stall test's window, {len(shakes) - modelled - stalls} to their "
           f"last period)")
-    slow = planning.plan(experiments, table, args.results, planning.scaled_model(1.5))
-    print(f"if every modelled answer came 1.5 times later: {slow['cpu_h']:.1f} h CPU, "
-          f"{planning.wall_hours(slow, 2, ranks):.1f} h with -j2 here")
+    if modelled:
+        slow = planning.plan(experiments, table, args.results, planning.scaled_model(1.5))
+        print(f"if every modelled answer came 1.5 times later: {slow['cpu_h']:.1f} h CPU, "
+              f"{planning.wall_hours(slow, 2, ranks):.1f} h with -j2 here")
     print(f"total CPU, every shake to its last period: {result['bound_cpu_h']:.1f} h (the bound)")
     if args.results:
         print(f"of which finished, as measured: {result['measured_cpu_h']:.1f} h; the wall "

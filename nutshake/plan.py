@@ -42,7 +42,7 @@ from typing import Mapping
 # - LIGGGHTS, 64-facet moving mesh, large: the validation's runs at t_c/10: 6.3e6; at 1e-4
 #   (t_c/54): 8.9e6, which sets STEP_COST; at rest (relaxation at 1e-4): 1.3e7; a shake at
 #   Gamma <= 1 ("unlifted": the bed rides the floor, every contact closed, the mesh moving)
-#   at t_c/10: 5.0e6 (experiment 1's Gamma 1 runs at full size, 1358 and FIXME CPU s; the
+#   at t_c/10: 4.9e6 (experiment 1's Gamma 1 runs at full size, 1358 and 1391 CPU s; the
 #   relaxation's rate made the plan 60 % low for them);
 # - mesh, small: the trade-off study (the co-moving frame 1.6-1.8x cheaper than the mesh);
 # - LAMMPS: 1.5x LIGGGHTS on the same analytic walls (thesis-mini scene, 30 periods).
@@ -51,7 +51,7 @@ RATES = {
     ("liggghts", "analytic", "large"): {"rest": 1.5e7, "shaken": 7.9e6, "shaken_at": 0.1},
     ("liggghts", "mesh", "small"): {"rest": 5.0e6, "shaken": 8.0e6, "shaken_at": 0.04},
     ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 6.3e6, "shaken_at": 0.1,
-                                    "unlifted": 5.0e6, "unlifted_at": 0.1},
+                                    "unlifted": 4.9e6, "unlifted_at": 0.1},
     ("lammps", "analytic", "small"): {"rest": 1.1e7, "shaken": 2.1e7, "shaken_at": 0.04},
     ("lammps", "analytic", "large"): {"rest": 2.2e7, "shaken": 1.2e7, "shaken_at": 0.1},
     # YADE 2023.02a: small from bench/three_engines.py (401 grains, 32 facets: pack and relax
@@ -169,9 +169,10 @@ ANSWER_MODEL = {
     "reference": {"gamma": 3.0, "amplitude": 2.0, "friction_grain_grain": 0.5,
                   "friction_grain_wall": 0.5, "container_diameter": 20.0,
                   "grain_count": {"tracer": 6400, "bidisperse": 3200}},
-    "tracer": {"times": {4.0: 54.9, 3.0: 62.9}, "gamma_exponent": 1.0,
-               "amplitude_exponent": 1.0},
-    "bidisperse": {"times": {4.0: 14.2}, "gamma_exponent": 0.0, "amplitude_exponent": 0.69},
+    "tracer": {"times": {4.0: 55.2, 3.0: 81.9, 2.0: 104.0}, "gamma_exponent": 1.18,
+               "amplitude_exponent": 1.18},
+    "bidisperse": {"times": {4.0: 14.2, 3.0: 26.0}, "gamma_exponent": 0.0,
+                   "amplitude_exponent": 0.69},
 }
 
 

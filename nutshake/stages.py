@@ -261,6 +261,20 @@ def shake_report(log_text: str, scene: Mapping) -> dict:
             "settle_ke_per_mass": float(settle["ke_per_mass"])}
 
 
+def escape_stop(series, scene: Mapping) -> dict | None:
+    """With checks.escapes 'remove': when more grains than checks.max_escapes had left, how
+    many and from which period (None if they never did)."""
+    chk = scene["checks"]
+    if chk["escapes"] != "remove" or "n_atoms" not in series or not len(series):
+        return None
+    escaped = np.asarray(sampling.escaped_grains(series, scene))
+    over = np.flatnonzero(escaped > chk["max_escapes"])
+    if not len(over):
+        return None
+    return {"grains": int(escaped.max()),
+            "period": float(series["time"].iloc[over[0]] / scene["vibration"]["period"])}
+
+
 def check_series(series, scene: Mapping) -> None:
     """Fail a shaken run whose physics went wrong, with the first output where it did."""
     chk = scene["checks"]
@@ -270,13 +284,9 @@ def check_series(series, scene: Mapping) -> None:
         i = int(np.asarray(mask).argmax())
         return f"at t = {series['time'].iloc[i]:.4g} ({t_per.iloc[i]:.2f} periods)"
 
-    if chk["escapes"] == "remove":
-        escaped = sampling.escaped_grains(series, scene)
-        if (escaped > chk["max_escapes"]).any():
-            bad = escaped > chk["max_escapes"]
-            raise PhysicsError(f"{int(escaped.max())} grains left the container, more than "
-                               f"checks.max_escapes ({chk['max_escapes']}), {first(bad)}")
-    elif "n_outside" in series and (series["n_outside"] > 0).any():
+    # With escapes 'remove', more than max_escapes grains gone is not a failure but the end of
+    # the run (the early stop ends it): a result, censored there (escape_stop).
+    if chk["escapes"] != "remove" and "n_outside" in series and (series["n_outside"] > 0).any():
         bad = series["n_outside"] > 0
         raise PhysicsError(f"{int(series['n_outside'].max())} grains left the container "
                            f"through its wall {first(bad)} (centre beyond the wall's radius "
@@ -379,11 +389,14 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         expected = end // scene["shake"]["steps_per_output"]
         if len(series) != expected:
             raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
-        check_series(series, scene)       # a stop for too many escapes fails here
+        check_series(series, scene)
         result["settle_ke_per_mass"] = report["settle_ke_per_mass"]
+        lost = escape_stop(series, scene)
         if report["stopped_early"]:
             result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
             why = ("the run had stalled (run.stall_stop_periods)" if report["stalled"]
+                   else f"{lost['grains']} grains had left the container, more than "
+                        f"checks.max_escapes ({scene['checks']['max_escapes']})" if lost
                    else "the answer held")
             result["stop_reason"] = why
             log.info("early stop at %.3f periods of %d: %s",
@@ -435,6 +448,12 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
     if "n_outside" in series:
         result["escaped_grains"] = int(sampling.escaped_grains(series, scene).max()) \
             if len(series) else 0
+    lost = escape_stop(series, scene)
+    result["escape_stop"] = lost is not None
+    if lost:
+        result["result"] += (f"; stopped: {lost['grains']} grains left the container, more "
+                             f"than checks.max_escapes ({scene['checks']['max_escapes']}), "
+                             f"from {lost['period']:.1f} periods on")
     result.update(bed_height_before=bed["bed_height"],
                   packing_fraction_before=bed["packing_fraction"],
                   packing_fraction_bulk_before=bed["packing_fraction_bulk"])

@@ -1,6 +1,6 @@
 """Grains leaving an open container (checks.escapes): 'remove' counts them and goes on, and
-stops the run once more than checks.max_escapes have left; 'stop' (the default) stops at the
-first. A real scene: Gamma 9 at A = 6 d throws grains over the rim of a short open cylinder."""
+ends the run once more than checks.max_escapes have left, with a result that says so; 'stop'
+(the default) fails it at the first. A real scene: Gamma 9 at A = 6 d throws grains over the rim of a short open cylinder."""
 import shutil
 
 import pytest
@@ -42,14 +42,28 @@ def test_removed_grains_are_counted_and_the_run_goes_on(tmp_path):
     assert "NUTSHAKE early_stop period" in log and "lost ignore" in log
 
 
-def test_more_escapes_than_the_bound_stop_the_run(tmp_path):
+def test_more_escapes_than_the_bound_end_the_run_with_a_censored_result(tmp_path):
     s = scene(escapes="remove", max_escapes=0)
-    with pytest.raises(PhysicsError, match=r"checks.max_escapes \(0\)"):
-        run_scene(s, tmp_path)
+    out = run_scene(s, tmp_path)
     log = (tmp_path / "shake" / "liggghts.log").read_text()
-    # It stopped at the first check after the escape, before the run's end.
+    # It stopped at the first check after the escape, before the run's end, and that is a
+    # result (a study goes on), which says so.
     assert "NUTSHAKE shake stopped early" in log
+    row = out["result"]
+    assert row["escape_stop"] and row["escaped_grains"] > 0
+    assert row["periods_run"] < s["shake"]["periods"]
+    assert "more than checks.max_escapes (0)" in row["result"]
+    assert "grains had left the container" in out["shake"]["stop_reason"]
+    series = read_series(tmp_path / "shake" / "series.dat")
+    assert series["n_atoms"].min() < s["checks"]["atoms"]
+
+
+def test_a_failed_shake_keeps_what_it_computed_beside_its_outputs(tmp_path):
+    # An overlap bound no contact can meet: the checks fail the run after the engine ends.
+    s = scene(escapes="remove", max_escapes=1000, max_overlap=1e-9)
+    with pytest.raises(PhysicsError, match="exceeds checks.max_overlap"):
+        run_scene(s, tmp_path)
     assert not (tmp_path / "shake" / "series.dat").exists()
-    # What it computed is kept beside, for a look: the series up to the stop, the lost grains.
+    # Not an output (nothing downstream takes it for a finished run), but kept for a look.
     kept = read_series(tmp_path / "shake" / "series.dat.failed")
-    assert len(kept) > 0 and kept["n_atoms"].min() < s["checks"]["atoms"]
+    assert len(kept) > 0

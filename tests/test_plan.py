@@ -29,7 +29,7 @@ def test_cost_follows_steps_grains_and_state():
     g1, g3 = runs["tracer4_gamma1"], runs["tracer4_gamma3"]
     # Gamma 1: the bed rides the floor, every contact closed; Gamma 3: shaken, part of every
     # period in flight. On the large bed with its moving mesh at t_c/10 the bed at Gamma 1 costs
-    # more per particle-step (measured: 5.0e6 against 6.3e6 particle-steps/s); on the small,
+    # more per particle-step (measured: 4.9e6 against 6.3e6 particle-steps/s); on the small,
     # shallow one with analytic walls too (7.6e6 against 1.4e7): the measured rates.
     def per_step(s):
         return planning.stage_seconds(s, "shake", bound=True) / planning.stage_steps(s, "shake")

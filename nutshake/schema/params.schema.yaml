@@ -582,7 +582,8 @@ properties:
           atoms error, or a grain beyond the wall's radius), or 'remove' the grain and go on,
           counting it: the series gets the atom count, the tables the grains that escaped, and
           the run stops only once more than max_escapes have left (checked at every early-stop
-          check and at the end). The tracer leaving always stops the run.
+          check): its result is then censored there and says so (escape_stop), and the study
+          goes on. The tracer leaving always stops the run.
         unit: "-"
         enum: [stop, remove]
         default: stop
