@@ -87,31 +87,35 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
 
 
 def fit_tracer_law(table: pd.DataFrame, stay: int) -> dict:
-    """The answer time law of nutshake.plan.ANSWER_MODEL fitted on the tracer runs that the
-    early stop ended at their answer, at the reference frictions. What the plan needs is when
-    the answer starts to hold (the run ends ``stay`` rest samples later): the periods run less
-    ``stay``, which is the rise time for a tracer that stays, later for one that dips first.
-    log tau = log tau_d - b log(Gamma / 3) - b log(A / 2), one tau_d per tracer size, one
+    """The tracer's answer time law of nutshake.plan.ANSWER_MODEL fitted on the tracer runs
+    that the early stop ended at their answer, at the reference frictions. What the plan needs
+    is when the answer starts to hold: the periods run less the periods the last ``stay`` rest
+    samples took (nutshake.plan.rest_fraction). log tau = log tau_d - b log((G - Gc) /
+    (3 - Gc)) - b log(A / 2), G = min(Gamma, saturation), one tau_d per tracer size, one
     exponent b (least squares in log)."""
     import numpy as np
-    ref = planning.ANSWER_MODEL["reference"]
+    ref, law = planning.ANSWER_MODEL["reference"], planning.ANSWER_MODEL["tracer"]
     t = table[(table.scene == "tracer") & table.answer_periods.notna()
               & table.stopped_at_answer
               & (table.friction_grain_wall == ref["friction_grain_wall"])]
     sizes = sorted(t["size"].unique())
     if len(t) < len(sizes) + 1:
         return {}
+    gc = law.get("critical_gamma", 0.0)
     x = np.zeros((len(t), len(sizes) + 1))
+    y = np.zeros(len(t))
     for i, r in enumerate(t.itertuples()):
+        g = min(r.gamma, law.get("gamma_saturation", np.inf))
         x[i, sizes.index(r.size)] = 1.0
-        x[i, -1] = -(np.log(r.gamma / ref["gamma"]) + np.log(r.amplitude / ref["amplitude"]))
-    y = np.log(t.periods_run.to_numpy(float) - stay)
+        x[i, -1] = -(np.log((g - gc) / (ref["gamma"] - gc))
+                     + np.log(r.amplitude / ref["amplitude"]))
+        y[i] = np.log(r.periods_run - stay / planning.rest_fraction(r.gamma))
     coef, *_ = np.linalg.lstsq(x, y, rcond=None)
     fitted = np.exp(x @ coef)
     return {"times": {s: float(np.exp(c)) for s, c in zip(sizes, coef[:-1])},
             "exponent": float(coef[-1]),
-            "residuals": {r.run: float(f / (r.periods_run - stay) - 1)
-                          for r, f in zip(t.itertuples(), fitted)}}
+            "residuals": {r.run: float(f / np.exp(yy) - 1)
+                          for r, f, yy in zip(t.itertuples(), fitted, y)}}
 
 
 def markdown(table: pd.DataFrame) -> str:
@@ -146,7 +150,7 @@ def main(argv=None) -> int:
     fit = fit_tracer_law(table, stay)
     if fit:
         text += ("\nThe answer time law fitted on the tracers the early stop ended at their "
-                 f"answer (periods run less {stay}; tau_d (Gamma/3)^-b (A/2)^-b): " + ", ".join(f"{s:g} d {t:.1f} T" for s, t in fit["times"].items())
+                 f"answer (periods run less {stay} rest samples; tau_d ((min(Gamma, 5) - 1)/2)^-b (A/2)^-b): " + ", ".join(f"{s:g} d {t:.1f} T" for s, t in fit["times"].items())
                  + f", b = {fit['exponent']:.2f}; the fit against each run: "
                  + ", ".join(f"{k} {v:+.0%}" for k, v in fit["residuals"].items()) + "\n")
     (args.out / "table.md").write_text(text)

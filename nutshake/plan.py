@@ -27,6 +27,8 @@ import math
 from pathlib import Path
 from typing import Mapping
 
+import numpy as np
+
 # Particle-steps per CPU second of one rank, with two jobs at a time on this project's 2-core
 # machine (as snakemake -j2 runs them), per engine, walls and bed size ("small" below LARGE_BED
 # atoms: shallow beds that spend much of a period in flight, few contacts; "large": the
@@ -96,8 +98,25 @@ def n_atoms(scene: Mapping) -> int:
 LARGE_GRAIN_PAIRS = 1.69
 
 
+# On the full-size beds the cost of a particle-step, relative to the bed the large-bed rates
+# were measured on (6400 grains, a 4 d tracer), as measured with thesis-fast (experiment 1 and
+# the bidisperse beds at Gamma 3, docs/study/fullsize-thesis-fast): the largest grain sets the
+# neighbour bins every grain searches, so a smaller tracer makes every step cheaper (2 d: 0.83,
+# 3 d: 0.92; 4 d: 0.94-1.20 over Gamma 2-9), and a bidisperse bed's large grains hold many
+# neighbours (size ratio 2: 0.99, 3: 1.07, 4: 1.42 per particle). Other beds: LARGE_GRAIN_PAIRS.
+SIZE_COST = {("tracer", 2.0): 0.83, ("tracer", 3.0): 0.92, ("tracer", 4.0): 1.05,
+             ("bidisperse", 2.0): 0.99, ("bidisperse", 3.0): 1.07, ("bidisperse", 4.0): 1.42}
+
+
 def cost_particles(scene: Mapping) -> float:
-    """The particles a step costs, large grains weighted by their neighbours."""
+    """The particles a step costs: on a full-size bed its grains times SIZE_COST; else large
+    grains weighted by their neighbours."""
+    size = (scene["tracer"]["diameter"] if scene["scene"] == "tracer"
+            else scene["large"]["mean_diameter"])
+    factor = next((f for (kind, d), f in SIZE_COST.items()
+                   if kind == scene["scene"] and abs(d - size) < 1e-9), None)
+    if factor is not None and n_atoms(scene) >= LARGE_BED:
+        return n_atoms(scene) * factor
     if scene["scene"] == "tracer":
         n_big, ratio = 1, scene["tracer"]["diameter"] / scene["bed"]["mean_diameter"]
     else:
@@ -151,15 +170,19 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
 # else at p, else at P.
 #
 # tau is predicted from answer times measured at full size with config/thesis-fast.yaml at the
-# reference shaking and frictions (ANSWER_MODEL["reference"]), scaled to another Gamma and
-# amplitude by (Gamma / Gamma_ref)^-b_gamma (A / A_ref)^-b_A:
-# - tracer, from the floor of the 20 d x 60 d bed of 6400 grains (docs/study/fullsize-thesis-fast):
-#   4 d 54.9 T, 3 d FIXME T at Gamma 3, A 2 d; the exponents fitted on the same tracers at
-#   Gamma 2, 5 and 9 (FIXME), amplitude as Gamma (the A omega collapse: tau ~ (A omega)^-2,
-#   docs/beyond.md);
-# - bidisperse, 3200 small grains (docs/study/fullsize-validation): size ratio 4 crossed at
-#   14.2 T (3 seeds); Gamma barely matters (thesis-mini: 16.6, 13.9, 12.9, 15.0 T at Gamma 2-9),
-#   amplitude does (20.8, 13.9, 12.9, 6.9 T at A 1.2-6: b_A 0.69).
+# reference shaking and frictions (ANSWER_MODEL["reference"]; bench/fullsize_runs.py fits them,
+# docs/study/fullsize-thesis-fast/facets64/table.md). tau is when the answer starts to hold: the
+# periods a run stopped at its answer ran, less the periods its last stay_periods rest samples
+# took (stay_periods / rest_fraction: at Gamma 9 the bed rests in fewer than half the periods);
+# for a tracer that stays it is the rise time, for the 2 d tracer that dips back first, later.
+# - tracer, from the floor of the 20 d x 60 d bed of 6400 grains: tau_d ((G - 1) / (3 - 1))^-b
+#   (A / 2)^-b, G = min(Gamma, gamma_saturation): the rise stops speeding up past Gamma 5 here
+#   (4 d: 106.9, 54.9, 27.0, 25.0 T at Gamma 2, 3, 5, 9); amplitude as Gamma (the A omega
+#   collapse: tau ~ (A omega)^-2 ~ (A Gamma)^-1, docs/beyond.md);
+# - bidisperse, 3200 small grains: size ratio 4 crossed at 14.2 T (3 seeds, the validation),
+#   3 at 26.9 T, 2 at 32.9 T (one seed each); Gamma barely matters (thesis-mini: 16.6, 13.9,
+#   12.9, 15.0 T at Gamma 2-9), amplitude does (thesis-mini 20.8, 13.9, 12.9, 6.9 T at A 1.2-6:
+#   b_A 0.69).
 # The study's findings make higher friction speed the answer (wall friction for the tracer,
 # grain friction for the bidisperse bed): a run with frictions at or above the reference's is
 # planned at the reference's time, an upper estimate. Every other run (a tracer size or size
@@ -169,11 +192,20 @@ ANSWER_MODEL = {
     "reference": {"gamma": 3.0, "amplitude": 2.0, "friction_grain_grain": 0.5,
                   "friction_grain_wall": 0.5, "container_diameter": 20.0,
                   "grain_count": {"tracer": 6400, "bidisperse": 3200}},
-    "tracer": {"times": {4.0: 55.2, 3.0: 81.9, 2.0: 104.0}, "gamma_exponent": 1.18,
-               "amplitude_exponent": 1.18},
-    "bidisperse": {"times": {4.0: 14.2, 3.0: 26.0}, "gamma_exponent": 0.0,
+    "tracer": {"times": {4.0: 50.0, 3.0: 78.0, 2.0: 104.0}, "gamma_exponent": 0.86,
+               "amplitude_exponent": 0.86, "gamma_saturation": 5.0, "critical_gamma": 1.0},
+    "bidisperse": {"times": {4.0: 14.2, 3.0: 26.0, 2.0: 32.0}, "gamma_exponent": 0.0,
                    "amplitude_exponent": 0.69},
 }
+# The fraction of periods with a rest sample at full size (experiment 1: 1.0 up to Gamma 3,
+# 0.77-0.90 at Gamma 5, 0.36-0.47 at Gamma 9), interpolated linearly in Gamma.
+REST_FRACTION = ((3.0, 1.0), (5.0, 0.83), (9.0, 0.42))
+
+
+def rest_fraction(gamma: float) -> float:
+    """The expected fraction of periods with a rest sample at ``gamma`` (REST_FRACTION)."""
+    g, f = zip(*REST_FRACTION)
+    return float(np.interp(gamma, g, f))
 
 
 def scaled_model(factor: float, model: Mapping | None = None) -> dict:
@@ -209,7 +241,14 @@ def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | N
     for key in ("friction_grain_grain", "friction_grain_wall"):
         if con[key] < ref[key] - 1e-9:
             return None, f"no full-size answer time below {key} {ref[key]:g}"
-    tau *= ((vib["gamma"] / ref["gamma"]) ** -law["gamma_exponent"]
+    gamma, gamma_ref = vib["gamma"], ref["gamma"]
+    if "gamma_saturation" in law:
+        gamma = min(gamma, law["gamma_saturation"])
+    if "critical_gamma" in law:
+        if gamma <= law["critical_gamma"] + 1e-9:
+            return None, f"no rise expected at Gamma <= {law['critical_gamma']:g}"
+        gamma, gamma_ref = gamma - law["critical_gamma"], gamma_ref - law["critical_gamma"]
+    tau *= ((gamma / gamma_ref) ** -law["gamma_exponent"]
             * (vib["amplitude"] / ref["amplitude"]) ** -law["amplitude_exponent"])
     return tau, "answer time model"
 
@@ -233,7 +272,8 @@ def planned_periods(scene: Mapping, expected: bool = True,
     if tau is None:
         return periods, f"all: {why}"
     if tau <= periods:
-        end = min(periods, tau + early["stay_periods"])
+        end = min(periods, tau + early["stay_periods"] / rest_fraction(
+            scene["vibration"]["gamma"]))
         return end, f"answer at {tau:.0f} T, then {early['stay_periods']} at rest"
     if window:
         m = early["stall_margin"]

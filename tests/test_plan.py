@@ -78,10 +78,18 @@ def test_expected_length_is_the_answer_time_then_the_rest_samples():
     assert planning.answer_time(runs["tracer4_gamma3"]) == (pytest.approx(tau),
                                                             "answer time model")
     periods, basis = planning.planned_periods(runs["tracer4_gamma3"])
-    assert periods == pytest.approx(tau + stay) and basis.startswith("answer at 55 T")
-    # The rise time falls as Gamma grows (the study's finding), by the model's exponent.
+    assert periods == pytest.approx(tau + stay) and basis.startswith(f"answer at {tau:.0f} T")
+    # The rise time falls as Gamma grows (the study's finding), by the model's exponent over
+    # Gamma - 1, up to Gamma 5; at Gamma 9 the bed rests in fewer periods, and the last rest
+    # samples take longer.
     b = planning.ANSWER_MODEL["tracer"]["gamma_exponent"]
-    assert planning.answer_time(runs["tracer4_gamma9"])[0] == pytest.approx(tau * 3.0 ** -b)
+    assert planning.answer_time(runs["tracer4_gamma2"])[0] == pytest.approx(tau * 0.5 ** -b)
+    assert planning.answer_time(runs["tracer4_gamma5"])[0] == pytest.approx(tau * 2.0 ** -b)
+    assert planning.answer_time(runs["tracer4_gamma9"])[0] == pytest.approx(tau * 2.0 ** -b)
+    g9 = planning.planned_periods(runs["tracer4_gamma9"])[0]
+    assert g9 == pytest.approx(tau * 2.0 ** -b + stay / planning.rest_fraction(9.0))
+    assert planning.rest_fraction(9.0) < 0.5 < planning.rest_fraction(5.0) < 1.0
+    assert planning.rest_fraction(2.0) == 1.0
     assert planning.stage_seconds(runs["tracer4_gamma3"], "shake") < 0.2 * (
         planning.stage_seconds(runs["tracer4_gamma3"], "shake", expected=False))
     # Where the model has no measured answer time, the run counts to its last period.
@@ -173,7 +181,7 @@ def test_plan_command_prints_the_totals(tmp_path):
 def test_a_stored_calibration_is_used(tmp_path):
     cal = tmp_path / "cal.json"
     cal.write_text(json.dumps({"liggghts/mesh/large": {"rest": 1.3e6, "shaken": 6.3e5,
-                                                     "unlifted": 5.0e5}}))
+                                                     "unlifted": 4.9e5}}))
     exps = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
     slow = planning.plan(exps, planning.rates(planning.load_calibration(cal)))
     base = planning.plan(exps)
