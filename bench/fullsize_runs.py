@@ -7,7 +7,7 @@ table of their answers, their cost and what the plan expected of them.
 RESULTS are results folders of snakemake runs of the config (``-d DIR`` puts them in
 ``DIR/results``). For every finished shake found there (``post/segregation.csv`` written), the
 small outputs are copied to ``OUT/<run>/`` (``segregation.csv``, ``trajectory.csv``,
-``series.dat``, ``shake_progress.json``, ``trajectory.png`` when it was made) and its bed's
+``series.dat``, ``shake_progress.json``, ``trajectory.png``, drawn here when the run did not) and its bed's
 ``bed.json`` to ``OUT/beds/<bed>/``; dumps, restarts and the upper-layer record are not. The
 table (``OUT/table.md``, ``OUT/runs.csv``) gives, per run, the periods shaken, the rise or
 crossing time by both rules, the engine's CPU seconds, and the plan's expectation
@@ -27,9 +27,10 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from nutshake import plan as planning  # noqa: E402
+from nutshake import plan as planning, stages  # noqa: E402
 from nutshake.config import load_yaml  # noqa: E402
 from nutshake.experiments import expand  # noqa: E402
+from nutshake.scene import stage_view  # noqa: E402
 
 SMALL = ("post/segregation.csv", "post/trajectory.csv", "shake/series.dat",
          "plots/trajectory.png")
@@ -52,6 +53,10 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
                     if (run_dir / rel).exists():
                         shutil.copy2(run_dir / rel, dest / Path(rel).name)
                 shutil.copy2(run_dir / "shake" / "progress.json", dest / "shake_progress.json")
+                if not (dest / "trajectory.png").exists():
+                    # Runs made for their result alone: the pipeline's figure, drawn here.
+                    stages.figure(stage_view(run.scene, "post"), dest / "trajectory.csv",
+                                  dest / "segregation.csv", dest / "trajectory.png")
                 bed = folder / exp.name / "beds" / run.bed / "relax" / "bed.json"
                 if bed.exists():
                     (out / "beds" / run.bed).mkdir(parents=True, exist_ok=True)

@@ -1,6 +1,8 @@
 """Figures, in the study's units (periods, d)."""
 from __future__ import annotations
 
+import textwrap
+
 from pathlib import Path
 from typing import Mapping
 
@@ -42,8 +44,8 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
             ax.axvline(value, color="k", ls=style, lw=0.8, label=f"{name}: {value:.1f} T")
     v = scene["vibration"]
     ax.set_title(f"{scene['name']}: tracer {scene['tracer']['diameter']:g} d, "
-                 f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d\n{rise['result']}",
-                 fontsize=8)
+                 f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d\n"
+                 + "\n".join(textwrap.wrap(str(rise['result']), 110)), fontsize=8)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("height above the floor (d)")
     # To the end of the run (an early stop ends it before run.periods).
@@ -72,9 +74,9 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
         ax.axvline(result["crossing_time_periods"], color="k", ls="--", lw=0.8,
                    label=f"crossing {result['crossing_time_periods']:.1f} T")
     v = scene["vibration"]
-    ax.set_title(f"{scene['name']}: size ratio {scene['large']['size_ratio']:.3g}, "
-                 f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d — {result['result']}",
-                 fontsize=9)
+    ax.set_title("\n".join(textwrap.wrap(
+        f"{scene['name']}: size ratio {scene['large']['size_ratio']:.3g}, Gamma "
+        f"{v['gamma']:.3g}, A {v['amplitude']:.3g} d — {result['result']}", 100)), fontsize=9)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("centre of mass above the floor (d)")
     # To the end of the run (an early stop ends it before run.periods).
