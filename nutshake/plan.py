@@ -178,9 +178,12 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
 # - tracer, from the floor of the 20 d x 60 d bed of 6400 grains: tau_d ((G - 1) / (3 - 1))^-b
 #   (A / 2)^-b, G = min(Gamma, gamma_saturation): the rise stops speeding up past Gamma 5 here
 #   (4 d: 106.9, 54.9, 27.0, 25.0 T at Gamma 2, 3, 5, 9); amplitude as Gamma (the A omega
-#   collapse: tau ~ (A omega)^-2 ~ (A Gamma)^-1, docs/beyond.md);
+#   collapse: tau ~ (A omega)^-2 ~ (A Gamma)^-1, docs/beyond.md). Fitted on experiment 1 at
+#   full size (eight runs, one seed each): tau_4 50, tau_3 78, tau_2 104 T (the 2 d tracer from
+#   one run, at Gamma 3), b 0.86, every run within 20 % of the fit;
 # - bidisperse, 3200 small grains: size ratio 4 crossed at 14.2 T (3 seeds, the validation),
-#   3 at 26.9 T, 2 at 32.9 T (one seed each); Gamma barely matters (thesis-mini: 16.6, 13.9,
+#   3 at 26.9 T, 2 at 32.9 T (one seed each; the answer holding from 26 and 32 periods, the
+#   times below); Gamma barely matters (thesis-mini: 16.6, 13.9,
 #   12.9, 15.0 T at Gamma 2-9), amplitude does (thesis-mini 20.8, 13.9, 12.9, 6.9 T at A 1.2-6:
 #   b_A 0.69).
 # The study's findings make higher friction speed the answer (wall friction for the tracer,
