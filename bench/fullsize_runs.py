@@ -78,7 +78,8 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
                     "stopped_at_answer": bool(
                         (row.get("arrived_surface") is True or row.get("crossed") is True)
                         and m["periods"] < run.scene["shake"]["periods"]
-                        and not row.get("stalled", False)),
+                        and not row.get("stalled", False)
+                        and not row.get("escape_stop", False)),
                     "cpu_s": m["cpu_s"], "planned_periods": periods, "planned_basis": basis,
                     "planned_cpu_s": planning.stage_seconds(run.scene, "shake"),
                     "planned_cpu_s_for_periods_run": planning.stage_seconds(

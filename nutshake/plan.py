@@ -179,8 +179,9 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
 #   (A / 2)^-b, G = min(Gamma, gamma_saturation): the rise stops speeding up past Gamma 5 here
 #   (4 d: 106.9, 54.9, 27.0, 25.0 T at Gamma 2, 3, 5, 9); amplitude as Gamma (the A omega
 #   collapse: tau ~ (A omega)^-2 ~ (A Gamma)^-1, docs/beyond.md). Fitted on experiment 1 at
-#   full size (eight runs, one seed each): tau_4 50, tau_3 78, tau_2 104 T (the 2 d tracer from
-#   one run, at Gamma 3), b 0.86, every run within 20 % of the fit;
+#   full size and the 4 d tracer at A = 0.7 d (nine runs, one seed each): tau_4 48.9, tau_3 78,
+#   tau_2 104 T (the 2 d tracer from one run, at Gamma 3), b 0.82, every run within 18 % of
+#   the fit;
 # - bidisperse, 3200 small grains: size ratio 4 crossed at 14.2 T (3 seeds, the validation),
 #   3 at 26.9 T, 2 at 32.9 T (one seed each; the answer holding from 26 and 32 periods, the
 #   times below); Gamma barely matters (thesis-mini: 16.6, 13.9,
@@ -195,8 +196,8 @@ ANSWER_MODEL = {
     "reference": {"gamma": 3.0, "amplitude": 2.0, "friction_grain_grain": 0.5,
                   "friction_grain_wall": 0.5, "container_diameter": 20.0,
                   "grain_count": {"tracer": 6400, "bidisperse": 3200}},
-    "tracer": {"times": {4.0: 50.0, 3.0: 78.0, 2.0: 104.0}, "gamma_exponent": 0.86,
-               "amplitude_exponent": 0.86, "gamma_saturation": 5.0, "critical_gamma": 1.0},
+    "tracer": {"times": {4.0: 48.9, 3.0: 78.0, 2.0: 104.0}, "gamma_exponent": 0.82,
+               "amplitude_exponent": 0.82, "gamma_saturation": 5.0, "critical_gamma": 1.0},
     "bidisperse": {"times": {4.0: 14.2, 3.0: 26.0, 2.0: 32.0}, "gamma_exponent": 0.0,
                    "amplitude_exponent": 0.69},
 }
