@@ -151,8 +151,7 @@ def main(argv=None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     table.drop(columns=["results"]).to_csv(args.out / "runs.csv", index=False)
     text = markdown(table)
-    stay = int(next(iter(expand(load_yaml(args.config)).values())).runs[0].scene[
-        "shake"]["early_stop"]["stay_periods"])
+    stay = int(load_yaml(args.config)["run"]["early_stop_periods"])
     fit = fit_tracer_law(table, stay)
     if fit:
         text += ("\nThe answer time law fitted on the tracers the early stop ended at their "

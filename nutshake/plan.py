@@ -108,13 +108,21 @@ SIZE_COST = {("tracer", 2.0): 0.83, ("tracer", 3.0): 0.92, ("tracer", 4.0): 1.05
              ("bidisperse", 2.0): 0.99, ("bidisperse", 3.0): 1.07, ("bidisperse", 4.0): 1.42}
 
 
+def measured_at(table: Mapping, key):
+    """A measured table's value at ``key`` (a size in d, or a tuple ending in one), sizes
+    compared to 1e-9; None if it was not measured there."""
+    def same(a, b):
+        a, b = (a, b) if isinstance(a, tuple) else ((a,), (b,))
+        return a[:-1] == b[:-1] and abs(a[-1] - b[-1]) < 1e-9
+    return next((v for k, v in table.items() if same(k, key)), None)
+
+
 def cost_particles(scene: Mapping) -> float:
     """The particles a step costs: on a full-size bed its grains times SIZE_COST; else large
     grains weighted by their neighbours."""
     size = (scene["tracer"]["diameter"] if scene["scene"] == "tracer"
             else scene["large"]["mean_diameter"])
-    factor = next((f for (kind, d), f in SIZE_COST.items()
-                   if kind == scene["scene"] and abs(d - size) < 1e-9), None)
+    factor = measured_at(SIZE_COST, (scene["scene"], size))
     if factor is not None and n_atoms(scene) >= LARGE_BED:
         return n_atoms(scene) * factor
     if scene["scene"] == "tracer":
@@ -239,7 +247,7 @@ def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | N
     else:
         size = scene["large"]["mean_diameter"]
     law = model[kind]
-    tau = next((t for s, t in law["times"].items() if abs(s - size) < 1e-9), None)
+    tau = measured_at(law["times"], size)
     if tau is None:
         return None, f"no full-size answer time for {size:g} d"
     for key in ("friction_grain_grain", "friction_grain_wall"):
