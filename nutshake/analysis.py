@@ -17,11 +17,18 @@ Shaken run
 
     * ``rise_time_surface``: the first rest sample at which the tracer's top is within
       ``analysis.surface_tolerance`` of the free surface measured from the grains;
-    * ``rise_time_fixed_height``: the first output at which the tracer's centre is at least
-      ``analysis.rise_height`` above the floor (the reference study's definition: it read the
-      centre, ``state.pos[2]``, at every saved output whatever the phase, so a tracer thrown up
-      with a bed in flight counts; ``analysis.rise_height_at: rest_samples`` reads the rest
-      samples only).
+    * ``rise_time_fixed_height``: the first rest sample at which the tracer's centre is at
+      least ``analysis.rise_height`` above the floor (the physical fixed-height rule);
+    * ``rise_time_study_rule``: the reference study's own rule as it ran it, "centre at 20 d in
+      the lab frame, any phase": the tracer's centre in the study's lab frame (heights from the
+      floor's starting position, which moves with the container: YADE's ``pos[2]``), read every
+      T/8 from the start of shaking whatever the phase, against ``rise_height``. A tracer
+      thrown up with a bed in flight counts, so this is not the time at which the tracer rests
+      at the surface.
+
+    At a rest sample a tracer in flight above the resting bed is *unknown*
+    (:func:`nutshake.sampling.tracer_known`): it counts for neither the surface nor the
+    fixed-height rule, nor for the stay fraction.
 
     The first has a size bias: the top of a tracer of diameter D is D/2 above its centre, so
     a larger tracer's centre has less to climb (D/2 - d/2 less than a grain of the bed's). The
@@ -184,19 +191,24 @@ def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping,
     t = series["time"].to_numpy()
     floor = series["wall_z"].to_numpy()
     z = series["z"].to_numpy() - floor
+    rel, _ = sampling.bed_relative_vz(series, scene)
     table = pd.DataFrame({
         "time": t,
         "time_periods": t / period,
         "time_reduced": t * math.sqrt(g / d),
-        "x": series["x"], "y": series["y"], "z": z,
+        "x": series["x"], "y": series["y"], "z": z, "z_lab": series["z"],
         "vx": series["vx"], "vy": series["vy"], "vz": series["vz"],
         "wall_z": floor,
         "bed_zcm": series["bed_zcm"] - floor,
+        "bed_vz_relative": rel,
         "z_lowest": series["z_lowest"] - floor if "z_lowest" in series else np.nan,
+        "z_highest": series["z_highest"] - floor if "z_highest" in series else np.nan,
         "tracer_top": z + scene["tracer"]["radius"],
-        **_sample_columns(len(t), samples, {"surface_height": np.nan, "at_surface": False,
-                                            "above_rise_height": False}),
+        **_sample_columns(len(t), samples, {"surface_height": np.nan, "known": False,
+                                            "at_surface": False, "above_rise_height": False}),
     })
+    # A rest sample at which the tracer flies above the resting bed: its place is unknown.
+    table["tracer_in_flight"] = table["rest_sample"] & ~table.pop("known").astype(bool)
     return table
 
 
@@ -217,14 +229,19 @@ def _periods_run(table: pd.DataFrame, scene: Mapping):
 
 
 def _run_row(table: pd.DataFrame, scene: Mapping, size: dict) -> tuple[dict, pd.DataFrame]:
-    """The fields every segregation row starts with, and the rest samples."""
-    samples = table[table["rest_sample"].astype(bool)].reset_index(drop=True)
+    """The fields every segregation row starts with, and the rest samples at which the answer
+    is known (a tracer in flight above the resting bed left out)."""
+    rest = table["rest_sample"].astype(bool)
+    flying = (table["tracer_in_flight"].astype(bool) if "tracer_in_flight" in table
+              else pd.Series(False, index=table.index))
+    samples = table[rest & ~flying].reset_index(drop=True)
     v = scene["vibration"]
     periods_run = _periods_run(table, scene)
     row = {"run": scene["name"], **size, "gamma": v["gamma"], "amplitude": v["amplitude"],
            "frequency": v["frequency"], "periods_run": periods_run,
-           "rest_samples": int(len(samples)),
-           "rest_fraction": float(len(samples) / max(1, math.ceil(periods_run - 1e-6)))}
+           "rest_samples": int(rest.sum()),
+           "rest_fraction": float(rest.sum() / max(1, math.ceil(periods_run - 1e-6))),
+           "rest_samples_in_flight": int((rest & flying).sum())}
     return row, samples
 
 
@@ -281,22 +298,47 @@ def rise_time(table: pd.DataFrame, scene: Mapping) -> dict:
                    fraction_at_surface_after=frac,
                    result_surface=f"at the surface at {tp:.1f} periods"
                    + ("" if frac >= stay_fraction else " (does not stay)"))
-    # Definition 2 (the reference study's): the tracer's centre at the fixed height.
-    if rise_height is None:
-        th = float("nan")
-    elif scene["analysis"]["rise_height_at"] == "rest_samples":
-        th = _first(samples, "above_rise_height")
-    else:       # the study's: any output, whatever the phase
-        th = _first(table.assign(above=table["z"] >= rise_height), "above")
+    # The rest-sample fixed-height rule: the tracer's centre (known) at the fixed height.
+    th = _first(samples, "above_rise_height") if rise_height is not None else float("nan")
     row.update(reached_fixed_height=bool(not np.isnan(th)),
                rise_time_fixed_height_periods=th, rise_time_fixed_height=th * period,
-               result_fixed_height=(f"centre at {rise_height:g} d at {th:.1f} periods"
+               result_fixed_height=(f"centre at {rise_height:g} d at rest at {th:.1f} periods"
                                     if not np.isnan(th) else
                                     ("no fixed height" if rise_height is None else
-                                     f"centre not at {rise_height:g} d within "
+                                     f"centre not at {rise_height:g} d at rest within "
                                      f"{periods_run} periods")))
-    row["result"] = f"{row['result_surface']}; {row['result_fixed_height']}"
+    # The study's rule as it ran it: the centre in the lab frame, every T/8, any phase.
+    ts = study_rule_time(table, rise_height) if rise_height is not None else float("nan")
+    row.update(reached_study_rule=bool(not np.isnan(ts)),
+               rise_time_study_rule_periods=ts, rise_time_study_rule=ts * period,
+               result_study_rule=(f"centre at {rise_height:g} d in the lab frame, any phase "
+                                  f"(the study's rule) at {ts:.2f} periods"
+                                  if not np.isnan(ts) else
+                                  ("no fixed height" if rise_height is None else
+                                   f"centre not at {rise_height:g} d in the lab frame within "
+                                   f"{periods_run} periods (the study's rule)")))
+    row["result"] = (f"{row['result_surface']}; {row['result_fixed_height']}; "
+                     f"{row['result_study_rule']}")
     return row
+
+
+STUDY_READS_PER_PERIOD = 8
+"""The reference study saved the tracer's position every T/8 from the start of shaking."""
+
+
+def study_rule_time(table: pd.DataFrame, rise_height: float) -> float:
+    """The reference study's rule as it ran it: the first output at a multiple of T/8 from the
+    start of shaking (whatever the phase) at which the tracer's centre, in the lab frame
+    (``z_lab``: heights from the floor's starting position), is at least ``rise_height``; in
+    periods, NaN if never. Outputs between the study's reads are skipped; a cadence coarser
+    than T/8 reads what there is."""
+    cycles = table["time_periods"].to_numpy(float)
+    eighths = cycles * STUDY_READS_PER_PERIOD
+    on_read = np.abs(eighths - np.rint(eighths)) < 1e-6
+    z_lab = table["z_lab"].to_numpy(float) if "z_lab" in table else (
+        table["z"].to_numpy(float) + table["wall_z"].to_numpy(float))
+    hits = np.flatnonzero(on_read & (z_lab >= rise_height))
+    return float(cycles[hits[0]]) if len(hits) else float("nan")
 
 
 def family_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataFrame:

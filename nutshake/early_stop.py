@@ -47,6 +47,9 @@ def verdict(plan: dict, workdir: Path) -> dict:
         samples = sampling.tracer_samples(series, surfaces, scene, bed)
     else:
         samples = sampling.family_samples(series, scene, bed)
+    # A tracer in flight above the resting bed is neither at the surface nor below it: the
+    # streak and the stall test count the samples whose answer is known.
+    samples = sampling.known_samples(samples)
     flags = sampling.answer_flags(samples, scene)
     early = scene["shake"]["early_stop"]
     done = (sampling.first_streak(flags, early["stay_periods"])

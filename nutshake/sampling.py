@@ -9,10 +9,28 @@ Rest samples
     A shaken bed is compared with its settled self only when it rests on the floor. In each
     period (the outputs with time in ((k-1) T, k T]) the candidate is the output at which the
     bed's centre of mass is lowest above the floor. It is a *rest sample* when, at that output,
-    a grain touches the floor (the lowest grain centre within the largest grain radius plus
-    ``TOUCH_SLACK`` of it) and the centre of mass is no higher than ``1 + rest_dilation`` times
-    its settled height. A period in which the bed never lands (period doubling at Gamma ~ 5,
-    chaotic flights at Gamma ~ 9) gives no sample, instead of a sample of a bed in flight.
+    all of these hold:
+
+    * the bed moves with the floor: its centre-of-mass vertical velocity (the series'
+      ``bed_vz``) differs from the floor's by at most ``rest_velocity`` times A omega (a series
+      without ``bed_vz``, written before it existed, estimates it from the centre of mass's
+      change over the neighbouring outputs: the smaller of the two one-sided differences);
+    * a grain touches the floor (the lowest grain centre within the largest grain radius plus
+      ``TOUCH_SLACK`` of it);
+    * the centre of mass is no higher than ``1 + rest_dilation`` times its settled height.
+
+    A period in which the bed never lands (period doubling at Gamma ~ 5, chaotic flights at
+    Gamma ~ 9), or is still landing at its lowest, gives no sample, instead of a sample of a
+    bed in flight. :func:`rest_samples` says for each period which condition failed.
+
+The tracer at a rest sample
+    The bed resting does not make the tracer rest: a heavy tracer thrown up from the surface
+    flies on while the bed has landed. At a rest sample the tracer is *known* when it moves
+    with the bed (its vertical velocity within ``rest_velocity`` A omega of the bed's) or its
+    bottom is no higher than the free surface plus ``surface_tolerance``; otherwise it is in
+    flight and the sample is *unknown* for it: neither at the surface nor below, and left out
+    of the streak of the early stop, the stay fraction and the stall test
+    (:func:`known_samples`).
 
 Free surface
     The height at which the horizontally averaged solid fraction of the bed,
@@ -34,6 +52,7 @@ from typing import Mapping
 import numpy as np
 
 from .grains import cross_section
+from .vibration import floor_velocity as floor_law_velocity
 
 TOUCH_SLACK = 0.05      # d: a grain whose centre is within r_max + this of the floor touches it
 PROFILE_STEP = 0.02     # d: grid of the solid-fraction profile
@@ -122,31 +141,53 @@ def period_index(cycles: np.ndarray) -> np.ndarray:
     return np.ceil(np.asarray(cycles, dtype=float) - 1e-6).astype(int)
 
 
+REST_REASONS = ("rest", "moving relative to the floor", "no grain on the floor", "dilated")
+"""Why a period's candidate output is or is not a rest sample (the first failed condition)."""
+
+
 def rest_samples(cycles: np.ndarray, cm_height: np.ndarray, lowest_height: np.ndarray, *,
-                 cm_rest: float, r_max: float, dilation: float) -> dict:
+                 cm_rest: float, r_max: float, dilation: float,
+                 relative_vz: np.ndarray | None = None,
+                 velocity_tolerance: float | None = None) -> dict:
     """Per period, the output at which the bed rests on the floor, or none.
 
-    Returns ``index`` (output index of each rest sample), ``period`` (its period) and
-    ``periods`` (every period seen, with ``rests`` telling which gave a sample)."""
+    ``relative_vz`` is the bed's centre-of-mass vertical velocity less the floor's at each
+    output and ``velocity_tolerance`` its bound (both in the same units; None: not tested).
+    Returns ``index`` (output index of each rest sample), ``period`` (its period), ``periods``
+    (every period seen, with ``rests`` telling which gave a sample and ``reason`` why not, one
+    of :data:`REST_REASONS`) and ``candidate`` (each period's candidate output)."""
     k = period_index(cycles)
     cm_height = np.asarray(cm_height, dtype=float)
     lowest_height = np.asarray(lowest_height, dtype=float)
-    index, period, seen, rests = [], [], [], []
+    rel = None if relative_vz is None else np.asarray(relative_vz, dtype=float)
+    index, period, seen, rests, reason, candidate = [], [], [], [], [], []
     if len(k) == 0:
         return {"index": np.array([], int), "period": np.array([], int),
-                "periods": np.array([], int), "rests": np.array([], bool)}
+                "periods": np.array([], int), "rests": np.array([], bool),
+                "reason": np.array([], str), "candidate": np.array([], int)}
     bounds = np.flatnonzero(np.diff(k)) + 1
     for block in np.split(np.arange(len(k)), bounds):
         j = int(block[np.argmin(cm_height[block])])
-        ok = bool(lowest_height[j] <= r_max + TOUCH_SLACK
-                  and cm_height[j] <= (1.0 + dilation) * cm_rest)
+        if (rel is not None and velocity_tolerance is not None
+                and not abs(rel[j]) <= velocity_tolerance):
+            why = REST_REASONS[1]
+        elif not lowest_height[j] <= r_max + TOUCH_SLACK:
+            why = REST_REASONS[2]
+        elif not cm_height[j] <= (1.0 + dilation) * cm_rest:
+            why = REST_REASONS[3]
+        else:
+            why = REST_REASONS[0]
+        ok = why == REST_REASONS[0]
         seen.append(int(k[j]))
         rests.append(ok)
+        reason.append(why)
+        candidate.append(j)
         if ok:
             index.append(j)
             period.append(int(k[j]))
     return {"index": np.array(index, int), "period": np.array(period, int),
-            "periods": np.array(seen, int), "rests": np.array(rests, bool)}
+            "periods": np.array(seen, int), "rests": np.array(rests, bool),
+            "reason": np.array(reason, str), "candidate": np.array(candidate, int)}
 
 
 def first_streak(flags: np.ndarray, length: int) -> int | None:
@@ -165,20 +206,63 @@ def _heights(series: Mapping, name: str) -> np.ndarray:
     return np.asarray(series[name], float) - np.asarray(series["wall_z"], float)
 
 
+def floor_velocity(series: Mapping, scene: Mapping) -> np.ndarray:
+    """The floor's vertical velocity at each output (the floor law's derivative)."""
+    return floor_law_velocity(scene["vibration"], np.asarray(series["time"], float))
+
+
+def bed_relative_vz(series: Mapping, scene: Mapping) -> tuple[np.ndarray, bool]:
+    """The bed's centre-of-mass vertical velocity relative to the floor at each output, and
+    whether it was measured (the series' ``bed_vz``) rather than estimated from the centre of
+    mass's height above the floor at the neighbouring outputs (the smaller one-sided
+    difference, for series written before ``bed_vz`` existed)."""
+    if "bed_vz" in series:
+        return np.asarray(series["bed_vz"], float) - floor_velocity(series, scene), True
+    h = _heights(series, "bed_zcm")
+    t = np.asarray(series["time"], float)
+    if len(h) < 2:
+        return np.zeros(len(h)), False
+    slope = np.diff(h) / np.diff(t)
+    back = np.concatenate([[np.inf], np.abs(slope)])
+    ahead = np.concatenate([np.abs(slope), [np.inf]])
+    return np.minimum(back, ahead), False
+
+
+def velocity_tolerance(scene: Mapping) -> float:
+    """The rest test's velocity bound: ``analysis.rest_velocity`` times A omega."""
+    v = scene["vibration"]
+    return float(scene["analysis"]["rest_velocity"] * v["amplitude"] * v["omega"])
+
+
 def _rest(series: Mapping, scene: Mapping, cm_column: str, cm_rest: float,
           r_max: float) -> dict:
     cycles = np.asarray(series["time"], float) / scene["vibration"]["period"]
+    rel, _ = bed_relative_vz(series, scene)
     return rest_samples(cycles, _heights(series, cm_column), _heights(series, "z_lowest"),
                         cm_rest=cm_rest, r_max=r_max,
-                        dilation=scene["analysis"]["rest_dilation"])
+                        dilation=scene["analysis"]["rest_dilation"], relative_vz=rel,
+                        velocity_tolerance=velocity_tolerance(scene))
+
+
+def tracer_known(tracer_vz, bed_vz, tracer_bottom, surface, *, velocity_tol: float,
+                 surface_tol: float) -> np.ndarray:
+    """At rest samples, whether the tracer's place is known: it moves with the bed (vertical
+    velocities within ``velocity_tol``) or its bottom is no higher than the free surface plus
+    ``surface_tol``. A tracer that fails both is in flight above a resting bed."""
+    moving_with = np.abs(np.asarray(tracer_vz, float) - np.asarray(bed_vz, float)) <= velocity_tol
+    surface = np.asarray(surface, float)
+    not_above = np.isfinite(surface) & (np.asarray(tracer_bottom, float) <= surface + surface_tol)
+    return moving_with | not_above
 
 
 def tracer_samples(series: Mapping, surfaces: Mapping[int, float], scene: Mapping,
                    bed: Mapping) -> dict:
     """The tracer at the rest samples: time, height of its centre and top, the free surface
     there (``surfaces``: output step -> surface height from the upper-layer record), whether its
-    top is within ``surface_tolerance`` of the surface, and whether its centre is at or above
-    the fixed ``rise_height`` (the study's definition)."""
+    place is known (``known``: not in flight above the resting bed, :func:`tracer_known`),
+    whether, known, its top is within ``surface_tolerance`` of the surface (``at_surface``), and
+    whether, known, its centre is at or above the fixed ``rise_height`` (the rest-sample
+    fixed-height rule)."""
     ana = scene["analysis"]
     r_max = max(scene["bed"]["max_diameter"] / 2.0, 0.0)
     rest = _rest(series, scene, "bed_zcm", bed["bed_zcm"], r_max)
@@ -187,16 +271,25 @@ def tracer_samples(series: Mapping, surfaces: Mapping[int, float], scene: Mappin
     t = np.asarray(series["time"], float)[idx]
     steps = np.rint(t / dt).astype(int)
     z = _heights(series, "z")[idx]
-    top = z + scene["tracer"]["radius"]
+    radius = scene["tracer"]["radius"]
+    top = z + radius
     surface = np.array([surfaces.get(int(s), np.nan) for s in steps], float)
+    floor_vz = floor_velocity(series, scene)
+    rel, measured = bed_relative_vz(series, scene)
+    bed_vz = (np.asarray(series["bed_vz"], float) if measured else floor_vz)[idx]
+    known = tracer_known(np.asarray(series["vz"], float)[idx], bed_vz, z - radius, surface,
+                         velocity_tol=velocity_tolerance(scene),
+                         surface_tol=ana["surface_tolerance"])
     rise_height = ana.get("rise_height")
     return {"index": idx, "period": rest["period"], "step": steps, "time": t,
             "time_periods": t / scene["vibration"]["period"], "z": z, "tracer_top": top,
-            "surface_height": surface,
-            "at_surface": np.isfinite(surface) & (top >= surface - ana["surface_tolerance"]),
-            "above_rise_height": (z >= rise_height) if rise_height is not None
+            "surface_height": surface, "known": known,
+            "at_surface": known & np.isfinite(surface)
+            & (top >= surface - ana["surface_tolerance"]),
+            "above_rise_height": known & (z >= rise_height) if rise_height is not None
             else np.zeros(len(z), bool),
-            "periods_seen": rest["periods"], "rests": rest["rests"]}
+            "periods_seen": rest["periods"], "rests": rest["rests"],
+            "rest_reason": rest["reason"], "bed_vz_measured": measured}
 
 
 def family_samples(series: Mapping, scene: Mapping, bed: Mapping) -> dict:
@@ -211,8 +304,26 @@ def family_samples(series: Mapping, scene: Mapping, bed: Mapping) -> dict:
     large = _heights(series, "large_zcm")[idx]
     return {"index": idx, "period": rest["period"], "time": t,
             "time_periods": t / scene["vibration"]["period"], "small_zcm": small,
-            "large_zcm": large, "crossed": large > small,
-            "periods_seen": rest["periods"], "rests": rest["rests"]}
+            "large_zcm": large, "crossed": large > small, "known": np.ones(len(idx), bool),
+            "periods_seen": rest["periods"], "rests": rest["rests"],
+            "rest_reason": rest["reason"],
+            "bed_vz_measured": bed_relative_vz(series, scene)[1]}
+
+
+def known_samples(samples: Mapping) -> dict:
+    """The rest samples at which the answer is known (a tracer not in flight; every sample of
+    a bidisperse bed): what the streak, the stay fraction and the stall test count. Per-sample
+    arrays are filtered; the per-period ones are kept."""
+    known = np.asarray(samples.get("known", np.ones(len(samples["time_periods"]), bool)), bool)
+    n = len(known)
+    out = {}
+    for key, value in samples.items():
+        if key in ("periods_seen", "rests", "rest_reason") or np.ndim(value) == 0:
+            out[key] = value
+        else:
+            arr = np.asarray(value)
+            out[key] = arr[known] if len(arr) == n else arr
+    return out
 
 
 def stall(time_periods, progress, target: float, arrived: bool, periods_seen: float,

@@ -702,7 +702,7 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
     }
 
 
-SHAKE_ANALYSIS_KEYS = ("surface_tolerance", "rest_dilation", "surface_window")
+SHAKE_ANALYSIS_KEYS = ("surface_tolerance", "rest_dilation", "rest_velocity", "surface_window")
 
 
 def stage_view(scene: Mapping, stage: str) -> dict:

@@ -90,3 +90,11 @@ def floor_in_run_frame(vibration: Mapping, t):
     if vibration.get("frame", "lab") == "comoving":
         return np.zeros_like(np.asarray(t, dtype=float))
     return wall_height(vibration, t)
+
+
+def floor_velocity(vibration: Mapping, t):
+    """Vertical velocity of the container's floor at time ``t`` (the floor law's derivative:
+    velocity_amplitude sin(omega t + cos_phase), velocity_amplitude = -A omega)."""
+    import numpy as np
+    return vibration["velocity_amplitude"] * np.sin(vibration["omega"] * np.asarray(t)
+                                                    + vibration["cos_phase"])

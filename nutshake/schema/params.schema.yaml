@@ -605,11 +605,14 @@ properties:
   analysis:
     description: >
       Rise-time analysis (nutshake.sampling). The bed is compared with its settled self once a
-      period, at its rest sample: the output at which its centre of mass is lowest, when a grain
-      touches the floor there and the centre of mass is not dilated by more than rest_dilation.
-      Two rise times are reported side by side: the tracer's top within surface_tolerance of the
-      free surface measured from the grains (rise_time_surface), and the tracer's centre at the
-      fixed height rise_height (rise_time_fixed_height, the reference study's definition).
+      period, at its rest sample: the output at which its centre of mass is lowest, when there
+      the bed moves with the floor (within rest_velocity), a grain touches the floor and the
+      centre of mass is not dilated by more than rest_dilation. A tracer in flight above the
+      resting bed makes the sample unknown. Three rise times are reported side by side: the
+      tracer's top within surface_tolerance of the free surface measured from the grains
+      (rise_time_surface), the tracer's centre at rise_height above the floor at the rest
+      samples (rise_time_fixed_height), and the reference study's own rule (rise_time_study_rule:
+      the centre at rise_height in the lab frame, read every T/8 whatever the phase).
     type: object
     additionalProperties: false
     default: {}
@@ -632,27 +635,31 @@ properties:
         default: 0.8
       rise_height:
         description: >
-          The reference study's definition: the rise time is the first rest sample at which the
-          tracer's centre is at least this high above the floor (the study: 20 d, at the surface
-          of its 19.5 d bed). Null: not reported.
+          The fixed height of the two fixed-height rules: the first rest sample at which the
+          tracer's centre is at least this high above the floor (rise_time_fixed_height), and
+          the study's rule, the first output at a multiple of T/8 at which the centre is this
+          high in the lab frame, any phase (rise_time_study_rule; the study: 20 d, at the
+          surface of its 19.5 d bed). Null: neither is reported.
         unit: d
         type: [number, "null"]
         exclusiveMinimum: 0
         default: 20.0
-      rise_height_at:
-        description: >
-          Which outputs the fixed-height rule reads: every_output (the study's own rule: it
-          saved the tracer's centre every T/4 or T/8, whatever the phase, so a tracer thrown up
-          with the bed counts) or rest_samples (only when the bed rests on the floor).
-        unit: "-"
-        enum: [every_output, rest_samples]
-        default: every_output
       rest_dilation:
         description: >
           A period's lowest centre of mass of the bed counts as the bed at rest only when it is
-          at most this fraction above the settled bed's (and a grain touches the floor); periods
-          in which the bed never lands give no sample.
+          at most this fraction above the settled bed's (and the bed moves with the floor, and a
+          grain touches the floor); periods in which the bed never lands give no sample.
         unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.03
+      rest_velocity:
+        description: >
+          The bed at a rest sample moves with the floor: its centre-of-mass vertical velocity
+          differs from the floor's by at most this fraction of the floor's peak speed A omega.
+          The same bound tells a tracer moving with the bed from one in flight above it.
+        unit: A omega
         type: number
         exclusiveMinimum: 0
         maximum: 1
