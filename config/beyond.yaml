@@ -8,7 +8,11 @@
 #                 and dropped onto the surface (does it sink? the reverse Brazil-nut effect);
 #   collapse_gamma, collapse_amplitude
 #                 the Gamma and amplitude sweeps of the study (experiments 1 and 2) for the 4 d
-#                 tracer, whose rise times target `collapse` puts against A omega and Gamma.
+#                 tracer, whose rise times target `collapse` puts against A omega and Gamma;
+#   wall_friction_pair, grain_friction_pair
+#                 the study's friction sweeps with each friction as configured (friction_rule
+#                 pair): config/thesis.yaml runs them under the study's own rule
+#                 (materials_min), under which a wall of 0.7 or 0.9 against grains of 0.5 is 0.5.
 # `snakemake -j2 --configfile config/beyond.yaml all` runs them (about an hour on 2 cores:
 # `python -m nutshake plan config/beyond.yaml`).
 name: beyond
@@ -69,3 +73,14 @@ experiments:
     sweep:
       vibration.amplitude: [1.2, 2.0, 2.7, 6.0]
       seed: [1, 2]
+  wall_friction_pair:
+    description: "Tracer 3 and 4 d in the 10 d cylinder, Gamma 3, A = 2 d: grain-wall friction 0.1 to 0.9 as configured (friction_rule pair)"
+    set: {contact: {friction_rule: pair}}
+    sweep:
+      tracer.diameter: [3.0, 4.0]
+      contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
+  grain_friction_pair:
+    description: "Tracer 4 d in the 10 d cylinder, Gamma 3, A = 2 d: grain-grain friction 0.1 to 0.9 as configured, wall 0.5 (friction_rule pair)"
+    set: {contact: {friction_rule: pair}, tracer: {diameter: 4.0}}
+    sweep:
+      contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]

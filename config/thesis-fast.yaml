@@ -48,6 +48,11 @@ contact:
   gamma_t: 8.375
   friction_grain_grain: 0.5      # tan(0.4637 rad)
   friction_grain_wall: 0.5
+  # The study's friction rule (YADE's, no MatchMaker): a contact gets the smaller of its two
+  # materials' frictions, so the wall-friction sweep's 0.7 and 0.9 are 0.5 against grains of
+  # 0.5, and the grain-friction sweep's 0.1 and 0.3 lower the grain-wall contacts too. The pair
+  # version of the friction sweeps is in config/beyond.yaml.
+  friction_rule: materials_min
   limit_force: true
 
 vibration:
@@ -93,10 +98,14 @@ seed: 1
 # only in their shaking (Gamma, amplitude) shake the same settled bed.
 experiments:
   tracer_gamma:
-    description: "Tracer 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
+    # Gamma 4.7008 is the study's own "Gamma 5" run (annex: HarmonicMotionEngine f = 0.244 at
+    # A = 2, g = 1, file oscil_tracer_4D_G5_A2_32T_): Gamma = A (2 pi f)^2 / g = 4.70, near the
+    # onset of period doubling (about 4.6), so the study's exception "at Gamma 5" may belong to
+    # 4.70. It shakes the same settled beds as the other Gammas.
+    description: "Tracer 2, 3, 4 d; Gamma 1, 2, 3, 4.70 (the study's f = 0.244), 5, 9 at A = 2 d"
     sweep:
       tracer.diameter: [2.0, 3.0, 4.0]
-      vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
+      vibration.gamma: [1.0, 2.0, 3.0, 4.7008, 5.0, 9.0]
   tracer_amplitude:
     description: "Tracer 2, 3, 4 d; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
     set: {vibration: {gamma: 3.0}}

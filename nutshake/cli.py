@@ -155,7 +155,10 @@ def cmd_tables(args) -> int:
             for definition, words in (("surface", "tracer's top within the tolerance of the "
                                                   "free surface"),
                                       ("fixed_height", "tracer's centre at the fixed height "
-                                                       "(the study's rule)")):
+                                                       "at the rest samples"),
+                                      ("study_rule", "centre at the fixed height in the lab "
+                                                     "frame, any phase (the study's rule; "
+                                                     "not a time at rest)")):
                 print(f"\n### {path.parent.name}: rise time, {words}\n")
                 print(markdown_table(table, x, group, definition))
         else:

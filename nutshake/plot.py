@@ -36,9 +36,11 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
             label="tracer top at the rest samples")
     h = scene["analysis"].get("rise_height")
     if h is not None:
-        ax.axhline(h, color="0.3", ls=":", lw=1.0, label=f"fixed height {h:g} d (study's rule)")
+        ax.axhline(h, color="0.3", ls=":", lw=1.0, label=f"fixed height {h:g} d")
     for key, style, name in (("rise_time_surface_periods", "--", "surface rule"),
-                             ("rise_time_fixed_height_periods", ":", "fixed-height rule")):
+                             ("rise_time_fixed_height_periods", ":", "fixed height at rest"),
+                             ("rise_time_study_rule_periods", "-.",
+                              "study's rule (lab frame, any phase)")):
         value = rise.get(key, np.nan)
         if value is not None and np.isfinite(value):
             ax.axvline(value, color="k", ls=style, lw=0.8, label=f"{name}: {value:.1f} T")
@@ -193,7 +195,9 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
     if kind == "segregation_time":
         measures = ([("rise_time_surface_periods", "arrived_surface", "-", "surface rule"),
                      ("rise_time_fixed_height_periods", "reached_fixed_height", "--",
-                      "fixed-height rule")] if tracer else
+                      "fixed height at rest"),
+                     ("rise_time_study_rule_periods", "reached_study_rule", ":",
+                      "study's rule")] if tracer else
                     [("crossing_time_periods", "crossed", "-", None)])
         fig, ax = plt.subplots(figsize=(6.0, 4.0), constrained_layout=True)
         for (gi, g), (measure, done_col, style, rule) in (

@@ -13,8 +13,7 @@ Rest samples
 
     * the bed moves with the floor: its centre-of-mass vertical velocity (the series'
       ``bed_vz``) differs from the floor's by at most ``rest_velocity`` times A omega (a series
-      without ``bed_vz``, written before it existed, estimates it from the centre of mass's
-      change over the neighbouring outputs: the smaller of the two one-sided differences);
+      written before ``bed_vz`` existed is not tested for it: :func:`bed_relative_vz`);
     * a grain touches the floor (the lowest grain centre within the largest grain radius plus
       ``TOUCH_SLACK`` of it);
     * the centre of mass is no higher than ``1 + rest_dilation`` times its settled height.
@@ -26,7 +25,8 @@ Rest samples
 The tracer at a rest sample
     The bed resting does not make the tracer rest: a heavy tracer thrown up from the surface
     flies on while the bed has landed. At a rest sample the tracer is *known* when it moves
-    with the bed (its vertical velocity within ``rest_velocity`` A omega of the bed's) or its
+    with the bed (its vertical velocity within ``rest_velocity`` A omega of the bed's, or of
+    the floor's in a series without ``bed_vz``) or its
     bottom is no higher than the free surface plus ``surface_tolerance``; otherwise it is in
     flight and the sample is *unknown* for it: neither at the surface nor below, and left out
     of the streak of the early stop, the stay fraction and the stall test
@@ -211,21 +211,15 @@ def floor_velocity(series: Mapping, scene: Mapping) -> np.ndarray:
     return floor_law_velocity(scene["vibration"], np.asarray(series["time"], float))
 
 
-def bed_relative_vz(series: Mapping, scene: Mapping) -> tuple[np.ndarray, bool]:
-    """The bed's centre-of-mass vertical velocity relative to the floor at each output, and
-    whether it was measured (the series' ``bed_vz``) rather than estimated from the centre of
-    mass's height above the floor at the neighbouring outputs (the smaller one-sided
-    difference, for series written before ``bed_vz`` existed)."""
+def bed_relative_vz(series: Mapping, scene: Mapping) -> tuple[np.ndarray | None, bool]:
+    """The bed's centre-of-mass vertical velocity relative to the floor at each output, from
+    the series' ``bed_vz``, and True; (None, False) for a series written before ``bed_vz``
+    existed. Such a series is not given an estimate: differences of the centre of mass over
+    outputs T/8 apart read 0.1 A omega for a bed at rest at Gamma 3 (the full-size runs of
+    docs/study/fullsize-thesis-fast), too coarse to tell rest from landing."""
     if "bed_vz" in series:
         return np.asarray(series["bed_vz"], float) - floor_velocity(series, scene), True
-    h = _heights(series, "bed_zcm")
-    t = np.asarray(series["time"], float)
-    if len(h) < 2:
-        return np.zeros(len(h)), False
-    slope = np.diff(h) / np.diff(t)
-    back = np.concatenate([[np.inf], np.abs(slope)])
-    ahead = np.concatenate([np.abs(slope), [np.inf]])
-    return np.minimum(back, ahead), False
+    return None, False
 
 
 def velocity_tolerance(scene: Mapping) -> float:

@@ -11,10 +11,11 @@ from .files import atomic_path
 
 # The columns that measure segregation, per scene.
 MEASURES = ["rise_time_surface_periods", "rise_time_fixed_height_periods",
-            "crossing_time_periods", "final_separation_rel"]
+            "rise_time_study_rule_periods", "crossing_time_periods", "final_separation_rel"]
 # (answered column, measure column) of each definition, per scene.
 DEFINITIONS = {"tracer": [("arrived_surface", "rise_time_surface_periods"),
-                          ("reached_fixed_height", "rise_time_fixed_height_periods")],
+                          ("reached_fixed_height", "rise_time_fixed_height_periods"),
+                          ("reached_study_rule", "rise_time_study_rule_periods")],
                "bidisperse": [("crossed", "crossing_time_periods")]}
 
 
@@ -53,6 +54,8 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
         row["periods_run"] = int(g["periods_run"].max())
         words = []
         for arrived, measure in defs:
+            if arrived not in g:        # a table of runs analysed before the rule existed
+                continue
             done = g[g[arrived].astype(bool)]
             row.update({
                 arrived: len(done),
@@ -80,7 +83,9 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
 
 def cell_text(row: Mapping, definition: str = "surface") -> str:
     """One run's answer in words, for a table in the study's units; ``definition`` picks the
-    tracer's rise-time rule ("surface" or "fixed_height")."""
+    tracer's rise-time rule ("surface", "fixed_height": the centre at the fixed height at the
+    rest samples, or "study_rule": the centre at the fixed height in the lab frame, any phase,
+    as the study read it)."""
     periods = int(row["periods_run"])
     if "rise_time_surface_periods" in row:
         gain = float(row["final_height"]) - float(row["start_height"])
@@ -89,6 +94,10 @@ def cell_text(row: Mapping, definition: str = "surface") -> str:
                 return (f"{float(row['rise_time_surface_periods']):.1f} T"
                         f"{'' if bool(row['stays']) else ' (does not stay)'}")
             return f"not within {periods} T (rose {gain:.2f} d)"
+        if definition == "study_rule":
+            if bool(row["reached_study_rule"]):
+                return f"{float(row['rise_time_study_rule_periods']):.1f} T"
+            return f"not within {periods} T"
         if bool(row["reached_fixed_height"]):
             return f"{float(row['rise_time_fixed_height_periods']):.1f} T"
         return f"not within {periods} T (centre at {float(row['final_height']):.2f} d)"
@@ -102,7 +111,8 @@ def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None
                    definition: str = "surface") -> str:
     """The runs of an experiment as a markdown table: a row per group value (tracer or large
     diameter), a column per swept value; runs of several seeds share a cell. A tracer
-    experiment's table gives the rise time by ``definition`` ("surface" or "fixed_height")."""
+    experiment's table gives the rise time by ``definition`` ("surface", "fixed_height" or
+    "study_rule")."""
     groups = sorted(table[group_key].unique()) if group_key else [None]
     xs = sorted(table[x_key].unique()) if x_key else [None]
     head = [group_key.split(".")[-1] if group_key else ""] + [

@@ -89,7 +89,13 @@ def test_markdown_table_of_golden_runs():
     assert lines[2] == f"| 4 d | not within 20 T (rose {gain:.2f} d) | 26.8 T |"
     lines = markdown_table(pd.DataFrame(rows), "vibration.gamma", "tracer.diameter",
                            "fixed_height").splitlines()
-    assert lines[2] == "| 4 d | 1.4 T | 1.4 T |"
+    # The tracer's centre never rests at 8 d (its top rests at the 8 d surface), ...
+    assert lines[2] == (f"| 4 d | not within 20 T (centre at {r20['final_height']:.2f} d) | "
+                        f"not within 31 T (centre at {r5['final_height']:.2f} d) |")
+    # ... while the study's rule (lab frame, any phase) is met once it is near the surface.
+    lines = markdown_table(pd.DataFrame(rows), "vibration.gamma", "tracer.diameter",
+                           "study_rule").splitlines()
+    assert lines[2] == "| 4 d | not within 20 T | 27.5 T |"
     s = derive_scene(load_config(TRAJ / "bidisperse_bi.yaml"))
     bed = json.loads((TRAJ / "bidisperse_bi.bed.json").read_text())
     row = crossing(family_table(read_series(TRAJ / "bidisperse_bi.dat"), s, bed), s, bed)

@@ -29,7 +29,7 @@ def test_slurm_profile_plans_mpi_tasks_and_runtimes(tmp_path):
     blocks = [(m.group(1), m.group(2)) for m in
               re.finditer(r"^rule (\w+):\n(.*?)(?=^\[|^rule |\Z)", proc.stdout, re.S | re.M)]
     shakes = [b for name, b in blocks if name in ("shake", "shake_tracer")]
-    assert len(shakes) == 75
+    assert len(shakes) == 78
     scene = derive_scene(load_config(ROOT / "config" / "thesis.yaml"))
     for b in shakes:
         res = re.search(r"resources: (.*)", b).group(1)

@@ -43,7 +43,7 @@ def test_cost_follows_steps_grains_and_state():
 def test_thesis_fast_is_several_times_cheaper_than_the_study_settings():
     fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
     study = planning.plan(expand(load_yaml(ROOT / "config" / "thesis.yaml")))
-    assert len([r for r in fast["rows"] if r["stage"] == "shake"]) == 75
+    assert len([r for r in fast["rows"] if r["stage"] == "shake"]) == 78
     # Upper bounds (every shake to its last period): 43 h against 191 h with -j2 here.
     assert planning.wall_hours(fast, 2, bound=True) < 48.0
     assert planning.wall_hours(study, 2, ranks=2, bound=True) > 4 * planning.wall_hours(

@@ -79,29 +79,37 @@ BED = {"bed_height": 12.5, "bed_zcm": 6.0, "surface_height": 12.0,
        "solid_fraction_reference": 0.6}
 
 
-def scene(periods=10, **analysis_keys):
-    return derive_scene({"run": {"periods": periods, "output_interval": 0.25},
+def scene(periods=10, outputs=4, **analysis_keys):
+    return derive_scene({"run": {"periods": periods, "output_interval": 1.0 / outputs},
                          "tracer": {"diameter": 2.0},
                          "analysis": {"rise_height": 11.0, **analysis_keys}})
 
 
-def series(s, z_of_period, lands):
-    """4 outputs a period. In a period in which the bed lands (``lands(k)``), it rests at the
-    output of phase 0.75 (centre of mass at rest, a grain on the floor) and flies at the
-    others; in a period in which it does not land, it flies at every output. In flight the
-    bed is lifted by 3 d and dilated, and the tracer with it."""
-    T = s["vibration"]["period"]
-    n = s["shake"]["periods"] * 4
-    t = T * np.arange(1, n + 1) / 4
-    k = np.ceil(t / T - 1e-9).astype(int)
-    resting = np.array([lands(kk) for kk in k]) & (np.arange(1, n + 1) % 4 == 3)
+def series(s, z_of_period, lands, outputs=4, rest_output=3, edit=None):
+    """``outputs`` a period. In a period in which the bed lands (``lands(k)``), it rests at
+    output ``rest_output`` of the period (centre of mass at its settled height, a grain on the
+    floor, bed and tracer moving with the floor) and flies at the others; in a period in which
+    it does not land, it flies at every output. In flight the bed is lifted by 3 d, dilated
+    (its centre of mass 3.6 d up), moving at 1.5 relative to the floor, and the tracer with
+    it. ``edit(columns, resting)`` may change the columns (heights from the floor, velocities
+    relative to the floor) before the floor is added."""
+    v = s["vibration"]
+    n = s["shake"]["periods"] * outputs
+    t = v["period"] * np.arange(1, n + 1) / outputs
+    k = np.ceil(t / v["period"] - 1e-9).astype(int)
+    resting = np.array([lands(kk) for kk in k]) & (np.arange(1, n + 1) % outputs == rest_output)
     lift = np.where(resting, 0.0, 3.0)
-    wall = s["vibration"]["amplitude"] * (np.cos(s["vibration"]["omega"] * t) - 1)
-    z = np.array([z_of_period(x) for x in t / T]) + lift
-    return {"time": t, "x": np.zeros(n), "y": np.zeros(n), "z": z + wall,
-            "vx": np.zeros(n), "vy": np.zeros(n), "vz": np.zeros(n),
-            "bed_zcm": BED["bed_zcm"] + 1.2 * lift + wall, "wall_z": wall,
-            "z_lowest": np.where(resting, 0.45, 0.45 + lift) + wall}
+    c = {"z": np.array([z_of_period(x) for x in t / v["period"]]) + lift,
+         "vz": np.where(resting, 0.0, 1.5), "bed_zcm": BED["bed_zcm"] + 1.2 * lift,
+         "bed_vz": np.where(resting, 0.0, 1.5), "z_lowest": 0.45 + lift}
+    if edit is not None:
+        edit(c, resting)
+    wall = v["amplitude"] * (np.cos(v["omega"] * t) - 1)
+    wall_v = -v["amplitude"] * v["omega"] * np.sin(v["omega"] * t)
+    return {"time": t, "x": np.zeros(n), "y": np.zeros(n), "z": c["z"] + wall,
+            "vx": np.zeros(n), "vy": np.zeros(n), "vz": c["vz"] + wall_v,
+            "bed_zcm": c["bed_zcm"] + wall, "bed_vz": c["bed_vz"] + wall_v, "wall_z": wall,
+            "z_lowest": c["z_lowest"] + wall}
 
 
 def surfaces_for(s, ser, value=12.0):
@@ -121,12 +129,14 @@ def test_a_bed_that_lands_every_period_gives_a_sample_every_period():
     ser = series(s, lambda p: 1.0 + 1.2 * p, lands=lambda k: True)
     samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
     assert_allclose(samples["time_periods"], np.arange(10) + 0.75)
+    assert samples["known"].all() and samples["bed_vz_measured"]
     # Top = centre + 1 within 0.5 of 12: centre >= 10.5, i.e. 1 + 1.2 p >= 10.5, p >= 7.92.
     table, row = rise(s, ser)
     assert row["arrived_surface"] and row["stays"]
     assert_allclose(row["rise_time_surface_periods"], 8.75)
     assert row["result_surface"] == "at the surface at 8.8 periods"
     assert row["rest_samples"] == 10 and row["rest_fraction"] == 1.0
+    assert row["rest_samples_in_flight"] == 0
 
 
 def test_period_doubling_samples_only_the_landing_periods():
@@ -135,6 +145,8 @@ def test_period_doubling_samples_only_the_landing_periods():
     samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
     assert list(samples["period"]) == [1, 3, 5, 7, 9, 11]
     assert list(samples["rests"]) == [True, False] * 6
+    # The periods without a landing fail at their lowest output on the bed's velocity.
+    assert set(samples["rest_reason"][1::2]) == {"moving relative to the floor"}
     # The tracer sits 0.2 d under the surface; in flight (3 d higher) it would look arrived
     # at the other outputs too, but only rest samples count.
     table, row = rise(s, ser)
@@ -152,8 +164,124 @@ def test_a_tracer_thrown_up_in_flight_has_not_arrived():
     assert row["result_surface"] == "not within 12 periods"
 
 
+# Each condition of the rest test decides alone: the candidate (the lowest centre of mass of
+# the period, at output 3 of 4) is made to fail one condition, everything else at rest.
+
+def _one_condition(s, **change):
+    def edit(c, resting):
+        at = np.flatnonzero(resting)
+        for name, value in change.items():
+            c[name][at] = c[name][at] + value
+    return series(s, lambda p: 4.0, lands=lambda k: True, edit=edit)
+
+
+@pytest.mark.parametrize("change, reason", [
+    ({}, "rest"),
+    ({"bed_vz": 0.3}, "moving relative to the floor"),     # 0.12 A omega, bound 0.1
+    ({"bed_vz": -0.2}, "rest"),                              # 0.08 A omega
+    ({"z_lowest": 0.2}, "no grain on the floor"),            # 0.65 > r_max + 0.05 = 0.6
+    ({"z_lowest": 0.1}, "rest"),                             # 0.55
+    ({"bed_zcm": 0.24}, "dilated"),                          # 4 % above 6.0, bound 3 %
+    ({"bed_zcm": 0.12}, "rest"),                             # 2 %
+])
+def test_each_rest_condition_decides_alone(change, reason):
+    s = scene(6)
+    a_omega = s["vibration"]["amplitude"] * s["vibration"]["omega"]
+    assert_allclose(a_omega, 2.449, atol=1e-3)      # Gamma 3 at A = 2
+    ser = _one_condition(s, **change)
+    samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
+    assert set(samples["rest_reason"]) == {reason}
+    assert len(samples["index"]) == (6 if reason == "rest" else 0)
+
+
+def test_a_series_without_the_bed_velocity_skips_that_condition_only():
+    s = scene(6)
+    ser = _one_condition(s, bed_vz=1.0)
+    ser.pop("bed_vz")
+    samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
+    assert not samples["bed_vz_measured"] and len(samples["index"]) == 6
+    ser = _one_condition(s, bed_zcm=0.3)
+    ser.pop("bed_vz")
+    assert set(sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)["rest_reason"]) \
+        == {"dilated"}
+
+
+@pytest.mark.parametrize("lift, vz, known, at_surface", [
+    (0.0, 0.0, True, False),     # centre 4, top 5: under the surface 12, moving with the bed
+    (7.5, -1.0, True, True),     # bottom 10.5 <= 12 + 0.5: in the surface layer, falling or not
+    (10.0, -1.0, False, False),  # bottom 13 > 12.5 and falling at 0.41 A omega: in flight
+    (10.0, 0.2, True, True),     # bottom 13 but moving with the bed (0.08 A omega): on top
+])
+def test_a_tracer_in_flight_above_a_resting_bed_is_unknown(lift, vz, known, at_surface):
+    s = scene(6)
+    ser = _one_condition(s, z=lift, vz=vz)       # tracer centre 4 + lift at the rest output
+    samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
+    assert len(samples["index"]) == 6
+    assert samples["known"].all() == known and samples["at_surface"].all() == at_surface
+    table, row = rise(s, ser)
+    assert row["rest_samples"] == 6
+    assert row["rest_samples_in_flight"] == (0 if known else 6)
+    assert row["arrived_surface"] == at_surface
+
+
+def test_unknown_samples_neither_break_nor_extend_the_streak():
+    """Hand-counted: 10 periods, tracer below (B), at the surface (S) or in flight (F) at the
+    rest samples: B S F S S B S F F S. Counting the known samples only, the streaks of S are
+    S | S S | S S: the third S in a row never comes; with a streak of 2 the early stop fires
+    at the 5th sample (period 5); the stay fraction from the first arrival (period 2) on is
+    5 known S of 6 known samples."""
+    pattern = "BSFSSBSFFS"
+    s = scene(10)
+
+    def edit(c, resting):
+        at = np.flatnonzero(resting)
+        for i, p in zip(at, pattern):
+            c["z"][i] = {"B": 6.0, "S": 11.0, "F": 14.0}[p]
+            c["vz"][i] = -1.0 if p == "F" else 0.0
+    ser = series(s, lambda p: 4.0, lands=lambda k: True, edit=edit)
+    samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
+    assert "".join("F" if not k else ("S" if a else "B")
+                   for k, a in zip(samples["known"], samples["at_surface"])) == pattern
+    known = sampling.known_samples(samples)
+    flags = sampling.answer_flags(known, s)
+    assert list(flags) == [False, True, True, True, False, True, True]
+    assert sampling.first_streak(flags, 3) == 3          # S S S over the skipped F
+    assert sampling.first_streak(flags, 4) is None
+    table, row = rise(s, ser)
+    assert_allclose(row["rise_time_surface_periods"], 1.75)
+    assert_allclose(row["fraction_at_surface_after"], 5 / 6)
+    assert row["rest_samples_in_flight"] == 3
+
+
+def test_the_three_rules_on_a_hand_counted_series():
+    """16 outputs a period; the bed rests at output 12 (phase 0.75). The tracer's centre from
+    the floor: 8 + 0.5 p at rest, 3 d higher in flight. The floor is at A (cos wt - 1), so at
+    the outputs where it is down the lab-frame centre is lower by up to 2A = 4 d.
+
+    * surface rule: top (centre + 1) >= 11.5 at rest: 9 + 0.5 p >= 11.5, p >= 5: the rest
+      sample of period 6, at 5.75 T;
+    * rest-sample fixed height 11: 8 + 0.5 p >= 11, p >= 6: 6.75 T;
+    * the study's rule: centre in the lab frame >= 11 at a multiple of T/8: in flight the
+      centre is 11 + 0.5 p from the floor, and the floor at phase j/8 is at 2 (cos(2 pi j/8) -
+      1): 0, -0.586, -2, -3.41, -4, ...; the first read at which 11 + 0.5 p + floor >= 11 is
+      p = 1 (the floor back at 0), while the output at p = 15/16, an odd sixteenth the study
+      did not read, would have counted (11.47 - 0.152 >= 11)."""
+    s = scene(10, outputs=16)
+    ser = series(s, lambda p: 8.0 + 0.5 * p, lands=lambda k: True, outputs=16, rest_output=12)
+    table, row = rise(s, ser)
+    assert_allclose(row["rise_time_surface_periods"], 5.75)
+    assert_allclose(row["rise_time_fixed_height_periods"], 6.75)
+    z_lab = 11.0 + 0.5 * 0.9375 + 2.0 * (math.cos(2 * math.pi * 0.9375) - 1)
+    assert z_lab >= 11.0                                    # the output the study did not read
+    assert table["z_lab"].iloc[14] >= 11.0 and abs(table["time_periods"].iloc[14] - 0.9375) < 1e-9
+    assert_allclose(row["rise_time_study_rule_periods"], 1.0)
+    assert row["result_study_rule"] == ("centre at 11 d in the lab frame, any phase "
+                                        "(the study's rule) at 1.00 periods")
+    assert row["result_fixed_height"] == "centre at 11 d at rest at 6.8 periods"
+
+
 def test_chaotic_landings_and_the_early_stop_streak():
-    s = scene(40, rise_height_at="rest_samples")
+    s = scene(40)
     rng = np.random.default_rng(7)
     landing = set(np.flatnonzero(rng.random(41) < 0.4))
     ser = series(s, lambda p: 4.0 + 0.25 * p, lands=lambda k: k in landing)
@@ -166,23 +294,11 @@ def test_chaotic_landings_and_the_early_stop_streak():
     # Fixed height 11 (centre), read at the rest samples: 4 + 0.25 p >= 11: p >= 28.
     assert_allclose(row["rise_time_fixed_height_periods"],
                     min(k for k in landing if k - 0.25 >= 28) - 0.25)
-    # The early stop fires at the sample that completes 3 arrivals in a row, and that is
-    # what the analysis's samples say too.
-    flags = sampling.answer_flags(samples, s)
-    i = sampling.first_streak(flags, 3)
-    assert i is not None and flags[i - 2:i + 1].all() and not flags[:i - 2].all()
-
-
-def test_fixed_height_rule_reads_every_output_by_default():
-    s = scene(12)
-    ser = series(s, lambda p: 8.5, lands=lambda k: True)
-    # Centre 8.5 at rest, 11.5 in flight: the study's rule (every output) counts the flight.
-    table, row = rise(s, ser)
-    assert row["reached_fixed_height"]
-    assert_allclose(row["rise_time_fixed_height_periods"], 0.25)
-    s2 = scene(12, rise_height_at="rest_samples")
-    table, row = rise(s2, ser)
-    assert not row["reached_fixed_height"]
+    # The early stop fires at the sample that completes 3 arrivals in a row: every rest sample
+    # from the first arrival on is at the surface, so it is the third landing period from 27.
+    flags = sampling.answer_flags(sampling.known_samples(samples), s)
+    third = sorted(k for k in landing if k >= 27)[2]
+    assert sampling.first_streak(flags, 3) == list(samples["period"]).index(third)
 
 
 # --- golden real runs (LIGGGHTS Gamma 5 and LAMMPS Gamma 9) -----------------------------------
@@ -209,14 +325,27 @@ def test_golden_gamma5_lands_every_other_period():
     assert row["stays"]
     # The free surface at rest stays within 0.5 d of the settled one (8.04 d) throughout.
     assert_allclose(samples["surface_height"], bed["surface_height"], atol=0.5)
-    # The study's rule, at every output, is met at 1.4 T, when the tracer flies with the bed.
-    assert_allclose(row["rise_time_fixed_height_periods"], 1.375)
+    # Heights from the floor, the tracer's centre is at 8 d at 1.4 T, thrown up with the bed
+    # (the rule as read before: every output, heights from the floor). The study's rule as
+    # the study ran it reads the lab frame, in which the floor is up to 2A = 4 d lower: it is
+    # met only at 27.5 T, near the rise at rest (26.75 T).
+    z_floor = table["z"].to_numpy()
+    assert_allclose(table["time_periods"].to_numpy()[np.argmax(z_floor >= 8.0)], 1.375)
+    assert_allclose(row["rise_time_study_rule_periods"], 27.5)
 
 
 def test_golden_gamma9_chaotic_flights():
     s, bed, table, row = golden("mini_g9_lammps")
     assert row["periods_run"] == 21
-    assert 0.2 < row["rest_fraction"] < 0.5
+    # The bed lands in 3 of 21 periods by the rest test (3 % dilation at most); at its lowest
+    # it is dilated by 4-150 % in 14 of the others and off the floor in 4 (this series has no
+    # bed_vz, so the velocity condition is not tested).
+    series = readers.read_series_arrays(TRAJ / "mini_g9_lammps.dat")
+    rest = sampling._rest(series, s, "bed_zcm", bed["bed_zcm"], s["bed"]["max_diameter"] / 2)
+    reasons = list(rest["reason"])
+    assert (reasons.count("rest"), reasons.count("dilated"),
+            reasons.count("no grain on the floor")) == (3, 14, 4)
+    assert row["rest_fraction"] == 3 / 21
     assert_allclose(row["rise_time_surface_periods"], 16.875)
     samples = table[table["rest_sample"]]
     assert np.isfinite(samples["surface_height"]).all()

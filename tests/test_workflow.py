@@ -48,9 +48,10 @@ def test_thesis_config_dry_run(tmp_path):
     proc = snakemake(tmp_path, "all", "-n", "-j2", "--configfile", str(ROOT / "config" / "thesis.yaml"))
     assert proc.returncode == 0, proc.stderr
     jobs = jobs_of(proc.stdout)
-    # The seven experiments: 75 runs (3 x 5 tracer runs three times, 3 x 5 + 3 x 5 bidisperse
-    # runs), on 35 settled beds (Gamma and amplitude sweeps share a bed; friction does not).
-    assert jobs["shake_tracer"] + jobs["shake"] == 75 and jobs["post"] == 75
+    # The seven experiments: 78 runs (3 x 6 tracer runs with the study's Gamma 4.70, 3 x 5
+    # twice, 3 x 5 + 3 x 5 bidisperse runs), on 35 settled beds (Gamma and amplitude sweeps
+    # share a bed; friction does not).
+    assert jobs["shake_tracer"] + jobs["shake"] == 78 and jobs["post"] == 78
     assert jobs["pack"] == jobs["relax"] == 35
     assert jobs["experiment_table"] == 7
     assert "results/tracer_gamma/runs/tracer3_gamma5/shake/series.dat" in proc.stdout
