@@ -11,7 +11,7 @@ small outputs are copied to ``OUT/<run>/`` (``segregation.csv``, ``trajectory.cs
 ``bed.json`` to ``OUT/beds/<bed>/``; dumps, restarts and the upper-layer record are not. The
 table (``OUT/table.md``, ``OUT/runs.csv``) gives, per run, the periods shaken, the rise or
 crossing time by both rules, the engine's CPU seconds, and the plan's expectation
-(:mod:`nutshake.plan`: the periods from its answer time model, the CPU seconds for those, and
+(:mod:`nutshake.studies.plan`: the periods from its answer time model, the CPU seconds for those, and
 the CPU seconds for the periods the run did shake, which checks the throughput alone).
 """
 from __future__ import annotations
@@ -27,10 +27,11 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from nutshake import plan as planning, stages  # noqa: E402
-from nutshake.config import load_yaml  # noqa: E402
-from nutshake.experiments import expand  # noqa: E402
-from nutshake.scene import stage_view  # noqa: E402
+from nutshake.studies import plan as planning
+from nutshake.figures import run as run_figure  # noqa: E402
+from nutshake.derive.config import load_yaml  # noqa: E402
+from nutshake.derive.experiments import expand  # noqa: E402
+from nutshake.derive.scene import stage_view  # noqa: E402
 
 SMALL = ("post/segregation.csv", "post/trajectory.csv", "shake/series.dat",
          "plots/trajectory.png")
@@ -55,8 +56,8 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
                 shutil.copy2(run_dir / "shake" / "progress.json", dest / "shake_progress.json")
                 if not (dest / "trajectory.png").exists():
                     # Runs made for their result alone: the pipeline's figure, drawn here.
-                    stages.figure(stage_view(run.scene, "post"), dest / "trajectory.csv",
-                                  dest / "segregation.csv", dest / "trajectory.png")
+                    run_figure.figure(stage_view(run.scene, "post"), dest / "trajectory.csv",
+                                      dest / "segregation.csv", dest / "trajectory.png")
                 bed = folder / exp.name / "beds" / run.bed / "relax" / "bed.json"
                 if bed.exists():
                     (out / "beds" / run.bed).mkdir(parents=True, exist_ok=True)
@@ -93,10 +94,10 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
 
 
 def fit_tracer_law(table: pd.DataFrame, stay: int) -> dict:
-    """The tracer's answer time law of nutshake.plan.ANSWER_MODEL fitted on the tracer runs
+    """The tracer's answer time law of nutshake.studies.plan.ANSWER_MODEL fitted on the tracer runs
     that the early stop ended at their answer, at the reference frictions. What the plan needs
     is when the answer starts to hold: the periods run less the periods the last ``stay`` rest
-    samples took (nutshake.plan.rest_fraction). log tau = log tau_d - b log((G - Gc) /
+    samples took (nutshake.studies.plan.rest_fraction). log tau = log tau_d - b log((G - Gc) /
     (3 - Gc)) - b log(A / 2), G = min(Gamma, saturation), one tau_d per tracer size, one
     exponent b (least squares in log)."""
     import numpy as np

@@ -34,9 +34,9 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from nutshake import stages  # noqa: E402
-from nutshake.config import resolve_config  # noqa: E402
-from nutshake.scene import derive_scene, stage_view  # noqa: E402
+from nutshake.run import stages  # noqa: E402
+from nutshake.derive.config import resolve_config  # noqa: E402
+from nutshake.derive.scene import derive_scene, stage_view  # noqa: E402
 
 
 # The validated cases: the scene of config/thesis.yaml with these changes. Runs of the 4 d case
@@ -127,9 +127,9 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
     progress = json.loads((out / "shake" / "progress.json").read_text())
     table = pd.read_csv(out / "post" / "trajectory.csv")
     rest = table[table["rest_sample"]]
-    # The plan's estimate for the periods this run shook (nutshake.plan, the same model as
+    # The plan's estimate for the periods this run shook (nutshake.studies.plan, the same model as
     # `nutshake plan`), to set beside the measured CPU seconds.
-    from nutshake import plan as planning
+    from nutshake.studies import plan as planning
     ran = setting_config(seed, setting, max(1, int(math.ceil(row["periods_run"] - 1e-6))),
                          case, early_stop)
     planned = planning.stage_seconds(derive_scene(resolve_config(ran), resolved=True), "shake",

@@ -10,7 +10,7 @@ docs/study/fullsize-thesis-fast/facets64. The scene of each run is config/thesis
 trajectory (it holds the surface at the rest samples of the day): the rest test now is
 stricter than then, on the same candidate output of each period, so its rest samples are a
 subset of those and their surfaces are all there. A series written before ``bed_vz`` existed
-is not tested for the bed's velocity (nutshake.sampling.bed_relative_vz): the table says so.
+is not tested for the bed's velocity (nutshake.measure.sampling.bed_relative_vz): the table says so.
 
 Writes ``OUT/reanalysis.csv`` and ``OUT/reanalysis.md`` and prints the table.
 """
@@ -28,9 +28,11 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from nutshake import analysis, readers, sampling  # noqa: E402
-from nutshake.config import load_yaml  # noqa: E402
-from nutshake.experiments import expand  # noqa: E402
+from nutshake.measure import analysis
+from nutshake.io import readers
+from nutshake.measure import sampling  # noqa: E402
+from nutshake.derive.config import load_yaml  # noqa: E402
+from nutshake.derive.experiments import expand  # noqa: E402
 
 
 def scenes(config: Path, frame: str | None) -> dict:

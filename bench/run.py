@@ -11,7 +11,7 @@
    period of a full dump of the bed at the same cadence.
 4. Pipeline overhead: the default pipeline (shortened) under Snakemake; the share of its wall
    time spent outside the simulator.
-5. The free-surface record and the early-stop check (nutshake.sampling): on one settled
+5. The free-surface record and the early-stop check (nutshake.measure.sampling): on one settled
    thesis-mini tracer bed (600 grains), the same shake without the upper-layer record, with
    it, and with it and the once-a-period check of the early stop (which never stops here):
    engine CPU seconds (the check's Python processes included) and bytes per period.
@@ -39,10 +39,10 @@ from pathlib import Path
 
 import yaml
 
-from nutshake import stages
-from nutshake.config import resolve_config
-from nutshake.readers import DumpReader
-from nutshake.scene import derive_scene, stage_view
+from nutshake.run import stages
+from nutshake.derive.config import resolve_config
+from nutshake.io.readers import DumpReader
+from nutshake.derive.scene import derive_scene, stage_view
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -206,9 +206,9 @@ FULLSIZE_SHAKE = """
 import sys, json
 sys.path.insert(0, {bench!r}); sys.path.insert(0, {root!r})
 import fullsize_validation as fv
-from nutshake import stages
-from nutshake.config import resolve_config
-from nutshake.scene import derive_scene, stage_view
+from nutshake.run import stages
+from nutshake.derive.config import resolve_config
+from nutshake.derive.scene import derive_scene, stage_view
 from pathlib import Path
 ranks, out, numerics = int(sys.argv[1]), Path(sys.argv[2]), json.loads(sys.argv[3])
 cfg = fv.setting_config(1, "fast", {periods})
@@ -303,7 +303,7 @@ def expansion_speed(work: Path, runs: int = 1000) -> None:
     import subprocess
     import sys
 
-    from nutshake.experiments import expand
+    from nutshake.derive.experiments import expand
     cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
     cfg["experiments"] = {"big": {"sweep": {
         "vibration.gamma": [2.0 + 0.01 * i for i in range(runs // 10)],
@@ -321,7 +321,7 @@ def expansion_speed(work: Path, runs: int = 1000) -> None:
     t_dry = time.perf_counter() - t
     print(f"\n## 6. Config expansion ({n} runs)")
     print("| what | seconds |\n|---|---|")
-    print(f"| nutshake.experiments.expand | {t_expand:.1f} |")
+    print(f"| nutshake.derive.experiments.expand | {t_expand:.1f} |")
     print(f"| snakemake -n all (exit {proc.returncode}) | {t_dry:.1f} |")
 
 
@@ -329,8 +329,8 @@ def record_overhead(work: Path, periods: int) -> None:
     """Section 5: what the free-surface record and the early-stop check cost."""
     import json
 
-    from nutshake.engine import run_deck
-    from nutshake.render import render_deck
+    from nutshake.run.engine import run_deck
+    from nutshake.run.render import render_deck
     cfg = yaml.safe_load((ROOT / "config" / "thesis-mini.yaml").read_text())
     cfg.pop("experiments", None)
     cfg["name"] = "record_bench"

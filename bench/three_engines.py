@@ -29,8 +29,8 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from nutshake.scene import derive_scene  # noqa: E402
-from nutshake.stages import run_scene  # noqa: E402
+from nutshake.derive.scene import derive_scene  # noqa: E402
+from nutshake.run.local import run_scene  # noqa: E402
 
 ENGINES = ("liggghts", "lammps", "yade")
 

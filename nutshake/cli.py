@@ -8,11 +8,11 @@ import sys
 import time
 from pathlib import Path
 
-from .config import ConfigError, iter_leaves, load_config, load_schema
-from .files import format_duration
-from .render import STAGES, render_deck
-from .scene import derive_scene, stage_view
-from .stages import early_stop_plan, surface_plan
+from nutshake.derive.config import ConfigError, iter_leaves, load_config, load_schema
+from nutshake.io.files import format_duration
+from nutshake.run.render import STAGES, render_deck
+from nutshake.derive.scene import derive_scene, stage_view
+from nutshake.run.stages import early_stop_plan, surface_plan
 
 STAGE_ORDER = ("pack", "relax", "shake")
 
@@ -80,8 +80,8 @@ def cmd_status(args) -> int:
 def _scene_of(args) -> dict:
     """The scene ``args.run`` (EXPERIMENT/RUN) of a config, or its base scene; every
     experiment is expanded first, so that a config the pipeline refuses is refused here too."""
-    from .config import load_yaml
-    from .experiments import expand
+    from nutshake.derive.config import load_yaml
+    from nutshake.derive.experiments import expand
     raw = load_yaml(args.config)
     experiments = expand(raw)
     if not args.run:
@@ -128,7 +128,7 @@ def cmd_schema(args) -> int:
 
 def cmd_extremes(args) -> int:
     import tempfile
-    from .extremes import CASES, run_case, table
+    from nutshake.studies.extremes import CASES, run_case, table
     rows = []
     for name in CASES:
         with tempfile.TemporaryDirectory() as tmp:
@@ -142,8 +142,8 @@ def cmd_tables(args) -> int:
     """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
     import pandas as pd
 
-    from .experiments import GROUP_KEYS
-    from .tables import markdown_table
+    from nutshake.derive.experiments import GROUP_KEYS
+    from nutshake.measure.tables import markdown_table
     found = False
     results = args.results or args.results_folder or "results"
     for path in sorted(Path(results).glob("*/segregation.csv")):
@@ -175,9 +175,9 @@ def cmd_plan(args) -> int:
     """Steps and CPU hours of every simulation of a config, and the study's wall time."""
     import tempfile
 
-    from .config import load_yaml
-    from .experiments import expand
-    from . import plan as planning
+    from nutshake.derive.config import load_yaml
+    from nutshake.derive.experiments import expand
+    from nutshake.studies import plan as planning
     experiments = expand(load_yaml(args.config))
     if args.calibrate:
         with tempfile.TemporaryDirectory() as tmp:
@@ -188,7 +188,7 @@ def cmd_plan(args) -> int:
     result = planning.plan(experiments, table, args.results)
     print(f"# plan for {args.config}: {sum(len(e.runs) for e in experiments.values())} runs on "
           f"{sum(len(e.beds) for e in experiments.values())} beds; throughput "
-          f"{'calibrated here (' + str(args.calibration) + ')' if calibration else 'as measured for this project (nutshake.plan.RATES)'}"
+          f"{'calibrated here (' + str(args.calibration) + ')' if calibration else 'as measured for this project (nutshake.studies.plan.RATES)'}"
           + (f"; finished simulations as measured in {args.results}" if args.results else ""))
     if not args.quiet:
         print("| experiment | run | stage | grains | steps | periods | ranks | CPU h | "
@@ -208,7 +208,7 @@ def cmd_plan(args) -> int:
     stalls = sum(1 for r in shakes if r["basis"].startswith("stall test"))
     print(f"\ntotal CPU, as expected: {result['cpu_h']:.1f} h (shakes "
           f"{result['shake_cpu_h']:.1f} h: {modelled} ended by the early stop or the stall test "
-          f"at the answer time model's periods (nutshake.plan.ANSWER_MODEL), {stalls} at "
+          f"at the answer time model's periods (nutshake.studies.plan.ANSWER_MODEL), {stalls} at "
           f"Gamma <= 1 at the stall test's window, {len(shakes) - modelled - stalls} to their "
           f"last period)")
     if modelled:
@@ -245,7 +245,7 @@ def cmd_plan(args) -> int:
 
 def cmd_twobody(args) -> int:
     import tempfile
-    from .twobody import PAIRS, measure
+    from nutshake.studies.twobody import PAIRS, measure
     scene = derive_scene(load_config(args.config))
     print("| pair | damping | restitution predicted | measured | collision time predicted | "
           "measured |\n|---|---|---|---|---|---|")
@@ -260,7 +260,7 @@ def cmd_twobody(args) -> int:
 
 
 def main(argv=None) -> int:
-    from . import __version__
+    from nutshake import __version__
     parser = argparse.ArgumentParser(prog="nutshake", description=__doc__)
     parser.add_argument("--version", action="version", version=f"nutshake {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)

@@ -6,11 +6,11 @@ sys.path.insert(0, workflow.basedir)
 
 from snakemake.exceptions import WorkflowError
 
-from nutshake.cluster import mem_mb, mpi_resource, runtime_minutes
-from nutshake.config import ConfigError
-from nutshake.render import template_files
-from nutshake.scene import stage_view
-from nutshake.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
+from nutshake.studies.resources import mem_mb, mpi_resource, runtime_minutes
+from nutshake.derive.config import ConfigError
+from nutshake.run.render import template_files
+from nutshake.derive.scene import stage_view
+from nutshake.run.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
 
 try:
     # The trade-off study has a config of its own (target `tradeoff`, not part of `all`).
@@ -126,7 +126,7 @@ def all_targets():
 
 
 def derived_info(name):
-    """Per run of an experiment: what its derived figure needs (nutshake.collapse)."""
+    """Per run of an experiment: what its derived figure needs (nutshake.studies.collapse)."""
     return {r.name: {"size_across": r.scene["container"]["half_width"] * 2.0,
                      "density_ratio": r.scene["tracer"]["density"] / r.scene["bed"]["density"],
                      "tracer_radius": r.scene["tracer"]["radius"],
@@ -146,5 +146,5 @@ def vtk_targets():
 
 
 def tradeoff_runs(name):
-    """What the trade-off report reads for each run (nutshake.workflow.tradeoff_runs)."""
+    """What the trade-off report reads for each run (nutshake.run.workflow.tradeoff_runs)."""
     return _tradeoff_runs(EXPERIMENTS[name], RESULTS)

@@ -1,5 +1,5 @@
-from nutshake import collapse
-from nutshake.workflow import rule_logging
+from nutshake.studies import collapse
+from nutshake.run.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]) as log:
     fits = collapse.write_collapse(dict(zip(snakemake.params.experiments, snakemake.input.tables)),

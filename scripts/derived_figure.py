@@ -1,6 +1,6 @@
-from nutshake import collapse
-from nutshake.files import atomic_path
-from nutshake.workflow import rule_logging
+from nutshake.studies import collapse
+from nutshake.io.files import atomic_path
+from nutshake.run.workflow import rule_logging
 
 import pandas as pd
 

@@ -1,6 +1,6 @@
-from nutshake import stages
-from nutshake.workflow import rule_logging
+from nutshake.figures import run as run_figure
+from nutshake.run.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
-    stages.figure(snakemake.params.scene, snakemake.input.table, snakemake.input.result,
-                  snakemake.output.figure)
+    run_figure.figure(snakemake.params.scene, snakemake.input.table, snakemake.input.result,
+                      snakemake.output.figure)

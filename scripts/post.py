@@ -1,5 +1,5 @@
-from nutshake import stages
-from nutshake.workflow import rule_logging
+from nutshake.run import stages
+from nutshake.run.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
     stages.post(snakemake.params.scene, snakemake.input.series, snakemake.input.bed,

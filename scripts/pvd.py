@@ -1,5 +1,5 @@
-from nutshake import vtk
-from nutshake.workflow import rule_logging
+from nutshake.figures import vtk
+from nutshake.run.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]) as log:
     times = vtk.dump_to_pvd(snakemake.params.snapshots, snakemake.params.scene,

@@ -1,6 +1,6 @@
-from nutshake import plot
-from nutshake.workflow import rule_logging
+from nutshake.figures import slices
+from nutshake.run.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
-    plot.bed_slices(snakemake.params.scene, snakemake.input.before, snakemake.input.after,
-                    snakemake.output.figure)
+    slices.bed_slices(snakemake.params.scene, snakemake.input.before, snakemake.input.after,
+                      snakemake.output.figure)

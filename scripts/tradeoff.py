@@ -1,5 +1,5 @@
-from nutshake import tradeoff
-from nutshake.workflow import rule_logging
+from nutshake.studies import tradeoff
+from nutshake.run.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
     tradeoff.tradeoff_report(snakemake.params.runs, snakemake.params.reference,

@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from nutshake.config import deep_merge
-from nutshake.scene import derive_scene
+from nutshake.derive.config import deep_merge
+from nutshake.derive.scene import derive_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 

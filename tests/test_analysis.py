@@ -7,9 +7,9 @@ import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-from nutshake.analysis import rise_time
-from nutshake.mesh import cylinder_facets, read_stl, write_stl
-from nutshake.scene import derive_scene
+from nutshake.measure.analysis import rise_time
+from nutshake.derive.mesh import cylinder_facets, read_stl, write_stl
+from nutshake.derive.scene import derive_scene
 
 def test_cylinder_mesh(tmp_path):
     tris = cylinder_facets(10.0, 30.0, 16)
@@ -34,9 +34,9 @@ def test_cylinder_mesh(tmp_path):
 # large ones, Gamma 3, A 1, 30 periods).
 from pathlib import Path
 
-from nutshake.analysis import crossing, family_table
-from nutshake.config import load_config
-from nutshake.readers import read_series
+from nutshake.measure.analysis import crossing, family_table
+from nutshake.derive.config import load_config
+from nutshake.io.readers import read_series
 
 TRAJ = Path(__file__).resolve().parent / "data" / "trajectories"
 ROOT = Path(__file__).resolve().parent.parent
@@ -57,7 +57,7 @@ def test_golden_crossing_time_of_a_bidisperse_run():
 
 
 def test_solid_fraction_of_known_shapes():
-    from nutshake.analysis import solid_fraction
+    from nutshake.measure.analysis import solid_fraction
     centre = np.array([[0.0, 0.0, 2.0]])
     # One sphere of radius 1 inside a cylinder of radius 2 from z = 0 to 4.
     got = solid_fraction(centre, np.array([1.0]), 2.0, 0.0, 4.0, spacing=0.05)
@@ -75,7 +75,7 @@ def test_markdown_table_of_golden_runs():
 
     import pandas as pd
 
-    from nutshake.tables import markdown_table
+    from nutshake.measure.tables import markdown_table
     from test_sampling import golden
     s5, _, t5, r5 = golden("mini_g5_liggghts")
     cut = t5[t5["time_periods"] <= 20.0 + 1e-6]

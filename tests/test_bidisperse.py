@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from nutshake.readers import DumpReader
+from nutshake.io.readers import DumpReader
 
 ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.engine

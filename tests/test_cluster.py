@@ -7,10 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from nutshake.cluster import mem_mb, ranks_for_job, runtime_minutes
-from nutshake.config import load_config
-from nutshake.engine import command_line
-from nutshake.scene import derive_scene
+from nutshake.run.engine import ranks_for_job
+from nutshake.studies.resources import mem_mb, runtime_minutes
+from nutshake.derive.config import load_config
+from nutshake.run.engine import command_line
+from nutshake.derive.scene import derive_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 

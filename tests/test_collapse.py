@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from nutshake import collapse
+from nutshake.studies import collapse
 
 
 def _vibration(gamma, amplitude):

@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nutshake.readers import read_series
-from nutshake.scene import stage_view
-from nutshake.vibration import wall_height
-from nutshake.stages import needs_mesh, run_scene, shake
+from nutshake.io.readers import read_series
+from nutshake.derive.scene import stage_view
+from nutshake.derive.vibration import wall_height
+from nutshake.run.local import run_scene
+from nutshake.run.stages import needs_mesh, shake
 
 from pathlib import Path
 

@@ -4,8 +4,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from nutshake.config import ConfigError, iter_leaves, load_config, load_schema, resolve_config
-from nutshake.scene import derive_scene
+from nutshake.derive.config import ConfigError, iter_leaves, load_config, load_schema, resolve_config
+from nutshake.derive.scene import derive_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -35,8 +35,8 @@ def test_defaults_alone_make_a_valid_scene():
 
 
 def test_shipped_configs_validate():
-    from nutshake.config import load_yaml
-    from nutshake.experiments import expand
+    from nutshake.derive.config import load_yaml
+    from nutshake.derive.experiments import expand
     for name in ("params.yaml", "thesis.yaml", "thesis-fast.yaml", "thesis-mini.yaml",
                  "tradeoff.yaml"):
         derive_scene(load_config(ROOT / "config" / name), resolved=True)

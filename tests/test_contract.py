@@ -10,13 +10,14 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nutshake import markers, scene as scene_mod
-from nutshake.config import ConfigError, deep_merge, resolve_config
-from nutshake.files import atomic_path, atomic_write_json, format_duration
-from nutshake.render import TEMPLATE_ROOT, render_deck, template_files
-from nutshake.stages import PhysicsError, shake_report
-from nutshake.vibration import derive_vibration, displacement_range, wall_height
-from nutshake.workflow import TRADEOFF_SETTINGS, load_experiments, tradeoff_runs
+from nutshake.io import markers
+from nutshake.derive import scene as scene_mod
+from nutshake.derive.config import ConfigError, deep_merge, resolve_config
+from nutshake.io.files import atomic_path, atomic_write_json, format_duration
+from nutshake.run.render import TEMPLATE_ROOT, render_deck, template_files
+from nutshake.run.stages import PhysicsError, shake_report
+from nutshake.derive.vibration import derive_vibration, displacement_range, wall_height
+from nutshake.run.workflow import TRADEOFF_SETTINGS, load_experiments, tradeoff_runs
 
 
 # --- the sections ----------------------------------------------------------------------------
@@ -144,7 +145,7 @@ def test_marker_prints_and_parses_its_own_line():
 
 
 def test_no_template_writes_a_marker_by_hand():
-    """Every NUTSHAKE line of the decks comes from nutshake.markers."""
+    """Every NUTSHAKE line of the decks comes from nutshake.io.markers."""
     for path in TEMPLATE_ROOT.rglob("*.j2"):
         assert not re.search(r'print\s+"NUTSHAKE', path.read_text()), path
 
@@ -251,7 +252,7 @@ def test_format_duration():
 
 
 def test_progress_line_past_the_planned_steps_says_settling():
-    from nutshake.engine import Progress
+    from nutshake.run.engine import Progress
     p = Progress(stage="shake", run="r", total_steps=1000, steps_per_period=100)
     p.step, p.updated, p.started = 500, 110.0, 100.0
     assert p.eta == pytest.approx(10.0) and "time left 10s" in p.line()

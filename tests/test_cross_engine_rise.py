@@ -16,9 +16,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from nutshake.config import resolve_config
-from nutshake.scene import derive_scene
-from nutshake.stages import run_scene
+from nutshake.derive.config import resolve_config
+from nutshake.derive.scene import derive_scene
+from nutshake.run.local import run_scene
 
 from pathlib import Path
 

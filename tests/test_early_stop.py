@@ -5,10 +5,10 @@ from pathlib import Path
 
 import pytest
 
-from nutshake.config import load_config
-from nutshake.readers import read_series
-from nutshake.scene import derive_scene
-from nutshake.stages import run_scene
+from nutshake.derive.config import load_config
+from nutshake.io.readers import read_series
+from nutshake.derive.scene import derive_scene
+from nutshake.run.local import run_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.engine
@@ -34,7 +34,7 @@ def test_tracer_run_stops_once_the_answer_is_known(tmp_path):
     table = pd.read_csv(tmp_path / "post" / "trajectory.csv")
     at = table.loc[table["rest_sample"], "at_surface"].to_numpy()
     need = scene["shake"]["early_stop"]["stay_periods"]
-    from nutshake.sampling import first_streak
+    from nutshake.measure.sampling import first_streak
     assert first_streak(at, need) == len(at) - 1
     assert row["rise_time_surface_periods"] < stopped
     series = read_series(tmp_path / "shake" / "series.dat")

@@ -9,11 +9,11 @@ import pytest
 import yaml
 from numpy.testing import assert_allclose
 
-from nutshake.config import resolve_config
-from nutshake.readers import DumpReader, read_series
-from nutshake.scene import derive_scene
-from nutshake.vibration import wall_height
-from nutshake.stages import run_scene
+from nutshake.derive.config import resolve_config
+from nutshake.io.readers import DumpReader, read_series
+from nutshake.derive.scene import derive_scene
+from nutshake.derive.vibration import wall_height
+from nutshake.run.local import run_scene
 
 from pathlib import Path
 
@@ -46,8 +46,8 @@ def test_lammps_tiny_scene_runs_clean(tmp_path, tiny_scene):
 
 
 def settle(engine, root):
-    from nutshake import stages
-    from nutshake.scene import stage_view
+    from nutshake.run import stages
+    from nutshake.derive.scene import stage_view
     cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
     cfg["engine"] = engine
     scene = derive_scene(resolve_config(cfg), resolved=True)

@@ -5,11 +5,12 @@ import shutil
 
 import pytest
 
-from nutshake.config import deep_merge
-from nutshake.extremes import BASE
-from nutshake.readers import read_series
-from nutshake.scene import derive_scene
-from nutshake.stages import PhysicsError, run_scene
+from nutshake.derive.config import deep_merge
+from nutshake.studies.extremes import BASE
+from nutshake.io.readers import read_series
+from nutshake.derive.scene import derive_scene
+from nutshake.run.local import run_scene
+from nutshake.run.stages import PhysicsError
 
 pytestmark = pytest.mark.engine
 

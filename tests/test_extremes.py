@@ -3,7 +3,7 @@ import shutil
 
 import pytest
 
-from nutshake.extremes import CASES, run_case
+from nutshake.studies.extremes import CASES, run_case
 
 pytestmark = pytest.mark.engine
 

@@ -5,8 +5,8 @@ import re
 
 import pytest
 
-from nutshake.render import render_deck
-from nutshake.scene import derive_scene, stage_view
+from nutshake.run.render import render_deck
+from nutshake.derive.scene import derive_scene, stage_view
 
 
 def scene(rule, mu_gg, mu_gw, engine="liggghts"):

@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from nutshake.config import load_config
-from nutshake.render import STAGES, render_deck
-from nutshake.scene import derive_scene, stage_view
-from nutshake.stages import early_stop_plan, surface_plan
+from nutshake.derive.config import load_config
+from nutshake.run.render import STAGES, render_deck
+from nutshake.derive.scene import derive_scene, stage_view
+from nutshake.run.stages import early_stop_plan, surface_plan
 
 HERE = Path(__file__).resolve().parent
 CONFIGS = ["golden_reference", "golden_restitution", "golden_lammps", "golden_comoving",

@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from nutshake.config import ConfigError, load_yaml
-from nutshake.experiments import expand
-from nutshake.render import render_deck
-from nutshake.scene import derive_scene, stage_view
+from nutshake.derive.config import ConfigError, load_yaml
+from nutshake.derive.experiments import expand
+from nutshake.run.render import render_deck
+from nutshake.derive.scene import derive_scene, stage_view
 
 ROOT = Path(__file__).resolve().parent.parent
 NAN, INF = float("nan"), float("inf")
@@ -122,7 +122,7 @@ def test_a_whole_float_count_is_read_as_an_integer():
 
 def test_a_long_checkpoint_interval_runs_with_a_warning(caplog):
     import logging
-    with caplog.at_level(logging.WARNING, logger="nutshake.scene"):
+    with caplog.at_level(logging.WARNING, logger="nutshake.derive.scene"):
         derive_scene({"run": {"periods": 5, "checkpoint_interval": 50}})
     assert "writes no checkpoint" in caplog.text
 
@@ -212,8 +212,8 @@ def test_a_thousand_run_sweep_expands():
 
 def test_lammps_refuses_a_tangential_dashpot_without_a_normal_one():
     """LAMMPS writes gamma_t as a ratio to gamma_n: with gamma_n = 0 it would silently vanish."""
-    from nutshake.config import ConfigError
-    from nutshake.scene import derive_scene
+    from nutshake.derive.config import ConfigError
+    from nutshake.derive.scene import derive_scene
     cfg = {"engine": "lammps", "contact": {"specify": "stiffness", "kn": 1.0e5, "kt": 5.0e4,
                                            "gamma_n": 0.0, "gamma_t": 8.0}}
     with pytest.raises(ConfigError) as err:

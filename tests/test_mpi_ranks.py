@@ -12,9 +12,9 @@ import shutil
 import numpy as np
 import pytest
 
-from nutshake.readers import read_series
-from nutshake.scene import derive_scene
-from nutshake.stages import run_scene
+from nutshake.io.readers import read_series
+from nutshake.derive.scene import derive_scene
+from nutshake.run.local import run_scene
 
 from pathlib import Path
 

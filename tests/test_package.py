@@ -54,7 +54,7 @@ def test_installed_package_renders_the_checkouts_decks(installed, tmp_path):
     _, python, target = installed
     away = tmp_path / "elsewhere"
     away.mkdir()
-    where = subprocess.run([str(python), "-c", "import nutshake.render as r; "
+    where = subprocess.run([str(python), "-c", "import nutshake.run.render as r; "
                             "print(r.__file__); print(r.TEMPLATE_ROOT)"],
                            cwd=away, capture_output=True, text=True)
     assert where.returncode == 0, where.stderr

@@ -8,11 +8,11 @@ import shutil
 import numpy as np
 import pytest
 
-from nutshake.config import ConfigError, resolve_config
-from nutshake.readers import DumpReader, read_series
-from nutshake.render import render_deck
-from nutshake.scene import derive_scene, stage_view
-from nutshake.stages import run_scene
+from nutshake.derive.config import ConfigError, resolve_config
+from nutshake.io.readers import DumpReader, read_series
+from nutshake.run.render import render_deck
+from nutshake.derive.scene import derive_scene, stage_view
+from nutshake.run.local import run_scene
 
 BOX = {"shape": "periodic_box", "width": 6.0, "height": 20.0, "headroom": 10.0}
 

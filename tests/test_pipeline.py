@@ -19,10 +19,10 @@ import pytest
 import yaml
 from numpy.testing import assert_allclose
 
-from nutshake.config import load_config
-from nutshake.mesh import read_stl
-from nutshake.readers import DumpReader
-from nutshake.scene import derive_scene
+from nutshake.derive.config import load_config
+from nutshake.derive.mesh import read_stl
+from nutshake.io.readers import DumpReader
+from nutshake.derive.scene import derive_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 TINY = ROOT / "tests" / "configs" / "tiny.yaml"
@@ -243,8 +243,8 @@ def test_snapshots_read_alike_with_both_readers(pipeline):
     the same heights above the floor once MDAnalysis's box shift is undone."""
     import MDAnalysis as mda
 
-    from nutshake.vibration import floor_in_run_frame
-    from nutshake.readers import heights_from_floor
+    from nutshake.derive.vibration import floor_in_run_frame
+    from nutshake.io.readers import heights_from_floor
     _, res, scene = pipeline
     path = res / "shake" / "snapshots.dump.gz"
     ours = DumpReader(path)

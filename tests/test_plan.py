@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from nutshake import plan as planning
-from nutshake.config import load_yaml
-from nutshake.experiments import expand
+from nutshake.studies import plan as planning
+from nutshake.derive.config import load_yaml
+from nutshake.derive.experiments import expand
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -108,7 +108,7 @@ def test_expected_length_is_the_answer_time_then_the_rest_samples():
 def test_expected_stall_period_is_where_the_stall_test_fires_on_a_steady_climb():
     """The plan's closed form for a run that would arrive after its last period against
     sampling.stall, the function the early stop calls, on a steady climb."""
-    from nutshake import sampling
+    from nutshake.measure import sampling
     scene = _scenes("thesis-fast.yaml", "tracer_gamma")["tracer4_gamma3"]
     early = scene["shake"]["early_stop"]
     P = scene["shake"]["periods"]

@@ -5,7 +5,7 @@ from pathlib import Path
 import matplotlib.image
 import pytest
 
-from nutshake import plot
+from nutshake.figures import experiment, slices
 
 HEADER = """ITEM: TIMESTEP
 {step}
@@ -50,7 +50,7 @@ def dumps(tmp_path):
 
 def test_slice_through_the_tracer_in_each_frame(dumps, tmp_path):
     out = tmp_path / "slice.png"
-    panels = plot.bed_slices(scene(), *dumps, out)
+    panels = slices.bed_slices(scene(), *dumps, out)
     assert [p["plane_y"] for p in panels] == pytest.approx([1.5, -2.0])
     assert all(2 in p["types_cut"] for p in panels)        # the nut is in both pictures
     assert [p["grains_cut"] for p in panels] == [2, 2]     # tracer + grain 2, tracer + grain 4
@@ -59,7 +59,7 @@ def test_slice_through_the_tracer_in_each_frame(dumps, tmp_path):
 
 
 def test_bidisperse_slice_through_the_axis(dumps, tmp_path):
-    panels = plot.bed_slices(scene("bidisperse"), *dumps, tmp_path / "slice.png")
+    panels = slices.bed_slices(scene("bidisperse"), *dumps, tmp_path / "slice.png")
     assert [p["plane_y"] for p in panels] == [0.0, 0.0]
     assert panels[0]["grains_cut"] == 1                     # only grain 3 (y = 0) is cut
     assert panels[0]["types_cut"] == [1]                    # the off-axis tracer is not
@@ -86,15 +86,15 @@ def _experiment(tmp_path, x_values, radius=5.0):
 
 def test_paths_show_the_container_and_name_the_runs(tmp_path):
     exp, table, files = _experiment(tmp_path, [3.0, 5.0])
-    panels = plot.experiment_figure("paths", exp, table, files, tmp_path / "paths.png")
+    panels = experiment.experiment_figure("paths", exp, table, files, tmp_path / "paths.png")
     assert panels[0]["xlim"] == pytest.approx((-5.5, 5.5))       # a 10 d cylinder, not +-10 d
     assert panels[0]["labels"] == ["Gamma 3", "Gamma 5"]          # by the swept value
-    panels = plot.experiment_figure("trajectories", exp, table, files, tmp_path / "t.png")
+    panels = experiment.experiment_figure("trajectories", exp, table, files, tmp_path / "t.png")
     assert panels[0]["labels"] == ["Gamma 3", "Gamma 5"]
 
 
 def test_one_run_experiment_has_no_legend_of_base(tmp_path):
     exp, table, files = _experiment(tmp_path, [3.0])
     exp.update(x=None, group=None)
-    panels = plot.experiment_figure("paths", exp, table, files, tmp_path / "paths.png")
+    panels = experiment.experiment_figure("paths", exp, table, files, tmp_path / "paths.png")
     assert panels[0]["labels"] == []

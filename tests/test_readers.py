@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nutshake.readers import DumpReader, read_series
+from nutshake.io.readers import DumpReader, read_series
 
 DATA = Path(__file__).resolve().parent / "data"
 
@@ -90,7 +90,7 @@ def test_read_series_errors(tmp_path):
 def test_vtk_snapshot(tmp_path):
     """The last frame as a legacy VTK file (written by meshio), read back by meshio."""
     import meshio
-    from nutshake.vtk import dump_to_vtk
+    from nutshake.figures.vtk import dump_to_vtk
     out = tmp_path / "bed.vtk"
     dump_to_vtk(DATA / "two_frames.dump", out)
     assert out.read_text().startswith("# vtk DataFile")

@@ -14,10 +14,10 @@ import pytest
 import yaml
 from numpy.testing import assert_allclose
 
-from nutshake.config import resolve_config
-from nutshake.mesh import read_stl
-from nutshake.readers import read_series
-from nutshake.scene import derive_scene
+from nutshake.derive.config import resolve_config
+from nutshake.derive.mesh import read_stl
+from nutshake.io.readers import read_series
+from nutshake.derive.scene import derive_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.engine
@@ -111,6 +111,6 @@ def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path, raw_config):
     assert after >= 4
     assert not list(shake.glob("checkpoint.*.restart"))
     # Snapshots: one per period and the start, each once, although the run was cut.
-    from nutshake.readers import DumpReader
+    from nutshake.io.readers import DumpReader
     steps = [f.step for f in DumpReader(shake / "snapshots.dump.gz")]
     assert steps == [k * spp for k in range(scene["shake"]["periods"] + 1)]

@@ -1,4 +1,4 @@
-"""Rest samples and the free surface (nutshake.sampling): known shapes, synthetic series with
+"""Rest samples and the free surface (nutshake.measure.sampling): known shapes, synthetic series with
 period-1, period-2 and chaotic bed motion, golden real runs at Gamma 5 and 9, and real engine
 runs at Gamma 3, 5, 9 in which the surface from the upper-layer record is checked against the
 surface of the full-bed dumps at the same instants."""
@@ -11,9 +11,12 @@ import pytest
 import yaml
 from numpy.testing import assert_allclose
 
-from nutshake import analysis, early_stop, readers, sampling
-from nutshake.config import load_config, resolve_config
-from nutshake.scene import derive_scene
+from nutshake.measure import analysis
+from nutshake.measure import early_stop
+from nutshake.io import readers
+from nutshake.measure import sampling
+from nutshake.derive.config import load_config, resolve_config
+from nutshake.derive.scene import derive_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 TRAJ = Path(__file__).resolve().parent / "data" / "trajectories"
@@ -309,7 +312,7 @@ def golden(name):
     s = derive_scene(cfg, resolved=True)
     series = readers.read_series(TRAJ / f"{name}.dat")
     bed = json.loads((TRAJ / f"{name}.bed.json").read_text())
-    surfaces = analysis.record_surfaces(TRAJ / f"{name}.surface.dump.gz", series, s, bed)
+    surfaces = analysis.rest_surfaces(TRAJ / f"{name}.surface.dump.gz", series, s, bed)
     table = analysis.tracer_table(series, s, bed, surfaces)
     return s, bed, table, analysis.rise_time(table, s)
 
@@ -382,7 +385,7 @@ def test_the_early_stop_check_agrees_with_the_analysis(tmp_path):
 @pytest.mark.engine
 @pytest.mark.parametrize("gamma", [3.0, 5.0, 9.0])
 def test_record_surface_matches_full_dumps(tmp_path, gamma):
-    from nutshake.stages import run_scene
+    from nutshake.run.local import run_scene
     cfg = yaml.safe_load((ROOT / "config" / "thesis-mini.yaml").read_text())
     cfg.pop("experiments")
     cfg.update(name=f"g{gamma:g}", seed=2)      # the thesis-mini bed: 600 grains, 8 d deep

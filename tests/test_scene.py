@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nutshake.contact import collision, stiffness_from_restitution
-from nutshake.grains import is_prime, prime_seeds, size_classes
-from nutshake.scene import derive_scene, stage_view
+from nutshake.derive.contact import collision, stiffness_from_restitution
+from nutshake.derive.grains import is_prime, prime_seeds, size_classes
+from nutshake.derive.scene import derive_scene, stage_view
 
 
 def integrate_collision(kn, c, m_eff, limit_force, dt=None):

@@ -21,9 +21,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from nutshake.cluster import runtime_minutes
-from nutshake.config import load_config
-from nutshake.scene import derive_scene, stage_view
+from nutshake.studies.resources import runtime_minutes
+from nutshake.derive.config import load_config
+from nutshake.derive.scene import derive_scene, stage_view
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "tests" / "configs" / "slurm.yaml"
@@ -139,7 +139,7 @@ def test_a_shake_killed_at_its_limit_is_retried_with_more_time_and_resumes(run):
 def test_outputs_match_a_local_run(run, tmp_path):
     """The same config run here without SLURM (pack and relaxation, 2 ranks): the same grain
     count, and the settled bed's height within the cross-engine tests' 2 %."""
-    from nutshake import stages
+    from nutshake.run import stages
     work, _, scene = run
     bed = json.loads((work / "results" / scene["name"] / "beds" / "base" / "relax"
                       / "bed.json").read_text())
@@ -168,8 +168,8 @@ def test_runtime_estimates_beside_the_measured_job_times(run, capsys):
             rows.append((rule, job, attempt, info["JobState"], minutes(info["RunTime"]),
                          est, minutes(info["TimeLimit"])))
     table = "\n".join(
-        ["SLURM jobs of the test run: measured against nutshake.cluster's estimates",
-         "| rule | SLURM job | attempt | state | run time (min) | nutshake.cluster estimate, "
+        ["SLURM jobs of the test run: measured against nutshake.studies.resources's estimates",
+         "| rule | SLURM job | attempt | state | run time (min) | nutshake.studies.resources estimate, "
          "unscaled (min) | time limit given (min) |"]
         + [f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.2f} | {r[5]} | {r[6]:.0f} |"
            for r in rows])

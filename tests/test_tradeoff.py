@@ -11,9 +11,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from nutshake.config import ConfigError
-from nutshake.experiments import expand
-from nutshake.tradeoff import pareto_front, recommended, run_rows, variant_table
+from nutshake.derive.config import ConfigError
+from nutshake.derive.experiments import expand
+from nutshake.studies.tradeoff import pareto_front, recommended, run_rows, variant_table
 
 ROOT = Path(__file__).resolve().parent.parent
 

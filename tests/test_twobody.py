@@ -5,8 +5,8 @@ import shutil
 
 import pytest
 
-from nutshake.scene import derive_scene
-from nutshake.twobody import measure
+from nutshake.derive.scene import derive_scene
+from nutshake.studies.twobody import measure
 
 pytestmark = pytest.mark.engine
 

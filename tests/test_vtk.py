@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nutshake import vtk
-from nutshake.vibration import derive_vibration, wall_height
+from nutshake.figures import vtk
+from nutshake.derive.vibration import derive_vibration, wall_height
 
 HEADER = """ITEM: TIMESTEP
 {step}

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from nutshake.engine import EngineError, command_line, run_deck
+from nutshake.run.engine import EngineError, command_line, run_deck
 
 ROOT = Path(__file__).resolve().parent.parent
 

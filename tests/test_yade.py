@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nutshake.config import ConfigError
-from nutshake.readers import DumpReader, read_series
-from nutshake.scene import derive_scene
-from nutshake import stages
-from nutshake.scene import stage_view
-from nutshake.twobody import measure
-from nutshake.vibration import wall_height
+from nutshake.derive.config import ConfigError
+from nutshake.io.readers import DumpReader, read_series
+from nutshake.derive.scene import derive_scene
+from nutshake.run import stages
+from nutshake.derive.scene import stage_view
+from nutshake.studies.twobody import measure
+from nutshake.derive.vibration import wall_height
 
 
 @pytest.mark.parametrize("over,key", [

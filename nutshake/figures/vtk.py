@@ -5,7 +5,7 @@
 * a whole snapshot dump (``run.snapshot_interval``) as a ParaView time series: ``.pvd`` (the
   collection index) over one ``.vtu`` file of grains and one of the container a frame, both in
   the lab frame (a co-moving run's grains are moved back by the floor's height), the container
-  at the floor's height at that time (nutshake.vibration.wall_height, as in the series).
+  at the floor's height at that time (nutshake.derive.vibration.wall_height, as in the series).
 
 In ParaView, open the ``.pvd``, add a Glyph filter (sphere, scale by 'radius', factor 2) to the
 grains; the animation controls play the shake with the container moving.
@@ -19,10 +19,10 @@ from xml.sax.saxutils import quoteattr
 import meshio
 import numpy as np
 
-from .files import atomic_path, atomic_write_text
-from .mesh import cylinder_facets
-from .readers import DumpReader, Frame
-from .vibration import floor_in_run_frame, wall_height
+from nutshake.io.files import atomic_path, atomic_write_text
+from nutshake.derive.mesh import cylinder_facets
+from nutshake.io.readers import DumpReader, Frame
+from nutshake.derive.vibration import floor_in_run_frame, wall_height
 
 # Facets of the container drawn for analytic (exact) walls, which have no mesh of their own.
 DISPLAY_SEGMENTS = 64

@@ -23,7 +23,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .files import atomic_path, atomic_write_text
+from nutshake.figures.tradeoff import pareto_figure
+from nutshake.io.files import atomic_path, atomic_write_text
 
 STAGES = ("pack", "relax", "shake")
 
@@ -68,7 +69,7 @@ def run_rows(runs: Sequence[Mapping]) -> pd.DataFrame:
                                    else math.nan)
         row["periods_run"] = int(result["periods_run"])
         if r.get("series"):
-            from .readers import read_series
+            from nutshake.io.readers import read_series
             series = read_series(r["series"])
             cols = [c for c in ("pair_overlap", "wall_overlap") if c in series]
             row["max_overlap"] = float(series[cols].max().max()) if cols else math.nan
@@ -145,39 +146,6 @@ def recommended(table: pd.DataFrame, reference: str) -> dict | None:
     if inside.empty:
         return None
     return inside.sort_values("cpu_time_mean").iloc[0].to_dict()
-
-
-def pareto_figure(table: pd.DataFrame, reference: str, out: str | Path, measure: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
-    spread = float(table["reference_spread"].iloc[0])
-    err = np.abs(table["time_error"].to_numpy())
-    ok = np.isfinite(err)
-    for i, row in table.iterrows():
-        if not ok[i]:
-            continue
-        colour = ("k" if row["variant"] == reference else
-                  "tab:green" if row["inside_spread"] else "tab:red")
-        ax.plot(row["cost_ratio"], err[i], "o", color=colour,
-                mfc=colour if row["pareto"] else "none")
-        ax.annotate(row["variant"], (row["cost_ratio"], err[i]), fontsize=7,
-                    xytext=(3, 3), textcoords="offset points")
-    front = table[table["pareto"]].sort_values("cost_ratio")
-    ax.plot(front["cost_ratio"], np.abs(front["time_error"]), "-", color="0.6", lw=0.8,
-            zorder=0)
-    if np.isfinite(spread):
-        ax.axhline(spread, color="tab:blue", ls="--", lw=0.8,
-                   label=f"seed-to-seed spread at the reference ({spread:.2f} T)")
-        ax.legend(fontsize=7, loc="upper right")
-    ax.set_xscale("log")
-    ax.set_xlabel("CPU time relative to the reference (pack + relax + shake)")
-    ax.set_ylabel(f"|error in mean {measure}| (periods)")
-    ax.set_title("Speed-accuracy trade (filled: Pareto front; green: inside the spread)",
-                 fontsize=9)
-    fig.savefig(out, dpi=130)
-    plt.close(fig)
 
 
 def tradeoff_report(runs: Sequence[Mapping], reference: str, runs_out: str | Path,

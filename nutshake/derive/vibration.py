@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from typing import Mapping, TypedDict
 
-from .config import ConfigError
+from nutshake.derive.config import ConfigError
 
 GRAVITY = 1.0   # reduced units: g = 1
 

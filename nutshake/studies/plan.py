@@ -468,10 +468,10 @@ def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
     The large-bed rates stay the project's (measuring them takes a full-size run)."""
     import yaml
 
-    from .config import resolve_config
-    from .scene import derive_scene
-    from .stages import run_scene
-    root = Path(__file__).resolve().parent.parent
+    from nutshake.derive.config import resolve_config
+    from nutshake.derive.scene import derive_scene
+    from nutshake.run.local import run_scene
+    root = Path(__file__).resolve().parent.parent.parent
     cfg = yaml.safe_load((root / "config" / "thesis-mini.yaml").read_text())
     cfg.pop("experiments", None)
     cfg.update(name="calibration")

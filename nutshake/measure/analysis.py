@@ -6,14 +6,14 @@ with the wall, so every height in a tracer table is ``z - wall_z``.
 Settled bed (a snapshot)
     ``bed_height``: the mean over square cells of two mean diameters of the highest grain top
     in the cell (the packing fractions are taken under it). ``surface_height``: the free
-    surface by the rule used during shaking (nutshake.sampling: where the horizontally
+    surface by the rule used during shaking (nutshake.measure.sampling: where the horizontally
     averaged solid fraction falls to half its bulk value), with that bulk value
     (``solid_fraction_reference``). The half-fraction surface lies about half a grain under
     the highest tops.
 
 Shaken run
     Rest samples, free surface and both rise-time definitions come from
-    :mod:`nutshake.sampling`, the functions the early stop calls too:
+    :mod:`nutshake.measure.sampling`, the functions the early stop calls too:
 
     * ``rise_time_surface``: the first rest sample at which the tracer's top is within
       ``analysis.surface_tolerance`` of the free surface measured from the grains;
@@ -27,7 +27,7 @@ Shaken run
       at the surface.
 
     At a rest sample a tracer in flight above the resting bed is *unknown*
-    (:func:`nutshake.sampling.tracer_known`): it counts for neither the surface nor the
+    (:func:`nutshake.measure.sampling.tracer_known`): it counts for neither the surface nor the
     fixed-height rule, nor for the stay fraction.
 
     The first has a size bias: the top of a tracer of diameter D is D/2 above its centre, so
@@ -44,9 +44,10 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from . import readers, sampling
-from .grains import cross_section
-from .readers import Frame
+from nutshake.io import readers
+from nutshake.measure import sampling
+from nutshake.derive.grains import cross_section
+from nutshake.io.readers import Frame
 
 
 def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, zlo: float,
@@ -183,7 +184,7 @@ def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping,
                  surfaces: Mapping[int, float]) -> pd.DataFrame:
     """The tracer series in the study's units, heights from the floor, with the rest samples
     and the free surface measured there (``surfaces``: output step -> surface height, from
-    :func:`nutshake.sampling.record_surfaces`)."""
+    :func:`nutshake.measure.sampling.record_surfaces`)."""
     period = scene["vibration"]["period"]
     d = scene["bed"]["mean_diameter"]
     g = scene["units"]["g"]
@@ -212,7 +213,7 @@ def tracer_table(series: pd.DataFrame, scene: Mapping, bed: Mapping,
     return table
 
 
-def record_surfaces(record_file, series: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
+def rest_surfaces(record_file, series: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
     """The free surface at the rest samples of a run, from its upper-layer record."""
     steps = set(int(s) for s in sampling.tracer_samples(series, {}, scene, bed)["step"])
     frames = (f for _, f in readers.DumpReader(record_file).frames_from(0))
@@ -247,7 +248,7 @@ def _run_row(table: pd.DataFrame, scene: Mapping, size: dict) -> tuple[dict, pd.
 
 def _stalled(samples: pd.DataFrame, scene: Mapping, periods_run: float) -> str | None:
     """Why a run that stopped before its last period without arriving was stopped: the stall
-    test of the early stop (nutshake.sampling.stall), recomputed on the same rest samples."""
+    test of the early stop (nutshake.measure.sampling.stall), recomputed on the same rest samples."""
     if periods_run >= scene["shake"]["periods"] - 1e-6 or not len(samples):
         return None
     verdict = sampling.stall_of_samples(samples, scene, {"surface_height": float("nan")},
@@ -343,7 +344,7 @@ def study_rule_time(table: pd.DataFrame, rise_height: float) -> float:
 
 def family_table(series: pd.DataFrame, scene: Mapping, bed: Mapping) -> pd.DataFrame:
     """Centres of mass of the two families of a bidisperse bed, heights from the floor, with
-    the rest samples (nutshake.sampling)."""
+    the rest samples (nutshake.measure.sampling)."""
     period = scene["vibration"]["period"]
     d = scene["bed"]["mean_diameter"]
     g = scene["units"]["g"]

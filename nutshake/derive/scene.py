@@ -3,7 +3,7 @@
 :func:`derive_scene` takes a config and returns a plain, JSON-serialisable dict, the contract
 between the config and everything downstream (the decks print it, the analysis reads it). Each
 section is derived by one small function, in this order, and each refuses physics that cannot
-work with a :class:`~nutshake.config.ConfigError` naming the key, before any simulation starts:
+work with a :class:`~nutshake.derive.config.ConfigError` naming the key, before any simulation starts:
 
 ============  ==============================  ====================================================
 section       function                        what it decides
@@ -12,7 +12,7 @@ bed, tracer,  :func:`derive_grains`           size classes, grain counts, masses
 large
 contact       :func:`derive_contact`          kn, kt, damping, friction per pair type, collision
                                               time and restitution of every pair present
-vibration     :func:`nutshake.vibration.      Gamma, A, omega, period, the floor law z(t)
+vibration     :func:`nutshake.derive.vibration.      Gamma, A, omega, period, the floor law z(t)
               derive_vibration`
 container     :func:`derive_container`        walls (mesh or analytic) the engine and frame allow
 numerics,     :func:`derive_cadence`          time steps, steps per period and per output,
@@ -34,15 +34,15 @@ import math
 import random
 from typing import Any, Mapping, TypedDict
 
-from .config import ConfigError, resolve_config
-from .contact import collision, reduced_mass, stiffness_from_restitution
-from .grains import (cross_section, family_classes, lattice_positions, mean_volume, prime_seeds, sphere_mass,
+from nutshake.derive.config import ConfigError, resolve_config
+from nutshake.derive.contact import collision, reduced_mass, stiffness_from_restitution
+from nutshake.derive.grains import (cross_section, family_classes, lattice_positions, mean_volume, prime_seeds, sphere_mass,
                      sphere_volume)
-from .vibration import GRAVITY, Vibration, derive_vibration
+from nutshake.derive.vibration import GRAVITY, Vibration, derive_vibration
 
 BED, LARGE, WALL = 1, 2, 3
 N_TYPES = 3
-log = logging.getLogger("nutshake.scene")
+log = logging.getLogger("nutshake.derive.scene")
 
 
 # --- the contract: the sections every engine prints and the analysis reads ------------------
@@ -471,8 +471,8 @@ def _check_run_size(cfg: Mapping, steps_per_period: int, outputs_per_period: int
 
 
 def early_stop_rule(run: Mapping) -> dict | None:
-    """The early stop checked at the end of every period by nutshake.early_stop, on the rest
-    samples (nutshake.sampling), the same test as the analysis; the stall test stops a run
+    """The early stop checked at the end of every period by nutshake.measure.early_stop, on the rest
+    samples (nutshake.measure.sampling), the same test as the analysis; the stall test stops a run
     that has not arrived and, at its recent rate, cannot."""
     if run["early_stop_periods"] is None and run["stall_stop_periods"] is None:
         return None
@@ -644,7 +644,7 @@ def derive_relax(cfg: Mapping, timestep: float) -> dict:
 
 
 def derive_checks(cfg: Mapping, grains: Grains, vibration: Vibration) -> dict:
-    """The health bounds of a shaken run (nutshake.stages.check_series)."""
+    """The health bounds of a shaken run (nutshake.run.stages.check_series)."""
     chk, bed = cfg["checks"], grains["bed"]
     n_big = 1 if grains["tracer"] is not None else grains["large"]["grain_count"]
     return {"max_overlap": chk["max_overlap"] * bed["mean_diameter"],

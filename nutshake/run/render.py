@@ -6,12 +6,13 @@ from typing import Any, Mapping
 
 import jinja2
 
-from . import markers
+from nutshake.io import markers
 
 def _template_root() -> Path:
     """templates/ of the checkout, or nutshake/templates of an installed package."""
-    installed = Path(__file__).resolve().parent / "templates"
-    return installed if installed.is_dir() else Path(__file__).resolve().parent.parent / "templates"
+    package = Path(__file__).resolve().parent.parent
+    installed = package / "templates"
+    return installed if installed.is_dir() else package.parent / "templates"
 
 
 TEMPLATE_ROOT = _template_root()

@@ -4,7 +4,7 @@ One head-on collision of two mean bed grains (or of a grain with a flat mesh wal
 scene's contact law and no gravity, measured in LIGGGHTS: the contact lasts from the moment the
 overlap becomes positive to the moment it returns to zero (both interpolated between steps), the
 restitution is the ratio of the approach speeds after and before. Compared with the scene
-derivation's closed forms (nutshake.contact).
+derivation's closed forms (nutshake.derive.contact).
 """
 from __future__ import annotations
 
@@ -13,10 +13,10 @@ from typing import Mapping
 
 import numpy as np
 
-from . import mesh
-from .engine import run_deck
-from .readers import read_series
-from .render import environment, template_name
+from nutshake.derive import mesh
+from nutshake.run.engine import run_deck
+from nutshake.io.readers import read_series
+from nutshake.run.render import environment, template_name
 
 PAIRS = ("grain-grain", "grain-wall")
 

@@ -10,8 +10,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping
 
-from .config import ConfigError, load_yaml, resolve_config, validate_resolved
-from .experiments import Experiment, expand
+from nutshake.derive.config import ConfigError, load_yaml, resolve_config, validate_resolved
+from nutshake.derive.experiments import Experiment, expand
 
 
 @dataclass

@@ -7,7 +7,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .files import atomic_path
+from nutshake.io.files import atomic_path
 
 # The columns that measure segregation, per scene.
 MEASURES = ["rise_time_surface_periods", "rise_time_fixed_height_periods",

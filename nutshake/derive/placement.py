@@ -93,7 +93,7 @@ def write_lammps_data(scene: Mapping, path: str | Path) -> int:
                            scene["seeds"]["insertion"], square=square)
     for di, (x, y, z) in zip(d, centres):
         atoms.append((scene["types"]["bed"], float(di), scene["bed"]["density"], x, y, z))
-    lines = [f"nutshake {scene['name']}: {len(atoms)} grains placed by nutshake.placement", "",
+    lines = [f"nutshake {scene['name']}: {len(atoms)} grains placed by nutshake.derive.placement", "",
              f"{len(atoms)} atoms", f"{scene['types']['count']} atom types", "",
              f"{box['xlo']:.10g} {box['xhi']:.10g} xlo xhi",
              f"{box['ylo']:.10g} {box['yhi']:.10g} ylo yhi",

@@ -23,9 +23,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
 
-from .files import PART, atomic_write_json, format_duration
+from nutshake.io.files import PART, atomic_write_json, format_duration
 
-log = logging.getLogger("nutshake.engine")
+log = logging.getLogger("nutshake.run.engine")
 
 # engine -> (environment variable that may name its executable, default executable)
 ENGINE_BINARIES = {"liggghts": ("NUTSHAKE_LIGGGHTS", "liggghts"),
@@ -134,7 +134,7 @@ def warning_lines(log_text: str) -> list[str]:
 
 
 # Progress lines: to the rule's log like every other line, and to the terminal of a pipeline run
-# (nutshake.workflow.rule_logging gives this logger a handler on the job's stderr).
+# (nutshake.run.workflow.rule_logging gives this logger a handler on the job's stderr).
 progress_log = logging.getLogger("nutshake.progress")
 
 
@@ -328,3 +328,13 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
                       progress.step)
     return {"wall_time": wall, "cpu_time": progress.cpu_time, "step": progress.step,
             "warnings": warnings, "command": cmd}
+
+
+def ranks_for_job(configured: int, threads: int | None) -> int:
+    """MPI ranks a job runs: inside a SLURM job, the configured ranks (the job asked for that
+    many tasks; the executor's job step hides SLURM_NTASKS from the rule); elsewhere the
+    configured ranks capped by the job's threads, so that `snakemake -j2` never oversubscribes
+    2 cores."""
+    if os.environ.get("SLURM_JOB_ID"):
+        return max(1, int(configured))
+    return max(1, min(int(configured), int(threads))) if threads else max(1, int(configured))

@@ -22,9 +22,9 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from .config import ConfigError, check_finite, deep_merge, resolve_config
-from .scene import derive_scene, stage_view
-from .vibration import derive_vibration, displacement_range
+from nutshake.derive.config import ConfigError, check_finite, deep_merge, resolve_config
+from nutshake.derive.scene import derive_scene, stage_view
+from nutshake.derive.vibration import derive_vibration, displacement_range
 
 SHORT = {
     "vibration.gamma": "gamma", "vibration.amplitude": "A", "vibration.frequency": "f",

@@ -14,12 +14,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .config import ConfigError, deep_merge, resolve_config
-from .readers import read_series
-from .scene import derive_scene
-from .vibration import wall_height
-from .stages import PhysicsError, run_scene
-from .engine import EngineError
+from nutshake.derive.config import ConfigError, deep_merge, resolve_config
+from nutshake.io.readers import read_series
+from nutshake.derive.scene import derive_scene
+from nutshake.derive.vibration import wall_height
+from nutshake.run.local import run_scene
+from nutshake.run.stages import PhysicsError
+from nutshake.run.engine import EngineError
 
 BASE = {
     "container": {"diameter": 8.0, "height": 30.0, "mesh_segments": 24, "headroom": 15.0},

@@ -1,6 +1,6 @@
 """Resources of the simulation jobs for Snakemake executors (local or SLURM).
 
-The runtime of a stage is the plan's upper bound (:mod:`nutshake.plan`: the stage's steps and
+The runtime of a stage is the plan's upper bound (:mod:`nutshake.studies.plan`: the stage's steps and
 grains at the throughput measured on this project's machine, for its engine, walls and state,
 with 0.9 parallel efficiency per doubling of the MPI ranks; the relaxation up to
 run.relax_max_time, the shake to its last period). Estimates are doubled, plus 10 minutes, so
@@ -15,8 +15,8 @@ import math
 import os
 from typing import Mapping
 
-from . import plan as _plan
-from .plan import n_atoms, stage_steps  # noqa: F401  (re-exported for the rules)
+from nutshake.studies import plan as _plan
+from nutshake.studies.plan import n_atoms, stage_steps  # noqa: F401  (re-exported for the rules)
 
 
 RETRY_RUNTIME_FACTOR = 4
@@ -35,20 +35,10 @@ def mpi_resource(scene: Mapping) -> str:
     """The job's ``mpi`` resource, which the SLURM executor reads: "srun" for a multi-rank
     simulation (an MPI job: the job runs in its allocation's batch step and the engine starts
     its ranks with srun), "" for a one-rank one (a plain one-task job; the executor refuses an
-    MPI job of one task). The engine's launcher is chosen where it runs (nutshake.engine:
+    MPI job of one task). The engine's launcher is chosen where it runs (nutshake.run.engine:
     srun inside a SLURM job, mpirun elsewhere), so this resource changes nothing locally."""
     return "srun" if int(scene["numerics"]["mpi_ranks"]) > 1 else ""
 
 
 def mem_mb(scene: Mapping) -> int:
     return 1000 + n_atoms(scene) // 10
-
-
-def ranks_for_job(configured: int, threads: int | None) -> int:
-    """MPI ranks a job runs: inside a SLURM job, the configured ranks (the job asked for that
-    many tasks; the executor's job step hides SLURM_NTASKS from the rule); elsewhere the
-    configured ranks capped by the job's threads, so that `snakemake -j2` never oversubscribes
-    2 cores."""
-    if os.environ.get("SLURM_JOB_ID"):
-        return max(1, int(configured))
-    return max(1, min(int(configured), int(threads))) if threads else max(1, int(configured))

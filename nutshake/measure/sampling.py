@@ -1,8 +1,8 @@
 """When and against what the rise is measured: rest samples and the bed's free surface.
 
 This module is the one home of the segregation test. The analysis of a finished run
-(:mod:`nutshake.analysis`) and the early-stop check that the shake deck runs once a period
-(:mod:`nutshake.early_stop`) both call :func:`tracer_samples` / :func:`family_samples`; there is
+(:mod:`nutshake.measure.analysis`) and the early-stop check that the shake deck runs once a period
+(:mod:`nutshake.measure.early_stop`) both call :func:`tracer_samples` / :func:`family_samples`; there is
 no second version in the decks. It needs numpy only (it runs inside the engine, once a period).
 
 Rest samples
@@ -51,8 +51,8 @@ from typing import Mapping
 
 import numpy as np
 
-from .grains import cross_section
-from .vibration import floor_velocity as floor_law_velocity
+from nutshake.derive.grains import cross_section
+from nutshake.derive.vibration import floor_velocity as floor_law_velocity
 
 TOUCH_SLACK = 0.05      # d: a grain whose centre is within r_max + this of the floor touches it
 PROFILE_STEP = 0.02     # d: grid of the solid-fraction profile

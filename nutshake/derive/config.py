@@ -20,9 +20,9 @@ from typing import Any, Mapping
 import jsonschema
 import yaml
 
-log = logging.getLogger("nutshake.config")
+log = logging.getLogger("nutshake.derive.config")
 
-SCHEMA_PATH = Path(__file__).parent / "schema" / "params.schema.yaml"
+SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schema" / "params.schema.yaml"
 
 # Groups of keys of which the user gives `count` and leaves the others null. When the user names
 # any key of a group, the group's defaults no longer apply to the keys the user left out.

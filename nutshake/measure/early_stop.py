@@ -1,11 +1,11 @@
 """The early-stop check, run by the shake deck once a period (LIGGGHTS/LAMMPS ``shell``).
 
-``python -m nutshake.early_stop PLAN`` reads the series and the upper-layer record written so
-far, takes the rest samples and the segregation test from :mod:`nutshake.sampling` (the very
+``python -m nutshake.measure.early_stop PLAN`` reads the series and the upper-layer record written so
+far, takes the rest samples and the segregation test from :mod:`nutshake.measure.sampling` (the very
 functions the analysis uses) and writes the verdict as an engine include file:
 ``variable stop equal 1`` once the answer (tracer at the surface, or the families crossed) has
 held at ``stay_periods`` rest samples in a row, once a run that has not arrived has stalled
-(:func:`nutshake.sampling.stall`, with ``run.stall_stop_periods``), or once more grains have
+(:func:`nutshake.measure.sampling.stall`, with ``run.stall_stop_periods``), or once more grains have
 left the container than ``checks.max_escapes`` (with ``checks.escapes: remove``), else 0. The surfaces already computed are kept
 in a state file with the record's byte offset, so each check reads only the new frames.
 
@@ -20,8 +20,10 @@ import sys
 import traceback
 from pathlib import Path
 
-from . import markers, readers, sampling
-from .files import atomic_write_text
+from nutshake.io import markers
+from nutshake.io import readers
+from nutshake.measure import sampling
+from nutshake.io.files import atomic_write_text
 
 
 def verdict(plan: dict, workdir: Path) -> dict:

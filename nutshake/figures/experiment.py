@@ -1,0 +1,146 @@
+"""The study's figures of one experiment: every run's trajectory, the paths, and the
+segregation time against the swept value."""
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+
+from nutshake.figures.style import plt
+
+
+def _runs_frame(table_file, trajectory_files, experiment):
+    table = pd.read_csv(table_file)
+    trajectories = {name: pd.read_csv(p) for name, p in zip(experiment["runs"],
+                                                          trajectory_files)}
+    return table, trajectories
+
+
+NAMES = {"vibration.gamma": "Gamma", "vibration.amplitude": "A", "vibration.frequency": "f",
+         "tracer.diameter": "tracer", "large.grain_diameter": "large d",
+         "contact.friction_grain_wall": "mu wall", "contact.friction_grain_grain": "mu grains"}
+
+
+def _name(key: str | None) -> str:
+    """A swept key in the field's words (Gamma, A, mu wall, ...)."""
+    return "" if key is None else NAMES.get(key, key.split(".")[-1])
+
+
+def _label(key: str | None, value) -> str:
+    if key is None:
+        return ""
+    if isinstance(value, str):
+        return value
+    unit = " d" if key in ("vibration.amplitude", "tracer.diameter",
+                           "large.grain_diameter") else ""
+    return f"{_name(key)} {value:g}{unit}"
+
+
+def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_files,
+                      out: str | Path) -> list[dict] | None:
+    """The study's figures for one experiment: 'trajectories', 'segregation_time', 'paths'.
+    For 'trajectories' and 'paths', returns each panel's limits and legend labels."""
+    table, traj = _runs_frame(table_file, trajectory_files, experiment)
+    gkey, xkey = experiment["group"], experiment["x"]
+    groups = sorted(table[gkey].unique()) if gkey else [None]
+    tracer = experiment["kind"] == "tracer"
+    if kind == "segregation_time":
+        measures = ([("rise_time_surface_periods", "arrived_surface", "-", "surface rule"),
+                     ("rise_time_fixed_height_periods", "reached_fixed_height", "--",
+                      "fixed height at rest"),
+                     ("rise_time_study_rule_periods", "reached_study_rule", ":",
+                      "study's rule")] if tracer else
+                    [("crossing_time_periods", "crossed", "-", None)])
+        fig, ax = plt.subplots(figsize=(6.0, 4.0), constrained_layout=True)
+        for (gi, g), (measure, done_col, style, rule) in (
+                ((gi, g), m) for gi, g in enumerate(groups) for m in measures):
+            sub = table if g is None else table[table[gkey] == g]
+            colour = plt.cm.tab10(gi)
+            xs, means, stds = [], [], []
+            for x, grp in (sub.groupby(xkey) if done_col in sub else []):
+                done = grp[grp[done_col].astype(bool)]
+                if len(done):
+                    xs.append(x)
+                    means.append(done[measure].mean())
+                    stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
+                if len(done) < len(grp):   # censored: not within the run
+                    ax.plot([x], [grp["periods_run"].max()], marker="^", mfc="none",
+                            color=colour, ls="none")
+            if done_col not in sub:
+                continue
+            name = ", ".join(x for x in (_label(gkey, g) if g is not None else None, rule) if x)
+            ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour, ls=style,
+                        label=name or None)
+        ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
+        ax.text(ax.get_xlim()[0], table["periods_run"].max(), " open triangles: not within the run",
+                fontsize=7, va="bottom", color="0.4")
+        ax.set_xlabel(_name(xkey))
+        ax.set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
+        ax.set_ylim(bottom=0)
+        if gkey or tracer:
+            ax.legend(fontsize=7)
+        ax.set_title(f"{experiment['name']}", fontsize=9)
+        fig.savefig(out, dpi=130)
+        plt.close(fig)
+        return
+
+    fig, axes = plt.subplots(1, len(groups), figsize=(3.4 * len(groups) + 0.6, 3.8),
+                             constrained_layout=True, squeeze=False)
+    if xkey is None and "variant" in table:
+        xkey = "variant"      # variants only (a cylinder against a periodic box): one colour each
+    xvals = sorted(table[xkey].unique()) if xkey else [None]
+    cmap = plt.cm.viridis
+    for ax, g in zip(axes[0], groups):
+        sub = table if g is None else table[table[gkey] == g]
+        for _, row in sub.iterrows():
+            t = traj[row["run"]]
+            s = t[t["rest_sample"].astype(bool)]
+            xi = xvals.index(row[xkey]) if xkey else 0
+            colour = cmap(xi / max(1, len(xvals) - 1))
+            label = _label(xkey, row[xkey]) if xkey else row["run"]
+            first = row["run"] == sub[sub[xkey] == row[xkey]]["run"].iloc[0] if xkey else True
+            if kind == "trajectories" and tracer:
+                ax.plot(s["time_periods"], s["z"], color=colour, lw=1.0,
+                        label=label if first else None)
+                ax.set_ylabel("tracer height above the floor (d)")
+                ax.set_xlabel("time (periods)")
+            elif kind == "trajectories":
+                ax.plot(s["time_periods"], s["separation"], color=colour, lw=1.0,
+                        label=label if first else None)
+                ax.axhline(0, color="0.5", lw=0.6)
+                ax.set_ylabel("z_cm large - z_cm small (d)")
+                ax.set_xlabel("time (periods)")
+            else:   # paths: the tracer's x-z path, all outputs
+                ax.plot(t["x"], t["z"], color=colour, lw=0.5, alpha=0.8,
+                        label=label if first else None)
+                ax.set_xlabel("x (d)")
+                ax.set_ylabel("tracer height above the floor (d)")
+        if kind == "paths" and experiment.get("radius"):
+            # The container's wall and floor, the tracer's path inside them.
+            R = float(experiment["radius"])
+            top = max(float(traj[r]["z"].max()) for r in sub["run"]) + 1.0
+            if experiment.get("periodic"):   # no side wall: the periodic sides dashed
+                ax.plot([-R, R], [0, 0], color="0.3", lw=1.2)
+                for side in (-R, R):
+                    ax.plot([side, side], [0, top], color="0.5", lw=0.8, ls="--")
+            else:
+                ax.plot([-R, -R, R, R], [top, 0, 0, top], color="0.3", lw=1.2)
+            ax.set_xlim(-R - 0.5, R + 0.5)
+            ax.set_ylim(-0.5, top)
+            ax.set_aspect("equal")
+        ax.set_title(_label(gkey, g) if g is not None else experiment["name"], fontsize=9)
+        if xkey:     # the runs named by their swept values (one run: nothing to tell apart)
+            ax.legend(fontsize=8)
+    fig.suptitle(f"{experiment['name']}: " + {"trajectories": "trajectories at the rest samples",
+                                              "paths": "tracer paths (central channel)"}[kind],
+                 fontsize=9)
+    fig.savefig(out, dpi=130)
+    panels = [{"xlim": ax.get_xlim(), "ylim": ax.get_ylim(),
+               "labels": [t.get_text() for t in (ax.get_legend().get_texts()
+                                                 if ax.get_legend() else [])]}
+              for ax in axes[0]]
+    plt.close(fig)
+    return panels

@@ -1,0 +1,98 @@
+"""The figure of one run, in the study's units (periods, d): the tracer's height with the free
+surface and the three rules, or the two families' centres of mass."""
+from __future__ import annotations
+
+import textwrap
+
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+
+from nutshake.figures.style import plt
+from nutshake.io.files import atomic_path
+
+
+def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str | Path) -> None:
+    """z(t) of the tracer's centre and top, with the free surface the rise test uses (at the
+    rest samples, with its tolerance band) and the fixed height of the study's definition."""
+    fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+    t = table["time_periods"]
+    ax.plot(t, table["z"], lw=0.5, color="tab:orange", alpha=0.35,
+            label="tracer centre, every output")
+    s = table[table["rest_sample"].astype(bool)]
+    tol = scene["analysis"]["surface_tolerance"]
+    ax.fill_between(s["time_periods"], s["surface_height"] - tol, s["surface_height"],
+                    color="tab:blue", alpha=0.2, lw=0, step="mid",
+                    label=f"free surface - {tol:g} d (top within: at the surface)")
+    ax.plot(s["time_periods"], s["surface_height"], lw=1.0, color="tab:blue",
+            drawstyle="steps-mid", label="free surface at the rest samples")
+    ax.plot(s["time_periods"], s["z"], "o-", ms=2.5, lw=0.8, color="tab:red",
+            label="tracer centre at the rest samples")
+    ax.plot(s["time_periods"], s["tracer_top"], "-", lw=0.8, color="tab:red", alpha=0.5,
+            label="tracer top at the rest samples")
+    h = scene["analysis"].get("rise_height")
+    if h is not None:
+        ax.axhline(h, color="0.3", ls=":", lw=1.0, label=f"fixed height {h:g} d")
+    for key, style, name in (("rise_time_surface_periods", "--", "surface rule"),
+                             ("rise_time_fixed_height_periods", ":", "fixed height at rest"),
+                             ("rise_time_study_rule_periods", "-.",
+                              "study's rule (lab frame, any phase)")):
+        value = rise.get(key, np.nan)
+        if value is not None and np.isfinite(value):
+            ax.axvline(value, color="k", ls=style, lw=0.8, label=f"{name}: {value:.1f} T")
+    v = scene["vibration"]
+    ax.set_title(f"{scene['name']}: tracer {scene['tracer']['diameter']:g} d, "
+                 f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d\n"
+                 + "\n".join(textwrap.wrap(str(rise['result']), 110)), fontsize=8)
+    ax.set_xlabel("time (periods)")
+    ax.set_ylabel("height above the floor (d)")
+    # To the end of the run (an early stop ends it before run.periods).
+    ax.set_xlim(0, max(float(t.max()) if len(t) else 0.0, 1.0) * 1.02)
+    top = np.nanmax([np.nanmax(s["surface_height"]) if len(s) else np.nan,
+                     float(table["tracer_top"].max()), h or 0.0])
+    ax.set_ylim(0, 1.45 * top if np.isfinite(top) else None)
+    ax.legend(fontsize=6.5, loc="upper left", ncol=2, framealpha=0.9)
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
+                   out: str | Path) -> None:
+    """z_cm(t) of the small and the large family, from the floor."""
+    fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+    t = table["time_periods"]
+    s = table[table["rest_sample"].astype(bool)]
+    ax.plot(t, table["small_zcm"], lw=0.6, color="tab:blue", alpha=0.4)
+    ax.plot(t, table["large_zcm"], lw=0.6, color="tab:red", alpha=0.4)
+    ax.plot(s["time_periods"], s["small_zcm"], "-", lw=1.4, color="tab:blue",
+            label=f"small family (d = {scene['bed']['mean_diameter']:g}), rest samples")
+    ax.plot(s["time_periods"], s["large_zcm"], "-", lw=1.4, color="tab:red",
+            label=f"large family (d = {scene['large']['mean_diameter']:g})")
+    if bool(result.get("crossed")) and np.isfinite(result.get("crossing_time_periods", np.nan)):
+        ax.axvline(result["crossing_time_periods"], color="k", ls="--", lw=0.8,
+                   label=f"crossing {result['crossing_time_periods']:.1f} T")
+    v = scene["vibration"]
+    ax.set_title("\n".join(textwrap.wrap(
+        f"{scene['name']}: size ratio {scene['large']['size_ratio']:.3g}, Gamma "
+        f"{v['gamma']:.3g}, A {v['amplitude']:.3g} d — {result['result']}", 100)), fontsize=9)
+    ax.set_xlabel("time (periods)")
+    ax.set_ylabel("centre of mass above the floor (d)")
+    # To the end of the run (an early stop ends it before run.periods).
+    ax.set_xlim(0, max(float(t.max()) if len(t) else 0.0, 1.0) * 1.02)
+    ax.legend(fontsize=7, loc="best")
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def figure(scene: Mapping, table_file: str | Path, result_file: str | Path,
+           out: str | Path) -> None:
+    """z(t) of the tracer with the surface, or of both families' centres of mass."""
+    table = pd.read_csv(table_file)
+    result = pd.read_csv(result_file).iloc[0].to_dict()
+    with atomic_path(out, keep_suffix=True) as tmp:
+        if scene["scene"] == "tracer":
+            tracer_height(table, result, scene, tmp)
+        else:
+            family_heights(table, result, scene, tmp)

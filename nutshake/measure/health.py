@@ -1,0 +1,98 @@
+"""Health of a run, judged on what the engine wrote: the bed at rest, the deck's report of the
+shake, grains lost, and the series' checks (overlaps, energy, grains through the floor or the
+wall). A check that fails raises :class:`PhysicsError` with the first output where it failed.
+"""
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+from nutshake.io import markers
+from nutshake.measure import sampling
+
+
+class PhysicsError(RuntimeError):
+    """A run finished but its physics is wrong (grains missing, bed not at rest, ...)."""
+
+
+def at_rest(final: Mapping | None, threshold: float, after: str) -> None:
+    """The bed is at rest once its last reported kinetic energy per unit mass (a relax or
+    settle marker) is below the relaxation's threshold; else its snapshot is no bed at rest."""
+    if final is None or not float(final["ke_per_mass"]) < threshold:
+        raise PhysicsError(f"the bed is not at rest after {after} (kinetic energy per unit mass "
+                           f"{final['ke_per_mass'] if final else '?'} >= {threshold:g}); raise "
+                           f"run.relax_max_time")
+
+
+def shake_report(log_text: str, scene: Mapping) -> dict:
+    """What a shake deck reported in its log (nutshake.io.markers), checked: where the shake ended
+    (at its last step, or stopped early at a period's end), whether the early stop's last
+    verdict was a stall, and whether the bed settled afterwards as a relaxed bed must (below
+    the relaxation's threshold, else its final snapshot is not a bed at rest)."""
+    spp, steps = scene["shake"]["steps_per_period"], scene["shake"]["steps"]
+    stopped = markers.SHAKE_STOPPED.last(log_text)
+    end = int(stopped["step"]) if stopped else steps
+    done = markers.SHAKE_DONE.last(log_text)
+    if done is None or abs(float(done["periods"]) - end / spp) > 1e-6:
+        raise PhysicsError(f"the shake reported {done['periods'] if done else 'no'} periods "
+                           f"done, expected {end / spp:g}")
+    verdicts = [v for v in markers.EARLY_STOP_CHECK.find(log_text) if v["stop"] == "1"]
+    settle = markers.SETTLE_FINAL.last(log_text)
+    at_rest(settle, scene["relax"]["ke_threshold"],
+             f"the shake's {scene['shake']['settle_checks']} settling checks")
+    return {"end_step": end, "stopped_early": stopped is not None,
+            "stalled": bool(verdicts and verdicts[-1]["stalled"] == "1"),
+            "failed_checks": len(markers.EARLY_STOP_FAILED.find(log_text)),
+            "settle_ke_per_mass": float(settle["ke_per_mass"])}
+
+
+def escape_stop(series, scene: Mapping) -> dict | None:
+    """With checks.escapes 'remove': when more grains than checks.max_escapes had left, how
+    many and from which period (None if they never did)."""
+    chk = scene["checks"]
+    if chk["escapes"] != "remove" or "n_atoms" not in series or not len(series):
+        return None
+    escaped = np.asarray(sampling.escaped_grains(series, scene))
+    over = np.flatnonzero(escaped > chk["max_escapes"])
+    if not len(over):
+        return None
+    return {"grains": int(escaped.max()),
+            "period": float(series["time"].iloc[over[0]] / scene["vibration"]["period"])}
+
+
+def check_series(series, scene: Mapping) -> None:
+    """Fail a shaken run whose physics went wrong, with the first output where it did."""
+    chk = scene["checks"]
+    t_per = series["time"] / scene["vibration"]["period"]
+
+    def first(mask):
+        i = int(np.asarray(mask).argmax())
+        return f"at t = {series['time'].iloc[i]:.4g} ({t_per.iloc[i]:.2f} periods)"
+
+    # With escapes 'remove', more than max_escapes grains gone is not a failure but the end of
+    # the run (the early stop ends it): a result, censored there (escape_stop).
+    if chk["escapes"] != "remove" and "n_outside" in series and (series["n_outside"] > 0).any():
+        bad = series["n_outside"] > 0
+        raise PhysicsError(f"{int(series['n_outside'].max())} grains left the container "
+                           f"through its wall {first(bad)} (centre beyond the wall's radius "
+                           f"{chk['escape_radius']:g} d): thrown over the rim or through the mesh")
+    if "z_lowest" in series:
+        below = series["z_lowest"] < series["wall_z"] - 1e-9
+        if below.any():
+            raise PhysicsError(f"a grain fell through the floor {first(below)}: lowest centre "
+                               f"{series['z_lowest'][below].iloc[0]:.4g}, floor "
+                               f"{series['wall_z'][below].iloc[0]:.4g}")
+    for col, what in (("pair_overlap", "grain-grain"), ("wall_overlap", "grain-wall")):
+        if col in series and (series[col] > chk["max_overlap"]).any():
+            bad = series[col] > chk["max_overlap"]
+            raise PhysicsError(f"{what} overlap {series[col].max():.4g} d exceeds "
+                               f"checks.max_overlap ({chk['max_overlap']:.4g} d) {first(bad)}: "
+                               f"contacts too soft for this shaking, or the time step too large")
+    if "ke_per_mass" in series:
+        ke = series["ke_per_mass"]
+        if (~np.isfinite(ke)).any() or (ke > chk["max_kinetic_energy"]).any():
+            bad = (~np.isfinite(ke)) | (ke > chk["max_kinetic_energy"])
+            raise PhysicsError(f"kinetic energy per unit mass {ke.max():.4g} exceeds the bound "
+                               f"{chk['max_kinetic_energy']:.4g} {first(bad)}: the integration "
+                               f"is unstable (time step too large?)")

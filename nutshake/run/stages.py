@@ -1,0 +1,330 @@
+"""The pipeline's simulation and post-processing stages as plain functions.
+
+The Snakemake scripts of pack, relax, shake, post and the run figure call these (the other
+scripts call the package's table, plot, mesh, vtk and trade-off functions the same way). Every
+stage takes the stage's view of the scene (``nutshake.derive.scene.stage_view``) and explicit paths, so
+pytest can run it without Snakemake; it reads what the deck reports through
+:mod:`nutshake.io.markers`. Outputs are written atomically: a failed or interrupted stage leaves
+nothing that looks finished.
+"""
+from __future__ import annotations
+
+import json
+import logging
+import os
+from pathlib import Path
+from typing import Mapping
+
+import pandas as pd
+
+from nutshake.derive import mesh
+from nutshake.io import markers, readers
+from nutshake.io.files import FAILED, PART, atomic_path, atomic_write_json
+from nutshake.measure import analysis, sampling
+from nutshake.measure.health import (PhysicsError, at_rest, check_series, escape_stop,
+                                     shake_report)
+from nutshake.run import resume as resuming
+from nutshake.run.engine import EngineError, ranks_for_job, run_deck
+from nutshake.run.render import render_deck
+
+__all__ = ["EngineError", "PhysicsError", "needs_mesh", "write_mesh", "write_scene", "pack",
+           "relax", "shake", "post"]
+
+log = logging.getLogger("nutshake.run.stages")
+
+
+def _rel(path: str | Path | None, start: Path) -> str | None:
+    if path is None:
+        return None
+    return os.path.relpath(Path(path).resolve(), start.resolve())
+
+
+def needs_mesh(scene: Mapping) -> bool:
+    """Whether the scene's container is an STL mesh (LIGGGHTS in the lab frame)."""
+    return scene["container"]["walls"] == "mesh"
+
+
+def _ranks(scene: Mapping, ranks: int | None) -> int:
+    """MPI ranks of a run: the configured ranks, capped by the job's threads when given (in a
+    SLURM allocation: its tasks)."""
+    return ranks_for_job(scene["numerics"]["mpi_ranks"], ranks)
+
+
+def write_mesh(scene: Mapping, out: str | Path) -> None:
+    c = scene["container"]
+    if c["walls"] != "mesh":
+        raise ValueError(f"the container of scene {scene.get('name')!r} has analytic walls "
+                         f"({scene.get('engine')}, vibration frame): there is no mesh to write")
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(out) as tmp:
+        mesh.write_container(tmp, c["diameter"], c["height"], c["mesh_segments"], c["lid"])
+
+
+def write_scene(scene: Mapping, out: str | Path) -> None:
+    atomic_write_json(Path(out), scene)
+
+
+def pack(scene: Mapping, mesh_file: str | Path | None, restart_out: str | Path,
+         ranks: int | None = None, launcher: str | None = None) -> dict:
+    """Place the tracer, pour the bed onto it, write a restart file."""
+    workdir = Path(restart_out).parent
+    workdir.mkdir(parents=True, exist_ok=True)
+    name = Path(restart_out).name
+    files = {}
+    if scene["engine"] in ("lammps", "yade"):
+        from nutshake.derive.placement import write_lammps_data
+        write_lammps_data(scene, workdir / "cloud.data")
+        files["data_file"] = "cloud.data"
+    deck = render_deck(scene["engine"], "pack", scene, mesh_file=_rel(mesh_file, workdir),
+                       restart_out=name + ".part", **files)
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="pack", run=scene["name"],
+                      outputs=[name], total_steps=scene["pack"]["steps"],
+                      ranks=_ranks(scene, ranks), launcher=launcher)
+    text = (workdir / f"{scene['engine']}.log").read_text()
+    counts = {m["family"]: m for m in markers.PACK_GRAINS.find(text)}
+    for family in ("bed", "large"):
+        m = counts.get(family)
+        if m is None or m["count"] != m["expected"]:
+            Path(restart_out).unlink(missing_ok=True)
+            got, want = (m["count"], m["expected"]) if m else ("?", "?")
+            raise PhysicsError(f"pack inserted {got} {family} grains instead of {want}: the "
+                               f"insertion region is too crowded (lower run.insertion_fraction "
+                               f"or widen the container)")
+    return result
+
+
+def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
+          restart_out: str | Path, bed_dump: str | Path, summary_out: str | Path,
+          ranks: int | None = None, launcher: str | None = None) -> dict:
+    """Let the bed settle until its kinetic energy per grain falls below the threshold."""
+    workdir = Path(restart_out).parent
+    names = [Path(restart_out).name, Path(bed_dump).name]
+    deck = render_deck(scene["engine"], "relax", scene, mesh_file=_rel(mesh_file, workdir),
+                       restart_in=_rel(restart_in, workdir), restart_out=names[0] + ".part",
+                       bed_dump=names[1] + ".part")
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="relax", run=scene["name"],
+                      outputs=names, total_steps=scene["relax"]["max_steps"],
+                      ranks=_ranks(scene, ranks), launcher=launcher)
+    text = (workdir / f"{scene['engine']}.log").read_text()
+    checks = markers.RELAX_CHECK.find(text)
+    final = markers.RELAX_FINAL.last(text)
+    threshold = scene["relax"]["ke_threshold"]
+    try:
+        at_rest(final, threshold, f"{len(checks)} checks")
+    except PhysicsError:
+        for p in (restart_out, bed_dump):
+            Path(p).unlink(missing_ok=True)
+        raise
+    frame = readers.DumpReader(bed_dump)[-1]
+    summary = analysis.bed_summary(frame, scene)
+    summary.update(ke_per_mass=float(final["ke_per_mass"]), ke_threshold=threshold,
+                   relax_checks=len(checks),
+                   relax_time=len(checks) * scene["relax"]["check_steps"]
+                   * scene["numerics"]["timestep"],
+                   wall_time=result["wall_time"])
+    n_large = 1 if scene["scene"] == "tracer" else scene["large"]["grain_count"]
+    if summary["n_bed"] != scene["bed"]["grain_count"] or summary["n_large"] != n_large:
+        raise PhysicsError(f"the settled bed holds {summary['n_bed']} small and "
+                           f"{summary['n_large']} large grains, expected "
+                           f"{scene['bed']['grain_count']} and {n_large}")
+    atomic_write_json(Path(summary_out), summary)
+    log.info("settled bed: height %.2f d, packing fraction %.3f (bulk %.3f), KE/mass %.2e",
+             summary["bed_height"], summary["packing_fraction"],
+             summary["packing_fraction_bulk"], summary["ke_per_mass"])
+    return summary
+
+
+SURFACE_RECORD = "surface.dump"
+EARLY_STOP_PLAN = "early_stop.plan.json"
+
+
+def early_stop_plan(scene: Mapping, resume: int | None) -> dict | None:
+    """What the shake deck's early-stop loop prints: the step of the first check (one period
+    after the start or the resume step), the number of checks, and the check's files."""
+    if not scene["shake"]["early_stop"] and scene["checks"]["escapes"] != "remove":
+        return None     # no check a period: neither an early stop nor escapes to count
+    spp = scene["shake"]["steps_per_period"]
+    first = (resume or 0) + spp
+    return {"first_check": first,
+            "n_checks": max(1, (scene["shake"]["steps"] - first) // spp + 1),
+            "plan": EARLY_STOP_PLAN, "verdict": "early_stop.in"}
+
+
+def surface_plan(scene: Mapping, bed: Mapping | None, record: str) -> dict | None:
+    """The upper-layer record of a tracer shake: its file and where it starts, relative to the
+    bed's centre of mass (from the settled bed; the render preview, which has none, prints 0)."""
+    if scene["scene"] != "tracer":
+        return None
+    offset = (sampling.surface_window_offset(bed, scene["analysis"]["surface_window"])
+              if bed else 0.0)
+    return {"record": record, "window_offset": offset}
+
+
+def _gzip(src: Path, dst: Path) -> None:
+    """Compress ``src`` into ``dst`` atomically and remove ``src`` (nothing when it is absent)."""
+    import gzip
+    import shutil
+    if not src.exists():
+        return
+    with atomic_path(dst) as tmp, open(src, "rb") as fin, gzip.open(tmp, "wb") as fout:
+        shutil.copyfileobj(fin, fout)
+    src.unlink()
+
+
+def _write_early_stop_plan(scene: Mapping, workdir: Path, bed_summary: Mapping | None,
+                           series_part: str, es: Mapping) -> None:
+    """The early-stop check's inputs; its state (surfaces already computed) starts afresh,
+    also on a resume (the record was cut back to the checkpoint)."""
+    (workdir / "early_stop.state.json").unlink(missing_ok=True)
+    (workdir / "early_stop.log").unlink(missing_ok=True)
+    atomic_write_json(workdir / EARLY_STOP_PLAN, {
+        "scene": dict(scene), "bed": bed_summary,
+        "files": {"series": series_part, "record": SURFACE_RECORD + PART,
+                  "state": "early_stop.state.json", "verdict": es["verdict"],
+                  "log": "early_stop.log"}})
+
+
+def _checked_shake(scene: Mapping, workdir: Path, names: list[str], result: dict) -> dict:
+    """Check a finished shake's outputs (the deck's report, the series' length and health, the
+    record) and note in ``result`` why it stopped early; returns the deck's report. A shake
+    that fails a check keeps its series and record as ``.failed`` files, not as outputs."""
+    tracer = scene["scene"] == "tracer"
+    series_out = workdir / names[0]
+    try:
+        series = readers.read_series(series_out)
+        text = (workdir / f"{scene['engine']}.log").read_text(errors="replace")
+        report = shake_report(text, scene)
+        end = report["end_step"]
+        expected = end // scene["shake"]["steps_per_output"]
+        if len(series) != expected:
+            raise PhysicsError(f"the tracer series has {len(series)} rows, expected {expected}")
+        check_series(series, scene)
+        result["settle_ke_per_mass"] = report["settle_ke_per_mass"]
+        lost = escape_stop(series, scene)
+        if report["stopped_early"]:
+            result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
+            why = ("the run had stalled (run.stall_stop_periods)" if report["stalled"]
+                   else f"{lost['grains']} grains had left the container, more than "
+                        f"checks.max_escapes ({scene['checks']['max_escapes']})" if lost
+                   else "the answer held")
+            result["stop_reason"] = why
+            log.info("early stop at %.3f periods of %d: %s",
+                     end / scene["shake"]["steps_per_period"], scene["shake"]["periods"], why)
+        if tracer and not (workdir / SURFACE_RECORD).exists():
+            raise PhysicsError("the engine wrote no upper-layer record (surface.dump)")
+    except Exception:
+        # Not outputs (snakemake must not take a failed run for a finished one), but kept for
+        # a look at what went wrong: the series and the record as <name>.failed.
+        for name in names + [SURFACE_RECORD]:
+            if name in (names[0], SURFACE_RECORD) and (workdir / name).exists():
+                (workdir / name).replace(workdir / (name + FAILED))
+            (workdir / name).unlink(missing_ok=True)
+        raise
+    return report
+
+
+def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
+          series_out: str | Path, final_dump: str | Path, restart_out: str | Path,
+          ranks: int | None = None, mesh_dump_dir: str | Path | None = None,
+          launcher: str | None = None, bed_file: str | Path | None = None,
+          surface_out: str | Path | None = None) -> dict:
+    """Shake the container for the configured number of periods; write the tracer series, the
+    upper-layer record of a tracer scene (``surface_out``, gzip) and a snapshot of the bed at
+    the end. A restart file is written every
+    ``run.checkpoint_interval`` periods; a shake that was killed resumes from the last one."""
+    workdir = Path(series_out).parent
+    workdir.mkdir(parents=True, exist_ok=True)
+    bed_summary = json.loads(Path(bed_file).read_text()) if bed_file else None
+    tracer = scene["scene"] == "tracer"
+    if (tracer or scene["shake"]["early_stop"]) and bed_summary is None:
+        raise ValueError("a tracer shake, or one that stops early, needs the settled bed "
+                         "(bed_file)")
+    if tracer and surface_out is None:
+        surface_out = workdir / (SURFACE_RECORD + ".gz")
+    record_part = workdir / (SURFACE_RECORD + PART)
+    names = [Path(series_out).name, Path(final_dump).name, Path(restart_out).name]
+    series_part = workdir / (names[0] + PART)
+    resume = resuming.prepare(scene, workdir, restart_in, series_part,
+                              [workdir / ("snapshots.dump" + PART), record_part])
+    if resume is None:
+        start_file = _rel(restart_in, workdir)
+    else:
+        start_file = f"checkpoint.{resume}.restart"
+        log.info("resuming the shake from its checkpoint at step %d (%.2f periods)", resume,
+                 resume / scene["shake"]["steps_per_period"])
+    files = dict(mesh_file=_rel(mesh_file, workdir), restart_in=start_file,
+                 series_out=names[0] + PART, final_dump=names[1] + PART,
+                 restart_out=names[2] + PART, checkpoint=resuming.CHECKPOINT, resume_step=resume,
+                 snapshots="snapshots.dump" + PART)
+    if scene["shake"]["mesh_dump_every"]:
+        mdir = Path(mesh_dump_dir or workdir / "mesh")
+        mdir.mkdir(parents=True, exist_ok=True)
+        files["mesh_dump"] = _rel(mdir, workdir) + "/container_*.stl"
+    files["es"] = early_stop_plan(scene, resume)
+    files["sr"] = surface_plan(scene, bed_summary, SURFACE_RECORD + PART)
+    if files["es"]:
+        _write_early_stop_plan(scene, workdir, bed_summary, names[0] + PART, files["es"])
+    deck = render_deck(scene["engine"], "shake", scene, **files)
+    result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
+                      outputs=names + ([SURFACE_RECORD] if tracer else []), total_steps=scene["shake"]["steps"],
+                      steps_per_period=scene["shake"]["steps_per_period"],
+                      ranks=_ranks(scene, ranks), launcher=launcher,
+                      keep_partial=[names[0], "snapshots.dump", SURFACE_RECORD],
+                      optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [])
+    report = _checked_shake(scene, workdir, names, result)
+    if report["failed_checks"]:
+        failed_log = workdir / "early_stop.log"
+        log.warning("%d early-stop checks failed (the run went on): %s", report["failed_checks"],
+                    failed_log.read_text()[-2000:] if failed_log.exists() else "no log")
+    resuming.clear_checkpoints(workdir)
+    # LIGGGHTS 3.8 from Debian has no dump custom/gz: compress here.
+    _gzip(workdir / "snapshots.dump", workdir / "snapshots.dump.gz")
+    if tracer:
+        record = workdir / SURFACE_RECORD
+        result["surface_record_bytes"] = record.stat().st_size
+        _gzip(record, Path(surface_out))
+        result["surface_record_gz_bytes"] = Path(surface_out).stat().st_size
+    result["resumed_from"] = resume
+    return result
+
+
+def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
+         table_out: str | Path, result_out: str | Path,
+         final_dump: str | Path | None = None, surface_file: str | Path | None = None) -> dict:
+    """The trajectory table (heights from the floor) and the one-row segregation result: the
+    tracer's rise times (both definitions, from the rest samples and the free surface of the
+    upper-layer record ``surface_file``), or the families' crossing time and final separation."""
+    import pandas as pd
+    series = readers.read_series(series_file)
+    bed = json.loads(Path(bed_file).read_text())
+    if scene["scene"] == "tracer":
+        if surface_file is None:
+            surface_file = Path(series_file).with_name(SURFACE_RECORD + ".gz")
+        surfaces = analysis.rest_surfaces(surface_file, series, scene, bed)
+        table = analysis.tracer_table(series, scene, bed, surfaces)
+        result = analysis.rise_time(table, scene)
+    else:
+        table = analysis.family_table(series, scene, bed)
+        result = analysis.crossing(table, scene, bed)
+    if "n_outside" in series:
+        result["escaped_grains"] = int(sampling.escaped_grains(series, scene).max()) \
+            if len(series) else 0
+    lost = escape_stop(series, scene)
+    result["escape_stop"] = lost is not None
+    if lost:
+        result["result"] += (f"; stopped: {lost['grains']} grains left the container, more "
+                             f"than checks.max_escapes ({scene['checks']['max_escapes']}), "
+                             f"from {lost['period']:.1f} periods on")
+    result.update(bed_height_before=bed["bed_height"],
+                  packing_fraction_before=bed["packing_fraction"],
+                  packing_fraction_bulk_before=bed["packing_fraction_bulk"])
+    if final_dump is not None:
+        after = analysis.bed_summary(readers.DumpReader(final_dump)[-1], scene)
+        result.update(bed_height_after=after["bed_height"],
+                      packing_fraction_after=after["packing_fraction"],
+                      packing_fraction_bulk_after=after["packing_fraction_bulk"])
+    for df, out in ((table, table_out), (pd.DataFrame([result]), result_out)):
+        with atomic_path(out) as tmp:
+            df.to_csv(tmp, index=False, float_format="%.6g")
+    log.info("segregation: %s", result["result"])
+    return result

@@ -1,0 +1,119 @@
+"""The package's wings follow the data: io, derive, measure, run, figures, studies, in that
+order, each importing only the wings before it (and itself), with no cycle between modules.
+
+``python tests/test_architecture.py`` prints the import graph, wing by wing."""
+import ast
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parent.parent / "nutshake"
+WINGS = ["io", "derive", "measure", "run", "figures", "studies"]
+TOP = {"cli", "__main__", "__init__"}      # the command line sits above every wing
+
+
+def module_name(path: Path) -> str:
+    rel = path.relative_to(PACKAGE.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+def imports_of(path: Path) -> set[str]:
+    """The nutshake modules a module imports, at any depth of its code (lazy imports too)."""
+    tree = ast.parse(path.read_text())
+    found = set()
+    here = module_name(path).split(".")
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = here[:len(here) - node.level] if path.name != "__init__.py" else here
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            if mod.split(".")[0] != "nutshake":
+                continue
+            for alias in node.names:
+                full = f"{mod}.{alias.name}"
+                found.add(full if (PACKAGE.parent / (full.replace(".", "/") + ".py")).exists()
+                          or (PACKAGE.parent / full.replace(".", "/")).is_dir() else mod)
+        elif isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.split(".")[0] == "nutshake"}
+    return {m for m in found if m != "nutshake"}
+
+
+def graph() -> dict[str, set[str]]:
+    return {module_name(p): imports_of(p) for p in sorted(PACKAGE.rglob("*.py"))}
+
+
+def wing(module: str) -> str:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def rank(module: str) -> int:
+    w = wing(module)
+    return WINGS.index(w) if w in WINGS else len(WINGS)
+
+
+def test_every_module_sits_in_a_wing():
+    loose = [m for m in graph() if wing(m) not in WINGS and m.split(".")[-1] not in TOP
+             and m != "nutshake"]
+    assert not loose, f"modules outside the wings: {loose}"
+
+
+def test_no_wing_imports_a_later_one():
+    upward = [(m, i) for m, deps in graph().items() for i in deps
+              if wing(m) in WINGS and rank(i) > rank(m)]
+    assert not upward, "upward imports (a wing importing a later one): " + ", ".join(
+        f"{m} -> {i}" for m, i in upward)
+
+
+def test_no_import_cycle():
+    g = graph()
+    state: dict[str, int] = {}
+    stack: list[str] = []
+
+    def visit(m):
+        state[m] = 1
+        stack.append(m)
+        for d in sorted(g.get(m, ())):
+            if state.get(d) == 1:
+                raise AssertionError("import cycle: " + " -> ".join(stack[stack.index(d):] + [d]))
+            if d in g and not state.get(d):
+                visit(d)
+        stack.pop()
+        state[m] = 2
+
+    for m in g:
+        if not state.get(m):
+            visit(m)
+
+
+def test_the_checks_catch_an_upward_import_and_a_cycle(tmp_path, monkeypatch):
+    """The checks above fail on a package that breaks the rules: a measure module importing
+    a study, and two modules importing each other."""
+    pkg = tmp_path / "nutshake"
+    for w in ("measure", "studies"):
+        (pkg / w).mkdir(parents=True)
+        (pkg / w / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "measure" / "a.py").write_text("from nutshake.studies import b\n")
+    (pkg / "studies" / "b.py").write_text("def f():\n    from nutshake.measure import a\n")
+    monkeypatch.setattr(sys.modules[__name__], "PACKAGE", pkg)
+    for check in (test_no_wing_imports_a_later_one, test_no_import_cycle):
+        try:
+            check()
+        except AssertionError:
+            continue
+        raise AssertionError(f"{check.__name__} passed a package that breaks it")
+
+
+if __name__ == "__main__":
+    by_wing = defaultdict(list)
+    for m, deps in graph().items():
+        by_wing[wing(m)].append((m, sorted(deps)))
+    for w in WINGS + ["__init__", "cli", "__main__"]:
+        for m, deps in sorted(by_wing.get(w, [])):
+            print(f"{m:34s} <- {', '.join(d.replace('nutshake.', '') for d in deps) or '-'}")
