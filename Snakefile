@@ -46,11 +46,13 @@ localrules:
 
 
 rule all:
+    """Every experiment's runs, tables and figures (and the collapse, where configured)."""
     input:
         all_targets(),
     default_target: True
 
 
 rule vtk:
+    """The settled and final beds as VTK files, and the snapshots as ParaView series."""
     input:
         vtk_targets(),

@@ -1,4 +1,5 @@
 # Shared helpers: config validation, the experiments' runs and beds, input/param functions.
+import os
 import sys
 from pathlib import Path
 
@@ -58,11 +59,16 @@ def run_scene(wildcards):
 
 def bed_params(stage):
     """params: the stage's view of the bed's scene (every physical value the stage uses)."""
-    return lambda w: stage_view(BEDS[(w.exp, w.bed)], stage)
+    def params(wildcards):
+        return stage_view(bed_scene(wildcards), stage)
+    return params
 
 
 def run_params(stage):
-    return lambda w: stage_view(RUNS[(w.exp, w.run)].scene, stage)
+    """params: the stage's view of the run's scene."""
+    def params(wildcards):
+        return stage_view(run_scene(wildcards), stage)
+    return params
 
 
 def bed_of(wildcards):
@@ -85,11 +91,13 @@ def run_mesh(wildcards):
 
 
 def templates(stage):
-    """The deck template of a stage and the macros it imports, so a template edit re-runs it."""
+    """The deck template of a stage and the macros it imports, so a template edit re-runs it.
+    The paths are relative to the working directory, so that a copied or moved checkout keeps
+    its results (Snakemake records every input path; an absolute one changes with the move)."""
     def inputs(wildcards):
         key = (wildcards.exp, wildcards.run) if hasattr(wildcards, "run") else None
         scene = RUNS[key].scene if key else BEDS[(wildcards.exp, wildcards.bed)]
-        return [str(p) for p in template_files(scene["engine"], stage)]
+        return [os.path.relpath(p) for p in template_files(scene["engine"], stage)]
     return inputs
 
 
@@ -148,3 +156,102 @@ def vtk_targets():
 def tradeoff_runs(name):
     """What the trade-off report reads for each run (nutshake.run.workflow.tradeoff_runs)."""
     return _tradeoff_runs(EXPERIMENTS[name], RESULTS)
+
+
+# --- input, params and resource functions of the rules (named, one place) -------------------
+
+def bed_container(wildcards):
+    """params of container_mesh: the bed's container."""
+    return {"container": bed_scene(wildcards)["container"]}
+
+
+def bed_mpi(wildcards):
+    return mpi_resource(bed_scene(wildcards))
+
+
+def run_mpi(wildcards):
+    return mpi_resource(run_scene(wildcards))
+
+
+def bed_mem_mb(wildcards):
+    return mem_mb(bed_scene(wildcards))
+
+
+def run_mem_mb(wildcards):
+    return mem_mb(run_scene(wildcards))
+
+
+def runtime_of(stage):
+    """The runtime resource of a simulation stage (nutshake.studies.resources), longer at each
+    retry."""
+    def runtime(wildcards, attempt):
+        scene = run_scene(wildcards) if stage == "shake" else bed_scene(wildcards)
+        return runtime_minutes(scene, stage, attempt)
+    return runtime
+
+
+def settled_file(name):
+    """A file of the settled bed a run shakes (relax/NAME)."""
+    def path(wildcards):
+        return f"{bed_of(wildcards)}/relax/{name}"
+    return path
+
+
+def of_every_run(pattern):
+    """``pattern`` under every run of the experiment of the wildcards."""
+    def paths(wildcards):
+        return experiment_runs(wildcards.exp, pattern)
+    return paths
+
+
+def run_surface_record(wildcards):
+    """The upper-layer record of a tracer run (none for a bidisperse one)."""
+    if run_scene(wildcards)["scene"] != "tracer":
+        return []
+    return [f"{RESULTS}/{wildcards.exp}/runs/{wildcards.run}/shake/surface.dump.gz"]
+
+
+def run_snapshots(wildcards):
+    return f"{RESULTS}/{wildcards.exp}/runs/{wildcards.run}/shake/snapshots.dump.gz"
+
+
+def experiment_info(wildcards):
+    """What an experiment's figures need: its runs, keys and extent."""
+    e = EXPERIMENTS[wildcards.exp]
+    return {"name": e.name, "kind": e.scene_kind, "swept": e.swept, "x": e.x_key,
+            "group": e.group_key, "runs": [r.name for r in e.runs],
+            "periods": max(r.scene["shake"]["periods"] for r in e.runs),
+            "radius": max(r.scene["container"]["half_width"] for r in e.runs),
+            "periodic": any(r.scene["container"]["shape"] == "periodic_box" for r in e.runs)}
+
+
+def derived_runs(wildcards):
+    return derived_info(wildcards.exp)
+
+
+def experiment_title(wildcards):
+    return f"{wildcards.exp}: {EXPERIMENTS[wildcards.exp].description}"
+
+
+def experiment_swept(wildcards):
+    return EXPERIMENTS[wildcards.exp].swept
+
+
+def experiment_run_values(wildcards):
+    return [[r.name, r.bed, r.values] for r in EXPERIMENTS[wildcards.exp].runs]
+
+
+def tradeoff_results(wildcards):
+    return [r["result"] for r in tradeoff_runs(wildcards.exp)]
+
+
+def tradeoff_beds(wildcards):
+    return sorted({r["bed"] for r in tradeoff_runs(wildcards.exp)})
+
+
+def tradeoff_params(wildcards):
+    return tradeoff_runs(wildcards.exp)
+
+
+def tradeoff_reference(wildcards):
+    return EXPERIMENTS[wildcards.exp].reference

@@ -2,10 +2,11 @@
 
 
 rule container_mesh:
+    """The container's wall as an ASCII STL mesh (a moving mesh's walls only: LIGGGHTS in the lab frame)."""
     output:
         mesh=f"{BED_DIR}/container.stl",
     params:
-        scene=lambda w: {"container": BEDS[(w.exp, w.bed)]["container"]},
+        scene=bed_container,
     log:
         f"{BED_DIR}/container.log",
     script:
@@ -13,6 +14,7 @@ rule container_mesh:
 
 
 rule pack:
+    """Grains poured into the container (and the tracer on the floor, or the large family) until the bed's count is in."""
     input:
         mesh=bed_mesh,
         templates=templates("pack"),
@@ -23,9 +25,9 @@ rule pack:
     threads: bed_ranks
     resources:
         tasks=bed_ranks,
-        mpi=lambda w: mpi_resource(bed_scene(w)),
-        runtime=lambda w, attempt: runtime_minutes(bed_scene(w), "pack", attempt),
-        mem_mb=lambda w: mem_mb(bed_scene(w)),
+        mpi=bed_mpi,
+        runtime=runtime_of("pack"),
+        mem_mb=bed_mem_mb,
     log:
         f"{BED_DIR}/pack/rule.log",
     benchmark:
@@ -35,6 +37,7 @@ rule pack:
 
 
 rule run_scene:
+    """The run's derived scene (every value the decks print), as scene.json beside its outputs."""
     output:
         scene=f"{RUN_DIR}/scene.json",
     params:

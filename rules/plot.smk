@@ -2,6 +2,7 @@
 
 
 rule plot_trajectory:
+    """The run's figure: the tracer's height with the free surface and the three rules, or the families."""
     input:
         table=f"{RUN_DIR}/post/trajectory.csv",
         result=f"{RUN_DIR}/post/segregation.csv",
@@ -17,8 +18,9 @@ rule plot_trajectory:
 
 
 rule plot_slice:
+    """The bed cut through the container's axis, before and after shaking."""
     input:
-        before=lambda w: f"{bed_of(w)}/relax/bed.dump",
+        before=settled_file("bed.dump"),
         after=f"{RUN_DIR}/shake/final.dump",
     output:
         figure=report(f"{RUN_DIR}/plots/slice.png", caption="../report/slice.rst",
@@ -31,19 +33,11 @@ rule plot_slice:
         "../scripts/slice.py"
 
 
-def experiment_info(w):
-    e = EXPERIMENTS[w.exp]
-    return {"name": e.name, "kind": e.scene_kind, "swept": e.swept, "x": e.x_key,
-            "group": e.group_key, "runs": [r.name for r in e.runs],
-            "periods": max(r.scene["shake"]["periods"] for r in e.runs),
-            "radius": max(r.scene["container"]["half_width"] for r in e.runs),
-            "periodic": any(r.scene["container"]["shape"] == "periodic_box" for r in e.runs)}
-
-
 rule experiment_trajectories:
+    """Every run's trajectory of an experiment, a panel per group."""
     input:
         table=f"{RESULTS}/{{exp}}/segregation.csv",
-        trajectories=lambda w: experiment_runs(w.exp, "post/trajectory.csv"),
+        trajectories=of_every_run("post/trajectory.csv"),
     output:
         figure=report(f"{RESULTS}/{{exp}}/figures/trajectories.png", category="Experiments",
                       subcategory="{exp}", caption="../report/trajectories.rst"),
@@ -57,9 +51,10 @@ rule experiment_trajectories:
 
 
 rule experiment_segregation_time:
+    """The rise or crossing time against the experiment's swept value."""
     input:
         table=f"{RESULTS}/{{exp}}/segregation.csv",
-        trajectories=lambda w: experiment_runs(w.exp, "post/trajectory.csv"),
+        trajectories=of_every_run("post/trajectory.csv"),
     output:
         figure=report(f"{RESULTS}/{{exp}}/figures/segregation_time.png", category="Experiments",
                       subcategory="{exp}", caption="../report/segregation_time.rst"),
@@ -73,9 +68,10 @@ rule experiment_segregation_time:
 
 
 rule experiment_paths:
+    """The tracer's paths in the (r, z) plane, every run of an experiment."""
     input:
         table=f"{RESULTS}/{{exp}}/segregation.csv",
-        trajectories=lambda w: experiment_runs(w.exp, "post/trajectory.csv"),
+        trajectories=of_every_run("post/trajectory.csv"),
     output:
         figure=report(f"{RESULTS}/{{exp}}/figures/paths.png", category="Experiments",
                       subcategory="{exp}", caption="../report/paths.rst"),
@@ -89,6 +85,7 @@ rule experiment_paths:
 
 
 rule dump_to_vtk:
+    """A snapshot (settled bed, final bed) as a legacy VTK file for ParaView."""
     input:
         dump="{path}.dump",
     output:
@@ -107,7 +104,7 @@ rule snapshots_to_pvd:
         pvd=f"{RUN_DIR}/shake/snapshots.pvd",
         frames=directory(f"{RUN_DIR}/shake/snapshots"),
     params:
-        snapshots=lambda w: f"{RESULTS}/{w.exp}/runs/{w.run}/shake/snapshots.dump.gz",
+        snapshots=run_snapshots,
         scene=run_params("post"),
     log:
         f"{RUN_DIR}/shake/snapshots.pvd.log",
@@ -127,8 +124,8 @@ rule experiment_derived_figure:
     wildcard_constraints:
         figure="aspect_ratio|density_ratio",
     params:
-        runs=lambda w: derived_info(w.exp),
-        title=lambda w: f"{w.exp}: {EXPERIMENTS[w.exp].description}",
+        runs=derived_runs,
+        title=experiment_title,
     log:
         f"{RESULTS}/{{exp}}/figures/{{figure}}.log",
     script:

@@ -3,12 +3,12 @@
 
 
 rule post:
+    """The trajectory table (heights from the floor, rest samples) and the run's rise or crossing time."""
     input:
         series=f"{RUN_DIR}/shake/series.dat",
         final_dump=f"{RUN_DIR}/shake/final.dump",
-        bed=lambda w: f"{bed_of(w)}/relax/bed.json",
-        surface=lambda w: ([f"{RESULTS}/{w.exp}/runs/{w.run}/shake/surface.dump.gz"]
-                           if run_scene(w)["scene"] == "tracer" else []),
+        bed=settled_file("bed.json"),
+        surface=run_surface_record,
     output:
         table=f"{RUN_DIR}/post/trajectory.csv",
         result=f"{RUN_DIR}/post/segregation.csv",
@@ -21,8 +21,9 @@ rule post:
 
 
 rule experiment_table:
+    """One row per run of an experiment, and the summary over seeds."""
     input:
-        results=lambda w: experiment_runs(w.exp, "post/segregation.csv"),
+        results=of_every_run("post/segregation.csv"),
     output:
         table=report(f"{RESULTS}/{{exp}}/segregation.csv", category="Results tables",
                      subcategory="{exp}", caption="../report/segregation.rst",
@@ -31,8 +32,8 @@ rule experiment_table:
                        subcategory="{exp}", caption="../report/summary.rst",
                        labels={"table": "over the seeds"}),
     params:
-        swept=lambda w: EXPERIMENTS[w.exp].swept,
-        runs=lambda w: [[r.name, r.bed, r.values] for r in EXPERIMENTS[w.exp].runs],
+        swept=experiment_swept,
+        runs=experiment_run_values,
     log:
         f"{RESULTS}/{{exp}}/table.log",
     script:

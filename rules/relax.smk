@@ -2,6 +2,7 @@
 
 
 rule relax:
+    """The poured bed settles until its kinetic energy per unit mass is below the threshold; its snapshot and summary."""
     input:
         mesh=bed_mesh,
         restart=f"{BED_DIR}/pack/pack.restart",
@@ -15,9 +16,9 @@ rule relax:
     threads: bed_ranks
     resources:
         tasks=bed_ranks,
-        mpi=lambda w: mpi_resource(bed_scene(w)),
-        runtime=lambda w, attempt: runtime_minutes(bed_scene(w), "relax", attempt),
-        mem_mb=lambda w: mem_mb(bed_scene(w)),
+        mpi=bed_mpi,
+        runtime=runtime_of("relax"),
+        mem_mb=bed_mem_mb,
     log:
         f"{BED_DIR}/relax/rule.log",
     benchmark:

@@ -3,10 +3,11 @@
 
 
 rule shake:
+    """The container shaken by the floor law; the series at the output cadence, early stop and checkpoints."""
     input:
         mesh=run_mesh,
-        restart=lambda w: f"{bed_of(w)}/relax/relax.restart",
-        bed=lambda w: f"{bed_of(w)}/relax/bed.json",
+        restart=settled_file("relax.restart"),
+        bed=settled_file("bed.json"),
         templates=templates("shake"),
     output:
         series=f"{RUN_DIR}/shake/series.dat",
@@ -19,9 +20,9 @@ rule shake:
     threads: run_ranks
     resources:
         tasks=run_ranks,
-        mpi=lambda w: mpi_resource(run_scene(w)),
-        runtime=lambda w, attempt: runtime_minutes(run_scene(w), "shake", attempt),
-        mem_mb=lambda w: mem_mb(run_scene(w)),
+        mpi=run_mpi,
+        runtime=runtime_of("shake"),
+        mem_mb=run_mem_mb,
     log:
         f"{RUN_DIR}/shake/rule.log",
     benchmark:

@@ -3,11 +3,12 @@
 
 
 rule tradeoff_report:
+    """The speed-accuracy trade of a trade-off experiment: tables, Pareto figure, recommended setting."""
     input:
-        results=lambda w: [r["result"] for r in tradeoff_runs(w.exp)],
-        beds=lambda w: sorted({r["bed"] for r in tradeoff_runs(w.exp)}),
+        results=tradeoff_results,
+        beds=tradeoff_beds,
         # The shakes' outputs stand for their benchmark files (written when a job ends).
-        shakes=lambda w: experiment_runs(w.exp, "shake/series.dat"),
+        shakes=of_every_run("shake/series.dat"),
     output:
         runs=f"{RESULTS}/{{exp}}/tradeoff_runs.csv",
         table=report(f"{RESULTS}/{{exp}}/tradeoff.csv", category="Trade-off",
@@ -16,8 +17,8 @@ rule tradeoff_report:
                       caption="../report/pareto.rst"),
         summary=f"{RESULTS}/{{exp}}/recommended.txt",
     params:
-        runs=lambda w: tradeoff_runs(w.exp),
-        reference=lambda w: EXPERIMENTS[w.exp].reference,
+        runs=tradeoff_params,
+        reference=tradeoff_reference,
     log:
         f"{RESULTS}/{{exp}}/tradeoff.log",
     script:
@@ -25,6 +26,7 @@ rule tradeoff_report:
 
 
 rule tradeoff:
+    """Every trade-off experiment's report (config/tradeoff.yaml)."""
     input:
         [f"{RESULTS}/{name}/{f}" for name, e in TRADEOFF_EXPERIMENTS.items()
          if e.reference for f in ("tradeoff.csv", "pareto.png", "recommended.txt")],

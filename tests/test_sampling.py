@@ -43,7 +43,11 @@ def test_half_fraction_surface_of_a_layered_bed():
     assert_allclose(ref["solid_fraction_reference"], np.median(
         sampling.solid_fraction_profile(z, r, area, np.arange(1.0, 4.0, 0.02))))
     expected = 5.5 + math.sqrt(0.25 - ref["solid_fraction_reference"] / (2 * math.pi))
-    assert_allclose(ref["surface_height"], expected, atol=0.02)
+    # The crossing is interpolated between the grid's points (0.02 d apart): far closer than
+    # a grid step to the closed form.
+    off_grid = abs(expected - 6.0) % sampling.PROFILE_STEP
+    assert min(off_grid, sampling.PROFILE_STEP - off_grid) > 0.004     # not on a grid point
+    assert_allclose(ref["surface_height"], expected, atol=0.002)
 
 
 def test_grains_in_flight_do_not_move_the_surface():
@@ -221,6 +225,8 @@ def test_a_tracer_in_flight_above_a_resting_bed_is_unknown(lift, vz, known, at_s
     samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
     assert len(samples["index"]) == 6
     assert samples["known"].all() == known and samples["at_surface"].all() == at_surface
+    # The fixed height (11 d) counts the tracer's centre only when its place is known.
+    assert samples["above_rise_height"].all() == (known and 4.0 + lift >= 11.0)
     table, row = rise(s, ser)
     assert row["rest_samples"] == 6
     assert row["rest_samples_in_flight"] == (0 if known else 6)

@@ -36,7 +36,7 @@ def checkpoints(workdir: Path) -> dict[int, Path]:
     return found
 
 
-def _clearcheckpoints(workdir: Path) -> None:
+def clear_checkpoints(workdir: Path) -> None:
     for p in checkpoints(workdir).values():
         p.unlink(missing_ok=True)
     (workdir / "checkpoint.json").unlink(missing_ok=True)

@@ -29,43 +29,32 @@ from typing import Mapping
 
 import numpy as np
 
-# Particle-steps per CPU second of one rank, with two jobs at a time on this project's 2-core
-# machine (as snakemake -j2 runs them), per engine, walls and bed size ("small" below LARGE_BED
-# atoms: shallow beds that spend much of a period in flight, few contacts; "large": the
-# reference study's 6400-grain bed). A shaken bed's rate is given at the time step
-# ``shaken_at`` (a fraction of the smallest collision time) and scales with the step as
-# (1 + STEP_COST f_ref) / (1 + STEP_COST f): a larger step moves the grains further, and the
-# neighbour lists are rebuilt more often per step. Measured here:
-# - LIGGGHTS, analytic walls, small: the 15 thesis-mini tracer_gamma runs (600 grains,
-#   dt t_c/25): 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1;
-# - LIGGGHTS, analytic walls, large: the full-size validation's co-moving runs (6400 grains,
-#   t_c/10, Gamma 3, three seeds): 7.9e6 over the shake and its settling; at rest the
-#   relaxation of a 6400-grain bed at t_c/10: 1.5e7;
-# - LIGGGHTS, 64-facet moving mesh, large: the validation's runs at t_c/10: 6.3e6; at 1e-4
-#   (t_c/54): 8.9e6, which sets STEP_COST; at rest (relaxation at 1e-4): 1.3e7; a shake at
-#   Gamma <= 1 ("unlifted": the bed rides the floor, every contact closed, the mesh moving)
-#   at t_c/10: 4.9e6 (experiment 1's Gamma 1 runs at full size, 1358 and 1391 CPU s; the
-#   relaxation's rate made the plan 60 % low for them);
-# - mesh, small: the trade-off study (the co-moving frame 1.6-1.8x cheaper than the mesh);
-# - LAMMPS: 1.5x LIGGGHTS on the same analytic walls (thesis-mini scene, 30 periods).
-RATES = {
-    ("liggghts", "analytic", "small"): {"rest": 7.6e6, "shaken": 1.4e7, "shaken_at": 0.04},
-    ("liggghts", "analytic", "large"): {"rest": 1.5e7, "shaken": 7.9e6, "shaken_at": 0.1},
-    ("liggghts", "mesh", "small"): {"rest": 5.0e6, "shaken": 8.0e6, "shaken_at": 0.04},
-    ("liggghts", "mesh", "large"): {"rest": 1.3e7, "shaken": 6.3e6, "shaken_at": 0.1,
-                                    "unlifted": 4.9e6, "unlifted_at": 0.1},
-    ("lammps", "analytic", "small"): {"rest": 1.1e7, "shaken": 2.1e7, "shaken_at": 0.04},
-    ("lammps", "analytic", "large"): {"rest": 2.2e7, "shaken": 1.2e7, "shaken_at": 0.1},
-    # YADE 2023.02a: small from bench/three_engines.py (401 grains, 32 facets: pack and relax
-    # 1.3-2.4e6 with the start-up, shake 2.4e6 at t_c/25); large from ../shared/ENGINE-NOTES.md
-    # (6400 grains at rest 180 steps/s; 1500 grains shaken 1020 steps/s at dt 1e-4 = t_c/54).
-    ("yade", "mesh", "small"): {"rest": 1.8e6, "shaken": 2.4e6, "shaken_at": 0.04},
-    ("yade", "mesh", "large"): {"rest": 1.15e6, "shaken": 1.5e6, "shaken_at": 0.0185},
-}
-LARGE_BED = 2000
-STEP_COST = 5.6     # per unit of dt / t_c: 6.3e6 at t_c/10 against 8.9e6 at t_c/54, the mesh
-EFFICIENCY_PER_DOUBLING = 0.9        # MPI: 2 ranks 1.8x (measured 1.68-1.87x)
-RELAX_TIME_EXPECTED = 30.0           # time units of relaxation counted by the plan
+CALIBRATION = Path(__file__).resolve().parent / "data" / "calibration.yaml"
+"""The project's measured rates, size costs and answer time model, with their provenance."""
+
+
+def _load_project_calibration(path: Path = CALIBRATION) -> dict:
+    import yaml
+    return yaml.safe_load(path.read_text())
+
+
+_CAL = _load_project_calibration()
+RATES = {tuple(key.split("/")): {k: v for k, v in entry.items() if k != "provenance"}
+         for key, entry in _CAL["rates"].items()}
+LARGE_BED = int(_CAL["large_bed"])
+STEP_COST = float(_CAL["step_cost"])
+EFFICIENCY_PER_DOUBLING = float(_CAL["efficiency_per_doubling"])
+RELAX_TIME_EXPECTED = float(_CAL["relax_time_expected"])
+LARGE_GRAIN_PAIRS = float(_CAL["large_grain_pairs"])
+SIZE_COST = {(kind, float(size)): float(v) for kind, table in _CAL["size_cost"].items()
+             for size, v in table.items()}
+ANSWER_MODEL = {key: ({k: v for k, v in entry.items() if k != "provenance"}
+                      if isinstance(entry, dict) else entry)
+                for key, entry in _CAL["answer_model"].items()}
+for _law in ("tracer", "bidisperse"):
+    ANSWER_MODEL[_law]["times"] = {float(k): float(v)
+                                   for k, v in ANSWER_MODEL[_law]["times"].items()}
+REST_FRACTION = tuple(tuple(map(float, pair)) for pair in _CAL["rest_fraction"])
 CALIBRATION_FILE = Path("results") / "calibration.json"
 
 
@@ -87,25 +76,6 @@ def load_calibration(path: str | Path = CALIBRATION_FILE) -> dict | None:
 def n_atoms(scene: Mapping) -> int:
     big = 1 if scene["scene"] == "tracer" else scene["large"]["grain_count"]
     return int(scene["bed"]["grain_count"]) + int(big)
-
-
-# A large grain costs more than a small one: its neighbour list holds the many small grains
-# around it, about (D/d)^2 of them. The cost counts each large grain as
-# 1 + LARGE_GRAIN_PAIRS (D/d)^2 small ones, LARGE_GRAIN_PAIRS fitted on the full-size
-# bidisperse validation (size ratio 4, 3200 small and 50 large grains: 1.40 times the
-# particle-steps cost of the tracer bed, with either time step; docs/study/fullsize-validation).
-# Size ratios 2 and 3 follow from the same law, not measured.
-LARGE_GRAIN_PAIRS = 1.69
-
-
-# On the full-size beds the cost of a particle-step, relative to the bed the large-bed rates
-# were measured on (6400 grains, a 4 d tracer), as measured with thesis-fast (experiment 1 and
-# the bidisperse beds at Gamma 3, docs/study/fullsize-thesis-fast): the largest grain sets the
-# neighbour bins every grain searches, so a smaller tracer makes every step cheaper (2 d: 0.83,
-# 3 d: 0.92; 4 d: 0.94-1.20 over Gamma 2-9), and a bidisperse bed's large grains hold many
-# neighbours (size ratio 2: 0.99, 3: 1.07, 4: 1.42 per particle). Other beds: LARGE_GRAIN_PAIRS.
-SIZE_COST = {("tracer", 2.0): 0.83, ("tracer", 3.0): 0.92, ("tracer", 4.0): 1.05,
-             ("bidisperse", 2.0): 0.99, ("bidisperse", 3.0): 1.07, ("bidisperse", 4.0): 1.42}
 
 
 def measured_at(table: Mapping, key):
@@ -169,53 +139,14 @@ def speed(scene: Mapping, state: str, ranks: int | None = None,
     return rate * ranks * EFFICIENCY_PER_DOUBLING ** math.log2(max(1, ranks))
 
 
-# How long a shake runs with the early stop. The early stop ends a run once its answer (the
-# tracer at the surface, the families crossed) has held at ``stay_periods`` rest samples in a row;
-# the stall test ends a run that has not arrived and, at ``stall_margin`` times its rate of the
-# last ``stall_periods`` periods, could not arrive in the periods left. For a steady climb that
-# needs tau periods in all, in a run of P periods with margin m, the stall test fires at
-# p = (m P - tau) / (m - 1) (and not before its window): a run ends at tau + stay if tau <= P,
-# else at p, else at P.
-#
-# tau is predicted from answer times measured at full size with config/thesis-fast.yaml at the
-# reference shaking and frictions (ANSWER_MODEL["reference"]; bench/fullsize_runs.py fits them,
-# docs/study/fullsize-thesis-fast/facets64/table.md). tau is when the answer starts to hold: the
-# periods a run stopped at its answer ran, less the periods its last stay_periods rest samples
-# took (stay_periods / rest_fraction: at Gamma 9 the bed rests in fewer than half the periods);
-# for a tracer that stays it is the rise time, for the 2 d tracer that dips back first, later.
-# - tracer, from the floor of the 20 d x 60 d bed of 6400 grains: tau_d ((G - 1) / (3 - 1))^-b
-#   (A / 2)^-b, G = min(Gamma, gamma_saturation): the rise stops speeding up past Gamma 5 here
-#   (4 d: 106.9, 54.9, 27.0, 25.0 T at Gamma 2, 3, 5, 9); amplitude as Gamma (the A omega
-#   collapse: tau ~ (A omega)^-2 ~ (A Gamma)^-1, docs/beyond.md). Fitted on experiment 1 at
-#   full size and the 4 d tracer at A = 0.7 d (nine runs, one seed each): tau_4 48.9, tau_3 78,
-#   tau_2 104 T (the 2 d tracer from one run, at Gamma 3), b 0.82, every run within 18 % of
-#   the fit;
-# - bidisperse, 3200 small grains: size ratio 4 crossed at 14.2 T (3 seeds, the validation),
-#   3 at 26.9 T, 2 at 32.9 T (one seed each; the answer holding from 26 and 32 periods, the
-#   times below); Gamma barely matters (thesis-mini: 16.6, 13.9,
-#   12.9, 15.0 T at Gamma 2-9), amplitude does (thesis-mini 20.8, 13.9, 12.9, 6.9 T at A 1.2-6:
-#   b_A 0.69).
-# The study's findings make higher friction speed the answer (wall friction for the tracer,
-# grain friction for the bidisperse bed): a run with frictions at or above the reference's is
-# planned at the reference's time, an upper estimate. Every other run (a tracer size or size
-# ratio never measured at full size, lower friction, another bed or container, a tracer dropped
-# on top) is counted to its last period, as is the bound.
-ANSWER_MODEL = {
-    "reference": {"gamma": 3.0, "amplitude": 2.0, "friction_grain_grain": 0.5,
-                  "friction_grain_wall": 0.5, "container_diameter": 20.0,
-                  "grain_count": {"tracer": 6400, "bidisperse": 3200}},
-    "tracer": {"times": {4.0: 48.9, 3.0: 78.0, 2.0: 104.0}, "gamma_exponent": 0.82,
-               "amplitude_exponent": 0.82, "gamma_saturation": 5.0, "critical_gamma": 1.0},
-    "bidisperse": {"times": {4.0: 14.2, 3.0: 26.0, 2.0: 32.0}, "gamma_exponent": 0.0,
-                   "amplitude_exponent": 0.69},
-}
-# The fraction of periods with a rest sample at full size (experiment 1: 1.0 up to Gamma 3,
-# 0.77-0.90 at Gamma 5, 0.36-0.47 at Gamma 9), interpolated linearly in Gamma.
-REST_FRACTION = ((3.0, 1.0), (5.0, 0.83), (9.0, 0.42))
+# How long a shake runs with the early stop (docs/fullsize.md, "The plan"): a run ends at
+# tau + stay if tau <= P, else where the stall test fires, p = (m P - tau) / (m - 1) (not before
+# its window), else at P; tau from the answer time model (ANSWER_MODEL, calibration.yaml).
 
 
 def rest_fraction(gamma: float) -> float:
-    """The expected fraction of periods with a rest sample at ``gamma`` (REST_FRACTION)."""
+    """The expected fraction of periods with a rest sample at ``gamma`` (REST_FRACTION of the
+    calibration)."""
     g, f = zip(*REST_FRACTION)
     return float(np.interp(gamma, g, f))
 

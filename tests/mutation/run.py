@@ -1,0 +1,103 @@
+"""Mutation check of the rise-time code: each mutant below breaks one condition of the rest
+test, of the tracer's flight test, of the at-surface test, of the free surface (its bulk
+fraction and its crossing) or of the study's rule, and the offline tests of the rise-time code
+must fail for every one (a mutant that survives names a condition no test decides).
+
+    .venv/bin/python tests/mutation/run.py [--tests TESTS]
+
+Prints a table (mutant, what it breaks, killed or survived, the first failing test) and exits
+1 if any mutant survived. The source is restored after each mutant, also on an interrupt.
+"""
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+SAMPLING = ROOT / "nutshake" / "measure" / "sampling.py"
+ANALYSIS = ROOT / "nutshake" / "measure" / "analysis.py"
+TESTS = ["tests/test_sampling.py", "tests/test_analysis.py", "tests/test_early_stop.py"]
+
+# (name, what it breaks, file, text, replacement)
+MUTANTS = [
+    ("rest_velocity", "rest: the bed moving with the floor", SAMPLING,
+     "and not abs(rel[j]) <= velocity_tolerance):", "and False):"),
+    ("rest_touch", "rest: a grain on the floor", SAMPLING,
+     "elif not lowest_height[j] <= r_max + TOUCH_SLACK:", "elif False:"),
+    ("rest_dilation", "rest: the bed not dilated", SAMPLING,
+     "elif not cm_height[j] <= (1.0 + dilation) * cm_rest:", "elif False:"),
+    ("rest_candidate", "rest: the period's lowest centre of mass", SAMPLING,
+     "j = int(block[np.argmin(cm_height[block])])", "j = int(block[-1])"),
+    ("flight_velocity", "tracer: moving with the bed", SAMPLING,
+     "moving_with = np.abs(np.asarray(tracer_vz, float) - np.asarray(bed_vz, float)) <= velocity_tol",
+     "moving_with = np.zeros(len(np.asarray(tracer_vz)), bool)"),
+    ("flight_bottom", "tracer: bottom not above the surface", SAMPLING,
+     "not_above = np.isfinite(surface) & (np.asarray(tracer_bottom, float) <= surface + surface_tol)",
+     "not_above = np.isfinite(surface) & True"),
+    ("at_surface_known", "at the surface only when known", SAMPLING,
+     '"at_surface": known & np.isfinite(surface)', '"at_surface": np.isfinite(surface)'),
+    ("at_surface_tolerance", "at the surface within the tolerance", SAMPLING,
+     '& (top >= surface - ana["surface_tolerance"]),', '& (top >= surface),'),
+    ("streak_known", "unknown samples out of the streak", SAMPLING,
+     "            out[key] = arr[known] if len(arr) == n else arr", "            out[key] = arr"),
+    ("surface_half", "surface: half the bulk fraction", SAMPLING,
+     "half = 0.5 * phi_ref", "half = 0.35 * phi_ref"),
+    ("surface_crossing", "surface: the crossing interpolated", SAMPLING,
+     "    z = z_lo + (z_hi - z_lo) * (p_lo - half) / (p_lo - p_hi) if p_lo != p_hi else z_lo",
+     "    z = z_hi"),
+    ("surface_from_top", "surface: the first dense layer from the top", SAMPLING,
+     "j = int(dense[0])", "j = int(dense[-1])"),
+    ("bulk_median", "bulk fraction: the median of the profile", SAMPLING,
+     "phi_ref = float(np.median(solid_fraction_profile(", "phi_ref = float(np.max(solid_fraction_profile("),
+    ("study_rule_reads", "study's rule: read every T/8", ANALYSIS,
+     "on_read = np.abs(eighths - np.rint(eighths)) < 1e-6", "on_read = np.ones(len(eighths), bool)"),
+    ("study_rule_frame", "study's rule: the lab frame", ANALYSIS,
+     'z_lab = table["z_lab"].to_numpy(float) if "z_lab" in table else (',
+     'z_lab = table["z"].to_numpy(float) if "z_lab" in table else ('),
+    ("fixed_height_known", "fixed height at rest only when known", SAMPLING,
+     '"above_rise_height": known & (z >= rise_height)', '"above_rise_height": (z >= rise_height)'),
+]
+
+
+def run_tests(tests: list[str]) -> tuple[bool, str]:
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-m", "not engine",
+                           "-p", "no:cacheprovider", *tests], cwd=ROOT, capture_output=True,
+                          text=True)
+    failed = next((line.split()[1] for line in proc.stdout.splitlines()
+                   if line.startswith("FAILED")), "")
+    return proc.returncode == 0, failed
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tests", nargs="*", default=TESTS)
+    args = ap.parse_args(argv)
+    ok, _ = run_tests(args.tests)
+    if not ok:
+        print("the tests fail on the unmutated code: nothing to measure", file=sys.stderr)
+        return 2
+    rows, survived = [], 0
+    for name, what, path, old, new in MUTANTS:
+        source = path.read_text()
+        if source.count(old) != 1:
+            rows.append((name, what, f"not applied ({source.count(old)} matches)", ""))
+            survived += 1
+            continue
+        try:
+            path.write_text(source.replace(old, new))
+            passed, failed = run_tests(args.tests)
+        finally:
+            path.write_text(source)
+        survived += passed
+        rows.append((name, what, "SURVIVED" if passed else "killed", failed))
+    print("| mutant | breaks | verdict | first failing test |\n|---|---|---|---|")
+    for r in rows:
+        print("| " + " | ".join(r) + " |")
+    print(f"\n{len(rows) - survived} of {len(rows)} mutants killed")
+    return 1 if survived else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
