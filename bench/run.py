@@ -1,6 +1,11 @@
 """nutshake benchmarks: prints ratios measured side by side in one run (not absolute targets).
 
-    .venv/bin/python bench/run.py [--grains 6400] [--steps 10000] [--quick]
+    .venv/bin/python bench/run.py [--grains 6400] [--steps 10000] [--quick] [--dry]
+
+``--quick``: 2000 grains (a bed about 6 d deep: the config's own bound refuses one shallower
+than the 4 d tracer) and 5000 steps. ``--dry``: build and render every scene the sections
+would run (the configs' own checks included), run nothing, and print what would run. An error
+is one line (``bench/run.py: ...``), not a traceback.
 
 1. Engine speed on the reference bed (20 d x 60 d, 64 facets, 6400 grains by default): particle
    steps per second of the pack, relax and shake stages on 1 MPI rank, and of the shake on 2
@@ -75,11 +80,56 @@ def particle_steps(scene: dict, log: Path, longest: bool = False) -> tuple[int, 
     return sum(r[0] for r in runs), sum(r[1] for r in runs)
 
 
-def main() -> None:
+QUICK_GRAINS = 2000
+
+
+def dry_run(args) -> None:
+    """Every scene the sections would shake, derived and rendered: the configs' checks run,
+    the engines do not."""
+    from nutshake.run.render import render_deck
+    scenes = {"1. reference bed, 1 rank": reference_scene(args.grains, args.steps, 1),
+              "1. reference bed, 2 ranks": reference_scene(args.grains, args.steps, 2, False),
+              "1. reference bed, co-moving": reference_scene(args.grains, args.steps, 1, False,
+                                                             "comoving")}
+    cfg = yaml.safe_load((ROOT / "config" / "thesis-mini.yaml").read_text())
+    cfg.pop("experiments", None)
+    cfg["run"].update(periods=args.record_periods, checkpoint_interval=args.record_periods + 1)
+    scenes["5. thesis-mini bed"] = derive_scene(resolve_config(cfg), resolved=True)
+    cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
+    cfg["run"]["periods"] = args.pipeline_periods
+    scenes["4. default pipeline"] = derive_scene(resolve_config(cfg), resolved=True)
+    print("| section | scene | grains | shake steps | deck lines |\n|---|---|---|---|---|")
+    for name, sc in scenes.items():
+        deck = render_deck(sc["engine"], "shake", stage_view(sc, "shake"), mesh_file=None,
+                           restart_in="relax.restart", series_out="series.dat.part",
+                           final_dump="final.dump.part", restart_out="shake.restart.part",
+                           checkpoint="checkpoint.*.restart", resume_step=None,
+                           snapshots="snapshots.dump.part", es=None, sr=None)
+        print(f"| {name} | {sc['name']} | {sc['bed']['grain_count']} | {sc['shake']['steps']} "
+              f"| {len(deck.splitlines())} |")
+
+
+def main() -> int:
+    """The benchmark, with an error as one line."""
+    from nutshake.derive.config import ConfigError
+    from nutshake.run.engine import EngineError
+    from nutshake.measure.health import PhysicsError
+    try:
+        benchmark()
+    except (ConfigError, EngineError, PhysicsError, ValueError, OSError) as exc:
+        print(f"bench/run.py: {type(exc).__name__}: {str(exc).splitlines()[0]}",
+              file=__import__("sys").stderr)
+        return 1
+    return 0
+
+
+def benchmark() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--grains", type=int, default=6400)
     ap.add_argument("--steps", type=int, default=10000, help="shake steps per measurement")
-    ap.add_argument("--quick", action="store_true", help="1000 grains, 5000 steps")
+    ap.add_argument("--quick", action="store_true", help="2000 grains, 5000 steps")
+    ap.add_argument("--dry", action="store_true",
+                    help="build and render every scene, run nothing")
     ap.add_argument("--work", type=Path, help="reuse the settled bed of an earlier run here")
     ap.add_argument("--pipeline-periods", type=int, default=10,
                     help="periods of the shortened default pipeline (section 4)")
@@ -94,7 +144,12 @@ def main() -> None:
     ap.add_argument("--only-skin", action="store_true", help="run section 8 only")
     args = ap.parse_args()
     if args.quick:
-        args.grains, args.steps = 1000, 5000
+        args.grains, args.steps = QUICK_GRAINS, 5000
+    if args.dry:
+        print(f"# nutshake benchmark, dry: {args.grains} grains, shake of about {args.steps} "
+              f"steps; the scenes it would run")
+        dry_run(args)
+        return
     work = args.work or Path(tempfile.mkdtemp(prefix="nutshake-bench-"))
     print(f"# nutshake benchmark: {args.grains} grains, shake of about {args.steps} steps; "
           f"work in {work}")
@@ -130,7 +185,7 @@ def main() -> None:
         shutil.rmtree(out, ignore_errors=True)
         stages.shake(stage_view(s, "shake"), root / "container.stl",
                      root / "relax" / "relax.restart", out / "series.dat", out / "final.dump",
-                     out / "shake.restart", ranks=ranks)
+                     out / "shake.restart", ranks=ranks, bed_file=root / "relax" / "bed.json")
         ps, t = particle_steps(s, out / "liggghts.log", longest=True)
         rates[f"shake, {ranks} ranks"] = ps / t
     # The co-moving frame on the same settled bed: analytic walls at rest, gravity modulated.
@@ -138,7 +193,8 @@ def main() -> None:
     out = work / "shake_comoving"
     shutil.rmtree(out, ignore_errors=True)
     stages.shake(stage_view(s, "shake"), None, root / "relax" / "relax.restart",
-                 out / "series.dat", out / "final.dump", out / "shake.restart", ranks=1)
+                 out / "series.dat", out / "final.dump", out / "shake.restart", ranks=1,
+                 bed_file=root / "relax" / "bed.json")
     ps, t = particle_steps(s, out / "liggghts.log", longest=True)
     rates["shake, co-moving frame, 1 rank"] = ps / t
     print("\n## 1. Engine speed (LIGGGHTS, particle-steps per second)")
@@ -415,4 +471,4 @@ def pipeline_overhead(work: Path, periods: int) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -46,19 +46,19 @@ def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path, raw_config):
     deadline = time.time() + 240
     try:
         while time.time() < deadline and proc.poll() is None:
-            steps = [int(m) for p in shake.glob("checkpoint.*.restart")
-                     for m in re.findall(r"checkpoint\.(\d+)\.restart", p.name)]
-            part = shake / "series.dat.part"
-            if steps and max(steps) >= 2 * spp and part.exists():
-                rows = read_series(part)
-                past = (max(steps) + 0.5 * scene["shake"]["steps_per_output"]) * \
-                    scene["shake"]["timestep"]
-                if len(rows) and rows["time"].iloc[-1] > past:
-                    progress = json.loads((shake / "progress.json").read_text())
-                    engine_pid = progress["pid"]
-                    os.killpg(proc.pid, signal.SIGKILL)      # snakemake and its job script
-                    killed_at = max(steps)
-                    break
+            # A checkpoint counts once the shake's monitor has recorded its checksum (the
+            # engine had gone past it: the file is whole).
+            try:
+                steps = [int(k) for k in json.loads((shake / "checkpoint.json").read_text())
+                         .get("checkpoints", {})]
+            except (OSError, ValueError):
+                steps = []
+            if steps and max(steps) >= 2 * spp:
+                progress = json.loads((shake / "progress.json").read_text())
+                engine_pid = progress["pid"]
+                os.killpg(proc.pid, signal.SIGKILL)      # snakemake and its job script
+                killed_at = max(steps)
+                break
             time.sleep(0.3)
     finally:
         if proc.poll() is None and killed_at is None:
@@ -84,7 +84,7 @@ def test_killed_shake_resumes_without_gap_or_duplicate(tmp_path, raw_config):
     log = (shake / "rule.log").read_text()
     m = re.search(r"resuming the shake from its checkpoint at step (\d+)", log)
     assert m, log
-    assert int(m.group(1)) >= 2 * spp
+    assert int(m.group(1)) == killed_at
     assert "pack" not in re.findall(r"^rule (\w+):", done.stdout, re.M)   # finished work kept
 
     series = read_series(shake / "series.dat")

@@ -21,7 +21,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable
+from typing import Callable, Iterable
 
 from nutshake.io.files import PART, atomic_write_json, format_duration
 
@@ -46,6 +46,10 @@ SPURIOUS_WARNINGS = (
 
 class EngineError(RuntimeError):
     """The simulator failed; the message says how, with the lines of its log that tell why."""
+
+
+class Hung(EngineError):
+    """The engine made no progress for the hang timeout and was stopped."""
 
 
 def engine_binary(engine: str) -> str:
@@ -203,13 +207,19 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
              outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
              ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
              report_every: float = 30.0, keep_partial: Iterable[str] = (),
-             optional: Iterable[str] = (), launcher: str | None = None) -> dict:
+             optional: Iterable[str] = (), launcher: str | None = None,
+             on_poll: Callable[[int], None] | None = None,
+             hang_timeout: float | None = None) -> dict:
     """Write ``deck_text`` to ``workdir`` and run it; rename each ``<output>.part`` it writes to
     ``<output>`` on success. Returns a summary (wall time, steps, warnings).
 
     ``keep_partial`` names outputs whose partial file is kept when the run fails (a resumable
     stage's series), instead of being removed; ``optional`` outputs are renamed like the others
-    but not required."""
+    but not required. ``on_poll(step)`` is called at every poll with the engine's last
+    reported step (the shake records its checkpoints' checksums there). An engine whose
+    reported step has not moved for ``hang_timeout`` seconds is stopped with an
+    :class:`EngineError` (a hung run does not burn its allocation; it resumes like a killed
+    one)."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     deck_name = deck_name or (f"{stage}.py" if engine == "yade" else f"in.{stage}")
@@ -244,7 +254,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     previous = _raise_on_sigterm()
     progress.pid = proc.pid
     progress.write(progress_path)
-    last_report = start
+    last_report = moved = start
     child_usage = None
     try:
         while child_usage is None:
@@ -262,21 +272,31 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
                 break
             text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
             step = last_thermo_step(text)
-            if step is not None:
-                progress.step = step
+            if step is not None and step != progress.step:
+                progress.step, moved = step, time.time()
             progress.write(progress_path)
+            if on_poll is not None:
+                on_poll(progress.step)
+            if hang_timeout and time.time() - moved > hang_timeout:
+                raise Hung(f"{engine} {stage} made no progress for {hang_timeout:g} s (last "
+                           f"step {progress.step}): stopped; run it again to resume\n"
+                           f"  (engine log: {engine_log})")
             if time.time() - last_report >= report_every:
                 progress_log.info("%s: %s", where, progress.line())
                 last_report = time.time()
-    except BaseException:
+    except BaseException as exc:
         proc.terminate()
         try:
             proc.wait(timeout=30)
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
-        progress.status, progress.message = "failed", "interrupted"
+        progress.status = "failed"
+        progress.message = str(exc) if isinstance(exc, Hung) else "interrupted"
         progress.write(progress_path)
+        for name in outputs:
+            if name not in keep_partial:
+                (workdir / (name + PART)).unlink(missing_ok=True)
         raise
     finally:
         _restore_sigterm(previous)

@@ -1,20 +1,30 @@
-"""Resuming a killed shake: its checkpoints, the manifest that says what they belong to, and
-the series cut back to the checkpoint it resumes from.
+"""Resuming a killed shake: its checkpoints, the manifest that says what they belong to and
+what they hold, and the series cut back to the checkpoint it resumes from.
 
 The shake deck writes a restart file (``checkpoint.<step>.restart``) every
-``run.checkpoint_interval`` periods. A checkpoint counts only if the manifest
-(``checkpoint.json``) says it belongs to this scene and settled bed, and the series written
-after it proves that the engine went past it.
+``run.checkpoint_interval`` periods. While the engine runs, each checkpoint it has gone past
+(so the file is whole) gets its size and SHA-256 in the manifest (``checkpoint.json``,
+:func:`record_checkpoints`). A checkpoint is resumed from only if the manifest says it belongs
+to this scene and settled bed, its size and checksum still match, it is not marked bad (an
+engine failed on it), and the series' last whole row lies after it. Otherwise the next older
+one is tried, then the start; each checkpoint passed over is logged with the reason. A torn
+last row of the series (a shake killed while writing it) is dropped, not taken for a broken
+series.
 """
 from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import re
 from pathlib import Path
 from typing import Mapping
 
 from nutshake.io import readers
+from nutshake.io.files import atomic_write_json
+
+log = logging.getLogger("nutshake.run.resume")
+MANIFEST = "checkpoint.json"
 
 CHECKPOINT = "checkpoint.*.restart"
 
@@ -42,36 +52,154 @@ def clear_checkpoints(workdir: Path) -> None:
     (workdir / "checkpoint.json").unlink(missing_ok=True)
 
 
+def _manifest(workdir: Path) -> dict:
+    try:
+        return json.loads((workdir / MANIFEST).read_text())
+    except (OSError, json.JSONDecodeError):
+        return {}
+
+
+def _digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def series_step(series_part: Path, dt: float) -> int:
+    """The step of the series' last whole row, from the file's tail (cheap enough to call at
+    every poll while the engine runs); 0 when there is none."""
+    try:
+        with open(series_part, "rb") as fh:
+            fh.seek(0, 2)
+            size = fh.tell()
+            fh.seek(max(0, size - 4096))
+            tail = fh.read().decode(errors="replace")
+    except OSError:
+        return 0
+    rows = [ln for ln in tail.split("\n")[:-1] if ln.strip() and not ln.startswith("#")]
+    for line in reversed(rows[1:] if size > 4096 else rows):   # the first may be cut
+        try:
+            return round(float(line.split()[0]) / dt)
+        except (ValueError, IndexError):
+            continue
+    return 0
+
+
+def record_checkpoints(workdir: Path, engine_step: int) -> list[int]:
+    """Put the size and checksum of every checkpoint the engine has gone past (its step below
+    ``engine_step``, so the file is whole) into the manifest; returns the steps recorded now.
+    Called while the engine runs, at each poll."""
+    manifest = _manifest(workdir)
+    if "key" not in manifest:
+        return []
+    sums = manifest.setdefault("checkpoints", {})
+    new = []
+    for step, path in sorted(checkpoints(workdir).items()):
+        if step < engine_step and str(step) not in sums:
+            sums[str(step)] = {"bytes": path.stat().st_size, "sha256": _digest(path)}
+            new.append(step)
+    if new:
+        atomic_write_json(workdir / MANIFEST, manifest)
+    return new
+
+
+def mark_bad(workdir: Path, step: int, why: str) -> None:
+    """Note in the manifest that checkpoint ``step`` must not be resumed from again."""
+    manifest = _manifest(workdir)
+    manifest.setdefault("bad", {})[str(step)] = why
+    atomic_write_json(workdir / MANIFEST, manifest)
+
+
+def whole_rows_end(series_part: Path) -> float | None:
+    """The time of the series' last whole row (a torn last line, as a shake killed while
+    writing it leaves, is not one), or None when no row is whole."""
+    try:
+        text = series_part.read_text()
+    except OSError:
+        return None
+    columns, last = None, None
+    lines = text.split("\n")
+    torn_tail = not text.endswith("\n")
+    for i, line in enumerate(lines):
+        if not line.strip():
+            continue
+        if line.startswith("#"):
+            names = line[1:].split()
+            if columns is None and names and names[0] == "time":
+                columns = names
+            continue
+        if torn_tail and i == len(lines) - 1:
+            break               # the line being written when the engine died
+        parts = line.split()
+        if columns is not None and len(parts) != len(columns):
+            break
+        try:
+            values = [float(x) for x in parts]
+        except ValueError:
+            break
+        last = values[0]
+    return last
+
+
 def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
                  series_part: Path) -> int | None:
-    """The step to resume a killed shake from, or None to start over.
-
-    A checkpoint counts only if it belongs to this scene and restart, and the series written
-    after it proves the engine went past it (so the file was written whole)."""
-    manifest = workdir / "checkpoint.json"
-    if not manifest.exists() or not series_part.exists():
+    """The step to resume a killed shake from, or None to start over (module docstring)."""
+    manifest = _manifest(workdir)
+    if not manifest or not series_part.exists():
         return None
-    try:
-        if json.loads(manifest.read_text()).get("key") != checkpoint_key(scene, restart_in):
-            return None
-        series = readers.read_series(series_part)
-    except (ValueError, OSError, json.JSONDecodeError):
+    if manifest.get("key") != checkpoint_key(scene, restart_in):
+        log.info("not resuming: the checkpoints belong to another scene or settled bed")
         return None
-    if series.empty:
+    end = whole_rows_end(series_part)
+    if end is None:
+        log.info("not resuming: the series holds no whole row")
         return None
-    dt = scene["shake"]["timestep"]
-    last_step = round(series["time"].iloc[-1] / dt)
-    good = [step for step in checkpoints(workdir) if step < last_step]
-    return max(good) if good else None
+    last_step = round(end / scene["shake"]["timestep"])
+    sums, bad = manifest.get("checkpoints", {}), manifest.get("bad", {})
+    for step, path in sorted(checkpoints(workdir).items(), reverse=True):
+        why = None
+        if step >= last_step:
+            why = f"the series' last whole row (step {last_step}) is not past it"
+        elif str(step) in bad:
+            why = f"marked bad: {bad[str(step)]}"
+        elif str(step) not in sums:
+            why = "no checksum recorded (the engine may have died while writing it)"
+        elif path.stat().st_size != sums[str(step)]["bytes"]:
+            why = (f"its size changed ({path.stat().st_size} bytes, recorded "
+                   f"{sums[str(step)]['bytes']}): truncated")
+        elif _digest(path) != sums[str(step)]["sha256"]:
+            why = "its checksum changed: corrupted"
+        if why is None:
+            return step
+        log.warning("checkpoint %s passed over: %s", path.name, why)
+    log.warning("no usable checkpoint: the shake starts over")
+    return None
 
 
 def truncate_series(path: Path, upto_time: float, dt: float) -> None:
-    """Keep the header and the rows up to ``upto_time``: a resumed run writes the rest."""
-    keep = []
-    for line in path.read_text().splitlines(keepends=True):
+    """Keep the header and the whole rows up to ``upto_time`` (a torn or malformed row and
+    everything after it go): a resumed run writes the rest."""
+    keep, width = [], None
+    text = path.read_text()
+    lines = text.splitlines(keepends=True)
+    for i, line in enumerate(lines):
         if line.startswith("#") or not line.strip():
+            names = line[1:].split() if line.startswith("#") else []
+            if width is None and names and names[0] == "time":
+                width = len(names)
             keep.append(line)
-        elif float(line.split()[0]) <= upto_time + 0.5 * dt:
+            continue
+        parts = line.split()
+        if not line.endswith("\n") or (width is not None and len(parts) != width):
+            break
+        try:
+            t = float(parts[0])
+            [float(x) for x in parts]
+        except ValueError:
+            break
+        if t <= upto_time + 0.5 * dt:
             keep.append(line)
     path.write_text("".join(keep))
 
@@ -87,14 +215,18 @@ def prepare(scene: Mapping, workdir: Path, restart_in: str | Path, series_part: 
         series_part.unlink(missing_ok=True)
         for part in partial_dumps:
             part.unlink(missing_ok=True)
-        (workdir / "checkpoint.json").write_text(
-            json.dumps({"key": checkpoint_key(scene, restart_in)}) + "\n")
+        atomic_write_json(workdir / MANIFEST, {"key": checkpoint_key(scene, restart_in),
+                                               "checkpoints": {}, "bad": {}})
         return None
     dt = scene["shake"]["timestep"]
     truncate_series(series_part, resume * dt, dt)
+    manifest = _manifest(workdir)
     for step, p in checkpoints(workdir).items():
-        if step > resume:
+        if step > resume:       # written again by the resumed run: forget what they held
             p.unlink()
+            manifest.get("checkpoints", {}).pop(str(step), None)
+    atomic_write_json(workdir / MANIFEST, manifest)
+    log.info("resuming from checkpoint.%d.restart", resume)
     for part in partial_dumps:
         if part.exists():
             readers.truncate_dump(part, resume)

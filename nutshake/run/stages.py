@@ -171,6 +171,24 @@ def _gzip(src: Path, dst: Path) -> None:
     src.unlink()
 
 
+HANG_TIMEOUT = 3600.0
+"""Seconds a shake may go without a new period before it is stopped as hung (the environment's
+NUTSHAKE_HANG_TIMEOUT overrides it; 0 turns the watch off)."""
+
+
+def hang_timeout() -> float | None:
+    value = float(os.environ.get("NUTSHAKE_HANG_TIMEOUT", HANG_TIMEOUT))
+    return value if value > 0 else None
+
+
+def _engine_read_no_restart(workdir: Path, engine: str) -> bool:
+    """Whether a failed resumed shake died before its engine had read the checkpoint (its log
+    names no run yet: LIGGGHTS and LAMMPS print the thermo header once the restart is in)."""
+    log_file = workdir / f"{engine}.log"
+    text = log_file.read_text(errors="replace") if log_file.exists() else ""
+    return engine != "yade" and "Step " not in text
+
+
 def _write_early_stop_plan(scene: Mapping, workdir: Path, bed_summary: Mapping | None,
                            series_part: str, es: Mapping) -> None:
     """The early-stop check's inputs; its state (surfaces already computed) starts afresh,
@@ -265,12 +283,23 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
     if files["es"]:
         _write_early_stop_plan(scene, workdir, bed_summary, names[0] + PART, files["es"])
     deck = render_deck(scene["engine"], "shake", scene, **files)
-    result = run_deck(deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
-                      outputs=names + ([SURFACE_RECORD] if tracer else []), total_steps=scene["shake"]["steps"],
-                      steps_per_period=scene["shake"]["steps_per_period"],
-                      ranks=_ranks(scene, ranks), launcher=launcher,
-                      keep_partial=[names[0], "snapshots.dump", SURFACE_RECORD],
-                      optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [])
+    try:
+        result = run_deck(
+            deck, workdir, engine=scene["engine"], stage="shake", run=scene["name"],
+            outputs=names + ([SURFACE_RECORD] if tracer else []),
+            total_steps=scene["shake"]["steps"],
+            steps_per_period=scene["shake"]["steps_per_period"], ranks=_ranks(scene, ranks),
+            launcher=launcher, keep_partial=[names[0], "snapshots.dump", SURFACE_RECORD],
+            optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [],
+            on_poll=lambda step: resuming.record_checkpoints(workdir, max(
+                step, resuming.series_step(series_part, scene["shake"]["timestep"]))),
+            poll=0.5,
+            hang_timeout=hang_timeout())
+    except EngineError:
+        if resume is not None and _engine_read_no_restart(workdir, scene["engine"]):
+            # The engine died on the checkpoint itself: the next try must not pick it again.
+            resuming.mark_bad(workdir, resume, "the engine failed reading it")
+        raise
     report = _checked_shake(scene, workdir, names, result)
     if report["failed_checks"]:
         failed_log = workdir / "early_stop.log"
