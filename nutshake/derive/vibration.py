@@ -98,3 +98,23 @@ def floor_velocity(vibration: Mapping, t):
     import numpy as np
     return vibration["velocity_amplitude"] * np.sin(vibration["omega"] * np.asarray(t)
                                                     + vibration["cos_phase"])
+
+
+def inelastic_flight(vibration: Mapping, samples: int = 20000) -> float:
+    """The largest height above the floor (d) that a perfectly inelastic bed reaches on this
+    floor: it leaves the floor where the floor, moving up, decelerates at g (cos(omega t +
+    cos_phase) = 1/Gamma), with the floor's speed there, flies ballistically and lands on the
+    floor again; the largest separation of the two on the way (0 at Gamma <= 1)."""
+    import numpy as np
+    gamma, a, w = vibration["gamma"], vibration["amplitude"], vibration["omega"]
+    if gamma <= 1.0:
+        return 0.0
+    phase0 = 2.0 * math.pi - math.acos(1.0 / gamma)     # floor phase at take-off
+    v0 = a * w * math.sqrt(1.0 - 1.0 / gamma ** 2)
+    t = np.linspace(0.0, 2.0 * (v0 + a * w) / GRAVITY + 2.0 * math.pi / w, samples)
+    floor = a * (np.cos(phase0 + w * t) - np.cos(phase0))
+    bed = v0 * t - 0.5 * GRAVITY * t ** 2
+    gap = bed - floor
+    landed = np.flatnonzero((gap < 0) & (t > 1e-9))
+    end = landed[0] if len(landed) else len(t)
+    return float(gap[:end].max())

@@ -22,7 +22,7 @@ from nutshake.io import markers, readers
 from nutshake.io.files import FAILED, PART, atomic_path, atomic_write_json
 from nutshake.measure import analysis, sampling
 from nutshake.measure.health import (PhysicsError, at_rest, check_series, escape_stop,
-                                     shake_report)
+                                     flight_report, flight_words, shake_report)
 from nutshake.run import resume as resuming
 from nutshake.run.engine import EngineError, ranks_for_job, run_deck
 from nutshake.run.render import render_deck
@@ -338,6 +338,10 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
     if "n_outside" in series:
         result["escaped_grains"] = int(sampling.escaped_grains(series, scene).max()) \
             if len(series) else 0
+    flight = flight_report(series, scene, bed)
+    result.update(flight)
+    if flight_words(flight, scene):
+        result["result"] += "; " + flight_words(flight, scene)
     lost = escape_stop(series, scene)
     result["escape_stop"] = lost is not None
     if lost:
