@@ -152,13 +152,15 @@ def cmd_tables(args) -> int:
         group = next((k for k in swept if k in GROUP_KEYS), None)
         x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)
         if "rise_time_surface_periods" in table:
-            for definition, words in (("surface", "tracer's top within the tolerance of the "
-                                                  "free surface"),
-                                      ("fixed_height", "tracer's centre at the fixed height "
-                                                       "at the rest samples"),
-                                      ("study_rule", "centre at the fixed height in the lab "
-                                                     "frame, any phase (the study's rule; "
-                                                     "not a time at rest)")):
+            rules = (("surface", "tracer's top within the tolerance of the free surface",
+                      "arrived_surface"),
+                     ("fixed_height", "tracer's centre at the fixed height at the rest "
+                      "samples", "reached_fixed_height"),
+                     ("study_rule", "centre at the fixed height in the lab frame, any phase "
+                      "(the study's rule; not a time at rest)", "reached_study_rule"))
+            for definition, words, column in rules:
+                if column not in table:     # a table analysed before the rule existed
+                    continue
                 print(f"\n### {path.parent.name}: rise time, {words}\n")
                 print(markdown_table(table, x, group, definition))
         else:

@@ -5,15 +5,42 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# A Debian package counts as present when dpkg has it, or when what it brings is already there:
+# an engine on PATH or named by NUTSHAKE_LIGGGHTS / NUTSHAKE_LAMMPS / NUTSHAKE_YADE (a cluster's
+# environment modules), mpirun, a Python that makes virtual environments. Without root and
+# without sudo, what is still missing is reported and the Python side is installed alone.
+provided() {
+  case "$1" in
+    liggghts) command -v "${NUTSHAKE_LIGGGHTS:-liggghts}" >/dev/null 2>&1 ;;
+    lammps) command -v "${NUTSHAKE_LAMMPS:-lmp}" >/dev/null 2>&1 ;;
+    yade) command -v "${NUTSHAKE_YADE:-yade}" >/dev/null 2>&1 ;;
+    openmpi-bin) command -v mpirun >/dev/null 2>&1 ;;
+    python3-venv) "${PYTHON:-python3}" -c 'import ensurepip, venv' >/dev/null 2>&1 ;;
+    *) return 1 ;;
+  esac
+}
 missing=()
 while read -r pkg _; do
   [[ -z "${pkg}" || "${pkg}" == \#* ]] && continue
-  dpkg-query -W -f='${Status}' "${pkg}" 2>/dev/null | grep -q "install ok installed" || missing+=("${pkg}")
+  dpkg-query -W -f='${Status}' "${pkg}" 2>/dev/null | grep -q "install ok installed" && continue
+  provided "${pkg}" && continue
+  missing+=("${pkg}")
 done < debian-packages.txt
 if ((${#missing[@]})); then
-  echo "nutshake setup: installing Debian packages: ${missing[*]}"
   sudo=""
-  [[ "$(id -u)" -ne 0 ]] && sudo="sudo"
+  if [[ "$(id -u)" -ne 0 ]]; then
+    if command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then
+      sudo="sudo"
+    else
+      echo "nutshake setup: not root and no sudo: not installing ${missing[*]}; install them" \
+           "or put the engines on PATH (or NUTSHAKE_LIGGGHTS=/path/to/liggghts ...);" \
+           "installing the Python side only" >&2
+      missing=()
+    fi
+  fi
+fi
+if ((${#missing[@]})); then
+  echo "nutshake setup: installing Debian packages: ${missing[*]}"
   ${sudo} apt-get update -qq
   DEBIAN_FRONTEND=noninteractive ${sudo} apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi

@@ -315,3 +315,20 @@ def test_vtk_target_writes_snapshots(pipeline):
         lowest = (bed.points[:, 2] - bed.point_data["radius"]).min()
         assert lowest > floor - 0.05
         assert np.hypot(bed.points[:, 0], bed.points[:, 1]).max() < scene["container"]["radius"]
+
+
+def test_the_readme_results_tree_names_what_the_run_writes(pipeline):
+    """Every file name in the README's results tree is written by the run (after `snakemake
+    vtk`, which the test above ran): <step> stands for a step number. container.stl is the
+    mesh of LIGGGHTS's lab frame, which the tiny scene has."""
+    import re
+    work, res, scene = pipeline
+    readme = (ROOT / "README.md").read_text()
+    tree = re.search(r"## Results\n\n```\n(.*?)```", readme, re.S).group(1)
+    names = set(re.findall(r"[A-Za-z_<>]+(?:\.[a-z]+)+", tree)) - {"snakemake.vtk"}
+    assert {"series.dat", "trajectory.png", "snapshots.pvd", "bed.json"} <= names
+    written = {p.name for p in res.root.rglob("*") if p.is_file()}
+    for name in sorted(names):
+        pattern = re.escape(name).replace(re.escape("<step>"), r"\d+")
+        assert any(re.fullmatch(pattern, w) for w in written), \
+            f"the README names {name}; the run wrote no such file"
