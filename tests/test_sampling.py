@@ -201,6 +201,23 @@ def test_each_rest_condition_decides_alone(change, reason):
     assert len(samples["index"]) == (6 if reason == "rest" else 0)
 
 
+def test_a_bed_compacting_at_its_lowest_rests_later_in_the_period():
+    """At the impact the bed's centre of mass is lowest (compacted 2 %) while it still moves
+    down against the floor (0.2 A omega); one output later it rests: the rest sample is that
+    later output, the lowest at rest, not the period's lowest."""
+    s = scene(6)
+
+    def edit(c, resting):
+        impact = np.flatnonzero(np.roll(resting, -1))        # the output before the rest
+        c["bed_zcm"][impact] = BED["bed_zcm"] * 0.98
+        c["bed_vz"][impact] = -0.5
+        c["z_lowest"][impact] = 0.45
+    ser = series(s, lambda p: 4.0, lands=lambda k: True, edit=edit)
+    samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
+    assert_allclose(samples["time_periods"], np.arange(6) + 0.75)
+    assert set(samples["rest_reason"]) == {"rest"}
+
+
 def test_a_series_without_the_bed_velocity_skips_that_condition_only():
     s = scene(6)
     ser = _one_condition(s, bed_vz=1.0)

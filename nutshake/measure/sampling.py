@@ -6,10 +6,10 @@ This module is the one home of the segregation test. The analysis of a finished 
 no second version in the decks. It needs numpy only (it runs inside the engine, once a period).
 
 Rest samples
-    A shaken bed is compared with its settled self only when it rests on the floor. In each
-    period (the outputs with time in ((k-1) T, k T]) the candidate is the output at which the
-    bed's centre of mass is lowest above the floor. It is a *rest sample* when, at that output,
-    all of these hold:
+    A shaken bed is compared with its settled self only when it rests on the floor. An output
+    is at rest when all of these hold, and each period's *rest sample* (the outputs with time
+    in ((k-1) T, k T]) is its output at rest at which the bed's centre of mass is lowest above
+    the floor:
 
     * the bed moves with the floor: its centre-of-mass vertical velocity (the series'
       ``bed_vz``) differs from the floor's by at most ``rest_velocity`` times A omega (a series
@@ -18,9 +18,11 @@ Rest samples
       ``TOUCH_SLACK`` of it);
     * the centre of mass is no higher than ``1 + rest_dilation`` times its settled height.
 
-    A period in which the bed never lands (period doubling at Gamma ~ 5, chaotic flights at
-    Gamma ~ 9), or is still landing at its lowest, gives no sample, instead of a sample of a
-    bed in flight. :func:`rest_samples` says for each period which condition failed.
+    A period in which the bed never rests (period doubling at Gamma ~ 5, chaotic flights at
+    Gamma ~ 9) gives no sample, instead of a sample of a bed in flight; :func:`rest_samples`
+    says which condition its lowest output failed. (The lowest centre of mass alone is no rest:
+    it is reached at the impact, while the bed still compacts, moving down relative to the
+    floor at up to 0.5 A omega at Gamma 3; it rests a few outputs later.)
 
 The tracer at a rest sample
     The bed resting does not make the tracer rest: a heavy tracer thrown up from the surface
@@ -149,7 +151,7 @@ def rest_samples(cycles: np.ndarray, cm_height: np.ndarray, lowest_height: np.nd
                  cm_rest: float, r_max: float, dilation: float,
                  relative_vz: np.ndarray | None = None,
                  velocity_tolerance: float | None = None) -> dict:
-    """Per period, the output at which the bed rests on the floor, or none.
+    """Per period, the output at which the bed rests on the floor lowest, or none.
 
     ``relative_vz`` is the bed's centre-of-mass vertical velocity less the floor's at each
     output and ``velocity_tolerance`` its bound (both in the same units; None: not tested).
@@ -165,18 +167,20 @@ def rest_samples(cycles: np.ndarray, cm_height: np.ndarray, lowest_height: np.nd
         return {"index": np.array([], int), "period": np.array([], int),
                 "periods": np.array([], int), "rests": np.array([], bool),
                 "reason": np.array([], str), "candidate": np.array([], int)}
+    moving = (np.zeros(len(k), bool) if rel is None or velocity_tolerance is None
+              else ~(np.abs(rel) <= velocity_tolerance))
+    off_floor = ~(lowest_height <= r_max + TOUCH_SLACK)
+    dilated = ~(cm_height <= (1.0 + dilation) * cm_rest)
+    at_rest = ~(moving | off_floor | dilated)
     bounds = np.flatnonzero(np.diff(k)) + 1
     for block in np.split(np.arange(len(k)), bounds):
-        j = int(block[np.argmin(cm_height[block])])
-        if (rel is not None and velocity_tolerance is not None
-                and not abs(rel[j]) <= velocity_tolerance):
-            why = REST_REASONS[1]
-        elif not lowest_height[j] <= r_max + TOUCH_SLACK:
-            why = REST_REASONS[2]
-        elif not cm_height[j] <= (1.0 + dilation) * cm_rest:
-            why = REST_REASONS[3]
-        else:
-            why = REST_REASONS[0]
+        # The period's output at which the bed rests lowest; if none rests, its lowest output
+        # says why (the first condition it fails).
+        resting = block[at_rest[block]]
+        j = int((resting if len(resting) else block)[np.argmin(
+            cm_height[resting if len(resting) else block])])
+        why = (REST_REASONS[0] if at_rest[j] else REST_REASONS[1] if moving[j]
+               else REST_REASONS[2] if off_floor[j] else REST_REASONS[3])
         ok = why == REST_REASONS[0]
         seen.append(int(k[j]))
         rests.append(ok)
