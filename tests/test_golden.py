@@ -57,8 +57,7 @@ def test_deck_matches_golden(name, stage):
                  sr=surface_plan(scene, BED, "surface.dump.part"))
     deck = render_deck(scene["engine"], stage, stage_view(scene, stage), **files)
     golden = HERE / "golden" / f"{name}.{stage}.in"
-    if os.environ.get("NUTSHAKE_UPDATE_GOLDEN"):
-        golden.write_text(deck)
+    update(golden, deck)
     assert golden.exists(), f"missing golden file {golden}"
     assert_same_deck(deck, golden.read_text())
 
@@ -68,10 +67,20 @@ def test_resumed_shake_deck_matches_golden():
     files = dict(FILES, restart_in="checkpoint.397440.restart", resume_step=397440)
     deck = render_deck("liggghts", "shake", stage_view(scene, "shake"), **files)
     golden = HERE / "golden" / "golden_reference.shake-resumed.in"
-    if os.environ.get("NUTSHAKE_UPDATE_GOLDEN"):
-        golden.write_text(deck)
+    update(golden, deck)
     assert_same_deck(deck, golden.read_text())
     assert "reset_timestep" not in deck and " append tracer.dat.part" in deck
+
+
+def update(golden: Path, deck: str) -> None:
+    """With NUTSHAKE_UPDATE_GOLDEN set, rewrite the golden file and skip: a rewritten file is
+    no pass (review the diff). In CI the variable is an error: CI compares, never rewrites."""
+    if not os.environ.get("NUTSHAKE_UPDATE_GOLDEN"):
+        return
+    if os.environ.get("CI"):
+        pytest.fail("NUTSHAKE_UPDATE_GOLDEN is set in CI: the golden decks would not be compared")
+    golden.write_text(deck)
+    pytest.skip(f"rewrote {golden.name}: review the diff")
 
 
 def test_comparison_catches_a_changed_value():

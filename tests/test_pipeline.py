@@ -206,8 +206,12 @@ def test_tracer_and_rise_tables_are_well_formed(pipeline):
     assert len(rise) == 1
     row = rise.iloc[0]
     assert row["periods_run"] == scene["shake"]["periods"]
-    if row["arrived_surface"]:
-        assert 0 < row["rise_time_surface_periods"] <= scene["shake"]["periods"]
+    # The row's answer is the table's: the first known rest sample at the surface, or none.
+    known = rest[~rest["tracer_in_flight"].astype(bool)]
+    hits = known[known["at_surface"].astype(bool)]
+    assert bool(row["arrived_surface"]) == (len(hits) > 0)
+    if len(hits):
+        assert_allclose(row["rise_time_surface_periods"], hits["time_periods"].iloc[0])
     else:
         assert math.isnan(row["rise_time_surface_periods"])
         assert row["result_surface"] == f"not within {scene['shake']['periods']} periods"

@@ -38,10 +38,9 @@ def test_half_fraction_surface_of_a_layered_bed():
     # At a layer's equator each unit cell holds a disc of radius 0.5; between layers, nothing.
     assert_allclose(phi, [math.pi / 4, 0.0], atol=1e-12)
     ref = sampling.settled_reference(z, r, area, cell_height=6.0)
-    # The profile of the top layer, pi (0.25 - (z - 5.5)^2), falls to half its mean over a
-    # period of the layering (pi/6) at 5.5 + sqrt(0.25 - 1/12).
-    assert_allclose(ref["solid_fraction_reference"], np.median(
-        sampling.solid_fraction_profile(z, r, area, np.arange(1.0, 4.0, 0.02))))
+    # The profile of a layer is pi (0.25 - u^2) at a distance u from its equator, u uniform in
+    # [0, 0.5]: its median is at u = 0.25, pi (0.25 - 1/16) = 3 pi / 16.
+    assert_allclose(ref["solid_fraction_reference"], 3 * math.pi / 16, atol=0.003)
     expected = 5.5 + math.sqrt(0.25 - ref["solid_fraction_reference"] / (2 * math.pi))
     # The crossing is interpolated between the grid's points (0.02 d apart): far closer than
     # a grid step to the closed form.
@@ -74,10 +73,14 @@ def test_the_tracer_is_left_out_of_the_area():
 
 
 def test_a_crossing_below_the_record_is_not_a_surface():
+    """The record is complete only above valid_from: a crossing found below it is no surface
+    (NaN); one found above it stands. The surface of this bed is at 5.91 d."""
     z, r, area = layered_bed(6)
     ref = sampling.settled_reference(z, r, area, cell_height=6.0)
-    assert math.isnan(sampling.surface_height(z, r, area, ref["solid_fraction_reference"],
-                                              valid_from=7.0))
+    phi = ref["solid_fraction_reference"]
+    assert math.isnan(sampling.surface_height(z, r, area, phi, valid_from=5.95))
+    assert_allclose(sampling.surface_height(z, r, area, phi, valid_from=5.5),
+                    ref["surface_height"], atol=1e-9)
 
 
 # --- rest samples on synthetic motion --------------------------------------------------------
