@@ -1,4 +1,6 @@
-"""Command line: ``python -m nutshake status|scene|render|schema|extremes|tables|plan|twobody``."""
+"""nutshake: a vibrated-bed DEM pipeline (pack, relax, shake, post) from one config file.
+
+Commands take a config file where they need one (default: config/params.yaml)."""
 from __future__ import annotations
 
 import argparse
@@ -173,6 +175,30 @@ def cmd_tables(args) -> int:
     return 0
 
 
+def hours(h: float) -> str:
+    """A duration in the unit a user reads: minutes below an hour, else hours."""
+    if h < 1.0 / 60.0:
+        return f"{3600 * h:.0f} s"
+    return f"{60 * h:.0f} min" if h < 1.0 else f"{h:.1f} h"
+
+
+def cmd_run(args, extra: list[str]) -> int:
+    """Validate the config, then run the pipeline with Snakemake (extra arguments passed on)."""
+    import subprocess
+
+    from nutshake.derive.config import load_yaml
+    from nutshake.derive.experiments import expand
+    experiments = expand(load_yaml(args.config))
+    runs = sum(len(e.runs) for e in experiments.values())
+    print(f"nutshake: {args.config}: {runs} run{'s' if runs != 1 else ''} in "
+          f"{len(experiments)} experiment{'s' if len(experiments) != 1 else ''}; starting "
+          f"snakemake -j{args.jobs}", file=sys.stderr)
+    root = Path(__file__).resolve().parent.parent
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-j",
+           str(args.jobs), "--configfile", str(Path(args.config).resolve()), *extra]
+    return subprocess.call(cmd)
+
+
 def cmd_plan(args) -> int:
     """Steps and CPU hours of every simulation of a config, and the study's wall time."""
     import tempfile
@@ -188,9 +214,11 @@ def cmd_plan(args) -> int:
     calibration = planning.load_calibration(args.calibration)
     table = planning.rates(calibration)
     result = planning.plan(experiments, table, args.results)
-    print(f"# plan for {args.config}: {sum(len(e.runs) for e in experiments.values())} runs on "
-          f"{sum(len(e.beds) for e in experiments.values())} beds; throughput "
-          f"{'calibrated here (' + str(args.calibration) + ')' if calibration else 'as measured for this project (nutshake.studies.plan.RATES)'}"
+    n_runs = sum(len(e.runs) for e in experiments.values())
+    n_beds = sum(len(e.beds) for e in experiments.values())
+    print(f"# plan for {args.config}: {n_runs} run{'s' if n_runs != 1 else ''} on {n_beds} "
+          f"bed{'s' if n_beds != 1 else ''}; throughput "
+          f"{'calibrated on this machine (' + str(args.calibration) + ')' if calibration else 'as measured on this project machine (nutshake/studies/data/calibration.yaml)'}"
           + (f"; finished simulations as measured in {args.results}" if args.results else ""))
     if not args.quiet:
         print("| experiment | run | stage | grains | steps | periods | ranks | CPU h | "
@@ -208,18 +236,18 @@ def cmd_plan(args) -> int:
     shakes = [r for r in result["rows"] if r["stage"] == "shake" and not r["measured"]]
     modelled = sum(1 for r in shakes if not r["basis"].startswith(("all", "stall test")))
     stalls = sum(1 for r in shakes if r["basis"].startswith("stall test"))
-    print(f"\ntotal CPU, as expected: {result['cpu_h']:.1f} h (shakes "
-          f"{result['shake_cpu_h']:.1f} h: {modelled} ended by the early stop or the stall test "
-          f"at the answer time model's periods (nutshake.studies.plan.ANSWER_MODEL), {stalls} at "
-          f"Gamma <= 1 at the stall test's window, {len(shakes) - modelled - stalls} to their "
-          f"last period)")
+    print(f"\ntotal CPU, as expected: {hours(result['cpu_h'])} (shakes "
+          f"{hours(result['shake_cpu_h'])}: {modelled} ended by the early stop or the stall "
+          f"test when the answer time model expects, {stalls} at Gamma <= 1 at the stall "
+          f"test's window, {len(shakes) - modelled - stalls} to their last period)")
     if modelled:
         slow = planning.plan(experiments, table, args.results, planning.scaled_model(1.5))
-        print(f"if every modelled answer came 1.5 times later: {slow['cpu_h']:.1f} h CPU, "
-              f"{planning.wall_hours(slow, 2, ranks):.1f} h with -j2 here")
-    print(f"total CPU, every shake to its last period: {result['bound_cpu_h']:.1f} h (the bound)")
+        print(f"if every modelled answer came 1.5 times later: {hours(slow['cpu_h'])} CPU, "
+              f"{hours(planning.wall_hours(slow, 2, ranks))} with -j2 here")
+    print(f"total CPU, every shake to its last period: {hours(result['bound_cpu_h'])} (the "
+          f"bound)")
     if args.results:
-        print(f"of which finished, as measured: {result['measured_cpu_h']:.1f} h; the wall "
+        print(f"of which finished, as measured: {hours(result['measured_cpu_h'])}; the wall "
               f"times below are for what is left")
         checked = [r for r in result["rows"] if r.get("planned")]
         if checked:
@@ -237,11 +265,11 @@ def cmd_plan(args) -> int:
                       f"{3600 * c['cpu_h']:.0f} ({c['cpu_h'] / r['cpu_h'] - 1:+.0%}) | {rate} |")
     for cores in sorted({1, 2, args.cores}):
         print(f"wall time with snakemake -j{cores} here: "
-              f"{planning.wall_hours(result, cores, ranks):.1f} h as expected, "
-              f"{planning.wall_hours(result, cores, ranks, bound=True):.1f} h at most")
+              f"{hours(planning.wall_hours(result, cores, ranks))} as expected, "
+              f"{hours(planning.wall_hours(result, cores, ranks, bound=True))} at most")
     print(f"wall time with the SLURM profile (200 jobs at once, no queue wait): "
-          f"{planning.cluster_hours(result):.1f} h as expected, "
-          f"{planning.cluster_hours(result, bound=True):.1f} h at most")
+          f"{hours(planning.cluster_hours(result))} as expected, "
+          f"{hours(planning.cluster_hours(result, bound=True))} at most")
     return 0
 
 
@@ -261,51 +289,69 @@ def cmd_twobody(args) -> int:
     return 0
 
 
+CONFIG_HELP = "the config file (default: config/params.yaml)"
+
+
 def main(argv=None) -> int:
     from nutshake import __version__
-    parser = argparse.ArgumentParser(prog="nutshake", description=__doc__)
-    parser.add_argument("--version", action="version", version=f"nutshake {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("status", help="list every simulation under results/ with its progress")
+    parser = argparse.ArgumentParser(prog="nutshake", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("-V", "--version", action="version", version=f"nutshake {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def command(name, help_, func, config=False):
+        p = sub.add_parser(name, help=help_, description=help_[0].upper() + help_[1:] + ".")
+        if config:
+            p.add_argument("config", nargs="?", default="config/params.yaml", help=CONFIG_HELP)
+        p.set_defaults(func=func)
+        return p
+
+    p = command("run", "validate a config, then run the pipeline with Snakemake "
+                "(further arguments go to Snakemake)", cmd_run, config=True)
+    p.add_argument("-j", "--jobs", type=int, default=2, help="jobs at once (default: 2)")
+    p = command("status", "list every simulation under results/ with its progress", cmd_status)
     p.add_argument("--results", default="results", help="the results folder (default: results)")
-    p.set_defaults(func=cmd_status)
-    p = sub.add_parser("scene", help="print the derived scene of a config as JSON")
-    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p = command("scene", "print the derived scene of a config as JSON", cmd_scene, config=True)
     p.add_argument("--run", help="EXPERIMENT/RUN: that run's scene (default: the base scene)")
-    p.set_defaults(func=cmd_scene)
-    p = sub.add_parser("render", help="print one stage's deck for a config")
-    p.add_argument("stage", choices=STAGES)
-    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p = sub.add_parser("render", help="print one stage's deck for a config",
+                       description="Print one stage's deck for a config, as it would run.")
+    p.add_argument("stage", choices=STAGES, help="the stage")
+    p.add_argument("config", nargs="?", default="config/params.yaml", help=CONFIG_HELP)
     p.add_argument("--run", help="EXPERIMENT/RUN: that run's deck (default: the base scene)")
     p.set_defaults(func=cmd_render)
-    p = sub.add_parser("schema", help="list every config key with its default, unit and meaning")
-    p.set_defaults(func=cmd_schema)
-    p = sub.add_parser("extremes", help="run the extremes matrix and print its table")
-    p.set_defaults(func=cmd_extremes)
-    p = sub.add_parser("tables", help="print every experiment's rise or crossing times as markdown")
+    command("schema", "list every config key with its default, unit and meaning", cmd_schema)
+    command("extremes", "run the engine on the stability matrix of small scenes and print its "
+            "table (runs LIGGGHTS, about 15 minutes on 2 cores)", cmd_extremes)
+    p = command("tables", "print every experiment's rise or crossing times as markdown",
+                cmd_tables)
     p.add_argument("results_folder", nargs="?", help=argparse.SUPPRESS)   # the old positional form
     p.add_argument("--results", default=None, help="the results folder (default: results)")
-    p.set_defaults(func=cmd_tables)
-    p = sub.add_parser("plan", help="steps, CPU hours and wall time of a config's runs, "
-                                     "before anything runs")
-    p.add_argument("config", nargs="?", default="config/params.yaml")
+    p = command("plan", "print the steps, CPU time and wall time of a config's runs, before "
+                "anything runs", cmd_plan, config=True)
     p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")
     p.add_argument("--calibrate", action="store_true",
-                   help="measure this machine's throughput first (about a minute)")
-    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"))
+                   help="measure this machine's throughput first (runs LIGGGHTS, about a minute)")
+    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"),
+                   help="this machine's measured throughput (default: results/calibration.json)")
     p.add_argument("--quiet", action="store_true", help="totals only")
     p.add_argument("--results", default=None,
                    help="the results folder of this config's study under way: finished "
                         "simulations count at their measured CPU time")
-    p.set_defaults(func=cmd_plan)
-    p = sub.add_parser("twobody", help="measure a collision in the engine against the derivation")
-    p.add_argument("config", nargs="?", default="config/params.yaml")
-    p.set_defaults(func=cmd_twobody)
-    args = parser.parse_args(argv)
+    command("twobody", "measure one collision per pair type in the engine against the derived "
+            "restitution and collision time (runs the engine, seconds)", cmd_twobody,
+            config=True)
+    args, extra = parser.parse_known_args(argv)
+    if extra and args.command != "run":
+        parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
+        if args.command == "run":
+            return cmd_run(args, extra)
         return args.func(args)
     except ConfigError as exc:
-        print(f"nutshake: invalid config: {exc}", file=sys.stderr)
+        if exc.key == "<file>":     # the file itself: no such file, not UTF-8, not YAML
+            print(f"nutshake: {exc.reason}: {exc.value}", file=sys.stderr)
+        else:
+            print(f"nutshake: invalid config: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:         # `nutshake status | head`
         try:
