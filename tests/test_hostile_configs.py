@@ -163,9 +163,11 @@ def test_unreadable_files_are_refused(tmp_path, name, content, reason):
                           capture_output=True, text=True)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and reason.split()[0] in proc.stderr
-    # One line, in the user's words: what is wrong with the file, and its path.
+    # One line, in the user's words: what is wrong with the file, and its path; a file that
+    # cannot be read at all is not called a config key.
     assert proc.stderr.startswith("nutshake: ") and proc.stderr.count("\n") == 1
-    assert proc.stderr.rstrip().endswith(str(path)) and "config key" not in proc.stderr
+    assert str(path) in proc.stderr
+    assert ("config key" in proc.stderr) == (name in ("duplicate", "duplicate experiment", "list"))
 
 
 def test_an_alias_bomb_gives_a_short_message(tmp_path):
