@@ -102,3 +102,43 @@ def test_markdown_table_of_golden_runs():
     text = markdown_table(pd.DataFrame([row]), None, None)
     assert text.splitlines()[2] == (f"|  | {row['crossing_time_periods']:.1f} T "
                                     f"({row['final_separation_rel']:+.2f} h) |")
+
+
+def test_bed_summary_of_a_hand_built_packing():
+    """A simple-cubic packing of unit spheres (centres on the integer lattice + 0.5, inside a
+    cylinder of radius 6, 10 layers) has known answers: its height is 10 (every column's top),
+    its centre of mass 5, its bulk solid fraction pi/6, its whole-bed fraction N (pi/6) / (pi R^2
+    10), every radius 0.5."""
+    from nutshake.io.readers import Frame
+    from nutshake.measure.analysis import bed_summary
+    radius, layers = 6.0, 10
+    s = derive_scene({"container": {"diameter": 2 * radius, "height": 40.0},
+                      "bed": {"grain_count": 1000, "size_spread": 0.0, "size_classes": 1},
+                      "tracer": {"diameter": 2.0}})
+    # The lattice is shifted off the estimator's grid of test points (0.1 d, at multiples of
+    # 0.1 from the core's edge): aligned with it, the grid aliases with the lattice and reads
+    # the bulk fraction 5.7 % low (0.494); shifted, it reads it within 1 %.
+    axis = np.arange(-radius + 0.5, radius, 1.0)
+    gx, gy = np.meshgrid(axis + 0.1234, axis + 0.3771)
+    inside = np.hypot(gx, gy) <= radius - 0.5
+    x, y = gx[inside], gy[inside]
+    per_layer = len(x)
+    xs = np.tile(x, layers)
+    ys = np.tile(y, layers)
+    zs = np.repeat(np.arange(layers) + 0.5, per_layer)
+    n = len(zs)
+    frame = Frame(step=0, box=np.array([[-7.0, 7.0], [-7.0, 7.0], [0.0, 40.0]]), columns={
+        "id": np.arange(1, n + 1, dtype=float), "type": np.full(n, float(s["types"]["bed"])),
+        "x": xs, "y": ys, "z": zs, "vx": np.zeros(n), "vy": np.zeros(n), "vz": np.zeros(n),
+        "radius": np.full(n, 0.5)})
+    out = bed_summary(frame, s)
+    assert out["n_bed"] == n and out["n_large"] == 0
+    assert_allclose(out["bed_height"], layers, atol=1e-12)
+    assert_allclose(out["bed_zcm"], layers / 2, atol=1e-12)
+    assert_allclose(out["packing_fraction_bulk"], math.pi / 6, rtol=0.02)
+    assert_allclose(out["packing_fraction"], n * math.pi / 6 / (math.pi * radius ** 2 * layers),
+                    rtol=1e-9)
+    assert out["radius_min"] == out["radius_max"] == 0.5 and out["radius_std"] == 0.0
+    # The free surface: the top layer's profile falls to half the bulk one between its equator
+    # (9.5) and its top (10).
+    assert 9.5 < out["surface_height"] < 10.0
