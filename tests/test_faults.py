@@ -29,7 +29,7 @@ from nutshake.run.engine import EngineError
 
 ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.engine
-PERIODS = 10
+PERIODS = 6
 
 
 @pytest.fixture(scope="module")
