@@ -54,11 +54,22 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="+", type=Path)
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "rest-samples")
+    ap.add_argument("--config", type=Path,
+                    default=ROOT / "docs" / "study" / "rest-samples" / "config16.yaml",
+                    help="the runs' config, for runs without scene.json")
     args = ap.parse_args(argv)
     rows = []
     for run in args.runs:
         plan = json.loads((run / "shake" / "early_stop.plan.json").read_text())
-        scene, bed = json.loads((run / "scene.json").read_text()), plan["bed"]
+        if (run / "scene.json").exists():
+            scene = json.loads((run / "scene.json").read_text())
+        else:       # a run made for its result alone: its scene from the config
+            from nutshake.derive.config import load_yaml
+            from nutshake.derive.experiments import expand
+            scene = next(r.scene for e in expand(load_yaml(args.config)).values()
+                         for r in e.runs if e.name == run.parent.parent.name
+                         and r.name == run.name)
+        bed = plan["bed"]
         series = read_series(run / "shake" / "series.dat")
         record = run / "shake" / "surface.dump.gz"
         own = scene["shake"]["outputs_per_period"]

@@ -11,7 +11,9 @@
 #   - early stop once the answer has held at 5 rest samples in a row, or once a run that has
 #     not arrived has stalled (run.stall_stop_periods: 64);
 #   - neighbour skin 0.3 d (4 % cheaper than 0.2 at full size; the lists are exact at any skin);
-#   - 8 outputs a period (the rest samples need them: a bed at Gamma 9 rests for less than T/4);
+#   - 16 outputs a period: a rest sample needs the bed moving with the floor, and at Gamma 5
+#     the full-size bed rests in 16 of 39 periods at 16 outputs a period against 12 at 8, at
+#     Gamma 9 in 5 of 53 against 3, for 4.5 % more CPU (docs/study/rest-samples);
 #   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 64
 #     (1 % of the bed; at Gamma 9 the full-size bed lost 15-18 in 15-30 periods);
 #   - one MPI rank per run and two runs at once (snakemake -j2): measured on this bed, two
@@ -71,7 +73,7 @@ run:
   insertion_fraction: 0.3
   relax_max_time: 400.0
   periods: 512
-  output_interval: 0.125
+  output_interval: 0.0625
   early_stop_periods: 5
   # A run that has not arrived and, at 4 times its rate of the last 64 periods, could not
   # arrive in the periods left is stopped "stalled" (at Gamma 1 the bed never leaves the floor;
