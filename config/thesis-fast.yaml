@@ -12,8 +12,8 @@
 #     not arrived has stalled (run.stall_stop_periods: 64);
 #   - neighbour skin 0.3 d (4 % cheaper than 0.2 at full size; the lists are exact at any skin);
 #   - 16 outputs a period: a rest sample needs the bed moving with the floor, and at Gamma 5
-#     the full-size bed rests in 16 of 39 periods at 16 outputs a period against 12 at 8, at
-#     Gamma 9 in 5 of 53 against 3, for 4.5 % more CPU (docs/study/rest-samples);
+#     the full-size bed rests in 16 of 39 periods at 16 outputs a period against 12 at 8, for
+#     4.5 % more CPU (at Gamma 9 it rests in none: docs/study/rest-samples);
 #   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 64
 #     (1 % of the bed; at Gamma 9 the full-size bed lost 15-18 in 15-30 periods);
 #   - one MPI rank per run and two runs at once (snakemake -j2): measured on this bed, two

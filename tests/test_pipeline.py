@@ -329,10 +329,37 @@ def test_the_readme_results_tree_names_what_the_run_writes(pipeline):
     work, res, scene = pipeline
     readme = (ROOT / "README.md").read_text()
     tree = re.search(r"## Results\n\n```\n(.*?)```", readme, re.S).group(1)
-    names = set(re.findall(r"[A-Za-z_<>]+(?:\.[a-z]+)+", tree)) - {"snakemake.vtk"}
+    # segregation_time.png needs a swept value, which the tiny one-run experiment has not.
+    names = set(re.findall(r"[A-Za-z_<>]+(?:\.[a-z]+)+", tree)) - {"segregation_time.png"}
     assert {"series.dat", "trajectory.png", "snapshots.pvd", "bed.json"} <= names
     written = {p.name for p in res.root.rglob("*") if p.is_file()}
     for name in sorted(names):
         pattern = re.escape(name).replace(re.escape("<step>"), r"\d+")
         assert any(re.fullmatch(pattern, w) for w in written), \
             f"the README names {name}; the run wrote no such file"
+
+
+def test_a_copied_checkout_keeps_its_results(tmp_path, raw_config):
+    """A checkout with a finished run, copied elsewhere, plans nothing: every input path
+    Snakemake records is relative to the working directory (the templates' too), for `all` and
+    for `vtk` (tiny scene, 2 periods)."""
+    first = tmp_path / "checkout"
+    first.mkdir()
+    for item in ("Snakefile", "rules", "scripts", "templates", "nutshake", "profiles", "report"):
+        src = ROOT / item
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, first / item)
+    cfg = raw_config("tiny")
+    cfg["run"].update(periods=2)
+    (first / "config").mkdir()
+    (first / "config" / "params.yaml").write_text(__import__("yaml").safe_dump(cfg))
+    run = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(first / "Snakefile"),
+                          "-d", str(first), "-j2", "all", "vtk"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-3000:]
+    moved = tmp_path / "elsewhere" / "deeper" / "moved"
+    shutil.copytree(first, moved, symlinks=True)
+    for target in ("all", "vtk"):
+        proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(moved / "Snakefile"),
+                               "-d", str(moved), "-n", target], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        assert "Nothing to be done" in proc.stdout + proc.stderr, \
+            (proc.stdout + proc.stderr)[-3000:]

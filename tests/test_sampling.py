@@ -191,8 +191,8 @@ def _one_condition(s, **change):
     ({"bed_vz": -0.2}, "rest"),                              # 0.08 A omega
     ({"z_lowest": 0.2}, "no grain on the floor"),            # 0.65 > r_max + 0.05 = 0.6
     ({"z_lowest": 0.1}, "rest"),                             # 0.55
-    ({"bed_zcm": 0.24}, "dilated"),                          # 4 % above 6.0, bound 3 %
-    ({"bed_zcm": 0.12}, "rest"),                             # 2 %
+    ({"bed_zcm": 0.3}, "dilated"),                           # 0.3 d above, bound 0.25 d
+    ({"bed_zcm": 0.2}, "rest"),                              # 0.2 d
 ])
 def test_each_rest_condition_decides_alone(change, reason):
     s = scene(6)
@@ -227,7 +227,7 @@ def test_a_series_without_the_bed_velocity_skips_that_condition_only():
     ser.pop("bed_vz")
     samples = sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)
     assert not samples["bed_vz_measured"] and len(samples["index"]) == 6
-    ser = _one_condition(s, bed_zcm=0.3)
+    ser = _one_condition(s, bed_zcm=0.4)
     ser.pop("bed_vz")
     assert set(sampling.tracer_samples(ser, surfaces_for(s, ser), s, BED)["rest_reason"]) \
         == {"dilated"}
@@ -366,15 +366,15 @@ def test_golden_gamma5_lands_every_other_period():
 def test_golden_gamma9_chaotic_flights():
     s, bed, table, row = golden("mini_g9_lammps")
     assert row["periods_run"] == 21
-    # The bed lands in 3 of 21 periods by the rest test (3 % dilation at most); at its lowest
-    # it is dilated by 4-150 % in 14 of the others and off the floor in 4 (this series has no
-    # bed_vz, so the velocity condition is not tested).
+    # The bed lands in 5 of 21 periods by the rest test (its centre of mass at most 0.25 d
+    # above the settled one); in 12 of the others it is dilated more at every output, in 4 off
+    # the floor (this series has no bed_vz, so the velocity condition is not tested).
     series = readers.read_series_arrays(TRAJ / "mini_g9_lammps.dat")
     rest = sampling._rest(series, s, "bed_zcm", bed["bed_zcm"], s["bed"]["max_diameter"] / 2)
     reasons = list(rest["reason"])
     assert (reasons.count("rest"), reasons.count("dilated"),
-            reasons.count("no grain on the floor")) == (3, 14, 4)
-    assert row["rest_fraction"] == 3 / 21
+            reasons.count("no grain on the floor")) == (5, 12, 4)
+    assert row["rest_fraction"] == 5 / 21
     assert_allclose(row["rise_time_surface_periods"], 16.875)
     samples = table[table["rest_sample"]]
     assert np.isfinite(samples["surface_height"]).all()

@@ -51,8 +51,9 @@ def _need_yade():
 
 
 def _shake_until_killed(args, kwargs, workdir, checkpoints=2):
-    """Run the shake stage in a child process and kill it once it has written ``checkpoints``
-    checkpoints (as a cluster's time limit would)."""
+    """Run the shake stage in a child process and kill it once its monitor has recorded
+    ``checkpoints`` checkpoints (the engine went past them: the files are whole), as a
+    cluster's time limit would."""
     import multiprocessing
     import os
     import signal
@@ -61,10 +62,17 @@ def _shake_until_killed(args, kwargs, workdir, checkpoints=2):
                                                        kwargs=kwargs)
     proc.start()
     deadline = time.time() + 300
-    while len(list(workdir.glob("checkpoint.*.restart"))) < checkpoints:
+    import json
+
+    def recorded():
+        try:
+            return len(json.loads((workdir / "checkpoint.json").read_text())
+                       .get("checkpoints", {}))
+        except (OSError, ValueError):
+            return 0
+    while recorded() < checkpoints:
         assert proc.is_alive() and time.time() < deadline, "the shake ended before its checkpoints"
-        time.sleep(0.5)
-    time.sleep(1.0)
+        time.sleep(0.2)
     os.kill(proc.pid, signal.SIGTERM)
     proc.join()
 

@@ -16,7 +16,8 @@ Rest samples
       written before ``bed_vz`` existed is not tested for it: :func:`bed_relative_vz`);
     * a grain touches the floor (the lowest grain centre within the largest grain radius plus
       ``TOUCH_SLACK`` of it);
-    * the centre of mass is no higher than ``1 + rest_dilation`` times its settled height.
+    * the centre of mass is at most ``rest_dilation`` (d) above its settled height: a bed
+      dilated that much lifts its free surface by about twice as much, the surface tolerance.
 
     A period in which the bed never rests (period doubling at Gamma ~ 5, chaotic flights at
     Gamma ~ 9) gives no sample, instead of a sample of a bed in flight; :func:`rest_samples`
@@ -170,7 +171,7 @@ def rest_samples(cycles: np.ndarray, cm_height: np.ndarray, lowest_height: np.nd
     moving = (np.zeros(len(k), bool) if rel is None or velocity_tolerance is None
               else ~(np.abs(rel) <= velocity_tolerance))
     off_floor = ~(lowest_height <= r_max + TOUCH_SLACK)
-    dilated = ~(cm_height <= (1.0 + dilation) * cm_rest)
+    dilated = ~(cm_height <= cm_rest + dilation)
     at_rest = ~(moving | off_floor | dilated)
     bounds = np.flatnonzero(np.diff(k)) + 1
     for block in np.split(np.arange(len(k)), bounds):

@@ -646,14 +646,17 @@ properties:
         default: 20.0
       rest_dilation:
         description: >
-          A period's lowest centre of mass of the bed counts as the bed at rest only when it is
-          at most this fraction above the settled bed's (and the bed moves with the floor, and a
-          grain touches the floor); periods in which the bed never lands give no sample.
-        unit: "-"
+          A period's output counts as the bed at rest only when the bed's centre of mass is at
+          most this far above the settled bed's (and the bed moves with the floor, and a grain
+          touches the floor). A bed dilated by this much lifts its free surface by about twice
+          as much: the default is half the default surface tolerance. Measured on the
+          full-size bed: at rest at Gamma 2-3 its centre of mass is 0.4 d below to 0.1 d above
+          the settled one; at Gamma 5 the landing periods lie within 0.3 d of it.
+        unit: d
         type: number
         exclusiveMinimum: 0
-        maximum: 1
-        default: 0.03
+        maximum: 2
+        default: 0.25
       rest_velocity:
         description: >
           The bed at a rest sample moves with the floor: its centre-of-mass vertical velocity

@@ -27,7 +27,7 @@ MUTANTS = [
     ("rest_touch", "rest: a grain on the floor", SAMPLING,
      "off_floor = ~(lowest_height <= r_max + TOUCH_SLACK)", "off_floor = np.zeros(len(k), bool)"),
     ("rest_dilation", "rest: the bed not dilated", SAMPLING,
-     "dilated = ~(cm_height <= (1.0 + dilation) * cm_rest)", "dilated = np.zeros(len(k), bool)"),
+     "dilated = ~(cm_height <= cm_rest + dilation)", "dilated = np.zeros(len(k), bool)"),
     ("rest_candidate", "rest: the period's lowest centre of mass at rest", SAMPLING,
      "j = int((resting if len(resting) else block)[np.argmin(",
      "j = int((resting if len(resting) else block)[-1 + 0 * np.argmin("),
