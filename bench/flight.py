@@ -35,7 +35,7 @@ sys.path.insert(0, str(ROOT))
 
 from nutshake.derive.config import load_yaml  # noqa: E402
 from nutshake.derive.experiments import expand  # noqa: E402
-from nutshake.derive.vibration import floor_velocity, wall_height  # noqa: E402
+from nutshake.derive.vibration import floor_velocity, inelastic_flight, wall_height  # noqa: E402
 from nutshake.io.readers import DumpReader, read_series  # noqa: E402
 
 
@@ -67,8 +67,10 @@ def lost_grains(snapshots: Path, scene) -> list[dict]:
 
 def flight_row(run_dir: Path, scene, bed: dict) -> dict | None:
     shake = run_dir / "shake"
-    series_file = next((p for p in (shake / "series.dat", shake / "series.dat.failed")
-                        if p.exists()), None)
+    # A failed shake's series, or the partial series of one stopped while its bed settled
+    # after the shaking (YADE's settling is slow): the flight is in it all the same.
+    series_file = next((p for p in (shake / "series.dat", shake / "series.dat.failed",
+                                    shake / "series.dat.part") if p.exists()), None)
     if series_file is None:
         return None
     s = read_series(series_file)
@@ -83,7 +85,7 @@ def flight_row(run_dir: Path, scene, bed: dict) -> dict | None:
            "limit_force": scene["contact"]["limit_force"],
            "friction_grain_wall": scene["contact"]["friction_grain_wall"],
            "periods": float(s["time"].iloc[-1] / v["period"]),
-           "failed": series_file.name.endswith(".failed"),
+           "series": series_file.name,
            "flight_max": float(rise.max()), "flight_median": float(per_period.median()),
            "ke_peak": float(s["ke_per_mass"].max()),
            "inelastic_flight": inelastic_flight(v)}
@@ -106,18 +108,6 @@ def flight_row(run_dir: Path, scene, bed: dict) -> dict | None:
                    lost_z_median=float(np.median([g["z"] for g in lost])) if lost else np.nan,
                    lost_r_median=float(np.median([g["r"] for g in lost])) if lost else np.nan)
     return row
-
-
-def inelastic_flight(v) -> float:
-    """The flight of a perfectly inelastic bed on this floor (d): it leaves the floor where the
-    floor decelerates at g (cos(phase) = 1/Gamma) with the floor's speed there, and flies
-    ballistically: v^2 / 2g above its take-off point, plus the floor's rise to that point."""
-    gamma, a, w = v["gamma"], v["amplitude"], v["omega"]
-    if gamma <= 1:
-        return 0.0
-    c = 1.0 / gamma
-    speed = a * w * np.sqrt(1 - c * c)
-    return float(speed ** 2 / 2.0 + a * (1 - c))
 
 
 def main(argv=None) -> int:
@@ -156,18 +146,25 @@ def main(argv=None) -> int:
 
 
 def figure(table: pd.DataFrame, out: Path) -> None:
+    """The flight against grain-wall friction, a curve per engine and setting: the largest
+    flight of the run, and the median of each period's largest."""
     from nutshake.figures.style import plt
-    fig, ax = plt.subplots(figsize=(6.2, 4.0), constrained_layout=True)
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.8), constrained_layout=True, sharey=True)
     setting = table["run"].str.replace(r"_mu_gw[0-9.]+$", "", regex=True)
-    for name, g in table.groupby(setting):
-        g = g.sort_values("friction_grain_wall")
-        ax.plot(g["friction_grain_wall"], g["flight_median"], "o-", label=name)
-    ax.axhline(table["inelastic_flight"].iloc[0], color="0.4", ls=":", lw=1,
-               label="perfectly inelastic bed")
-    ax.set_xlabel("grain-wall friction")
-    ax.set_ylabel("bed's centre of mass above rest,\nmedian of each period's largest (d)")
-    ax.set_title("Flight of the full-size bed at Γ = 3, A = 2 d", fontsize=9)
-    ax.legend(fontsize=7)
+    for ax, column, title in ((axes[0], "flight_max", "largest over the run"),
+                              (axes[1], "flight_median", "median of each period's largest")):
+        for name, g in table.groupby(setting):
+            g = g.sort_values("friction_grain_wall")
+            label = name + (" (6 periods)" if name == "yade" else "")
+            ax.plot(g["friction_grain_wall"], g[column], "o-", label=label)
+        ax.axhline(table["inelastic_flight"].iloc[0], color="0.4", ls=":", lw=1,
+                   label="perfectly inelastic bed")
+        ax.set_xlabel("grain-wall friction")
+        ax.set_title(title, fontsize=9)
+    axes[0].set_ylabel("bed's centre of mass above rest (d)")
+    axes[1].legend(fontsize=7, loc="upper right")
+    fig.suptitle("Flight of the full-size bed at Γ = 3, A = 2 d (one seed, 10 periods)",
+                 fontsize=9)
     fig.savefig(out, dpi=130)
     plt.close(fig)
 
