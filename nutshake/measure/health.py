@@ -98,20 +98,28 @@ def check_series(series, scene: Mapping) -> None:
                                f"is unstable (time step too large?)")
 
 
+FLIGHT_BOUND_FACTOR = 2.0
+"""A bed flies high when its largest flight is above this many times a perfectly inelastic
+bed's. Measured on the full-size bed at Gamma 3, A = 2 d: 1.2-1.35 times at grain-wall
+friction 0.5, 2.4-2.5 times at 0.1, in LIGGGHTS and LAMMPS (docs/study/low-wall-friction)."""
+
+
 def flight_report(series, scene: Mapping, bed: Mapping) -> dict:
     """How high the bed flew and whether grains reached the rim, for the run's result row.
 
     ``flight_max``: the largest height of the bed's centre of mass above its settled one (d);
-    ``flight_bound``: the largest height above the floor a perfectly inelastic bed reaches on
-    this floor (nutshake.derive.vibration.inelastic_flight); a bed that flies higher bounces
-    off the floor like a weakly inelastic ball (``flies_high``). ``highest_above_floor``: the
+    ``flight_bound``: FLIGHT_BOUND_FACTOR times the largest height above the floor a perfectly
+    inelastic bed reaches on this floor (``inelastic_flight``,
+    nutshake.derive.vibration.inelastic_flight); a bed that flies higher bounces off the floor
+    like a weakly inelastic ball (``flies_high``). ``highest_above_floor``: the
     highest grain centre (series column z_highest, where the series has it), and
     ``reached_rim``: whether any grain's centre rose above the container's rim."""
     from nutshake.derive.vibration import inelastic_flight
     cm = np.asarray(series["bed_zcm"], float) - np.asarray(series["wall_z"], float)
     flight = float(cm.max() - bed["bed_zcm"]) if len(cm) else float("nan")
-    bound = inelastic_flight(scene["vibration"])
-    out = {"flight_max": flight, "flight_bound": bound,
+    inelastic = inelastic_flight(scene["vibration"])
+    bound = FLIGHT_BOUND_FACTOR * inelastic
+    out = {"flight_max": flight, "flight_bound": bound, "inelastic_flight": inelastic,
            "flies_high": bool(len(cm) and bound > 0 and flight > bound)}
     if "z_highest" in series and len(cm):
         high = float((np.asarray(series["z_highest"], float)
@@ -127,8 +135,8 @@ def flight_words(report: Mapping, scene: Mapping) -> str:
     """The flight report in the words of a result row ("" when the bed flew as expected)."""
     words = []
     if report["flies_high"]:
-        words.append(f"the bed flew {report['flight_max']:.1f} d above rest, higher than a "
-                     f"perfectly inelastic bed ({report['flight_bound']:.1f} d)")
+        words.append(f"the bed flew {report['flight_max']:.1f} d above rest, more than twice "
+                     f"a perfectly inelastic bed's {report['inelastic_flight']:.1f} d")
     if report.get("reached_rim"):
         words.append(f"grains rose above the rim (highest centre "
                      f"{report['highest_above_floor']:.1f} d above the floor, rim at "
