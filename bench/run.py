@@ -83,6 +83,20 @@ def particle_steps(scene: dict, log: Path, longest: bool = False) -> tuple[int, 
 QUICK_GRAINS = 2000
 
 
+def measured_shake(scene, mesh, root: Path, out: Path, ranks: int) -> None:
+    """A shake for its speed alone: its settling is cut short on purpose (the shake's loop is
+    what is timed), so the stage's check that the bed settled again is expected to fail; the
+    engine's log, which the rate is read from, is there either way."""
+    from nutshake.measure.health import PhysicsError
+    try:
+        stages.shake(stage_view(scene, "shake"), mesh, root / "relax" / "relax.restart",
+                     out / "series.dat", out / "final.dump", out / "shake.restart",
+                     ranks=ranks, bed_file=root / "relax" / "bed.json")
+    except PhysicsError as exc:
+        if "not at rest after the shake" not in str(exc):
+            raise
+
+
 def dry_run(args) -> None:
     """Every scene the sections would shake, derived and rendered: the configs' checks run,
     the engines do not."""
@@ -183,18 +197,14 @@ def benchmark() -> None:
         s = reference_scene(args.grains, args.steps, ranks, settle=False)
         out = work / f"shake{ranks}"
         shutil.rmtree(out, ignore_errors=True)
-        stages.shake(stage_view(s, "shake"), root / "container.stl",
-                     root / "relax" / "relax.restart", out / "series.dat", out / "final.dump",
-                     out / "shake.restart", ranks=ranks, bed_file=root / "relax" / "bed.json")
+        measured_shake(s, root / "container.stl", root, out, ranks)
         ps, t = particle_steps(s, out / "liggghts.log", longest=True)
         rates[f"shake, {ranks} ranks"] = ps / t
     # The co-moving frame on the same settled bed: analytic walls at rest, gravity modulated.
     s = reference_scene(args.grains, args.steps, 1, settle=False, frame="comoving")
     out = work / "shake_comoving"
     shutil.rmtree(out, ignore_errors=True)
-    stages.shake(stage_view(s, "shake"), None, root / "relax" / "relax.restart",
-                 out / "series.dat", out / "final.dump", out / "shake.restart", ranks=1,
-                 bed_file=root / "relax" / "bed.json")
+    measured_shake(s, None, root, out, 1)
     ps, t = particle_steps(s, out / "liggghts.log", longest=True)
     rates["shake, co-moving frame, 1 rank"] = ps / t
     print("\n## 1. Engine speed (LIGGGHTS, particle-steps per second)")
@@ -235,6 +245,8 @@ def benchmark() -> None:
     # 3. Output volume per period.
     s1 = reference_scene(args.grains, args.steps, 1, settle=False)
     series = work / "shake1" / "series.dat"
+    if not series.exists():         # kept as .failed: the shortened settling (measured_shake)
+        series = work / "shake1" / "series.dat.failed"
     periods = s1["shake"]["periods"]
     series_bytes = series.stat().st_size / periods
     frame_bytes = len(frame_text.encode())
