@@ -100,3 +100,13 @@ def test_vtk_snapshot(tmp_path):
     assert_allclose(mesh.point_data["radius"], [1.5, 0.5, 0.42, 0.58])
     assert mesh.point_data["velocity"].shape == (4, 3)
     assert list(mesh.point_data["type"]) == [2, 1, 1, 1]
+
+
+def test_whole_series_lines_stop_at_the_first_row_that_is_not_whole():
+    """The resume's reading of a series: a short row, a value that is no number, or a last
+    line with no newline ends the whole rows; the header is kept."""
+    from nutshake.io.readers import whole_series_lines
+    columns, lines = whole_series_lines("# time a b\n1 2 3\n2 3 4\n3 4")
+    assert columns == ["time", "a", "b"] and lines == ["# time a b\n", "1 2 3\n", "2 3 4\n"]
+    assert whole_series_lines("# time a b\n1 2 3\n2 3\n3 4 5\n")[1] == ["# time a b\n", "1 2 3\n"]
+    assert whole_series_lines("# time a b\n1 2 x\n")[1] == ["# time a b\n"]

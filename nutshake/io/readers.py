@@ -185,6 +185,31 @@ def heights_from_floor(positions: np.ndarray, box_lower: np.ndarray | None, wall
 SERIES_COLUMNS = ["time", "x", "y", "z", "vx", "vy", "vz", "bed_zcm", "wall_z"]
 
 
+def whole_series_lines(text: str) -> tuple[list[str] | None, list[str]]:
+    """The column names of a series' title line (None without one) and its lines up to the
+    first row that is not whole: a row with the wrong number of values, a value that is no
+    number, or a last line with no newline (a shake killed while writing it). Comment and
+    blank lines are kept, each line with its newline."""
+    columns, kept = None, []
+    lines = text.splitlines(keepends=True)
+    for line in lines:
+        if line.startswith("#") or not line.strip():
+            names = line[1:].split() if line.startswith("#") else []
+            if columns is None and names and names[0] == "time":
+                columns = names
+            kept.append(line)
+            continue
+        parts = line.split()
+        if not line.endswith("\n") or (columns is not None and len(parts) != len(columns)):
+            break
+        try:
+            [float(x) for x in parts]
+        except ValueError:
+            break
+        kept.append(line)
+    return columns, kept
+
+
 def read_series(path: str | Path):
     """A series written by ``fix print``: one row per output, as a pandas DataFrame (see
     :func:`read_series_arrays`)."""

@@ -116,31 +116,11 @@ def whole_rows_end(series_part: Path) -> float | None:
     """The time of the series' last whole row (a torn last line, as a shake killed while
     writing it leaves, is not one), or None when no row is whole."""
     try:
-        text = series_part.read_text()
+        _, lines = readers.whole_series_lines(series_part.read_text())
     except OSError:
         return None
-    columns, last = None, None
-    lines = text.split("\n")
-    torn_tail = not text.endswith("\n")
-    for i, line in enumerate(lines):
-        if not line.strip():
-            continue
-        if line.startswith("#"):
-            names = line[1:].split()
-            if columns is None and names and names[0] == "time":
-                columns = names
-            continue
-        if torn_tail and i == len(lines) - 1:
-            break               # the line being written when the engine died
-        parts = line.split()
-        if columns is not None and len(parts) != len(columns):
-            break
-        try:
-            values = [float(x) for x in parts]
-        except ValueError:
-            break
-        last = values[0]
-    return last
+    rows = [ln for ln in lines if ln.strip() and not ln.startswith("#")]
+    return float(rows[-1].split()[0]) if rows else None
 
 
 def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
@@ -181,26 +161,9 @@ def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
 def truncate_series(path: Path, upto_time: float, dt: float) -> None:
     """Keep the header and the whole rows up to ``upto_time`` (a torn or malformed row and
     everything after it go): a resumed run writes the rest."""
-    keep, width = [], None
-    text = path.read_text()
-    lines = text.splitlines(keepends=True)
-    for i, line in enumerate(lines):
-        if line.startswith("#") or not line.strip():
-            names = line[1:].split() if line.startswith("#") else []
-            if width is None and names and names[0] == "time":
-                width = len(names)
-            keep.append(line)
-            continue
-        parts = line.split()
-        if not line.endswith("\n") or (width is not None and len(parts) != width):
-            break
-        try:
-            t = float(parts[0])
-            [float(x) for x in parts]
-        except ValueError:
-            break
-        if t <= upto_time + 0.5 * dt:
-            keep.append(line)
+    _, lines = readers.whole_series_lines(path.read_text())
+    keep = [ln for ln in lines if ln.startswith("#") or not ln.strip()
+            or float(ln.split()[0]) <= upto_time + 0.5 * dt]
     path.write_text("".join(keep))
 
 
