@@ -11,7 +11,9 @@ settled bed is then shaken at Gamma 3, A = 2 d for the same number of periods wi
 * ``fast``: the settings of config/thesis-fast.yaml (dt = t_c/10, the study's moving 64-facet
   mesh);
 * ``comoving`` (optional): dt = t_c/10 in the co-moving frame, with the exact cylinder at rest:
-  it tells the time step and the walls apart.
+  it tells the time step and the walls apart;
+* ``comoving_mesh`` (optional): dt = t_c/10 in the co-moving frame with the study's 64 facets
+  standing still: beside ``fast`` it measures the frame alone, beside ``comoving`` the facets.
 
 For every run it records the engine's CPU seconds of the shake, the tracer's height at the rest
 samples, the rise in that time, and the rise time (surface rule) when the tracer arrives; the
@@ -67,13 +69,16 @@ def base_config(seed: int, case: str = "tracer4") -> dict:
 def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
                    early_stop: int | None = None) -> dict:
     cfg = base_config(seed, case)
-    if setting in ("fast", "comoving"):
+    if setting in ("fast", "comoving", "comoving_mesh"):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
         cfg["vibration"]["frame"] = fast["vibration"]["frame"]
         cfg["run"]["output_interval"] = fast["run"]["output_interval"]
     if setting == "comoving":       # the fast time step in the co-moving frame: exact cylinder
         cfg["vibration"]["frame"] = "comoving"
+    if setting == "comoving_mesh":  # the co-moving frame alone: the 64 facets, standing still
+        cfg["vibration"]["frame"] = "comoving"
+        cfg["container"]["walls"] = "mesh"
     # Every setting handles grains thrown over the open rim as config/thesis-fast.yaml does
     # (counted and removed, at most 10): at full size a bidisperse bed's large grains at the
     # surface launch small ones over it (in the first attempt one seed of each setting lost a
@@ -164,7 +169,7 @@ def main() -> None:
     ap.add_argument("--periods", type=int, default=20)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--settings", nargs="+", default=["fast", "study"],
-                    help="fast, study, comoving")
+                    help="fast, study, comoving, comoving_mesh")
     ap.add_argument("--case", choices=sorted(CASES), default="tracer4")
     ap.add_argument("--early-stop", type=int, default=None,
                     help="stop a run once its answer has held this many rest samples")

@@ -401,12 +401,26 @@ def derive_container(cfg: Mapping, vibration: Vibration) -> dict:
             raise ConfigError("vibration.law", vibration["law"],
                               "the LAMMPS decks move the floor with fix wall/gran wiggle: the "
                               "cosine law with phase 0 only")
+        if cont.get("walls", "auto") != "auto":
+            raise ConfigError("container.walls", cont["walls"],
+                              "a periodic box has analytic planes only (no side wall, no mesh)")
         w = cont["width"]
         return {"shape": "periodic_box", "width": w, "half_width": 0.5 * w, "diameter": None,
                 "radius": None, "area": w * w, "height": cont["height"],
                 "mesh_segments": None, "headroom": cont["headroom"], "lid": cont["lid"],
                 "walls": "analytic"}
     walls = "mesh" if (engine in ("liggghts", "yade") and frame == "lab") else "analytic"
+    asked = cont.get("walls", "auto")
+    if asked == "mesh" and engine == "lammps":
+        raise ConfigError("container.walls", asked,
+                          "the LAMMPS decks have no mesh walls (fix wall/gran's analytic "
+                          "cylinder, moved by wiggle in the lab frame); use 'auto' or 'analytic'")
+    if asked == "analytic" and walls == "mesh":
+        raise ConfigError("container.walls", asked,
+                          f"{engine} in the lab frame moves a mesh: its analytic walls cannot "
+                          "move; use vibration.frame 'comoving' for the exact cylinder")
+    if asked == "mesh" and engine == "liggghts":
+        walls = "mesh"           # in the co-moving frame the mesh stands still
     if engine == "lammps" and frame == "lab":
         if cont["lid"]:
             # Seen here: with a wiggling lid (fix wall/gran zplane NULL h) LAMMPS lost 56 of 201

@@ -82,6 +82,18 @@ properties:
         minimum: 8
         maximum: 1024
         default: 32
+      walls:
+        description: >
+          How the cylinder's walls are modelled. 'auto': a faceted STL mesh where the engine moves
+          one (LIGGGHTS and YADE in the lab frame), the exact (analytic) cylinder otherwise.
+          'mesh': the faceted mesh of mesh_segments facets, also in the co-moving frame, where it
+          stands still (LIGGGHTS): it tells the facets' effect apart from the frame's. 'analytic':
+          the exact cylinder (LIGGGHTS: co-moving frame only, its primitive walls cannot move;
+          LAMMPS: always). A cylinder only.
+        unit: "-"
+        type: string
+        enum: [auto, mesh, analytic]
+        default: auto
       lid:
         description: >
           Close the top of the cylinder with a lid that moves with it (the study's container is
