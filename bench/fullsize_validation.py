@@ -66,9 +66,15 @@ def base_config(seed: int, case: str = "tracer4") -> dict:
     return cfg
 
 
+def _shake_tag(case: str, seed: int, gamma: float) -> str:
+    """A shake's name: the bed's, and its Gamma when not the reference's 3."""
+    return _tag(case, seed) + ("" if gamma == 3.0 else f"_gamma{gamma:g}")
+
+
 def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
-                   early_stop: int | None = None) -> dict:
+                   early_stop: int | None = None, gamma: float = 3.0) -> dict:
     cfg = base_config(seed, case)
+    cfg["vibration"]["gamma"] = gamma      # the bed does not depend on it (same amplitude)
     if setting in ("fast", "comoving", "comoving_mesh"):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
@@ -88,7 +94,7 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
     cfg["checks"] = {**cfg.get("checks", {}), **fast_checks}
     cfg["run"].update(periods=periods, checkpoint_interval=periods,
                       early_stop_periods=early_stop)
-    cfg["name"] = f"{setting}_{_tag(case, seed)}"
+    cfg["name"] = f"{setting}_{_shake_tag(case, seed, gamma)}"
     return cfg
 
 
@@ -107,11 +113,11 @@ def make_bed(work: Path, seed: int, case: str = "tracer4") -> None:
 
 
 def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer4",
-          early_stop: int | None = None) -> dict:
-    scene = derive_scene(resolve_config(setting_config(seed, setting, periods, case, early_stop)),
-                         resolved=True)
+          early_stop: int | None = None, gamma: float = 3.0) -> dict:
+    scene = derive_scene(resolve_config(setting_config(seed, setting, periods, case, early_stop,
+                                                       gamma)), resolved=True)
     bed = work / f"bed_{_tag(case, seed)}"
-    out = work / f"{setting}_{_tag(case, seed)}"
+    out = work / f"{setting}_{_shake_tag(case, seed, gamma)}"
     done = out / "post" / "segregation.csv"
     if not done.exists():
         (out / "shake").mkdir(parents=True, exist_ok=True)
@@ -136,7 +142,7 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
     # `nutshake plan`), to set beside the measured CPU seconds.
     from nutshake.studies import plan as planning
     ran = setting_config(seed, setting, max(1, int(math.ceil(row["periods_run"] - 1e-6))),
-                         case, early_stop)
+                         case, early_stop, gamma)
     planned = planning.stage_seconds(derive_scene(resolve_config(ran), resolved=True), "shake",
                                      bound=True)
     common = {"case": case, "seed": seed, "setting": setting, "periods": periods,
@@ -175,6 +181,8 @@ def main() -> None:
                     help="stop a run once its answer has held this many rest samples")
     ap.add_argument("--stage", choices=["beds", "shake", "table"], default="table")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--gamma", type=float, default=3.0,
+                    help="the shakes' Gamma (the beds do not depend on it)")
     args = ap.parse_args()
     args.work.mkdir(parents=True, exist_ok=True)
     n = len(args.seeds)
@@ -187,13 +195,14 @@ def main() -> None:
         m = len(jobs)
         rows = list(pool.map(shake, [args.work] * m, [j[0] for j in jobs],
                              [j[1] for j in jobs], [args.periods] * m, [args.case] * m,
-                             [args.early_stop] * m))
+                             [args.early_stop] * m, [args.gamma] * m))
     if args.stage == "shake":
         return
     import pandas as pd
     df = pd.DataFrame(rows)
     args.out.mkdir(parents=True, exist_ok=True)
-    suffix = "" if args.case == "tracer4" else f"_{args.case}"
+    suffix = ("" if args.case == "tracer4" else f"_{args.case}") + (
+        "" if args.gamma == 3.0 else f"_gamma{args.gamma:g}")
     df.to_csv(args.out / f"runs{suffix}.csv", index=False, float_format="%.6g")
     bidisperse = CASES[args.case].get("scene") == "bidisperse"
     answer = "separation gained (d)" if bidisperse else "rise in the run (d)"
