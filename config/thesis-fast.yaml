@@ -8,8 +8,13 @@
 #     the co-moving frame (1.27x cheaper) made the 4 d tracer rise 1.1 +- 0.5 d less in 24
 #     periods than the 64 facets at the same time step, for all three seeds, while t_c/10 and
 #     1e-4 with the facets agree within the seed spread (docs/study/fullsize-validation);
-#   - early stop once the answer has held at 5 rest samples in a row, or once a run that has
-#     not arrived has stalled (run.stall_stop_periods: 64);
+#   - early stop once the answer has held at 3 rest samples in a row, or once a run that has
+#     not arrived has stalled over 32 periods (run.stall_stop_periods): re-read on the 16
+#     committed full-size runs, 3 rest samples give every arrival and stay verdict that 5 gave
+#     (2 or fewer changed two "does not stay" verdicts), and a 32-period window stops the
+#     Gamma 1 runs at period 32 and no other run (docs/study/levers/stop_streak.md);
+#   - a run that is the very simulation of another (under the friction rule the wall sweep's
+#     0.5, 0.7 and 0.9 are the Gamma sweep's Gamma 3 run) is shaken once;
 #   - neighbour skin 0.3 d (4 % cheaper than 0.2 at full size; the lists are exact at any skin);
 #   - 16 outputs a period: a rest sample needs the bed moving with the floor, and at Gamma 5
 #     the full-size bed rests in 16 of 39 periods at 16 outputs a period against 12 at 8, for
@@ -74,11 +79,13 @@ run:
   relax_max_time: 400.0
   periods: 512
   output_interval: 0.0625
-  early_stop_periods: 5
-  # A run that has not arrived and, at 4 times its rate of the last 64 periods, could not
+  early_stop_periods: 3
+  # A run that has not arrived and, at 4 times its rate of the last 32 periods, could not
   # arrive in the periods left is stopped "stalled" (at Gamma 1 the bed never leaves the floor;
-  # at grain-wall friction 0.1 thesis-mini's tracers rose 0.02-0.05 d in 60 periods).
-  stall_stop_periods: 64
+  # at grain-wall friction 0.1 thesis-mini's tracers rose 0.02-0.05 d in 60 periods). On the
+  # committed full-size runs a 16-period window also stops the wall-friction-0.1 run, 24 and
+  # 32 only the Gamma 1 runs.
+  stall_stop_periods: 32
 
 # A grain thrown over the open rim (seen at ordinary Gamma once a heavy tracer rides the
 # surface) is counted and removed instead of ending hours of work. At Gamma 9 the full-size bed

@@ -215,9 +215,12 @@ def cmd_plan(args) -> int:
     table = planning.rates(calibration)
     result = planning.plan(experiments, table, args.results)
     n_runs = sum(len(e.runs) for e in experiments.values())
-    n_beds = sum(len(e.beds) for e in experiments.values())
-    print(f"# plan for {args.config}: {n_runs} run{'s' if n_runs != 1 else ''} on {n_beds} "
-          f"bed{'s' if n_beds != 1 else ''}; throughput "
+    n_same = sum(1 for r in result["rows"] if r.get("same_as"))
+    n_beds = sum(1 for r in result["rows"] if r["stage"] == "relax")
+    print(f"# plan for {args.config}: {n_runs} run{'s' if n_runs != 1 else ''}"
+          + (f" ({n_runs - n_same} simulations: {n_same} are the same simulation as another "
+             f"run, shaken once)" if n_same else "")
+          + f" on {n_beds} bed{'s' if n_beds != 1 else ''}; throughput "
           f"{'calibrated on this machine (' + str(args.calibration) + ')' if calibration else 'as measured on this project machine (nutshake/studies/data/calibration.yaml)'}"
           + (f"; finished simulations as measured in {args.results}" if args.results else ""))
     if not args.quiet:
@@ -233,7 +236,8 @@ def cmd_plan(args) -> int:
                   f"{r['steps']:.3g} | {periods} | {r['ranks']} | {r['cpu_h']:.2f} | "
                   f"{r['bound_cpu_h']:.2f} |")
     ranks = max(int(e.runs[0].scene["numerics"]["mpi_ranks"]) for e in experiments.values())
-    shakes = [r for r in result["rows"] if r["stage"] == "shake" and not r["measured"]]
+    shakes = [r for r in result["rows"] if r["stage"] == "shake" and not r["measured"]
+              and not r.get("same_as")]
     modelled = sum(1 for r in shakes if not r["basis"].startswith(("all", "stall test")))
     stalls = sum(1 for r in shakes if r["basis"].startswith("stall test"))
     print(f"\ntotal CPU, as expected: {hours(result['cpu_h'])} (shakes "

@@ -11,6 +11,7 @@ from nutshake.studies.resources import mem_mb, mpi_resource, runtime_minutes
 from nutshake.derive.config import ConfigError
 from nutshake.run.render import template_files
 from nutshake.derive.scene import stage_view
+from nutshake.derive.experiments import same_runs
 from nutshake.run.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
 
 try:
@@ -24,6 +25,9 @@ MAIN_EXPERIMENTS = _EXPERIMENTS.main
 COLLAPSE = list(config.get("collapse") or [])
 TRADEOFF_EXPERIMENTS = _EXPERIMENTS.tradeoff
 EXPERIMENTS = _EXPERIMENTS.all
+# Runs that are the very simulation of an earlier one (the study's friction rule makes the
+# wall-friction sweep's 0.5, 0.7 and 0.9 one run): simulated once, read by every experiment.
+SAME = same_runs(MAIN_EXPERIMENTS)
 
 def _one_of(names):
     """A wildcard constraint matching exactly these names (nothing when there are none)."""
@@ -109,9 +113,22 @@ def run_ranks(wildcards):
     return RUNS[(wildcards.exp, wildcards.run)].scene["numerics"]["mpi_ranks"]
 
 
+def simulated_as(name, run):
+    """The (experiment, run) whose directory holds a run: its own, or the earlier run it is
+    the same simulation as (SAME)."""
+    return SAME.get((name, run), (name, run))
+
+
 def experiment_runs(name, pattern):
-    """``pattern`` (a path under the run directory) for every run of an experiment."""
-    return [f"{RESULTS}/{name}/runs/{r.name}/{pattern}" for r in EXPERIMENTS[name].runs]
+    """``pattern`` (a path under the run directory) for every run of an experiment: a run that
+    is the same simulation as an earlier one is read from that one's directory."""
+    return [f"{RESULTS}/{e}/runs/{r}/{pattern}"
+            for e, r in (simulated_as(name, run.name) for run in EXPERIMENTS[name].runs)]
+
+
+def simulated_beds(name):
+    """The beds of an experiment that some run of it shakes in its own directory."""
+    return sorted({r.bed for r in EXPERIMENTS[name].runs if (name, r.name) not in SAME})
 
 
 def all_targets():
@@ -145,11 +162,11 @@ def derived_info(name):
 def vtk_targets():
     out = []
     for name, exp in MAIN_EXPERIMENTS.items():
-        out += [f"{RESULTS}/{name}/beds/{b}/relax/bed.vtk" for b in exp.beds]
+        out += [f"{RESULTS}/{name}/beds/{b}/relax/bed.vtk" for b in simulated_beds(name)]
         out += experiment_runs(name, "shake/final.vtk")
         # The shake's snapshots as a ParaView time series, where the config asks for them.
         out += [f"{RESULTS}/{name}/runs/{r.name}/shake/snapshots.pvd" for r in exp.runs
-                if r.scene["shake"]["snapshot_every"]]
+                if r.scene["shake"]["snapshot_every"] and (name, r.name) not in SAME]
     return out
 
 
@@ -238,7 +255,11 @@ def experiment_swept(wildcards):
 
 
 def experiment_run_values(wildcards):
-    return [[r.name, r.bed, r.values] for r in EXPERIMENTS[wildcards.exp].runs]
+    """[name, bed, swept values, the run it is simulated as ("experiment/run", or None)]
+    per run of the experiment."""
+    return [[r.name, r.bed, r.values,
+             "/".join(SAME[(wildcards.exp, r.name)]) if (wildcards.exp, r.name) in SAME
+             else None] for r in EXPERIMENTS[wildcards.exp].runs]
 
 
 def tradeoff_results(wildcards):

@@ -64,7 +64,21 @@ def test_shakes_at_gamma_1_count_the_stall_window_only():
     assert planning.planned_periods(runs["tracer4_gamma3"], expected=False) == (512,
                                                                                 "early stop")
     full = planning.stage_seconds(runs["tracer4_gamma1"], "shake", bound=True)
-    assert planning.stage_seconds(runs["tracer4_gamma1"], "shake") < 0.15 * full   # 65 of 512
+    assert planning.stage_seconds(runs["tracer4_gamma1"], "shake") < 0.15 * full   # 33 of 512
+    # The bound counts them to their last period: a tracer that creeps would be stalled later.
+    assert planning.planned_periods(runs["tracer4_gamma1"], expected=False) == (512,
+                                                                                "early stop")
+
+
+def test_a_run_that_is_another_runs_simulation_costs_nothing():
+    fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
+    same = [r for r in fast["rows"] if r.get("same_as")]
+    assert len(same) == 13 and all(r["cpu_h"] == r["bound_cpu_h"] == 0.0 for r in same)
+    assert {r["basis"] for r in same if r["run"] == "tracer4_mu_gw0.9"} == {
+        "the same simulation as tracer_gamma/tracer4_gamma3"}
+    # Nor are the beds only they would shake settled: 22 of the 35.
+    assert len([r for r in fast["rows"] if r["stage"] == "relax"]) == 22
+    assert len(fast["jobs"]) == 22 + 65
 
 
 def _scenes(config, exp):

@@ -40,8 +40,11 @@ def test_thesis_mini_config_dry_run(tmp_path):
     assert proc.returncode == 0, proc.stderr
     jobs = jobs_of(proc.stdout)
     # 45 tracer runs shake with the upper-layer record (rule shake_tracer), 30 bidisperse ones
-    # without it.
-    assert jobs["shake_tracer"] == 45 and jobs["shake"] == 30 and jobs["pack"] == 35
+    # without it; 9 of them are the very simulation of a Gamma-sweep run at Gamma 3 (the
+    # amplitude sweep's A = 2 in the co-moving frame, the friction sweeps' 0.5), shaken once,
+    # and the 5 friction beds only they would shake are not settled.
+    assert jobs["shake_tracer"] == 45 - 6 and jobs["shake"] == 30 - 3
+    assert jobs["post"] == 75 - 9 and jobs["pack"] == 35 - 5
 
 
 def test_thesis_config_dry_run(tmp_path):
@@ -50,10 +53,15 @@ def test_thesis_config_dry_run(tmp_path):
     jobs = jobs_of(proc.stdout)
     # The seven experiments: 78 runs (3 x 6 tracer runs with the study's Gamma 4.70, 3 x 5
     # twice, 3 x 5 + 3 x 5 bidisperse runs), on 35 settled beds (Gamma and amplitude sweeps
-    # share a bed; friction does not).
-    assert jobs["shake_tracer"] + jobs["shake"] == 78 and jobs["post"] == 78
-    assert jobs["pack"] == jobs["relax"] == 35
+    # share a bed; friction does not). Under the study's friction rule the wall sweeps' 0.5,
+    # 0.7 and 0.9 and the grain sweep's 0.5 are the Gamma sweep's Gamma 3 run on an identical
+    # bed (4 x 3 + 1 runs, 13 beds): 65 simulations on 22 beds. (The amplitude sweep's A = 2
+    # is not: its bed's box is sized for A = 6.)
+    assert jobs["shake_tracer"] + jobs["shake"] == 65 and jobs["post"] == 65
+    assert jobs["pack"] == jobs["relax"] == 22
     assert jobs["experiment_table"] == 7
+    assert "results/tracer_wall_friction/runs/tracer4_mu_gw0.9/" not in proc.stdout
+    assert "results/tracer_amplitude/runs/tracer4_A2/shake/series.dat" in proc.stdout
     assert "results/tracer_gamma/runs/tracer3_gamma5/shake/series.dat" in proc.stdout
     # Two MPI ranks per simulation, as configured.
     assert re.search(r"rule shake_tracer:.*?tasks=2", proc.stdout, re.S)

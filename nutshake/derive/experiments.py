@@ -283,3 +283,45 @@ def simulation_count(experiments: Mapping[str, Experiment]) -> dict:
     beds = sum(len(e.beds) for e in experiments.values())
     runs = sum(len(e.runs) for e in experiments.values())
     return {"pack": beds, "relax": beds, "shake": runs}
+
+
+# Keys of a scene that name it or only describe it: two runs that differ in nothing else are
+# the same simulation. ``friction_wall_material`` is the swept wall material under the study's
+# friction rule (materials_min), whose grain-wall contacts take the smaller of it and the
+# grains' friction: at 0.7 and 0.9 against grains of 0.5 every contact is the 0.5 run's.
+_DESCRIPTIVE = ("name", "friction_wall_material")
+
+
+def _physics(view: Any) -> Any:
+    if isinstance(view, Mapping):
+        return {k: _physics(v) for k, v in view.items() if k not in _DESCRIPTIVE}
+    if isinstance(view, (list, tuple)):
+        return [_physics(v) for v in view]
+    return view
+
+
+def run_fingerprint(exp: Experiment, run: Run) -> str:
+    """Everything the engine is given for a run, from the pack of its bed to its analysis:
+    the stage views (every physical value a stage's params carry) without names."""
+    bed = exp.beds[run.bed]
+    views = {"pack": stage_view(bed, "pack"), "relax": stage_view(bed, "relax"),
+             "shake": stage_view(run.scene, "shake"), "post": stage_view(run.scene, "post")}
+    return json.dumps(_physics(views), sort_keys=True, default=str)
+
+
+def same_runs(experiments: Mapping[str, Experiment]) -> dict[tuple[str, str], tuple[str, str]]:
+    """Runs that are the very simulation of an earlier run (in the experiments' order), as
+    (experiment, run) -> (experiment, run) of the one that is simulated. Under the study's
+    friction rule the wall-friction sweep's 0.5, 0.7 and 0.9 are one simulation, the same as
+    the Gamma sweep's Gamma 3 run on an identical bed: the pipeline shakes it once and every
+    experiment's table and figures read it."""
+    first: dict[str, tuple[str, str]] = {}
+    same: dict[tuple[str, str], tuple[str, str]] = {}
+    for exp in experiments.values():
+        for run in exp.runs:
+            key = run_fingerprint(exp, run)
+            if key in first:
+                same[(exp.name, run.name)] = first[key]
+            else:
+                first[key] = (exp.name, run.name)
+    return same

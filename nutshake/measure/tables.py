@@ -21,17 +21,21 @@ DEFINITIONS = {"tracer": [("arrived_surface", "rise_time_surface_periods"),
 
 def experiment_table(result_files: Sequence[str], runs: Sequence, swept: Sequence[str],
                      table_out: str | Path, summary_out: str | Path) -> pd.DataFrame:
-    """``runs`` are [name, bed, {swept key: value}] in the order of ``result_files``."""
+    """``runs`` are [name, bed, {swept key: value}] or [name, bed, values, simulated as] in
+    the order of ``result_files``: a run that is the very simulation of another (the
+    pipeline's SAME) is that one's result under its own name, with ``simulated_as`` naming
+    the run that was shaken."""
     rows = []
-    for path, (name, bed, values) in zip(result_files, runs):
+    for path, (name, bed, values, *same) in zip(result_files, runs):
         row = pd.read_csv(path).iloc[0].to_dict()
         row["run"] = name
         row["bed"] = bed
         for k in swept:
             row[k] = values[k]
+        row["simulated_as"] = same[0] if same and same[0] else ""
         rows.append(row)
     table = pd.DataFrame(rows)
-    front = ["run", "bed", *swept]
+    front = ["run", "bed", *swept, "simulated_as"]
     table = table[front + [c for c in table.columns if c not in front]]
     summary = summarise(table, swept)
     for df, out in ((table, table_out), (summary, summary_out)):

@@ -203,10 +203,13 @@ def planned_periods(scene: Mapping, expected: bool = True,
     never pulls away from it faster than g does not move (tested on a real run). Else the
     expected length with the early stop (:func:`answer_time`, the stall test), or all of them
     where the model does not apply; ``expected=False``: all of them, the bound (an early stop
-    can only shorten the run)."""
+    can only shorten the run, and no stop is certain to come by a given period: the stall test
+    at Gamma <= 1 fires at its window only if the tracer does not creep)."""
     early = scene["shake"]["early_stop"] or {}
     periods = int(scene["shake"]["periods"])
     window = early.get("stall_periods")
+    if not expected:
+        return periods, "early stop" if early.get("stay_periods") else "all"
     if window and scene["vibration"]["gamma"] <= 1.0 + 1e-6:
         return min(periods, int(window) + 1), "stall test, Gamma <= 1"
     if not expected or not early.get("stay_periods"):
@@ -328,8 +331,13 @@ def plan(experiments: Mapping, table: Mapping | None = None,
     def done(*parts, scene=None) -> dict | None:
         return measured(results.joinpath(*parts), scene) if results is not None else None
 
+    from nutshake.derive.experiments import same_runs
+    same = same_runs(experiments)
     for exp in experiments.values():
+        simulated = {r.bed for r in exp.runs if (exp.name, r.name) not in same}
         for bed_name, bed in exp.beds.items():
+            if bed_name not in simulated:   # every run on it is another run's simulation
+                continue
             total = 0.0
             for stage in ("pack", "relax"):
                 ranks = int(bed["numerics"]["mpi_ranks"])
@@ -348,6 +356,16 @@ def plan(experiments: Mapping, table: Mapping | None = None,
         for run in exp.runs:
             s = run.scene
             ranks = int(s["numerics"]["mpi_ranks"])
+            if (exp.name, run.name) in same:
+                rows.append({"experiment": exp.name, "run": run.name, "stage": "shake",
+                             "grains": n_atoms(s), "steps": 0, "periods": 0,
+                             "of_periods": int(s["shake"]["periods"]),
+                             "basis": "the same simulation as " + "/".join(
+                                 same[(exp.name, run.name)]),
+                             "ranks": ranks, "early_stop": bool(s["shake"]["early_stop"]),
+                             "wall_h": 0.0, "measured": False, "cpu_h": 0.0,
+                             "bound_cpu_h": 0.0, "planned": None, "same_as": True})
+                continue
             m = done(exp.name, "runs", run.name, "shake", scene=s)
             periods, basis = planned_periods(s, model=model)
             bound_sec = stage_seconds(s, "shake", table, expected=False)
