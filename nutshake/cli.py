@@ -211,9 +211,31 @@ def cmd_plan(args) -> int:
         with tempfile.TemporaryDirectory() as tmp:
             cal = planning.calibrate(tmp, args.calibration)
         print(f"calibrated on this machine: {json.dumps(cal)} (written to {args.calibration})")
+    if args.calibrate_answers:
+        from nutshake.studies import answers
+        measured_answers = answers.read_table(args.calibrate_answers)
+        model = answers.fit(measured_answers, planning.ANSWER_MODEL)
+        stored = planning.load_calibration(args.calibration) or {}
+        stored["answer_model"] = answers.to_calibration(model)
+        Path(args.calibration).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.calibration).write_text(json.dumps(stored, indent=1) + "\n")
+        checked = answers.check(model, measured_answers)
+        print(f"answer time model fitted on {sum(measured_answers['role'] == 'fit')} runs "
+              f"(written to {args.calibration}): tracer "
+              + ", ".join(f"{k:g} d {v:.1f} T" for k, v in model["tracer"]["times"].items())
+              + f", b = {model['tracer']['gamma_exponent']:.2f}; bidisperse "
+              + ", ".join(f"{k:g} {v:.1f} T" for k, v in model["bidisperse"]["times"].items()))
+        if len(checked):
+            print(f"checked on {len(checked)} runs it was not fitted on: "
+                  + ", ".join(f"{r.run} {r.error:+.0%}" for r in checked.itertuples())
+                  + f"; on their total {answers.total_error(checked):+.0%}")
     calibration = planning.load_calibration(args.calibration)
+    model = None
+    if calibration and "answer_model" in calibration:
+        from nutshake.studies import answers
+        model = answers.from_calibration(calibration["answer_model"])
     table = planning.rates(calibration)
-    result = planning.plan(experiments, table, args.results)
+    result = planning.plan(experiments, table, args.results, model)
     n_runs = sum(len(e.runs) for e in experiments.values())
     n_same = sum(1 for r in result["rows"] if r.get("same_as"))
     n_beds = sum(1 for r in result["rows"] if r["stage"] == "relax")
@@ -222,6 +244,7 @@ def cmd_plan(args) -> int:
              f"run, shaken once)" if n_same else "")
           + f" on {n_beds} bed{'s' if n_beds != 1 else ''}; throughput "
           f"{'calibrated on this machine (' + str(args.calibration) + ')' if calibration else 'as measured on this project machine (nutshake/studies/data/calibration.yaml)'}"
+          + ("; answer times refitted (" + str(args.calibration) + ")" if model else "")
           + (f"; finished simulations as measured in {args.results}" if args.results else ""))
     if not args.quiet:
         print("| experiment | run | stage | grains | steps | periods | ranks | CPU h | "
@@ -245,7 +268,7 @@ def cmd_plan(args) -> int:
           f"test when the answer time model expects, {stalls} at Gamma <= 1 at the stall "
           f"test's window, {len(shakes) - modelled - stalls} to their last period)")
     if modelled:
-        slow = planning.plan(experiments, table, args.results, planning.scaled_model(1.5))
+        slow = planning.plan(experiments, table, args.results, planning.scaled_model(1.5, model))
         print(f"if every modelled answer came 1.5 times later: {hours(slow['cpu_h'])} CPU, "
               f"{hours(planning.wall_hours(slow, 2, ranks))} with -j2 here")
     print(f"total CPU, every shake to its last period: {hours(result['bound_cpu_h'])} (the "
@@ -337,6 +360,10 @@ def main(argv=None) -> int:
                    help="measure this machine's throughput first (runs LIGGGHTS, about a minute)")
     p.add_argument("--calibration", default=str(Path("results") / "calibration.json"),
                    help="this machine's measured throughput (default: results/calibration.json)")
+    p.add_argument("--calibrate-answers", nargs="+", default=None, metavar="TABLE",
+                   help="refit the answer time model on measured runs first (CSV tables with "
+                        "a role column, 'fit' or 'check': nutshake.studies.answers) and store "
+                        "it in the calibration file")
     p.add_argument("--quiet", action="store_true", help="totals only")
     p.add_argument("--results", default=None,
                    help="the results folder of this config's study under way: finished "

@@ -63,6 +63,8 @@ def rates(calibration: Mapping | None = None) -> dict:
     the project's."""
     out = {k: dict(v) for k, v in RATES.items()}
     for key, value in (calibration or {}).items():
+        if key == "answer_model":       # not a rate: the refitted answer times
+            continue
         k = tuple(key.split("/"))
         out[k] = {**out.get(k, {}), **value}
     return out
