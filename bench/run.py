@@ -29,6 +29,15 @@ is one line (``bench/run.py: ...``), not a traceback.
 8. Neighbour skin (needs --fullsize-bed): the same shake at skins 0.1-0.6 d, one at a time: CPU
    seconds and neighbour-list builds (the lists are exact at every skin: the answer does not
    move, only round-off).
+9. Engines and frames at full size (``--only-engines``, or with everything else given
+   ``--engines``): config/thesis-fast.yaml's scene (6400 grains, a 4 d tracer, Gamma 3, A = 2
+   d, t_c/10), settled once per engine with thesis-fast's settings, then shaken for
+   ``--engine-periods`` periods by every engine and frame it has: LIGGGHTS in the lab frame
+   (the moving 64-facet mesh), in the co-moving frame with the 64 facets standing still and
+   with the exact cylinder; LAMMPS in the lab frame (fix wall/gran wiggle) and the co-moving
+   frame (both exact cylinders); YADE in the lab frame (the study's facets). One shake at a
+   time: particle-steps per CPU second of the shake's loop, and the ratio to LIGGGHTS's lab
+   frame.
 
 Section 1 also shakes the same bed in the co-moving frame (analytic walls, gravity modulated).
 """
@@ -112,6 +121,9 @@ def dry_run(args) -> None:
     cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
     cfg["run"]["periods"] = args.pipeline_periods
     scenes["4. default pipeline"] = derive_scene(resolve_config(cfg), resolved=True)
+    for engine, frame, walls in ENGINE_SHAKES:
+        scenes[f"9. {engine}, {frame}, {walls}"] = thesis_fast_scene(engine, frame, walls, 2,
+                                                                    args.grains, settle=False)
     print("| section | scene | grains | shake steps | deck lines |\n|---|---|---|---|---|")
     for name, sc in scenes.items():
         deck = render_deck(sc["engine"], "shake", stage_view(sc, "shake"), mesh_file=None,
@@ -156,6 +168,12 @@ def benchmark() -> None:
                     help="bed folder of bench/fullsize_validation.py (section 7)")
     ap.add_argument("--only-ranks", action="store_true", help="run section 7 only")
     ap.add_argument("--only-skin", action="store_true", help="run section 8 only")
+    ap.add_argument("--only-engines", action="store_true", help="run section 9 only")
+    ap.add_argument("--engines", action="store_true", help="also run section 9 (full size)")
+    ap.add_argument("--engine-periods", type=int, default=2,
+                    help="periods of each shake of section 9")
+    ap.add_argument("--engine-list", nargs="+", default=["liggghts", "lammps", "yade"],
+                    help="the engines of section 9")
     args = ap.parse_args()
     if args.quick:
         args.grains, args.steps = QUICK_GRAINS, 5000
@@ -176,6 +194,9 @@ def benchmark() -> None:
         return
     if args.only_skin:
         skin_sweep(work, args.fullsize_bed)
+        return
+    if args.only_engines:
+        engines_at_full_size(work, args.engine_periods, args.engine_list, args.grains)
         return
 
     scene = reference_scene(args.grains, args.steps, 1)
@@ -268,6 +289,8 @@ def benchmark() -> None:
     if args.fullsize_bed:
         ranks_against_jobs(work, args.fullsize_bed)
         skin_sweep(work, args.fullsize_bed)
+    if args.engines:
+        engines_at_full_size(work, args.engine_periods, args.engine_list, args.grains)
 
 
 FULLSIZE_SHAKE = """
@@ -364,6 +387,83 @@ def skin_sweep(work: Path, bed: Path, periods: int = 4,
         print(f"| {skin} | {r['shake_loop_s']:.1f} | {r['shake_steps'] / r['builds']:.1f} | "
               f"{r['shake_loop_s'] / base['shake_loop_s']:.3f} | {r['cpu']:.1f} | "
               f"{r['tracer_z']:.4f} |")
+
+
+# Section 9's shakes: (engine, frame, walls), each on its engine's own settled bed.
+ENGINE_SHAKES = (("liggghts", "lab", "auto"), ("liggghts", "comoving", "mesh"),
+                 ("liggghts", "comoving", "auto"), ("lammps", "lab", "auto"),
+                 ("lammps", "comoving", "auto"), ("yade", "lab", "auto"))
+
+
+def thesis_fast_scene(engine: str, frame: str, walls: str, periods: int,
+                      grains: int = 6400, settle: bool = True) -> dict:
+    """config/thesis-fast.yaml's reference run (4 d tracer, Gamma 3, A = 2 d, seed 1) for one
+    engine, frame and wall model, without the early stop. ``settle=False``: the settling
+    after the shake is cut to a few checks (only the shake's loop is timed)."""
+    cfg = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
+    cfg.pop("experiments", None)
+    cfg.update(engine=engine, name=f"{engine}_{frame}_{walls}")
+    cfg["bed"]["grain_count"] = grains
+    cfg["vibration"].update(gamma=3.0, frame=frame)
+    cfg["container"]["walls"] = walls
+    cfg["run"].update(periods=periods, checkpoint_interval=periods + 1,
+                      early_stop_periods=None, stall_stop_periods=None)
+    if engine == "yade":          # YADE stops at the first grain that leaves
+        cfg["checks"]["escapes"] = "stop"
+    if not settle:
+        cfg["run"]["relax_max_time"] = 4 * cfg["run"].get("relax_check_interval", 1.0)
+    return derive_scene(resolve_config(cfg), resolved=True)
+
+
+def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400) -> None:
+    """Section 9: particle-steps per CPU second of the full-size shake, per engine and frame,
+    one at a time on this machine."""
+    import json
+    rows = []
+    for engine, frame, walls in ENGINE_SHAKES:
+        if engine not in engines:
+            continue
+        bed_scene = thesis_fast_scene(engine, "lab", "auto", periods, grains)
+        root = work / "engines" / f"bed_{engine}"
+        mesh = root / "container.stl" if stages.needs_mesh(bed_scene) else None
+        if not (root / "relax" / "bed.json").exists():
+            for sub in ("pack", "relax"):
+                (root / sub).mkdir(parents=True, exist_ok=True)
+            if mesh:
+                stages.write_mesh(bed_scene, mesh)
+            stages.pack(stage_view(bed_scene, "pack"), mesh, root / "pack" / "pack.restart")
+            stages.relax(stage_view(bed_scene, "relax"), mesh, root / "pack" / "pack.restart",
+                         root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                         root / "relax" / "bed.json")
+        scene = thesis_fast_scene(engine, frame, walls, periods, grains, settle=False)
+        out = work / "engines" / f"{engine}_{frame}_{walls}"
+        shutil.rmtree(out, ignore_errors=True)
+        out.mkdir(parents=True)
+        shake_mesh = None
+        if stages.needs_mesh(scene):
+            shake_mesh = out / "container.stl"
+            stages.write_mesh(scene, shake_mesh)
+        measured_shake(scene, shake_mesh, root, out, 1)
+        log = out / f"{engine}.log"
+        if engine == "yade":        # no Loop time line: the shake's own steps and CPU seconds
+            progress = json.loads((out / "progress.json").read_text())
+            ps, t = scene["shake"]["steps"] * scene["checks"]["atoms"], progress["cpu_time"]
+        else:
+            ps, t = particle_steps(scene, log, longest=True)
+        rows.append({"engine": engine, "frame": frame,
+                     "walls": scene["container"]["walls"], "rate": ps / t, "loop_s": t,
+                     "steps": scene["shake"]["steps"]})
+    if not rows:
+        return
+    ref = rows[0]["rate"]
+    print(f"\n## 9. Engines and frames at full size (thesis-fast, {grains} grains and a 4 d "
+          f"tracer, Gamma 3, {periods} periods, 1 rank, one shake at a time)")
+    print("| engine | frame | walls | shake steps | loop CPU s | particle-steps/s | ratio to "
+          "the first row |\n|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['engine']} | {r['frame']} | {r['walls']} | {r['steps']} | "
+              f"{r['loop_s']:.1f} | {r['rate']:.3g} | {r['rate'] / ref:.2f} |")
+    print("(YADE's row: the shake stage's CPU seconds, start-up and the cut settling included.)")
 
 
 def expansion_speed(work: Path, runs: int = 1000) -> None:
