@@ -1,0 +1,175 @@
+"""The levers of thesis-fast at full size, on paired seeds: each setting against the study's own.
+
+    .venv/bin/python bench/levers.py --work /work/fs [--seeds 1 2 3 4 5] [--periods 24]
+        [--case tracer4] [--gamma 3] [--out docs/study/levers]
+
+Reads the shakes of bench/fullsize_validation.py in ``--work`` (every setting shook the same
+settled bed of each seed), and, for a (setting, seed) not there, the committed row of
+docs/study/fullsize-validation (the same beds: packing and settling are deterministic here, and
+the table says how far the shakes present in both agree). For each pair of settings it gives
+the paired difference of the answer (the rise in the run; the crossing time of a bidisperse
+bed), seed by seed, its mean, standard deviation and 95 % confidence interval (Student's t),
+the study's seed-to-seed standard deviation, the CPU ratio, and a verdict:
+
+* **inside the spread**: the mean difference is smaller than the study's seed-to-seed sd and the
+  interval holds 0;
+* **inside the spread, biased**: smaller than the sd, but the interval excludes 0;
+* **outside the spread**: the mean difference is larger than the study's sd.
+
+Writes ``OUT/levers_<case>[_gamma<G>].md`` and ``.csv`` (the per-seed rows) and prints the table.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench"))
+
+import fullsize_validation as fv  # noqa: E402
+
+# (setting, against, what the pair measures)
+PAIRS = (("fast", "study", "time step t_c/10 (thesis-fast) against the study's 1e-4"),
+         ("comoving_mesh", "fast", "the co-moving frame alone (64 facets standing still)"),
+         ("comoving", "comoving_mesh", "the exact cylinder alone (co-moving frame)"),
+         ("comoving", "fast", "co-moving frame and exact cylinder together"),
+         ("comoving_mesh", "study", "co-moving frame, 64 facets, t_c/10"),
+         ("comoving", "study", "co-moving frame, exact cylinder, t_c/10"))
+SETTINGS = ("study", "fast", "comoving_mesh", "comoving")
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
+        9: 2.262}
+
+
+def committed(case: str, gamma: float) -> pd.DataFrame:
+    suffix = ("" if case == "tracer4" else f"_{case}") + (
+        "" if gamma == 3.0 else f"_gamma{gamma:g}")
+    path = ROOT / "docs" / "study" / "fullsize-validation" / f"runs{suffix}.csv"
+    return pd.read_csv(path) if path.exists() else pd.DataFrame()
+
+
+def gather(work: Path, seeds, periods: int, case: str, gamma: float,
+           early_stop: int | None) -> pd.DataFrame:
+    old = committed(case, gamma)
+    rows = []
+    for setting in SETTINGS:
+        for seed in seeds:
+            out = work / f"{setting}_{fv._shake_tag(case, seed, gamma)}"
+            if (out / "post" / "segregation.csv").exists():
+                row = fv.shake(work, seed, setting, periods, case, early_stop, gamma)
+                rows.append({**row, "source": "this run"})
+            elif len(old):
+                hit = old[(old["setting"] == setting) & (old["seed"] == seed)]
+                if len(hit):
+                    rows.append({**hit.iloc[0].to_dict(), "source": "committed"})
+    return pd.DataFrame(rows)
+
+
+def answer_column(df: pd.DataFrame, case: str) -> str:
+    return "rise_time_surface_periods" if case == "bidisperse4" else "rise"
+
+
+def paired(df: pd.DataFrame, case: str) -> list[dict]:
+    col = answer_column(df, case)
+    by = {s: g.set_index("seed") for s, g in df.groupby("setting")}
+    study_sd = float(by["study"][col].std(ddof=1)) if "study" in by else float("nan")
+    out = []
+    for a, b, what in PAIRS:
+        if a not in by or b not in by:
+            continue
+        seeds = sorted(set(by[a].index) & set(by[b].index))
+        if len(seeds) < 2:
+            continue
+        d = np.array([by[a].loc[s, col] - by[b].loc[s, col] for s in seeds], float)
+        n = len(d)
+        mean, sd = float(d.mean()), float(d.std(ddof=1))
+        half = T975[n - 1] * sd / np.sqrt(n)
+        cpu = float(by[b].loc[seeds, "cpu_s"].mean() / by[a].loc[seeds, "cpu_s"].mean())
+        if abs(mean) >= study_sd:
+            verdict = "outside the spread"
+        elif mean - half > 0 or mean + half < 0:
+            verdict = "inside the spread, biased"
+        else:
+            verdict = "inside the spread"
+        out.append({"setting": a, "against": b, "what": what, "seeds": seeds, "n": n,
+                    "differences": d.tolist(), "mean": mean, "sd": sd, "ci_low": mean - half,
+                    "ci_high": mean + half, "study_sd": study_sd, "speedup": cpu,
+                    "verdict": verdict})
+    return out
+
+
+def markdown(df: pd.DataFrame, pairs: list[dict], case: str, periods: int,
+             gamma: float) -> str:
+    col = answer_column(df, case)
+    unit = "T" if col != "rise" else "d"
+    name = {"rise": f"rise in {periods} T (d)",
+            "rise_time_surface_periods": "crossing time (T)"}[col]
+    lines = [f"Case {case}, Gamma {gamma:g}, {periods} periods; the answer: {name}.", "",
+             "| setting | seeds | " + name + ", per seed | mean ± sd | CPU s a run (mean) |",
+             "|---|---|---|---|---|"]
+    for setting, g in df.groupby("setting", sort=False):
+        g = g.sort_values("seed")
+        lines.append(f"| {setting} | {', '.join(str(int(s)) for s in g['seed'])} | "
+                     + ", ".join(f"{v:.2f}" for v in g[col]) + " | "
+                     f"{g[col].mean():.2f} ± {g[col].std(ddof=1):.2f} | {g['cpu_s'].mean():.0f} |")
+    lines += ["", "| lever | against | seeds | differences, per seed | mean ± sd | 95 % interval | "
+              "the study's seed sd | CPU speed-up | verdict |", "|---|---|---|---|---|---|---|---|---|"]
+    for p in pairs:
+        lines.append(f"| {p['what']} | {p['against']} | {p['n']} | "
+                     + ", ".join(f"{v:+.2f}" for v in p["differences"])
+                     + f" | {p['mean']:+.2f} ± {p['sd']:.2f} {unit} | [{p['ci_low']:+.2f}, "
+                     f"{p['ci_high']:+.2f}] | {p['study_sd']:.2f} | {p['speedup']:.2f} | "
+                     f"{p['verdict']} |")
+    src = df.groupby("source").size().to_dict()
+    lines += ["", "Sources: " + ", ".join(f"{v} shakes {k}" for k, v in src.items()) + "."]
+    return "\n".join(lines) + "\n"
+
+
+def reproduced(df: pd.DataFrame, case: str, gamma: float) -> str:
+    """How the shakes present both here and in the committed table agree."""
+    old = committed(case, gamma)
+    col = answer_column(df, case)
+    here = df[df["source"] == "this run"]
+    both = [(r.setting, r.seed, getattr(r, col), float(old[(old.setting == r.setting)
+                                                           & (old.seed == r.seed)][col].iloc[0]))
+            for r in here.itertuples()
+            if len(old) and len(old[(old.setting == r.setting) & (old.seed == r.seed)])]
+    if not both:
+        return ""
+    worst = max(abs(a - b) for _, _, a, b in both)
+    return (f"Shakes run again on the re-settled beds against the committed ones: {len(both)} "
+            f"({', '.join(f'{s} seed {int(k)}' for s, k, _, _ in both)}), largest difference "
+            f"{worst:.2g}.\n")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--work", type=Path, required=True)
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
+    ap.add_argument("--periods", type=int, default=24)
+    ap.add_argument("--case", default="tracer4", choices=sorted(fv.CASES))
+    ap.add_argument("--gamma", type=float, default=3.0)
+    ap.add_argument("--early-stop", type=int, default=None)
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "levers")
+    args = ap.parse_args(argv)
+    df = gather(args.work, args.seeds, args.periods, args.case, args.gamma, args.early_stop)
+    if not len(df):
+        print("no shakes found", file=sys.stderr)
+        return 1
+    pairs = paired(df, args.case)
+    text = markdown(df, pairs, args.case, args.periods, args.gamma) + "\n" + reproduced(
+        df, args.case, args.gamma)
+    args.out.mkdir(parents=True, exist_ok=True)
+    stem = f"levers_{args.case}" + ("" if args.gamma == 3.0 else f"_gamma{args.gamma:g}")
+    df.to_csv(args.out / f"{stem}.csv", index=False, float_format="%.6g")
+    (args.out / f"{stem}.md").write_text(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
