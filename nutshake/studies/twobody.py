@@ -26,6 +26,19 @@ def _crossing(t, y, i):
     return t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i])
 
 
+def bodies(scene: Mapping, pair: str, gap: float, speed: float) -> list[dict]:
+    """The bodies of the check, on the x axis, ``gap`` apart at ``speed`` of approach: a grain
+    flying at a plate at x = 0 (grain-wall), or two grains flying at each other (grain-grain).
+    YADE's grain hits its plate inside one facet, off the edge the two share (at an edge YADE
+    makes a contact with each facet: twice the stiffness)."""
+    r = 0.5 * scene["bed"]["mean_diameter"]
+    if pair == "grain-wall":
+        y, z = (0.4, -0.4) if scene["engine"] == "yade" else (0.0, 0.0)
+        return [{"x": r + gap, "y": y, "z": z, "vx": -speed}]
+    return [{"x": -(r + 0.5 * gap), "y": 0.0, "z": 0.0, "vx": 0.5 * speed},
+            {"x": r + 0.5 * gap, "y": 0.0, "z": 0.0, "vx": -0.5 * speed}]
+
+
 def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collision: int = 400,
             speed: float = 0.1) -> dict:
     if pair not in PAIRS:
@@ -43,8 +56,9 @@ def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collisi
         mesh.write_stl(workdir / "plate.stl", plate, "plate")
     deck = environment().get_template(template_name(scene["engine"], "twobody")).render(
         s=scene, pair=pair, predicted=predicted, dt=dt, steps_per_collision=steps_per_collision,
-        diameter=scene["bed"]["mean_diameter"], density=scene["bed"]["density"], speed=speed,
-        gap=gap, steps=steps, mesh_file="plate.stl", series_out="collision.dat.part")
+        bodies=bodies(scene, pair, gap, speed), diameter=scene["bed"]["mean_diameter"],
+        radius=0.5 * scene["bed"]["mean_diameter"], density=scene["bed"]["density"],
+        steps=steps, mesh_file="plate.stl", series_out="collision.dat.part")
     run_deck(deck, workdir, engine=scene["engine"], stage="twobody", run=pair,
              outputs=["collision.dat"], total_steps=steps, poll=0.2)
     data = read_series(workdir / "collision.dat")
