@@ -203,6 +203,87 @@ class Progress:
         atomic_write_json(path, self.to_dict(), sort_keys=False)
 
 
+def _drop_partials(workdir: Path, outputs, keep_partial) -> None:
+    """Remove the partial outputs of a run that did not finish (but those to keep)."""
+    for name in outputs:
+        if name not in keep_partial:
+            (workdir / (name + PART)).unlink(missing_ok=True)
+
+
+def _launch(cmd, workdir: Path, engine: str) -> subprocess.Popen:
+    """Start the engine. Its own output (LIGGGHTS and LAMMPS log to their -log file; YADE's
+    banner and a script's traceback; mpirun's messages) goes to a file, never to a pipe that
+    could fill."""
+    out_file = open(workdir / f"{engine}.out", "wb")
+    env = {**os.environ, "NUTSHAKE_PYTHON": sys.executable}
+    try:
+        return subprocess.Popen(cmd, cwd=workdir, stdout=out_file, stderr=subprocess.STDOUT,
+                                preexec_fn=_die_with_parent, env=env)
+    finally:
+        out_file.close()
+
+
+def _watch(proc, progress: Progress, progress_path: Path, engine_log: Path, *, engine: str,
+           stage: str, where: str, poll: float, report_every: float,
+           on_poll: Callable[[int], None] | None, hang_timeout: float | None):
+    """Poll the engine until it exits; returns its resource usage. wait4: this child's own CPU
+    time (and that of the processes it waited for: MPI ranks, the early-stop checks), whatever
+    other threads of this process run. Raises :class:`Hung` when the reported step has not
+    moved for ``hang_timeout`` seconds."""
+    last_report = moved = time.time()
+    while True:
+        until = time.time() + poll
+        while time.time() < until:
+            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+            if pid:
+                proc.returncode = os.waitstatus_to_exitcode(status)
+                return usage
+            time.sleep(min(0.05, poll))
+        text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
+        step = last_thermo_step(text)
+        if step is not None and step != progress.step:
+            progress.step, moved = step, time.time()
+        progress.write(progress_path)
+        if on_poll is not None:
+            on_poll(progress.step)
+        if hang_timeout and time.time() - moved > hang_timeout:
+            raise Hung(f"{engine} {stage} made no progress for {hang_timeout:g} s (last "
+                       f"step {progress.step}): stopped; run it again to resume\n"
+                       f"  (engine log: {engine_log})")
+        if time.time() - last_report >= report_every:
+            progress_log.info("%s: %s", where, progress.line())
+            last_report = time.time()
+
+
+def _stop(proc) -> None:
+    proc.terminate()
+    try:
+        proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+def _failure(text: str, stdout: str, returncode: int, missing: list, *, engine: str,
+             stage: str) -> tuple[str, list[str]] | None:
+    """Why a finished run failed (the reason and the lines that show it), or None: a non-zero
+    exit, error lines in the log or the output, a missing output, dangerous builds."""
+    errors = error_lines(text) + error_lines(stdout)
+    dangerous = [int(n) for n in re.findall(r"^Dangerous builds = (\d+)", text, re.M)]
+    if any(dangerous) and not errors:
+        errors = [f"ERROR (nutshake): {sum(dangerous)} dangerous neighbour-list builds: grains "
+                  f"moved more than half the skin between two checks, contacts may be missed "
+                  f"(raise numerics.skin or lower the time step)"]
+    if returncode == 0 and not errors and not missing:
+        return None
+    why = errors[:5] or [ln for ln in (stdout.strip().splitlines()[-10:])] or []
+    why += [f"hint: {hint}" for key, hint in HINTS.items() if any(key in e for e in errors)]
+    reason = (f"{engine} {stage} failed (exit code {returncode})"
+              + (f", missing outputs {missing}" if missing and returncode == 0
+                 and not errors else ""))
+    return reason, why
+
+
 def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, run: str,
              outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
              ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
@@ -226,11 +307,8 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     (workdir / deck_name).write_text(deck_text)
     engine_log = workdir / f"{engine}.log"
     progress_path = workdir / "progress.json"
-    outputs = list(outputs)
-    keep_partial = set(keep_partial)
-    for name in outputs:  # stale partial outputs of an earlier, interrupted run
-        if name not in keep_partial:
-            (workdir / (name + PART)).unlink(missing_ok=True)
+    outputs, keep_partial = list(outputs), set(keep_partial)
+    _drop_partials(workdir, outputs, keep_partial)   # stale ones of an interrupted run
 
     cmd = command_line(engine, deck_name, engine_log.name, ranks, launcher)
     log.info("running %s in %s: %s", stage, workdir, " ".join(cmd))
@@ -241,91 +319,38 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     progress = Progress(stage=stage, run=run, total_steps=total_steps,
                         steps_per_period=steps_per_period)
     start = time.time()
-    # The engine's own output (LIGGGHTS and LAMMPS log to their -log file; YADE's banner and a
-    # script's traceback; mpirun's messages) goes to a file, never to a pipe that could fill.
-    out_path = workdir / f"{engine}.out"
-    out_file = open(out_path, "wb")
-    env = {**os.environ, "NUTSHAKE_PYTHON": sys.executable}
-    try:
-        proc = subprocess.Popen(cmd, cwd=workdir, stdout=out_file, stderr=subprocess.STDOUT,
-                                preexec_fn=_die_with_parent, env=env)
-    finally:
-        out_file.close()
+    proc = _launch(cmd, workdir, engine)
     previous = _raise_on_sigterm()
     progress.pid = proc.pid
     progress.write(progress_path)
-    last_report = moved = start
-    child_usage = None
     try:
-        while child_usage is None:
-            # wait4: this child's own CPU time (and that of the processes it waited for: MPI
-            # ranks, the early-stop checks), whatever other threads of this process run.
-            until = time.time() + poll
-            while time.time() < until:
-                pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-                if pid:
-                    proc.returncode = os.waitstatus_to_exitcode(status)
-                    child_usage = usage
-                    break
-                time.sleep(min(0.05, poll))
-            if child_usage is not None:
-                break
-            text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
-            step = last_thermo_step(text)
-            if step is not None and step != progress.step:
-                progress.step, moved = step, time.time()
-            progress.write(progress_path)
-            if on_poll is not None:
-                on_poll(progress.step)
-            if hang_timeout and time.time() - moved > hang_timeout:
-                raise Hung(f"{engine} {stage} made no progress for {hang_timeout:g} s (last "
-                           f"step {progress.step}): stopped; run it again to resume\n"
-                           f"  (engine log: {engine_log})")
-            if time.time() - last_report >= report_every:
-                progress_log.info("%s: %s", where, progress.line())
-                last_report = time.time()
+        usage = _watch(proc, progress, progress_path, engine_log, engine=engine, stage=stage,
+                       where=where, poll=poll, report_every=report_every, on_poll=on_poll,
+                       hang_timeout=hang_timeout)
     except BaseException as exc:
-        proc.terminate()
-        try:
-            proc.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        _stop(proc)
         progress.status = "failed"
         progress.message = str(exc) if isinstance(exc, Hung) else "interrupted"
         progress.write(progress_path)
-        for name in outputs:
-            if name not in keep_partial:
-                (workdir / (name + PART)).unlink(missing_ok=True)
+        _drop_partials(workdir, outputs, keep_partial)
         raise
     finally:
         _restore_sigterm(previous)
+    out_path = workdir / f"{engine}.out"
     stdout = out_path.read_text(errors="replace") if out_path.exists() else ""
     wall = time.time() - start
     # CPU seconds of the engine (every rank of it: waited-for descendants are counted).
-    progress.cpu_time = child_usage.ru_utime + child_usage.ru_stime
+    progress.cpu_time = usage.ru_utime + usage.ru_stime
     text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
-    errors = error_lines(text) + error_lines(stdout)
-    warnings = warning_lines(text)
     step = last_thermo_step(text)
     if step is not None:
         progress.step = step
     missing = [n for n in outputs if not (workdir / (n + PART)).exists()]
-    dangerous = [int(n) for n in re.findall(r"^Dangerous builds = (\d+)", text, re.M)]
-    if any(dangerous) and not errors:
-        errors = [f"ERROR (nutshake): {sum(dangerous)} dangerous neighbour-list builds: grains "
-                  f"moved more than half the skin between two checks, contacts may be missed "
-                  f"(raise numerics.skin or lower the time step)"]
-    if proc.returncode != 0 or errors or missing:
-        for name in outputs:
-            if name not in keep_partial:
-                (workdir / (name + PART)).unlink(missing_ok=True)
+    failed = _failure(text, stdout, proc.returncode, missing, engine=engine, stage=stage)
+    if failed:
+        reason, why = failed
+        _drop_partials(workdir, outputs, keep_partial)
         progress.status = "failed"
-        why = errors[:5] or [ln for ln in (stdout.strip().splitlines()[-10:])] or []
-        why += [f"hint: {hint}" for key, hint in HINTS.items() if any(key in e for e in errors)]
-        reason = (f"{engine} {stage} failed (exit code {proc.returncode})"
-                  + (f", missing outputs {missing}" if missing and proc.returncode == 0
-                     and not errors else ""))
         progress.message = "; ".join([reason] + why)[:2000]
         progress.write(progress_path)
         raise EngineError(reason + (":\n  " + "\n  ".join(why) if why else "")
@@ -338,6 +363,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     progress.status, progress.step = "done", max(progress.step, 0)
     progress.message = f"finished in {format_duration(wall)}"
     progress.write(progress_path)
+    warnings = warning_lines(text)
     for w in warnings:
         if any(k in w for k in SPURIOUS_WARNINGS):
             log.info("%s (known spurious): %s", engine, w)
