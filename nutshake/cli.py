@@ -199,6 +199,61 @@ def cmd_run(args, extra: list[str]) -> int:
     return subprocess.call(cmd)
 
 
+def _refit_answers(tables, calibration: str) -> None:
+    """``plan --calibrate-answers``: the answer time model refitted on measured runs, stored
+    in the calibration file beside its rates, and checked on the runs marked for checking."""
+    from nutshake.studies import answers
+    from nutshake.studies import plan as planning
+    measured_answers = answers.read_table(tables)
+    model = answers.fit(measured_answers, planning.ANSWER_MODEL)
+    stored = planning.load_calibration(calibration) or {}
+    stored["answer_model"] = answers.to_calibration(model)
+    Path(calibration).parent.mkdir(parents=True, exist_ok=True)
+    Path(calibration).write_text(json.dumps(stored, indent=1) + "\n")
+    checked = answers.check(model, measured_answers)
+    print(f"answer time model fitted on {sum(measured_answers['role'] == 'fit')} runs "
+          f"(written to {calibration}): tracer "
+          + ", ".join(f"{k:g} d {v:.1f} T" for k, v in model["tracer"]["times"].items())
+          + f", b = {model['tracer']['gamma_exponent']:.2f}; bidisperse "
+          + ", ".join(f"{k:g} {v:.1f} T" for k, v in model["bidisperse"]["times"].items()))
+    if len(checked):
+        print(f"checked on {len(checked)} runs it was not fitted on: "
+              + ", ".join(f"{r.run} {r.error:+.0%}" for r in checked.itertuples())
+              + f"; on their total {answers.total_error(checked):+.0%}")
+
+
+def _print_plan_rows(rows) -> None:
+    print("| experiment | run | stage | grains | steps | periods | ranks | CPU h | "
+          "CPU h, to the last period |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        if "periods" in r:
+            periods = f"{r['periods']:.0f} of {r['of_periods']} ({r['basis']})"
+        else:
+            periods = "(measured)" if r["measured"] else ""
+        print(f"| {r['experiment']} | {r['run']} | {r['stage']} | {r['grains']} | "
+              f"{r['steps']:.3g} | {periods} | {r['ranks']} | {r['cpu_h']:.2f} | "
+              f"{r['bound_cpu_h']:.2f} |")
+
+
+def _print_against_plan(checked) -> None:
+    """Finished shakes of a study under way against what the plan would have planned."""
+    if not checked:
+        return
+    print("\nfinished shakes against the plan (as it would have planned them):\n")
+    print("| experiment | run | periods | planned periods | CPU s | planned CPU s "
+          "| planned CPU s for the periods run |")
+    print("|---|---|---|---|---|---|---|")
+    for r in checked:
+        c = r["planned"]
+        rate = (f"{3600 * c['cpu_h_for_periods']:.0f} "
+                f"({c['cpu_h_for_periods'] / r['cpu_h'] - 1:+.0%})"
+                if "cpu_h_for_periods" in c else "")
+        print(f"| {r['experiment']} | {r['run']} | {r['periods']:.1f} | "
+              f"{c['periods']:.0f} ({c['basis']}) | {3600 * r['cpu_h']:.0f} | "
+              f"{3600 * c['cpu_h']:.0f} ({c['cpu_h'] / r['cpu_h'] - 1:+.0%}) | {rate} |")
+
+
 def cmd_plan(args) -> int:
     """Steps and CPU hours of every simulation of a config, and the study's wall time."""
     import tempfile
@@ -212,23 +267,7 @@ def cmd_plan(args) -> int:
             cal = planning.calibrate(tmp, args.calibration)
         print(f"calibrated on this machine: {json.dumps(cal)} (written to {args.calibration})")
     if args.calibrate_answers:
-        from nutshake.studies import answers
-        measured_answers = answers.read_table(args.calibrate_answers)
-        model = answers.fit(measured_answers, planning.ANSWER_MODEL)
-        stored = planning.load_calibration(args.calibration) or {}
-        stored["answer_model"] = answers.to_calibration(model)
-        Path(args.calibration).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.calibration).write_text(json.dumps(stored, indent=1) + "\n")
-        checked = answers.check(model, measured_answers)
-        print(f"answer time model fitted on {sum(measured_answers['role'] == 'fit')} runs "
-              f"(written to {args.calibration}): tracer "
-              + ", ".join(f"{k:g} d {v:.1f} T" for k, v in model["tracer"]["times"].items())
-              + f", b = {model['tracer']['gamma_exponent']:.2f}; bidisperse "
-              + ", ".join(f"{k:g} {v:.1f} T" for k, v in model["bidisperse"]["times"].items()))
-        if len(checked):
-            print(f"checked on {len(checked)} runs it was not fitted on: "
-                  + ", ".join(f"{r.run} {r.error:+.0%}" for r in checked.itertuples())
-                  + f"; on their total {answers.total_error(checked):+.0%}")
+        _refit_answers(args.calibrate_answers, args.calibration)
     calibration = planning.load_calibration(args.calibration)
     model = None
     if calibration and "answer_model" in calibration:
@@ -247,17 +286,7 @@ def cmd_plan(args) -> int:
           + ("; answer times refitted (" + str(args.calibration) + ")" if model else "")
           + (f"; finished simulations as measured in {args.results}" if args.results else ""))
     if not args.quiet:
-        print("| experiment | run | stage | grains | steps | periods | ranks | CPU h | "
-              "CPU h, to the last period |")
-        print("|---|---|---|---|---|---|---|---|---|")
-        for r in result["rows"]:
-            if "periods" in r:
-                periods = f"{r['periods']:.0f} of {r['of_periods']} ({r['basis']})"
-            else:
-                periods = "(measured)" if r["measured"] else ""
-            print(f"| {r['experiment']} | {r['run']} | {r['stage']} | {r['grains']} | "
-                  f"{r['steps']:.3g} | {periods} | {r['ranks']} | {r['cpu_h']:.2f} | "
-                  f"{r['bound_cpu_h']:.2f} |")
+        _print_plan_rows(result["rows"])
     ranks = max(int(e.runs[0].scene["numerics"]["mpi_ranks"]) for e in experiments.values())
     shakes = [r for r in result["rows"] if r["stage"] == "shake" and not r["measured"]
               and not r.get("same_as")]
@@ -276,20 +305,7 @@ def cmd_plan(args) -> int:
     if args.results:
         print(f"of which finished, as measured: {hours(result['measured_cpu_h'])}; the wall "
               f"times below are for what is left")
-        checked = [r for r in result["rows"] if r.get("planned")]
-        if checked:
-            print("\nfinished shakes against the plan (as it would have planned them):\n")
-            print("| experiment | run | periods | planned periods | CPU s | planned CPU s "
-                  "| planned CPU s for the periods run |")
-            print("|---|---|---|---|---|---|---|")
-            for r in checked:
-                c = r["planned"]
-                rate = (f"{3600 * c['cpu_h_for_periods']:.0f} "
-                        f"({c['cpu_h_for_periods'] / r['cpu_h'] - 1:+.0%})"
-                        if "cpu_h_for_periods" in c else "")
-                print(f"| {r['experiment']} | {r['run']} | {r['periods']:.1f} | "
-                      f"{c['periods']:.0f} ({c['basis']}) | {3600 * r['cpu_h']:.0f} | "
-                      f"{3600 * c['cpu_h']:.0f} ({c['cpu_h'] / r['cpu_h'] - 1:+.0%}) | {rate} |")
+        _print_against_plan([r for r in result["rows"] if r.get("planned")])
     for cores in sorted({1, 2, args.cores}):
         print(f"wall time with snakemake -j{cores} here: "
               f"{hours(planning.wall_hours(result, cores, ranks))} as expected, "

@@ -167,102 +167,103 @@ def _run_context(experiment: str, run: str):
                           f"{exc.reason} (experiment '{experiment}', run {run})") from None
 
 
-def expand(config: Mapping) -> dict[str, Experiment]:
-    """Every experiment of a raw config with its runs and beds (derived scenes)."""
-    if not isinstance(config, Mapping):
-        raise ConfigError("<root>", type(config).__name__, "a config is a mapping of keys")
-    raw = copy.deepcopy(dict(config))
-    specs = raw.pop("experiments", None) or {}
-    base = resolve_config(raw)          # validates the base scene
-    check_finite(specs, "experiments")
-    _check_specs(specs, base["limits"])
-    if not specs:
-        specs = {base["name"]: {"description": "the configured scene", "sweep": {}}}
-    raw_base = {k: v for k, v in raw.items()}
-    out = {}
-    for exp_name, spec in specs.items():
-        sweep = dict(spec.get("sweep") or {})
-        start = deep_merge(raw_base, spec.get("set") or {})
-        variants = spec.get("variants")
-        if variants is not None:
-            if not isinstance(variants, Mapping) or not variants or not all(
-                    isinstance(v, Mapping) or v is None for v in variants.values()):
-                raise ConfigError(f"experiments.{exp_name}.variants", variants,
-                                  "variants map a name to the config keys it changes")
-            sweep = {"variant": list(variants), **sweep}
-        reference = spec.get("reference")
-        if reference is not None and (variants is None or reference not in variants):
-            raise ConfigError(f"experiments.{exp_name}.reference", reference,
-                              "the reference must name one of the experiment's variants")
-        keys = list(sweep)
-        combos = list(itertools.product(*(sweep[k] for k in keys))) or [()]
-        resolved = []
-        names: dict[str, dict] = {}
-        for combo in combos:
-            cfg = copy.deepcopy(start)
-            values = dict(zip(keys, combo))
-            for k, v in values.items():
-                if k == "variant":
-                    cfg = deep_merge(cfg, variants[v] or {})
-                else:
-                    _set(cfg, k, v)
-            run_name = "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
-                                for k, v in values.items()) or "base"
-            if run_name in names:
-                differ = next((k for k in keys if names[run_name][k] != values[k]
-                               or type(names[run_name][k]) is not type(values[k])), None)
-                raise ConfigError(f"experiments.{exp_name}.sweep"
-                                  + (f".{differ}" if differ else ""), run_name,
-                                  f"two runs would share the name '{run_name}' (and its "
-                                  f"results): {names[run_name]} and {values}; make the swept "
-                                  f"values distinct")
-            names[run_name] = values
-            if len(run_name) > RUN_NAME_LENGTH or not NAME.match(run_name):
-                raise ConfigError(f"experiments.{exp_name}.sweep", run_name,
-                                  f"the run name made of the swept values is not a usable "
-                                  f"folder name (at most {RUN_NAME_LENGTH} characters of "
-                                  f"letters, digits, '_', '.', '-')")
-            cfg["name"] = run_name
-            with _run_context(exp_name, run_name):
-                resolved.append((run_name, values, resolve_config(cfg)))
-        # One box for every run of the experiment: beds can be shared across amplitudes.
-        lows, highs = [], []
-        for run_name, values, cfg in resolved:
-            with _run_context(exp_name, run_name):
-                lo, hi = displacement_range(derive_vibration(cfg["vibration"]))
-            lows.append(lo)
-            highs.append(hi)
-        envelope = (min(lows), max(highs))
-        exp = Experiment(name=exp_name, description=spec.get("description", ""),
-                         scene_kind=resolved[0][2]["scene"], swept=keys, reference=reference,
-                         figure=spec.get("figure"))
-        groups: dict[str, list] = {}
-        scenes = {}
-        for run_name, values, cfg in resolved:
-            with _run_context(exp_name, run_name):
-                scene = derive_scene(cfg, resolved=True, envelope=envelope)
-            scenes[run_name] = (values, scene)
-            groups.setdefault(_bed_key(scene), []).append(run_name)
-        for members in groups.values():
-            constant = [k for k in keys
-                        if len({_fmt(scenes[m][0][k]) for m in members}) == 1 and len(members)
-                        < len(resolved)]
-            first = scenes[members[0]][0]
-            bed_name = "_".join(_fmt(first[k]) if k == "variant" else
-                                f"{short_name(k)}{_fmt(first[k])}" for k in constant) or "base"
-            if bed_name in exp.beds:      # two groups with the same constant values
-                bed_name = f"{bed_name}_{len(exp.beds)}"
-            bed_scene = copy.deepcopy(scenes[members[0]][1])
-            bed_scene["name"] = bed_name
-            exp.beds[bed_name] = bed_scene
-            for m in members:
-                exp.runs.append(Run(experiment=exp_name, name=m, bed=bed_name,
-                                    values=scenes[m][0], scene=scenes[m][1]))
-        order = {v: i for i, v in enumerate(variants or [])}
-        exp.runs.sort(key=lambda r: [f"{order[r.values[k]]:06d}" if k == "variant" else
-                                     str(type(r.values[k])) + _fmt(r.values[k]).zfill(12)
-                                     for k in keys])
-        out[exp_name] = exp
+def _sweep_of(exp_name: str, spec: Mapping) -> tuple[dict, Mapping | None, str | None]:
+    """An experiment's sweep (its variants first, as the key ``variant``), variants and
+    reference, checked."""
+    sweep = dict(spec.get("sweep") or {})
+    variants = spec.get("variants")
+    if variants is not None:
+        if not isinstance(variants, Mapping) or not variants or not all(
+                isinstance(v, Mapping) or v is None for v in variants.values()):
+            raise ConfigError(f"experiments.{exp_name}.variants", variants,
+                              "variants map a name to the config keys it changes")
+        sweep = {"variant": list(variants), **sweep}
+    reference = spec.get("reference")
+    if reference is not None and (variants is None or reference not in variants):
+        raise ConfigError(f"experiments.{exp_name}.reference", reference,
+                          "the reference must name one of the experiment's variants")
+    return sweep, variants, reference
+
+
+def _resolve_runs(exp_name: str, start: Mapping, sweep: Mapping,
+                  variants: Mapping | None) -> list[tuple[str, dict, dict]]:
+    """(name, swept values, resolved config) of every combination of the sweep, with names
+    that are distinct and usable as folders."""
+    keys = list(sweep)
+    combos = list(itertools.product(*(sweep[k] for k in keys))) or [()]
+    resolved = []
+    names: dict[str, dict] = {}
+    for combo in combos:
+        cfg = copy.deepcopy(start)
+        values = dict(zip(keys, combo))
+        for k, v in values.items():
+            if k == "variant":
+                cfg = deep_merge(cfg, variants[v] or {})
+            else:
+                _set(cfg, k, v)
+        run_name = "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
+                            for k, v in values.items()) or "base"
+        if run_name in names:
+            differ = next((k for k in keys if names[run_name][k] != values[k]
+                           or type(names[run_name][k]) is not type(values[k])), None)
+            raise ConfigError(f"experiments.{exp_name}.sweep"
+                              + (f".{differ}" if differ else ""), run_name,
+                              f"two runs would share the name '{run_name}' (and its "
+                              f"results): {names[run_name]} and {values}; make the swept "
+                              f"values distinct")
+        names[run_name] = values
+        if len(run_name) > RUN_NAME_LENGTH or not NAME.match(run_name):
+            raise ConfigError(f"experiments.{exp_name}.sweep", run_name,
+                              f"the run name made of the swept values is not a usable "
+                              f"folder name (at most {RUN_NAME_LENGTH} characters of "
+                              f"letters, digits, '_', '.', '-')")
+        cfg["name"] = run_name
+        with _run_context(exp_name, run_name):
+            resolved.append((run_name, values, resolve_config(cfg)))
+    return resolved
+
+
+def _envelope(exp_name: str, resolved) -> tuple[float, float]:
+    """The lowest and highest floor positions over an experiment's runs: one box for all, so
+    that beds can be shared across amplitudes."""
+    lows, highs = [], []
+    for run_name, values, cfg in resolved:
+        with _run_context(exp_name, run_name):
+            lo, hi = displacement_range(derive_vibration(cfg["vibration"]))
+        lows.append(lo)
+        highs.append(hi)
+    return min(lows), max(highs)
+
+
+def _add_runs_on_beds(exp: Experiment, resolved, keys, envelope) -> None:
+    """The experiment's runs, grouped onto the beds they share (identical pack and relax),
+    each bed named by the swept values constant over its runs."""
+    groups: dict[str, list] = {}
+    scenes = {}
+    for run_name, values, cfg in resolved:
+        with _run_context(exp.name, run_name):
+            scene = derive_scene(cfg, resolved=True, envelope=envelope)
+        scenes[run_name] = (values, scene)
+        groups.setdefault(_bed_key(scene), []).append(run_name)
+    for members in groups.values():
+        constant = [k for k in keys
+                    if len({_fmt(scenes[m][0][k]) for m in members}) == 1 and len(members)
+                    < len(resolved)]
+        first = scenes[members[0]][0]
+        bed_name = "_".join(_fmt(first[k]) if k == "variant" else
+                            f"{short_name(k)}{_fmt(first[k])}" for k in constant) or "base"
+        if bed_name in exp.beds:      # two groups with the same constant values
+            bed_name = f"{bed_name}_{len(exp.beds)}"
+        bed_scene = copy.deepcopy(scenes[members[0]][1])
+        bed_scene["name"] = bed_name
+        exp.beds[bed_name] = bed_scene
+        for m in members:
+            exp.runs.append(Run(experiment=exp.name, name=m, bed=bed_name,
+                                values=scenes[m][0], scene=scenes[m][1]))
+
+
+def _check_targets(base: Mapping, out: Mapping[str, Experiment]) -> None:
+    """The collapse and the derived figures name tracer experiments that can feed them."""
     for i, name in enumerate(base.get("collapse") or []):
         exp = out.get(name)
         if exp is None or exp.scene_kind != "tracer" or not (
@@ -275,6 +276,35 @@ def expand(config: Mapping) -> dict[str, Experiment]:
         if exp.figure and exp.scene_kind != "tracer":
             raise ConfigError(f"experiments.{name}.figure", exp.figure,
                               "the figure is of a tracer's rise: a tracer experiment only")
+
+
+def expand(config: Mapping) -> dict[str, Experiment]:
+    """Every experiment of a raw config with its runs and beds (derived scenes)."""
+    if not isinstance(config, Mapping):
+        raise ConfigError("<root>", type(config).__name__, "a config is a mapping of keys")
+    raw = copy.deepcopy(dict(config))
+    specs = raw.pop("experiments", None) or {}
+    base = resolve_config(raw)          # validates the base scene
+    check_finite(specs, "experiments")
+    _check_specs(specs, base["limits"])
+    if not specs:
+        specs = {base["name"]: {"description": "the configured scene", "sweep": {}}}
+    out = {}
+    for exp_name, spec in specs.items():
+        sweep, variants, reference = _sweep_of(exp_name, spec)
+        keys = list(sweep)
+        resolved = _resolve_runs(exp_name, deep_merge(raw, spec.get("set") or {}), sweep,
+                                 variants)
+        exp = Experiment(name=exp_name, description=spec.get("description", ""),
+                         scene_kind=resolved[0][2]["scene"], swept=keys, reference=reference,
+                         figure=spec.get("figure"))
+        _add_runs_on_beds(exp, resolved, keys, _envelope(exp_name, resolved))
+        order = {v: i for i, v in enumerate(variants or [])}
+        exp.runs.sort(key=lambda r: [f"{order[r.values[k]]:06d}" if k == "variant" else
+                                     str(type(r.values[k])) + _fmt(r.values[k]).zfill(12)
+                                     for k in keys])
+        out[exp_name] = exp
+    _check_targets(base, out)
     return out
 
 

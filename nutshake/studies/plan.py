@@ -436,6 +436,8 @@ def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
     result = {"liggghts/analytic/small": {
         "rest": relax["step"] * grains / relax["cpu_time"],
         "shaken": shake["step"] * grains / shake["cpu_time"]}}
+    # Over what the file holds (an answer model refitted with --calibrate-answers stays).
+    stored = load_calibration(out) or {}
     Path(out).parent.mkdir(parents=True, exist_ok=True)
-    Path(out).write_text(json.dumps(result, indent=1) + "\n")
+    Path(out).write_text(json.dumps({**stored, **result}, indent=1) + "\n")
     return result
