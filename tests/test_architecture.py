@@ -117,3 +117,25 @@ if __name__ == "__main__":
     for w in WINGS + ["__init__", "cli", "__main__"]:
         for m, deps in sorted(by_wing.get(w, [])):
             print(f"{m:34s} <- {', '.join(d.replace('nutshake.', '') for d in deps) or '-'}")
+
+
+LONGEST = 80
+
+
+def long_functions(root=PACKAGE, longest=LONGEST):
+    """(module, function, lines) of every function over ``longest`` lines."""
+    import ast
+    out = []
+    for path in sorted(root.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                n = node.end_lineno - node.lineno + 1
+                if n > longest:
+                    out.append((path.relative_to(root).as_posix(), node.name, n))
+    return out
+
+
+def test_no_function_is_over_80_lines(tmp_path):
+    assert not long_functions(), f"functions over {LONGEST} lines: {long_functions()}"
+    (tmp_path / "m.py").write_text("def f():\n" + "    x = 1\n" * LONGEST)
+    assert long_functions(tmp_path) == [("m.py", "f", LONGEST + 1)]

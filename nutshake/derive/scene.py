@@ -133,6 +133,32 @@ def _count_key(cfg: Mapping) -> str:
 
 # --- grains --------------------------------------------------------------------------------
 
+def _check_tracer_fits(cont: Mapping, d_t: float, d_min: float, d_max: float, what: str,
+                       size_key: str) -> None:
+    """A tracer fits its container: in a periodic box, not wider than half of it (its periodic
+    image's neighbours); in a cylinder, with room beside it for the smallest grain."""
+    if cont["shape"] == "periodic_box":
+        radius = 0.5 * cont["width"]
+        if d_t > radius:
+            raise ConfigError("tracer.diameter", d_t,
+                              f"a tracer wider than half the {what} meets its own periodic "
+                              f"image's neighbours across the box: at most {radius:g} d (or "
+                              f"raise {size_key})")
+        return
+    if d_t >= cont["diameter"] - d_max:
+        raise ConfigError("tracer.diameter", d_t,
+                          f"the tracer does not fit the container: it must be smaller than "
+                          f"the container diameter minus a grain "
+                          f"({cont['diameter'] - d_max:g} d)")
+    if 0.5 * (cont["diameter"] - d_t) < d_min:
+        raise ConfigError("tracer.diameter", d_t,
+                          f"a tracer of {d_t:g} d centred in the {cont['diameter']:g} d "
+                          f"container leaves a gap of {0.5 * (cont['diameter'] - d_t):.3g} d "
+                          f"to the wall, less than the smallest grain ({d_min:.3g} d): no "
+                          f"grain can pass it (at most "
+                          f"{cont['diameter'] - 2 * d_min:.3g} d)")
+
+
 def derive_grains(cfg: Mapping) -> Grains:
     """The bed's size classes and grain count, and the tracer or the large family."""
     cont, bed, tr = cfg["container"], cfg["bed"], cfg["tracer"]
@@ -155,28 +181,9 @@ def derive_grains(cfg: Mapping) -> Grains:
     phi = bed["packing_fraction"]
 
     tracer = large = None
-    if kind == "tracer" and periodic:
-        d_t = tr["diameter"]
-        if d_t > radius:
-            raise ConfigError("tracer.diameter", d_t,
-                              f"a tracer wider than half the {what} meets its own periodic "
-                              f"image's neighbours across the box: at most {radius:g} d (or "
-                              f"raise {size_key})")
-    if kind == "tracer" and not periodic:
-        d_t = tr["diameter"]
-        if d_t >= cont["diameter"] - d_max:
-            raise ConfigError("tracer.diameter", d_t,
-                              f"the tracer does not fit the container: it must be smaller than "
-                              f"the container diameter minus a grain "
-                              f"({cont['diameter'] - d_max:g} d)")
-        if 0.5 * (cont["diameter"] - d_t) < d_min:
-            raise ConfigError("tracer.diameter", d_t,
-                              f"a tracer of {d_t:g} d centred in the {cont['diameter']:g} d "
-                              f"container leaves a gap of {0.5 * (cont['diameter'] - d_t):.3g} d "
-                              f"to the wall, less than the smallest grain ({d_min:.3g} d): no "
-                              f"grain can pass it (at most "
-                              f"{cont['diameter'] - 2 * d_min:.3g} d)")
     if kind == "tracer":
+        d_t = tr["diameter"]
+        _check_tracer_fits(cont, d_t, d_min, d_max, what, size_key)
         # A tracer dropped on top gets its height from the pack (derive_pack).
         tracer = Tracer(diameter=d_t, radius=0.5 * d_t, density=tr["density"],
                         mass=sphere_mass(d_t, tr["density"]), x=0.0, y=0.0,

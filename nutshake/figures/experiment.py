@@ -39,6 +39,83 @@ def _label(key: str | None, value) -> str:
     return f"{_name(key)} {value:g}{unit}"
 
 
+def _segregation_time_figure(table, experiment: Mapping, groups, out) -> None:
+    """The rise (or crossing) time against the swept value, a line per group and rule; runs
+    that did not arrive within their run as open triangles at their last period."""
+    gkey, xkey = experiment["group"], experiment["x"]
+    tracer = experiment["kind"] == "tracer"
+    measures = ([("rise_time_surface_periods", "arrived_surface", "-", "surface rule"),
+                 ("rise_time_fixed_height_periods", "reached_fixed_height", "--",
+                  "fixed height at rest"),
+                 ("rise_time_study_rule_periods", "reached_study_rule", ":",
+                  "study's rule")] if tracer else
+                [("crossing_time_periods", "crossed", "-", None)])
+    fig, ax = plt.subplots(figsize=(6.0, 4.0), constrained_layout=True)
+    for (gi, g), (measure, done_col, style, rule) in (
+            ((gi, g), m) for gi, g in enumerate(groups) for m in measures):
+        sub = table if g is None else table[table[gkey] == g]
+        colour = plt.cm.tab10(gi)
+        xs, means, stds = [], [], []
+        for x, grp in (sub.groupby(xkey) if done_col in sub else []):
+            done = grp[grp[done_col].astype(bool)]
+            if len(done):
+                xs.append(x)
+                means.append(done[measure].mean())
+                stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
+            if len(done) < len(grp):   # censored: not within the run
+                ax.plot([x], [grp["periods_run"].max()], marker="^", mfc="none",
+                        color=colour, ls="none")
+        if done_col not in sub:
+            continue
+        name = ", ".join(x for x in (_label(gkey, g) if g is not None else None, rule) if x)
+        ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour, ls=style,
+                    label=name or None)
+    ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
+    ax.text(ax.get_xlim()[0], table["periods_run"].max(), " open triangles: not within the run",
+            fontsize=7, va="bottom", color="0.4")
+    ax.set_xlabel(_name(xkey))
+    ax.set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
+    ax.set_ylim(bottom=0)
+    if gkey or tracer:
+        ax.legend(fontsize=7)
+    ax.set_title(f"{experiment['name']}", fontsize=9)
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def _container_outline(ax, experiment: Mapping, top: float) -> None:
+    """The container's wall and floor around a tracer's path (a periodic box: its sides
+    dashed)."""
+    R = float(experiment["radius"])
+    if experiment.get("periodic"):
+        ax.plot([-R, R], [0, 0], color="0.3", lw=1.2)
+        for side in (-R, R):
+            ax.plot([side, side], [0, top], color="0.5", lw=0.8, ls="--")
+    else:
+        ax.plot([-R, -R, R, R], [top, 0, 0, top], color="0.3", lw=1.2)
+    ax.set_xlim(-R - 0.5, R + 0.5)
+    ax.set_ylim(-0.5, top)
+    ax.set_aspect("equal")
+
+
+def _run_line(ax, kind: str, tracer: bool, t, colour, label) -> None:
+    """One run in a panel: its height (tracer) or separation at the rest samples, or its path."""
+    s = t[t["rest_sample"].astype(bool)]
+    if kind == "trajectories" and tracer:
+        ax.plot(s["time_periods"], s["z"], color=colour, lw=1.0, label=label)
+        ax.set_ylabel("tracer height above the floor (d)")
+        ax.set_xlabel("time (periods)")
+    elif kind == "trajectories":
+        ax.plot(s["time_periods"], s["separation"], color=colour, lw=1.0, label=label)
+        ax.axhline(0, color="0.5", lw=0.6)
+        ax.set_ylabel("z_cm large - z_cm small (d)")
+        ax.set_xlabel("time (periods)")
+    else:   # paths: the tracer's x-z path, all outputs
+        ax.plot(t["x"], t["z"], color=colour, lw=0.5, alpha=0.8, label=label)
+        ax.set_xlabel("x (d)")
+        ax.set_ylabel("tracer height above the floor (d)")
+
+
 def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_files,
                       out: str | Path) -> list[dict] | None:
     """The study's figures for one experiment: 'trajectories', 'segregation_time', 'paths'.
@@ -48,89 +125,25 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
     groups = sorted(table[gkey].unique()) if gkey else [None]
     tracer = experiment["kind"] == "tracer"
     if kind == "segregation_time":
-        measures = ([("rise_time_surface_periods", "arrived_surface", "-", "surface rule"),
-                     ("rise_time_fixed_height_periods", "reached_fixed_height", "--",
-                      "fixed height at rest"),
-                     ("rise_time_study_rule_periods", "reached_study_rule", ":",
-                      "study's rule")] if tracer else
-                    [("crossing_time_periods", "crossed", "-", None)])
-        fig, ax = plt.subplots(figsize=(6.0, 4.0), constrained_layout=True)
-        for (gi, g), (measure, done_col, style, rule) in (
-                ((gi, g), m) for gi, g in enumerate(groups) for m in measures):
-            sub = table if g is None else table[table[gkey] == g]
-            colour = plt.cm.tab10(gi)
-            xs, means, stds = [], [], []
-            for x, grp in (sub.groupby(xkey) if done_col in sub else []):
-                done = grp[grp[done_col].astype(bool)]
-                if len(done):
-                    xs.append(x)
-                    means.append(done[measure].mean())
-                    stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
-                if len(done) < len(grp):   # censored: not within the run
-                    ax.plot([x], [grp["periods_run"].max()], marker="^", mfc="none",
-                            color=colour, ls="none")
-            if done_col not in sub:
-                continue
-            name = ", ".join(x for x in (_label(gkey, g) if g is not None else None, rule) if x)
-            ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour, ls=style,
-                        label=name or None)
-        ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
-        ax.text(ax.get_xlim()[0], table["periods_run"].max(), " open triangles: not within the run",
-                fontsize=7, va="bottom", color="0.4")
-        ax.set_xlabel(_name(xkey))
-        ax.set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
-        ax.set_ylim(bottom=0)
-        if gkey or tracer:
-            ax.legend(fontsize=7)
-        ax.set_title(f"{experiment['name']}", fontsize=9)
-        fig.savefig(out, dpi=130)
-        plt.close(fig)
-        return
+        _segregation_time_figure(table, experiment, groups, out)
+        return None
 
     fig, axes = plt.subplots(1, len(groups), figsize=(3.4 * len(groups) + 0.6, 3.8),
                              constrained_layout=True, squeeze=False)
     if xkey is None and "variant" in table:
         xkey = "variant"      # variants only (a cylinder against a periodic box): one colour each
     xvals = sorted(table[xkey].unique()) if xkey else [None]
-    cmap = plt.cm.viridis
     for ax, g in zip(axes[0], groups):
         sub = table if g is None else table[table[gkey] == g]
         for _, row in sub.iterrows():
-            t = traj[row["run"]]
-            s = t[t["rest_sample"].astype(bool)]
             xi = xvals.index(row[xkey]) if xkey else 0
-            colour = cmap(xi / max(1, len(xvals) - 1))
             label = _label(xkey, row[xkey]) if xkey else row["run"]
             first = row["run"] == sub[sub[xkey] == row[xkey]]["run"].iloc[0] if xkey else True
-            if kind == "trajectories" and tracer:
-                ax.plot(s["time_periods"], s["z"], color=colour, lw=1.0,
-                        label=label if first else None)
-                ax.set_ylabel("tracer height above the floor (d)")
-                ax.set_xlabel("time (periods)")
-            elif kind == "trajectories":
-                ax.plot(s["time_periods"], s["separation"], color=colour, lw=1.0,
-                        label=label if first else None)
-                ax.axhline(0, color="0.5", lw=0.6)
-                ax.set_ylabel("z_cm large - z_cm small (d)")
-                ax.set_xlabel("time (periods)")
-            else:   # paths: the tracer's x-z path, all outputs
-                ax.plot(t["x"], t["z"], color=colour, lw=0.5, alpha=0.8,
-                        label=label if first else None)
-                ax.set_xlabel("x (d)")
-                ax.set_ylabel("tracer height above the floor (d)")
+            _run_line(ax, kind, tracer, traj[row["run"]],
+                      plt.cm.viridis(xi / max(1, len(xvals) - 1)), label if first else None)
         if kind == "paths" and experiment.get("radius"):
-            # The container's wall and floor, the tracer's path inside them.
-            R = float(experiment["radius"])
-            top = max(float(traj[r]["z"].max()) for r in sub["run"]) + 1.0
-            if experiment.get("periodic"):   # no side wall: the periodic sides dashed
-                ax.plot([-R, R], [0, 0], color="0.3", lw=1.2)
-                for side in (-R, R):
-                    ax.plot([side, side], [0, top], color="0.5", lw=0.8, ls="--")
-            else:
-                ax.plot([-R, -R, R, R], [top, 0, 0, top], color="0.3", lw=1.2)
-            ax.set_xlim(-R - 0.5, R + 0.5)
-            ax.set_ylim(-0.5, top)
-            ax.set_aspect("equal")
+            _container_outline(ax, experiment,
+                               max(float(traj[r]["z"].max()) for r in sub["run"]) + 1.0)
         ax.set_title(_label(gkey, g) if g is not None else experiment["name"], fontsize=9)
         if xkey:     # the runs named by their swept values (one run: nothing to tell apart)
             ax.legend(fontsize=8)

@@ -85,6 +85,21 @@ def solid_fraction(centres: np.ndarray, radii: np.ndarray, core_radius: float, z
     return hits / total if total else float("nan")
 
 
+def _cell_top_height(x, y, tops, cell: float, radius_c: float, periodic: bool) -> float:
+    """The bed's height: the mean of the highest grain top over ``cell`` x ``cell`` cells of
+    the cross-section, of the cells whose centre is well inside the cylinder (full columns of
+    grains; every cell of a periodic box)."""
+    ix = np.floor((x + radius_c) / cell).astype(int)
+    iy = np.floor((y + radius_c) / cell).astype(int)
+    cells: dict[tuple[int, int], float] = {}
+    for a, b, t in zip(ix, iy, tops):
+        cells[(a, b)] = max(cells.get((a, b), -np.inf), t)
+    inner = [v for (a, b), v in cells.items()
+             if periodic or math.hypot((a + 0.5) * cell - radius_c, (b + 0.5) * cell - radius_c)
+             < radius_c - cell]
+    return float(np.mean(inner if inner else list(cells.values())))
+
+
 def bed_summary(frame: Frame, scene: Mapping) -> dict:
     """Settled-bed figures from a snapshot: counts, heights, packing fractions, size stats."""
     bed_type, tracer_type = scene["types"]["bed"], scene["types"]["large"]
@@ -98,20 +113,9 @@ def bed_summary(frame: Frame, scene: Mapping) -> dict:
     rr = np.hypot(x, y)
     volume = 4.0 / 3.0 * math.pi * r ** 3
 
-    # Surface: mean of the highest grain top over 2 d x 2 d cells of the cross-section.
     grains = bed if scene["scene"] == "tracer" else np.ones_like(bed)
-    cell = 2.0 * scene["bed"]["mean_diameter"]
-    ix = np.floor((x[grains] + radius_c) / cell).astype(int)
-    iy = np.floor((y[grains] + radius_c) / cell).astype(int)
-    tops = z[grains] + r[grains]
-    cells: dict[tuple[int, int], float] = {}
-    for a, b, t in zip(ix, iy, tops):
-        cells[(a, b)] = max(cells.get((a, b), -np.inf), t)
-    # Only cells whose centre is well inside the cylinder (full columns of grains).
-    inner = [v for (a, b), v in cells.items()
-             if periodic or math.hypot((a + 0.5) * cell - radius_c, (b + 0.5) * cell - radius_c)
-             < radius_c - cell]
-    height = float(np.mean(inner if inner else list(cells.values())))
+    height = _cell_top_height(x[grains], y[grains], z[grains] + r[grains],
+                              2.0 * scene["bed"]["mean_diameter"], radius_c, periodic)
 
     area = cross_section(scene["container"])
     solid = float(volume.sum())

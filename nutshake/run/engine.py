@@ -284,6 +284,27 @@ def _failure(text: str, stdout: str, returncode: int, missing: list, *, engine: 
     return reason, why
 
 
+def _fail(progress: Progress, progress_path: Path, reason: str, why: list[str],
+          engine_log: Path):
+    """Record a failed run in its progress file and raise its EngineError."""
+    progress.status = "failed"
+    progress.message = "; ".join([reason] + why)[:2000]
+    progress.write(progress_path)
+    raise EngineError(reason + (":\n  " + "\n  ".join(why) if why else "")
+                      + f"\n  (engine log: {engine_log})")
+
+
+def _log_warnings(engine: str, text: str) -> list[str]:
+    """The engine log's warnings, logged (the known spurious ones at info level)."""
+    warnings = warning_lines(text)
+    for w in warnings:
+        if any(k in w for k in SPURIOUS_WARNINGS):
+            log.info("%s (known spurious): %s", engine, w)
+        else:
+            log.warning("%s: %s", engine, w)
+    return warnings
+
+
 def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, run: str,
              outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
              ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
@@ -348,13 +369,8 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     missing = [n for n in outputs if not (workdir / (n + PART)).exists()]
     failed = _failure(text, stdout, proc.returncode, missing, engine=engine, stage=stage)
     if failed:
-        reason, why = failed
         _drop_partials(workdir, outputs, keep_partial)
-        progress.status = "failed"
-        progress.message = "; ".join([reason] + why)[:2000]
-        progress.write(progress_path)
-        raise EngineError(reason + (":\n  " + "\n  ".join(why) if why else "")
-                          + f"\n  (engine log: {engine_log})")
+        _fail(progress, progress_path, *failed, engine_log)
     for name in outputs:
         os.replace(workdir / (name + PART), workdir / name)
     for name in optional:
@@ -363,12 +379,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     progress.status, progress.step = "done", max(progress.step, 0)
     progress.message = f"finished in {format_duration(wall)}"
     progress.write(progress_path)
-    warnings = warning_lines(text)
-    for w in warnings:
-        if any(k in w for k in SPURIOUS_WARNINGS):
-            log.info("%s (known spurious): %s", engine, w)
-        else:
-            log.warning("%s: %s", engine, w)
+    warnings = _log_warnings(engine, text)
     log.info("%s finished in %.1f s", stage, wall)
     progress_log.info("%s: %s finished in %s (%s steps)", where, stage, format_duration(wall),
                       progress.step)
