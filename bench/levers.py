@@ -9,7 +9,8 @@ docs/study/fullsize-validation (the same beds: packing and settling are determin
 the table says how far the shakes present in both agree). For each pair of settings it gives
 the paired difference of the answer (the rise in the run; the crossing time of a bidisperse
 bed), seed by seed, its mean, standard deviation and 95 % confidence interval (Student's t),
-the study's seed-to-seed standard deviation, the CPU ratio, and a verdict:
+the study's seed-to-seed standard deviation, the CPU ratio (from the shakes both settings ran
+in this run where there are such, so that the machine's load was the same), and a verdict:
 
 * **inside the spread**: the mean difference is smaller than the study's seed-to-seed sd and the
   interval holds 0;
@@ -88,7 +89,11 @@ def paired(df: pd.DataFrame, case: str) -> list[dict]:
         n = len(d)
         mean, sd = float(d.mean()), float(d.std(ddof=1))
         half = T975[n - 1] * sd / np.sqrt(n)
-        cpu = float(by[b].loc[seeds, "cpu_s"].mean() / by[a].loc[seeds, "cpu_s"].mean())
+        # The CPU ratio from the shakes of this run where both have them (the machine's load
+        # then was the same for both), else from all the paired ones.
+        fresh = [s for s in seeds if by[a].loc[s, "source"] == by[b].loc[s, "source"]
+                 == "this run"] or seeds
+        cpu = float(by[b].loc[fresh, "cpu_s"].mean() / by[a].loc[fresh, "cpu_s"].mean())
         if abs(mean) >= study_sd:
             verdict = "outside the spread"
         elif mean - half > 0 or mean + half < 0:

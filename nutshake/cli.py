@@ -147,9 +147,15 @@ def cmd_tables(args) -> int:
     from nutshake.derive.experiments import GROUP_KEYS
     from nutshake.measure.tables import markdown_table
     found = False
-    results = args.results or args.results_folder or "results"
-    for path in sorted(Path(results).glob("*/segregation.csv")):
-        table = pd.read_csv(path)
+    folders = args.results or [args.results_folder or "results"]
+    # One table per experiment over every folder (batches of a study, other seeds).
+    tables: dict[str, list] = {}
+    for folder in folders:
+        for path in sorted(Path(folder).glob("*/segregation.csv")):
+            tables.setdefault(path.parent.name, []).append(pd.read_csv(path))
+    for name in sorted(tables):
+        table = pd.concat(tables[name], ignore_index=True)
+        path = Path(name) / "segregation.csv"
         swept = [c for c in table.columns[2:] if "." in c or c == "seed"]
         group = next((k for k in swept if k in GROUP_KEYS), None)
         x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)
@@ -170,7 +176,7 @@ def cmd_tables(args) -> int:
             print(markdown_table(table, x, group))
         found = True
     if not found:
-        print(f"no experiment tables under {results}", file=sys.stderr)
+        print(f"no experiment tables under {', '.join(map(str, folders))}", file=sys.stderr)
         return 1
     return 0
 
@@ -368,7 +374,9 @@ def main(argv=None) -> int:
     p = command("tables", "print every experiment's rise or crossing times as markdown",
                 cmd_tables)
     p.add_argument("results_folder", nargs="?", help=argparse.SUPPRESS)   # the old positional form
-    p.add_argument("--results", default=None, help="the results folder (default: results)")
+    p.add_argument("--results", nargs="+", default=None,
+                   help="results folders (default: results); an experiment's tables in "
+                        "several folders (batches, seeds) are read as one")
     p = command("plan", "print the steps, CPU time and wall time of a config's runs, before "
                 "anything runs", cmd_plan, config=True)
     p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")

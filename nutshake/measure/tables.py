@@ -111,6 +111,27 @@ def cell_text(row: Mapping, definition: str = "surface") -> str:
     return f"no crossing in {periods} T ({sep:+.2f} h)"
 
 
+_RULE_COLUMNS = {"surface": ("arrived_surface", "rise_time_surface_periods"),
+                 "fixed_height": ("reached_fixed_height", "rise_time_fixed_height_periods"),
+                 "study_rule": ("reached_study_rule", "rise_time_study_rule_periods")}
+
+
+def cell_summary(runs: pd.DataFrame, definition: str = "surface") -> str:
+    """The runs of one setting (seeds) in one cell: each run's answer, led, where there are
+    several, by the mean ± sd of those that arrived (or crossed) and how many did."""
+    if not len(runs):
+        return "-"
+    each = "; ".join(cell_text(r, definition) for _, r in runs.iterrows())
+    if len(runs) < 2:
+        return each
+    done_col, value = (_RULE_COLUMNS[definition] if "rise_time_surface_periods" in runs
+                       else ("crossed", "crossing_time_periods"))
+    done = runs[runs[done_col].astype(bool)][value].astype(float)
+    lead = (f"**{done.mean():.1f} ± {done.std(ddof=1):.1f} T**" if len(done) > 1 else
+            f"**{done.iloc[0]:.1f} T**" if len(done) else "**none**")
+    return f"{lead} ({len(done)} of {len(runs)}): {each}"
+
+
 def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None,
                    definition: str = "surface") -> str:
     """The runs of an experiment as a markdown table: a row per group value (tracer or large
@@ -127,7 +148,6 @@ def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None
         cells = [f"{gv:g} d" if gv is not None else ""]
         for xv in xs:
             runs = sel if xv is None else sel[sel[x_key] == xv]
-            cells.append("; ".join(cell_text(r, definition) for _, r in runs.iterrows())
-                         or "-")
+            cells.append(cell_summary(runs, definition))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)

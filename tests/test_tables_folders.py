@@ -1,0 +1,29 @@
+"""`nutshake tables --results A B`: an experiment's runs in several folders (batches of a study,
+other seeds) read as one table, each cell led by the mean ± sd over its seeds."""
+import subprocess
+import sys
+
+import pandas as pd
+
+
+def write(folder, seed, time):
+    (folder / "tracer_gamma").mkdir(parents=True)
+    pd.DataFrame([{"run": f"tracer4_gamma3_seed{seed}", "bed": f"tracer4_seed{seed}",
+                   "tracer.diameter": 4.0, "vibration.gamma": 3.0, "seed": seed,
+                   "simulated_as": "", "periods_run": 60, "arrived_surface": True,
+                   "rise_time_surface_periods": time, "stays": True, "final_height": 15.0,
+                   "start_height": 2.0}]).to_csv(folder / "tracer_gamma" / "segregation.csv",
+                                                 index=False)
+
+
+def test_tables_over_two_folders_give_mean_and_sd(tmp_path):
+    write(tmp_path / "seed1", 1, 50.0)
+    write(tmp_path / "seed2", 2, 54.0)
+    proc = subprocess.run([sys.executable, "-m", "nutshake", "tables", "--results",
+                           str(tmp_path / "seed1"), str(tmp_path / "seed2")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert "| 4 d | **52.0 ± 2.8 T** (2 of 2): 50.0 T; 54.0 T |" in proc.stdout
+    one = subprocess.run([sys.executable, "-m", "nutshake", "tables", "--results",
+                          str(tmp_path / "seed1")], capture_output=True, text=True)
+    assert "| 4 d | 50.0 T |" in one.stdout
