@@ -88,9 +88,9 @@ def test_paths_show_the_container_and_name_the_runs(tmp_path):
     exp, table, files = _experiment(tmp_path, [3.0, 5.0])
     panels = experiment.experiment_figure("paths", exp, table, files, tmp_path / "paths.png")
     assert panels[0]["xlim"] == pytest.approx((-5.5, 5.5))       # a 10 d cylinder, not +-10 d
-    assert panels[0]["labels"] == ["Gamma 3", "Gamma 5"]          # by the swept value
+    assert panels[0]["labels"] == ["Γ 3", "Γ 5"]          # by the swept value
     panels = experiment.experiment_figure("trajectories", exp, table, files, tmp_path / "t.png")
-    assert panels[0]["labels"] == ["Gamma 3", "Gamma 5"]
+    assert panels[0]["labels"] == ["Γ 3", "Γ 5"]
 
 
 def test_one_run_experiment_has_no_legend_of_base(tmp_path):

@@ -22,9 +22,9 @@ def collapse_figure(table: pd.DataFrame, fits: pd.DataFrame, out: str | Path) ->
     length of their run."""
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.9), constrained_layout=True, sharey=True)
     experiments = list(dict.fromkeys(table["experiment"]))
-    for ax, (variable, column, label) in zip(axes, (
-            ("A omega", "velocity", "vibration velocity A omega (sqrt(g d))"),
-            ("Gamma", "gamma", "Gamma = A omega^2 / g"))):
+    for ax, (variable, symbol, column, label) in zip(axes, (
+            ("A omega", "A ω", "velocity", "vibration velocity A ω (√(g d))"),
+            ("Gamma", "Γ", "gamma", "Γ = A ω² / g"))):
         for i, exp in enumerate(experiments):
             sub = table[table["experiment"] == exp]
             done, cens = sub[sub["arrived"]], sub[~sub["arrived"]]
@@ -40,10 +40,10 @@ def collapse_figure(table: pd.DataFrame, fits: pd.DataFrame, out: str | Path) ->
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(label)
-        ax.set_title(f"rise time against {variable}", fontsize=9)
+        ax.set_title(f"rise time against {symbol}", fontsize=9)
         ax.legend(fontsize=7)
     axes[0].set_ylabel("rise time, surface rule (periods)")
-    fig.suptitle("tracer rise times of the Gamma and amplitude sweeps (open triangles: not "
+    fig.suptitle("tracer rise times of the Γ and amplitude sweeps (open triangles: not "
                  "arrived within the run)", fontsize=9)
     fig.savefig(out, dpi=130)
     plt.close(fig)

@@ -19,9 +19,9 @@ def _runs_frame(table_file, trajectory_files, experiment):
     return table, trajectories
 
 
-NAMES = {"vibration.gamma": "Gamma", "vibration.amplitude": "A", "vibration.frequency": "f",
+NAMES = {"vibration.gamma": "Γ", "vibration.amplitude": "A", "vibration.frequency": "f",
          "tracer.diameter": "tracer", "large.grain_diameter": "large d",
-         "contact.friction_grain_wall": "mu wall", "contact.friction_grain_grain": "mu grains"}
+         "contact.friction_grain_wall": "μ wall", "contact.friction_grain_grain": "μ grains"}
 
 
 def _name(key: str | None) -> str:
@@ -144,7 +144,8 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
         if kind == "paths" and experiment.get("radius"):
             _container_outline(ax, experiment,
                                max(float(traj[r]["z"].max()) for r in sub["run"]) + 1.0)
-        ax.set_title(_label(gkey, g) if g is not None else experiment["name"], fontsize=9)
+        if g is not None:    # one panel: the figure's title alone (no doubled title)
+            ax.set_title(_label(gkey, g), fontsize=9)
         if xkey:     # the runs named by their swept values (one run: nothing to tell apart)
             ax.legend(fontsize=8)
     fig.suptitle(f"{experiment['name']}: " + {"trajectories": "trajectories at the rest samples",

@@ -19,32 +19,34 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
     rest samples, with its tolerance band) and the fixed height of the study's definition."""
     fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
     t = table["time_periods"]
-    ax.plot(t, table["z"], lw=0.5, color="tab:orange", alpha=0.35,
-            label="tracer centre, every output")
+    # Four legend entries; the every-output line, the tolerance band and the rules' times are
+    # told by their look and their labels on the plot (the band in the figure's caption).
+    ax.plot(t, table["z"], lw=0.5, color="tab:orange", alpha=0.35)
     s = table[table["rest_sample"].astype(bool)]
     tol = scene["analysis"]["surface_tolerance"]
     ax.fill_between(s["time_periods"], s["surface_height"] - tol, s["surface_height"],
-                    color="tab:blue", alpha=0.2, lw=0, step="mid",
-                    label=f"free surface - {tol:g} d (top within: at the surface)")
+                    color="tab:blue", alpha=0.2, lw=0, step="mid")
     ax.plot(s["time_periods"], s["surface_height"], lw=1.0, color="tab:blue",
-            drawstyle="steps-mid", label="free surface at the rest samples")
+            drawstyle="steps-mid", label=f"free surface (band: {tol:g} d below it)")
     ax.plot(s["time_periods"], s["z"], "o-", ms=2.5, lw=0.8, color="tab:red",
-            label="tracer centre at the rest samples")
+            label="tracer centre (dots: rest samples)")
     ax.plot(s["time_periods"], s["tracer_top"], "-", lw=0.8, color="tab:red", alpha=0.5,
             label="tracer top at the rest samples")
     h = scene["analysis"].get("rise_height")
     if h is not None:
-        ax.axhline(h, color="0.3", ls=":", lw=1.0, label=f"fixed height {h:g} d")
+        ax.axhline(h, color="0.45", ls=(0, (6, 2, 1, 2)), lw=0.9, label=f"fixed height {h:g} d")
     for key, style, name in (("rise_time_surface_periods", "--", "surface rule"),
                              ("rise_time_fixed_height_periods", ":", "fixed height at rest"),
-                             ("rise_time_study_rule_periods", "-.",
-                              "study's rule (lab frame, any phase)")):
+                             ("rise_time_study_rule_periods", "-.", "study's rule")):
         value = rise.get(key, np.nan)
         if value is not None and np.isfinite(value):
-            ax.axvline(value, color="k", ls=style, lw=0.8, label=f"{name}: {value:.1f} T")
+            ax.axvline(value, color="k", ls=style, lw=0.8)
+            ax.annotate(f"{name}\n{value:.1f} T", (value, 0.84), xycoords=("data", "axes fraction"),
+                        xytext=(2, -2), textcoords="offset points", va="top", ha="left",
+                        fontsize=6.5, rotation=90)
     v = scene["vibration"]
     ax.set_title(f"{scene['name']}: tracer {scene['tracer']['diameter']:g} d, "
-                 f"Gamma {v['gamma']:.3g}, A {v['amplitude']:.3g} d\n"
+                 f"Γ {v['gamma']:.3g}, A {v['amplitude']:.3g} d\n"
                  + "\n".join(textwrap.wrap(str(rise['result']), 110)), fontsize=8)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("height above the floor (d)")
@@ -53,7 +55,7 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
     top = np.nanmax([np.nanmax(s["surface_height"]) if len(s) else np.nan,
                      float(table["tracer_top"].max()), h or 0.0])
     ax.set_ylim(0, 1.45 * top if np.isfinite(top) else None)
-    ax.legend(fontsize=6.5, loc="upper left", ncol=2, framealpha=0.9)
+    ax.legend(fontsize=6.5, loc="upper left", ncol=2, framealpha=0.9)   # 4 entries at most
     fig.savefig(out, dpi=130)
     plt.close(fig)
 
@@ -75,7 +77,7 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
                    label=f"crossing {result['crossing_time_periods']:.1f} T")
     v = scene["vibration"]
     ax.set_title("\n".join(textwrap.wrap(
-        f"{scene['name']}: size ratio {scene['large']['size_ratio']:.3g}, Gamma "
+        f"{scene['name']}: size ratio {scene['large']['size_ratio']:.3g}, Γ "
         f"{v['gamma']:.3g}, A {v['amplitude']:.3g} d — {result['result']}", 100)), fontsize=9)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("centre of mass above the floor (d)")
