@@ -228,3 +228,45 @@ def test_a_second_pipeline_on_the_same_results_is_refused(tmp_path, raw_config):
     assert "Directory cannot be locked" in second.stdout + second.stderr
     assert first.wait(timeout=600) == 0                  # the first finishes unharmed
     assert (tmp_path / "results" / "tiny" / "runs" / "base" / "post" / "segregation.csv").exists()
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 16 MB tmpfs (root only: skipped where mounting is not allowed), unmounted after."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    proc = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=16m", "tmpfs", str(disk)],
+                          capture_output=True, text=True)
+    if proc.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here ({proc.stderr.strip()[:80]}): run as root")
+    yield disk
+    subprocess.run(["umount", "-l", str(disk)], check=False)
+
+
+def test_a_full_disk_fails_clearly_keeps_the_bed_and_resumes(settled, small_disk):
+    """The shake on a filesystem with room for less than two checkpoints: it fails saying
+    there is no space and naming the stage; the settled bed beside it is intact; once space
+    is freed the same shake finishes with a whole series."""
+    import hashlib
+    scene, root = settled
+    bed = small_disk / "bed"
+    for rel in ("container.stl", "relax/relax.restart", "relax/bed.json"):
+        (bed / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(root / rel, bed / rel)
+    sums = {rel: hashlib.sha256((bed / rel).read_bytes()).hexdigest()
+            for rel in ("relax/relax.restart", "relax/bed.json")}
+    restart = (bed / "relax" / "relax.restart").stat().st_size
+    room = int(1.5 * restart) + 2 * 256 * 1024
+    filler = small_disk / "filler"
+    filler.write_bytes(b"\0" * (shutil.disk_usage(small_disk).free - room))
+    shake = small_disk / "shake"
+    with pytest.raises(EngineError) as err:
+        shake_in_process(scene, bed, shake)
+    text = str(err.value)
+    assert "liggghts shake failed: no space left on the device of" in text, text
+    assert "run it again" in text
+    assert {rel: hashlib.sha256((bed / rel).read_bytes()).hexdigest() for rel in sums} == sums
+    assert not (shake / "series.dat").exists()
+    filler.unlink()
+    shake_in_process(scene, bed, shake)
+    assert_whole_series(scene, shake)

@@ -264,10 +264,31 @@ def _stop(proc) -> None:
         proc.wait()
 
 
+# A run that leaves less than this free on its folder's filesystem has (most likely) filled it:
+# the engines' C stdio writes fail silently, so the series or a restart may be short.
+LOW_SPACE = 256 * 1024
+
+
+def _no_space(workdir: Path, text: str, stdout: str) -> str | None:
+    """Why a run could not write: the filesystem of its folder is full (or the engine said
+    so), else None."""
+    free = shutil.disk_usage(workdir).free
+    said = "No space left on device" in text or "No space left on device" in stdout
+    if free < LOW_SPACE or said:
+        return (f"no space left on the device of {workdir} ({free / 1024:.0f} KiB free): free "
+                f"some space and run it again (the checkpoints and series written so far are "
+                f"kept and the stage resumes)")
+    return None
+
+
 def _failure(text: str, stdout: str, returncode: int, missing: list, *, engine: str,
-             stage: str) -> tuple[str, list[str]] | None:
-    """Why a finished run failed (the reason and the lines that show it), or None: a non-zero
-    exit, error lines in the log or the output, a missing output, dangerous builds."""
+             stage: str, workdir: Path | None = None) -> tuple[str, list[str]] | None:
+    """Why a finished run failed (the reason and the lines that show it), or None: a full
+    disk, a non-zero exit, error lines in the log or the output, a missing output, dangerous
+    builds."""
+    full = _no_space(workdir, text, stdout) if workdir is not None else None
+    if full:
+        return f"{engine} {stage} failed: {full}", error_lines(text)[:3]
     errors = error_lines(text) + error_lines(stdout)
     dangerous = [int(n) for n in re.findall(r"^Dangerous builds = (\d+)", text, re.M)]
     if any(dangerous) and not errors:
@@ -367,7 +388,8 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     if step is not None:
         progress.step = step
     missing = [n for n in outputs if not (workdir / (n + PART)).exists()]
-    failed = _failure(text, stdout, proc.returncode, missing, engine=engine, stage=stage)
+    failed = _failure(text, stdout, proc.returncode, missing, engine=engine, stage=stage,
+                      workdir=workdir)
     if failed:
         _drop_partials(workdir, outputs, keep_partial)
         _fail(progress, progress_path, *failed, engine_log)
