@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from numpy.testing import assert_allclose
 
 from nutshake.studies import collapse
 
@@ -46,13 +47,19 @@ def test_power_law_fit_recovers_the_law():
 def test_rise_times_set_by_the_velocity_collapse_against_it_and_not_against_gamma():
     results, vib = _sweeps(lambda v: 40.0 * (v["amplitude"] * v["omega"]) ** -1.5, noise=0.02)
     table = collapse.collapse_table(results, vib)
-    fits = collapse.collapse(table).set_index("variable")
+    both = collapse.collapse(table)
+    fits = both[both["units"] == "periods"].set_index("variable")
     assert fits.loc["A omega", "exponent"] == pytest.approx(-1.5, abs=0.1)
+    # In time units the rise time is the periods times 2 pi / omega, fitted apart.
+    assert_allclose(table["rise_time"], table["rise_time_periods"] * 2 * np.pi
+                    / table["omega"], rtol=1e-12)
+    assert set(both[both["units"] == "time"]["variable"]) == {"A omega", "Gamma"}
     assert fits.loc["A omega", "scatter_factor"] < 1.05
     assert fits.loc["Gamma", "scatter_factor"] > 1.3          # the amplitude sweep spreads out
     # And the other way round: rise times set by Gamma collapse against Gamma.
     results, vib = _sweeps(lambda v: 50.0 * v["gamma"] ** -1.0, noise=0.02, seed=1)
-    fits = collapse.collapse(collapse.collapse_table(results, vib)).set_index("variable")
+    fits = collapse.collapse(collapse.collapse_table(results, vib))
+    fits = fits[fits["units"] == "periods"].set_index("variable")
     assert fits.loc["Gamma", "scatter_factor"] < fits.loc["A omega", "scatter_factor"]
 
 
@@ -66,7 +73,7 @@ def test_censored_runs_are_counted_not_fitted(tmp_path):
         df.to_csv(paths[exp], index=False)
     fits = collapse.write_collapse(paths, vib, tmp_path / "c.csv", tmp_path / "f.csv",
                                    tmp_path / "c.png")
-    assert set(fits["censored"]) == {1} and set(fits["points"]) == {6}
+    assert set(fits["censored"]) == {1} and set(fits["points"]) == {6} and len(fits) == 4
     assert (tmp_path / "c.png").stat().st_size > 10_000
     table = pd.read_csv(tmp_path / "c.csv")
     # Gamma 3 at A = 2 is in both sweeps: the same run, counted once.

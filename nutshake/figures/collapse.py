@@ -20,18 +20,27 @@ def collapse_figure(table: pd.DataFrame, fits: pd.DataFrame, out: str | Path) ->
     """Two panels: the rise times against A omega and against Gamma, log-log, each experiment
     in its colour, the fitted power law and its scatter; censored runs as open triangles at the
     length of their run."""
-    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.9), constrained_layout=True, sharey=True)
+    time_units = "rise_time" in table and "units" in fits
+    fig, axes = plt.subplots(1, 3 if time_units else 2, figsize=(13.0 if time_units else 9.0, 3.9),
+                             constrained_layout=True)
     experiments = list(dict.fromkeys(table["experiment"]))
-    for ax, (variable, symbol, column, label) in zip(axes, (
-            ("A omega", "A ω", "velocity", "vibration velocity A ω (√(g d))"),
-            ("Gamma", "Γ", "gamma", "Γ = A ω² / g"))):
+    panels = [("A omega", "A ω", "velocity", "vibration velocity A ω (√(g d))", "periods"),
+              ("Gamma", "Γ", "gamma", "Γ = A ω² / g", "periods")]
+    if time_units:
+        panels.append(("A omega", "A ω", "velocity", "vibration velocity A ω (√(g d))", "time"))
+    for ax, (variable, symbol, column, label, units) in zip(axes, panels):
+        rise, censored = (("rise_time_periods", table["periods_run"]) if units == "periods"
+                          else ("rise_time", table["periods_run"] * table["period"]))
         for i, exp in enumerate(experiments):
             sub = table[table["experiment"] == exp]
             done, cens = sub[sub["arrived"]], sub[~sub["arrived"]]
             colour = plt.cm.tab10(i)
-            ax.plot(done[column], done["rise_time_periods"], "o", color=colour, label=exp)
-            ax.plot(cens[column], cens["periods_run"], "^", mfc="none", color=colour)
-        fit = fits[fits["variable"] == variable].iloc[0]
+            ax.plot(done[column], done[rise], "o", color=colour, label=exp)
+            ax.plot(cens[column], censored[cens.index], "^", mfc="none", color=colour)
+        pick = fits["variable"] == variable
+        if "units" in fits:
+            pick &= fits["units"] == units
+        fit = fits[pick].iloc[0]
         if np.isfinite(fit["exponent"]):
             xs = np.geomspace(table[column].min(), table[column].max(), 50)
             ax.plot(xs, fit["prefactor"] * xs ** fit["exponent"], color="0.3", lw=1.0,
@@ -40,9 +49,11 @@ def collapse_figure(table: pd.DataFrame, fits: pd.DataFrame, out: str | Path) ->
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(label)
-        ax.set_title(f"rise time against {symbol}", fontsize=9)
+        ax.set_title(f"rise time against {symbol}"
+                     + (", in time units" if units == "time" else ", in periods"), fontsize=9)
+        ax.set_ylabel("rise time, surface rule (" + ("periods" if units == "periods"
+                                                     else "time units √(d/g)") + ")")
         ax.legend(fontsize=7)
-    axes[0].set_ylabel("rise time, surface rule (periods)")
     fig.suptitle("tracer rise times of the Γ and amplitude sweeps (open triangles: not "
                  "arrived within the run)", fontsize=9)
     fig.savefig(out, dpi=130)

@@ -56,6 +56,10 @@ def collapse_table(results: Mapping[str, pd.DataFrame],
                          "velocity": v["amplitude"] * v["omega"],
                          "arrived": bool(r[ARRIVED]),
                          "rise_time_periods": float(r[RISE]) if bool(r[ARRIVED]) else math.nan,
+                         # In time units (sqrt(d / g)): periods times the period 2 pi / omega.
+                         "rise_time": (float(r[RISE]) * 2.0 * math.pi / v["omega"]
+                                       if bool(r[ARRIVED]) else math.nan),
+                         "period": 2.0 * math.pi / v["omega"],
                          "periods_run": float(r["periods_run"]),
                          "seed": r.get("seed", math.nan)})
     table = pd.DataFrame(rows)
@@ -66,12 +70,17 @@ def collapse_table(results: Mapping[str, pd.DataFrame],
 
 
 def collapse(table: pd.DataFrame) -> pd.DataFrame:
-    """The power-law fit of the arrived rise times against A omega and against Gamma."""
+    """The power-law fit of the arrived rise times against A omega and against Gamma, in
+    periods and in time units (sqrt(d / g))."""
     done = table[table["arrived"]]
     out = []
-    for variable, column in (("A omega", "velocity"), ("Gamma", "gamma")):
-        fit = power_law_fit(done[column], done["rise_time_periods"])
-        out.append({"variable": variable, **fit, "censored": int((~table["arrived"]).sum())})
+    for units, rise in (("periods", "rise_time_periods"), ("time", "rise_time")):
+        if rise not in done:
+            continue
+        for variable, column in (("A omega", "velocity"), ("Gamma", "gamma")):
+            fit = power_law_fit(done[column], done[rise])
+            out.append({"variable": variable, "units": units, **fit,
+                        "censored": int((~table["arrived"]).sum())})
     return pd.DataFrame(out)
 
 
