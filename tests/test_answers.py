@@ -91,3 +91,32 @@ def test_plan_refits_the_answers_and_plans_with_them(tmp_path):
              for t in (before, after)]
     assert hours[1] > hours[0] and "answer times refitted" in after
     assert "answer times refitted" in plan()      # stored: used again without refitting
+
+
+def test_a_measured_low_friction_run_gives_the_plan_its_factor():
+    base = answers.from_calibration(answers.to_calibration(planning.ANSWER_MODEL))
+    table = synthetic(base, [("tracer", 4.0, 3.0, 2.0), ("tracer", 3.0, 3.0, 2.0)], "fit")
+    low = table.copy()
+    low["friction_grain_wall"] = 0.3
+    low["answer_periods"] *= 0.65
+    low["run"] += "_mu_gw0.3"
+    ended = table.iloc[[0]].copy()          # no answer: ended by its lost grains at 1.2 tau
+    ended["friction_grain_wall"] = 0.1
+    ended["ended_periods"] = 1.2 * ended["answer_periods"]
+    ended["answer_periods"] = float("nan")
+    model = answers.fit(pd.concat([table, low, ended], ignore_index=True), base)
+    f = model["tracer"]["frictions"]["friction_grain_wall"]
+    assert f["0.3"]["factor"] == pytest.approx(0.65) and len(f["0.3"]["runs"]) == 2
+    assert f["0.1"]["factor"] == pytest.approx(1.2)
+    runs = {r.name: r.scene for r in planning_runs("tracer_wall_friction")}
+    tau, why = planning.answer_time(runs["tracer4_mu_gw0.3"], model)
+    ref, _ = planning.answer_time(runs["tracer4_mu_gw0.5"], model)
+    assert tau == pytest.approx(0.65 * ref) and "x 0.65 at friction_grain_wall 0.3" in why
+    # Without a measurement at that friction: no answer time, the run counted to its end.
+    assert planning.answer_time(runs["tracer4_mu_gw0.3"], base)[0] is None
+
+
+def planning_runs(exp):
+    from nutshake.derive.config import load_yaml
+    from nutshake.derive.experiments import expand
+    return expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))[exp].runs

@@ -97,7 +97,43 @@ def fit(table: pd.DataFrame, base: Mapping) -> dict:
         if free:
             law["gamma_exponent"] = law["amplitude_exponent"] = float(coef[-1])
         law["fitted_on"] = sorted(t["run"].astype(str))
+    for kind, frictions in fit_frictions(table[table["role"] == "fit"], model).items():
+        model[kind]["frictions"] = frictions
     return model
+
+
+FRICTIONS = ("friction_grain_wall", "friction_grain_grain")
+
+
+def fit_frictions(table: pd.DataFrame, model: Mapping) -> dict:
+    """Per scene kind, friction key and value below the reference's: the factor on the
+    model's time at the reference frictions that the measured runs there needed (the mean of
+    answer / prediction over their sizes; a run that ended without an answer, by the stall
+    test or its lost grains, counts with the period it ended at, ``ended_periods``)."""
+    ref = model["reference"]
+    out: dict = {}
+    for r in table.itertuples():
+        row = r._asdict()
+        below = [k for k in FRICTIONS
+                 if k in row and np.isfinite(row[k]) and row[k] < ref[k] - 1e-9]
+        if len(below) != 1:
+            continue
+        length = row["answer_periods"]
+        if not np.isfinite(length):
+            length = row.get("ended_periods", float("nan"))
+        at_ref = predict(model, r.scene, r.size, r.gamma, r.amplitude)
+        if not (np.isfinite(length) and np.isfinite(at_ref)):
+            continue
+        key = below[0]
+        entry = out.setdefault(r.scene, {}).setdefault(key, {}).setdefault(
+            f"{float(row[key]):g}", {"factors": [], "runs": []})
+        entry["factors"].append(float(length / at_ref))
+        entry["runs"].append(str(r.run))
+    for kind in out.values():
+        for values in kind.values():
+            for entry in values.values():
+                entry["factor"] = float(np.mean(entry.pop("factors")))
+    return out
 
 
 def check(model: Mapping, table: pd.DataFrame, role: str | None = "check") -> pd.DataFrame:

@@ -183,9 +183,17 @@ def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | N
     tau = measured_at(law["times"], size)
     if tau is None:
         return None, f"no full-size answer time for {size:g} d"
+    factor, basis = 1.0, "answer time model"
     for key in ("friction_grain_grain", "friction_grain_wall"):
         if con[key] < ref[key] - 1e-9:
-            return None, f"no full-size answer time below {key} {ref[key]:g}"
+            # The study's friction rule: the grain-wall contacts' friction is what a wall
+            # sweep sets; measured runs at that friction give the factor on the time.
+            measured = law.get("frictions", {}).get(key, {}).get(f"{float(con[key]):g}")
+            if measured is None:
+                return None, f"no full-size answer time below {key} {ref[key]:g}"
+            factor *= float(measured["factor"])
+            basis = (f"answer time model x {measured['factor']:.2f} at {key} "
+                     f"{float(con[key]):g} (measured: {', '.join(measured['runs'])})")
     gamma, gamma_ref = vib["gamma"], ref["gamma"]
     if "gamma_saturation" in law:
         gamma = min(gamma, law["gamma_saturation"])
@@ -194,8 +202,8 @@ def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | N
             return None, f"no rise expected at Gamma <= {law['critical_gamma']:g}"
         gamma, gamma_ref = gamma - law["critical_gamma"], gamma_ref - law["critical_gamma"]
     tau *= ((gamma / gamma_ref) ** -law["gamma_exponent"]
-            * (vib["amplitude"] / ref["amplitude"]) ** -law["amplitude_exponent"])
-    return tau, "answer time model"
+            * (vib["amplitude"] / ref["amplitude"]) ** -law["amplitude_exponent"]) * factor
+    return tau, basis
 
 
 def planned_periods(scene: Mapping, expected: bool = True,
