@@ -63,13 +63,31 @@ def test_grains_in_flight_do_not_move_the_surface():
 
 
 def test_the_tracer_is_left_out_of_the_area():
-    z, r, area = layered_bed(6)
-    ref = sampling.settled_reference(z, r, area, cell_height=6.0)
-    # Take the bed grains out of a 2 d tracer's place at the top, as if it displaced them.
-    keep = ~((np.abs(z - 5.5) < 0.1) | (np.abs(z - 4.5) < 0.1)) | (np.arange(len(z)) % 5 != 0)
-    with_tracer = sampling.surface_height(z[keep], r[keep], area,
-                                          ref["solid_fraction_reference"], exclude=(5.0, 1.0))
-    assert abs(with_tracer - ref["surface_height"]) < 0.2
+    """A 5 d tracer in the loose top of a 6 x 6 d bed (simple-cubic layers, the top three 75,
+    50 and 25 % full), in the place of the grains it displaced: left out of the area, the
+    surface is within 0.3 d of the bed's own; counted as open area, the layers around it look
+    emptier and the surface sinks by more than a layer."""
+    z, r, area = layered_bed(6, half_width=3)
+    phi_ref = sampling.settled_reference(z, r, area, cell_height=6.0)["solid_fraction_reference"]
+    gx, gy = (a.ravel() for a in np.meshgrid(np.arange(-2.5, 3.0), np.arange(-2.5, 3.0)))
+    rng = np.random.default_rng(0)
+    x, y, h = [], [], []
+    for k, filled in enumerate([1, 1, 1, 1, 1, 1, 0.75, 0.5, 0.25]):
+        sel = rng.random(len(gx)) < filled
+        x += list(gx[sel])
+        y += list(gy[sel])
+        h += [0.5 + k] * int(sel.sum())
+    x, y, h = map(np.array, (x, y, h))
+    radii = np.full(len(h), 0.5)
+    bed = sampling.surface_height(h, radii, area, phi_ref)
+    tz, tr = 7.5, 2.5
+    keep = np.hypot(np.hypot(x, y), h - tz) > tr        # the grains outside the tracer
+    assert (~keep).sum() >= 20
+    with_tracer = sampling.surface_height(h[keep], radii[keep], area, phi_ref,
+                                          exclude=(tz, tr))
+    without = sampling.surface_height(h[keep], radii[keep], area, phi_ref)
+    assert abs(with_tracer - bed) < 0.3
+    assert bed - without > 1.0
 
 
 def test_a_crossing_below_the_record_is_not_a_surface():
