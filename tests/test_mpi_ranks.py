@@ -19,7 +19,7 @@ from nutshake.run.local import run_scene
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-pytestmark = pytest.mark.engine
+pytestmark = [pytest.mark.engine, pytest.mark.alone]
 
 
 @pytest.fixture
