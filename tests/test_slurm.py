@@ -34,18 +34,29 @@ STOP = ROOT / "tests" / "cluster" / "stop-slurm.sh"
 pytestmark = [pytest.mark.engine, pytest.mark.slurm]
 
 
+def unavailable(reason: str):
+    """Skip, with the reason; in CI (``CI`` set, as .ci/run sets it) the SLURM test must run,
+    so there it fails instead."""
+    if os.environ.get("CI"):
+        pytest.fail(f"CI: the real-SLURM test could not run: {reason}")
+    pytest.skip(reason)
+
+
 @pytest.fixture(scope="module")
 def cluster():
     if os.environ.get("NUTSHAKE_NO_SLURM"):
         pytest.skip("NUTSHAKE_NO_SLURM is set")
     if os.geteuid() != 0:
-        pytest.skip("starting a SLURM cluster needs root (apt-get and the daemons)")
+        unavailable("starting a SLURM cluster needs root (apt-get and the daemons)")
     if shutil.which("apt-get") is None and shutil.which("slurmctld") is None:
-        pytest.skip("no apt-get to install SLURM, and no SLURM installed")
-    pytest.importorskip("snakemake_executor_plugin_slurm")
+        unavailable("no apt-get to install SLURM, and no SLURM installed")
+    try:
+        import snakemake_executor_plugin_slurm  # noqa: F401
+    except ImportError:
+        unavailable("the snakemake SLURM executor plugin is not installed")
     start = subprocess.run(["bash", str(START)], capture_output=True, text=True, timeout=900)
     if start.returncode != 0:
-        pytest.skip(f"a one-node SLURM could not start here: {start.stderr.strip()[-500:]}")
+        unavailable(f"a one-node SLURM could not start here: {start.stderr.strip()[-500:]}")
     yield start.stdout.strip()
     subprocess.run(["bash", str(STOP)], capture_output=True, text=True, timeout=120)
 
