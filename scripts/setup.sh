@@ -36,6 +36,7 @@ if ((${#missing[@]})); then
            "or put the engines on PATH (or NUTSHAKE_LIGGGHTS=/path/to/liggghts ...);" \
            "installing the Python side only" >&2
       missing=()
+      rootless=1
     fi
   fi
 fi
@@ -55,4 +56,15 @@ if [[ ! -x .venv/bin/python || "$(cat .venv/.nutshake-stamp 2>/dev/null)" != "${
   .venv/bin/python -m pip install -q --disable-pip-version-check -r environment.txt
   .venv/bin/python -m pip install -q --disable-pip-version-check --no-deps -e .
   echo "${stamp}" > .venv/.nutshake-stamp
+fi
+
+# Without root, sudo or a LAMMPS on PATH, pip can bring one engine: the PyPI lammps package
+# (LAMMPS 22 Jul 2025, with the GRANULAR package, and the MPICH it links) into .venv, where
+# nutshake finds .venv/bin/lmp (engine: lammps). NUTSHAKE_PIP_LAMMPS=1 asks for it anyway,
+# NUTSHAKE_PIP_LAMMPS=0 never.
+if [[ "${NUTSHAKE_PIP_LAMMPS:-auto}" == 1 || ( "${NUTSHAKE_PIP_LAMMPS:-auto}" == auto \
+      && "${rootless:-0}" == 1 ) ]] && ! provided lammps && [[ ! -x .venv/bin/lmp ]]; then
+  echo "nutshake setup: installing LAMMPS from PyPI into .venv (lammps, mpich: no root needed)"
+  .venv/bin/python -m pip install -q --disable-pip-version-check "lammps==2025.7.22.4.0" "mpich==5.0.2"
+  echo "nutshake setup: .venv/bin/lmp is LAMMPS $(.venv/bin/lmp -h 2>/dev/null | grep -o '[0-9]* [A-Z][a-z][a-z] [0-9]*' | head -1): run with engine: lammps"
 fi

@@ -58,6 +58,10 @@ def engine_binary(engine: str) -> str:
     env, default = ENGINE_BINARIES[engine]
     exe = os.environ.get(env, default)
     path = shutil.which(exe)
+    if path is None and env not in os.environ:
+        # An engine installed into this environment by pip (the PyPI lammps package that
+        # scripts/setup.sh installs without root) is beside the interpreter.
+        path = shutil.which(exe, path=str(Path(sys.executable).parent))
     if path is None:
         raise EngineError(f"the {engine} executable '{exe}' is not on PATH "
                           f"(install it with `bash scripts/setup.sh`, or set {env})")
