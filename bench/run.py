@@ -174,6 +174,8 @@ def benchmark() -> None:
                     help="periods of each shake of section 9")
     ap.add_argument("--engine-list", nargs="+", default=["liggghts", "lammps", "yade"],
                     help="the engines of section 9")
+    ap.add_argument("--pypi-lammps", type=Path, default=None,
+                    help="section 9 also shakes with this lmp (the PyPI lammps package's)")
     args = ap.parse_args()
     if args.quick:
         args.grains, args.steps = QUICK_GRAINS, 5000
@@ -196,7 +198,8 @@ def benchmark() -> None:
         skin_sweep(work, args.fullsize_bed)
         return
     if args.only_engines:
-        engines_at_full_size(work, args.engine_periods, args.engine_list, args.grains)
+        engines_at_full_size(work, args.engine_periods, args.engine_list, args.grains,
+                             args.pypi_lammps)
         return
 
     scene = reference_scene(args.grains, args.steps, 1)
@@ -290,7 +293,8 @@ def benchmark() -> None:
         ranks_against_jobs(work, args.fullsize_bed)
         skin_sweep(work, args.fullsize_bed)
     if args.engines:
-        engines_at_full_size(work, args.engine_periods, args.engine_list, args.grains)
+        engines_at_full_size(work, args.engine_periods, args.engine_list, args.grains,
+                             args.pypi_lammps)
 
 
 FULLSIZE_SHAKE = """
@@ -415,16 +419,27 @@ def thesis_fast_scene(engine: str, frame: str, walls: str, periods: int,
     return derive_scene(resolve_config(cfg), resolved=True)
 
 
-def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400) -> None:
+def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400,
+                         pypi_lammps: Path | None = None) -> None:
     """Section 9: particle-steps per CPU second of the full-size shake, per engine and frame,
-    one at a time on this machine."""
+    one at a time on this machine (with ``pypi_lammps``, LAMMPS's rows again with that
+    binary, on a bed it settled itself)."""
     import json
+    import os
     rows = []
-    for engine, frame, walls in ENGINE_SHAKES:
+    shakes = [(e, f, w, None) for e, f, w in ENGINE_SHAKES]
+    if pypi_lammps:
+        shakes += [(e, f, w, str(pypi_lammps)) for e, f, w in ENGINE_SHAKES if e == "lammps"]
+    for engine, frame, walls, binary in shakes:
         if engine not in engines:
             continue
+        if binary:
+            os.environ["NUTSHAKE_LAMMPS"] = binary
+        else:
+            os.environ.pop("NUTSHAKE_LAMMPS", None)
+        tag = engine + ("_pypi" if binary else "")
         bed_scene = thesis_fast_scene(engine, "lab", "auto", periods, grains)
-        root = work / "engines" / f"bed_{engine}"
+        root = work / "engines" / f"bed_{tag}"
         mesh = root / "container.stl" if stages.needs_mesh(bed_scene) else None
         if not (root / "relax" / "bed.json").exists():
             for sub in ("pack", "relax"):
@@ -436,7 +451,7 @@ def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400) 
                          root / "relax" / "relax.restart", root / "relax" / "bed.dump",
                          root / "relax" / "bed.json")
         scene = thesis_fast_scene(engine, frame, walls, periods, grains, settle=False)
-        out = work / "engines" / f"{engine}_{frame}_{walls}"
+        out = work / "engines" / f"{tag}_{frame}_{walls}"
         shutil.rmtree(out, ignore_errors=True)
         out.mkdir(parents=True)
         shake_mesh = None
@@ -450,7 +465,7 @@ def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400) 
             ps, t = scene["shake"]["steps"] * scene["checks"]["atoms"], progress["cpu_time"]
         else:
             ps, t = particle_steps(scene, log, longest=True)
-        rows.append({"engine": engine, "frame": frame,
+        rows.append({"engine": engine + (" (PyPI 2025)" if binary else ""), "frame": frame,
                      "walls": scene["container"]["walls"], "rate": ps / t, "loop_s": t,
                      "steps": scene["shake"]["steps"]})
     if not rows:
