@@ -34,3 +34,25 @@ def test_collision_matches_prediction(tmp_path, name, pair, engine):
     m = measure(scene, pair, tmp_path)
     assert abs(m["restitution_error"]) < 0.01, m
     assert abs(m["collision_time_error"]) < 0.01, m
+
+
+@pytest.mark.parametrize("engine", ["liggghts", "lammps", "yade"])
+@pytest.mark.parametrize("wall, rule, expected", [(0.3, "pair", 0.3),
+                                                  (0.9, "materials_min", 0.5)])
+def test_a_sliding_grain_loses_the_coulomb_share_of_its_speed(tmp_path, engine, wall, rule,
+                                                              expected):
+    """A grain flying at the plate with 10 times its approach speed along it slides through
+    the whole contact (more than 3.5 mu (1 + e) needed): the tangential speed it loses over
+    the normal impulse per unit mass is the contact's friction coefficient, in each engine.
+    With the study's rule (materials_min) a wall of 0.9 against grains of 0.5 is 0.5."""
+    if shutil.which({"liggghts": "liggghts", "lammps": "lmp", "yade": "yade"}[engine]) is None:
+        pytest.fail(f"{engine} is not installed: run `bash scripts/setup.sh`")
+    cfg = {"tracer": {"diameter": 1.5}, "engine": engine,
+           "contact": {"friction_grain_wall": wall, "friction_rule": rule}}
+    if engine == "yade":
+        cfg["checks"] = {"escapes": "stop"}
+    scene = derive_scene(cfg)
+    m = measure(scene, "grain-wall", tmp_path, slide=1.0)
+    assert m["friction"] == pytest.approx(expected, rel=0.01), m
+    assert m["slide_after"] > 0.5                  # still sliding forward: Coulomb throughout
+    assert abs(m["restitution_error"]) < 0.01, m

@@ -26,7 +26,8 @@ def _crossing(t, y, i):
     return t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i])
 
 
-def bodies(scene: Mapping, pair: str, gap: float, speed: float) -> list[dict]:
+def bodies(scene: Mapping, pair: str, gap: float, speed: float,
+           slide: float = 0.0) -> list[dict]:
     """The bodies of the check, on the x axis, ``gap`` apart at ``speed`` of approach: a grain
     flying at a plate at x = 0 (grain-wall), or two grains flying at each other (grain-grain).
     YADE's grain hits its plate inside one facet, off the edge the two share (at an edge YADE
@@ -34,13 +35,21 @@ def bodies(scene: Mapping, pair: str, gap: float, speed: float) -> list[dict]:
     r = 0.5 * scene["bed"]["mean_diameter"]
     if pair == "grain-wall":
         y, z = (0.4, -0.4) if scene["engine"] == "yade" else (0.0, 0.0)
-        return [{"x": r + gap, "y": y, "z": z, "vx": -speed}]
-    return [{"x": -(r + 0.5 * gap), "y": 0.0, "z": 0.0, "vx": 0.5 * speed},
-            {"x": r + 0.5 * gap, "y": 0.0, "z": 0.0, "vx": -0.5 * speed}]
+        return [{"x": r + gap, "y": y, "z": z, "vx": -speed, "vy": slide}]
+    return [{"x": -(r + 0.5 * gap), "y": 0.0, "z": 0.0, "vx": 0.5 * speed, "vy": 0.0},
+            {"x": r + 0.5 * gap, "y": 0.0, "z": 0.0, "vx": -0.5 * speed, "vy": 0.0}]
 
 
 def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collision: int = 400,
-            speed: float = 0.1) -> dict:
+            speed: float = 0.1, slide: float = 0.0) -> dict:
+    """One collision of ``pair`` at ``speed`` of approach, against the scene's closed forms:
+    the restitution and the contact duration. ``slide`` (grain-wall): the grain also moves
+    along the plate at this speed, fast enough that it slides through the whole contact
+    (more than 3.5 mu (1 + e) times the approach speed, for a sphere without spin): the
+    tangential speed it loses over the normal impulse per unit mass is then the Coulomb
+    friction coefficient of the contact, returned as ``friction``."""
+    if slide and pair != "grain-wall":
+        raise ValueError("the sliding check is of a grain on the wall")
     if pair not in PAIRS:
         raise ValueError(f"pair must be one of {PAIRS}")
     workdir = Path(workdir)
@@ -56,7 +65,7 @@ def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collisi
         mesh.write_stl(workdir / "plate.stl", plate, "plate")
     deck = environment().get_template(template_name(scene["engine"], "twobody")).render(
         s=scene, pair=pair, predicted=predicted, dt=dt, steps_per_collision=steps_per_collision,
-        bodies=bodies(scene, pair, gap, speed), diameter=scene["bed"]["mean_diameter"],
+        bodies=bodies(scene, pair, gap, speed, slide), diameter=scene["bed"]["mean_diameter"],
         radius=0.5 * scene["bed"]["mean_diameter"], density=scene["bed"]["density"],
         steps=steps, mesh_file="plate.stl", series_out="collision.dat.part")
     run_deck(deck, workdir, engine=scene["engine"], stage="twobody", run=pair,
@@ -71,7 +80,14 @@ def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collisi
         raise RuntimeError(f"{pair}: the contact did not end within the run")
     duration = _crossing(t, g, end) - _crossing(t, g, start)
     restitution = -v[-1] / v[0]
-    return {"pair": pair, "damping": scene["contact"]["damping"],
+    out = {}
+    if slide:
+        u = data["slide"].to_numpy()
+        out = {"friction": (u[0] - u[-1]) / (v[0] - v[-1]),
+               "predicted_friction": scene["contact"]["friction_grain_wall"],
+               "slide_after": float(u[-1])}
+        out["friction_error"] = out["friction"] / out["predicted_friction"] - 1.0
+    return {**out, "pair": pair, "damping": scene["contact"]["damping"],
             "limit_force": scene["contact"]["limit_force"],
             "collision_time": duration, "restitution": restitution,
             "predicted_collision_time": t_c, "predicted_restitution": predicted["restitution"],
