@@ -19,6 +19,11 @@ provided() {
     *) return 1 ;;
   esac
 }
+# Root, or a sudo that needs no password: Debian packages can be installed.
+rootless=0
+if [[ "$(id -u)" -ne 0 ]] && ! { command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; }; then
+  rootless=1
+fi
 missing=()
 while read -r pkg _; do
   [[ -z "${pkg}" || "${pkg}" == \#* ]] && continue
@@ -36,7 +41,6 @@ if ((${#missing[@]})); then
            "or put the engines on PATH (or NUTSHAKE_LIGGGHTS=/path/to/liggghts ...);" \
            "installing the Python side only" >&2
       missing=()
-      rootless=1
     fi
   fi
 fi
@@ -58,7 +62,7 @@ if [[ ! -x .venv/bin/python || "$(cat .venv/.nutshake-stamp 2>/dev/null)" != "${
   echo "${stamp}" > .venv/.nutshake-stamp
 fi
 
-# Without root, sudo or a LAMMPS on PATH, pip can bring one engine: the PyPI lammps package
+# Without root or sudo, and no LAMMPS on PATH (or named by NUTSHAKE_LAMMPS), pip can bring one engine: the PyPI lammps package
 # (LAMMPS 22 Jul 2025, with the GRANULAR package, and the MPICH it links) into .venv, where
 # nutshake finds .venv/bin/lmp (engine: lammps). NUTSHAKE_PIP_LAMMPS=1 asks for it anyway,
 # NUTSHAKE_PIP_LAMMPS=0 never.
