@@ -30,7 +30,7 @@ def test_slurm_profile_plans_mpi_tasks_and_runtimes(tmp_path):
     blocks = [(m.group(1), m.group(2)) for m in
               re.finditer(r"^rule (\w+):\n(.*?)(?=^\[|^rule |\Z)", proc.stdout, re.S | re.M)]
     shakes = [b for name, b in blocks if name in ("shake", "shake_tracer")]
-    assert len(shakes) == 78
+    assert len(shakes) == 65         # 78 runs, 13 of them another run's simulation
     scene = derive_scene(load_config(ROOT / "config" / "thesis.yaml"))
     for b in shakes:
         res = re.search(r"resources: (.*)", b).group(1)
@@ -38,7 +38,7 @@ def test_slurm_profile_plans_mpi_tasks_and_runtimes(tmp_path):
         runtime = int(re.search(r"runtime=(\d+)", res).group(1))
         assert runtime > 60          # full-size runs take hours
     packs = [b for name, b in blocks if name == "pack"]
-    assert len(packs) == 35 and all("tasks=2" in b and "mpi=srun" in b for b in packs)
+    assert len(packs) == 22 and all("tasks=2" in b and "mpi=srun" in b for b in packs)
     # A one-rank config (thesis-mini): plain one-task jobs, no MPI job of one task (which the
     # executor refuses).
     proc = dry_run(tmp_path, "--profile", str(ROOT / "profiles" / "slurm"), "--configfile",
@@ -46,7 +46,7 @@ def test_slurm_profile_plans_mpi_tasks_and_runtimes(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     shakes = re.findall(r"^rule shake(?:_tracer)?:\n.*?resources: ([^\n]*)", proc.stdout,
                         re.S | re.M)
-    assert len(shakes) == 75 and all("tasks=1" in r and "mpi=srun" not in r for r in shakes)
+    assert len(shakes) == 75 - 9 and all("tasks=1" in r and "mpi=srun" not in r for r in shakes)
     assert runtime_minutes(scene, "shake") > runtime_minutes(scene, "relax")
 
 

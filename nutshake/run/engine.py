@@ -309,6 +309,10 @@ def _failure(text: str, stdout: str, returncode: int, missing: list, *, engine: 
     return reason, why
 
 
+def _read(path: Path) -> str:
+    return path.read_text(errors="replace") if path.exists() else ""
+
+
 def _fail(progress: Progress, progress_path: Path, reason: str, why: list[str],
           engine_log: Path):
     """Record a failed run in its progress file and raise its EngineError."""
@@ -382,12 +386,11 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         raise
     finally:
         _restore_sigterm(previous)
-    out_path = workdir / f"{engine}.out"
-    stdout = out_path.read_text(errors="replace") if out_path.exists() else ""
+    stdout = _read(workdir / f"{engine}.out")
     wall = time.time() - start
     # CPU seconds of the engine (every rank of it: waited-for descendants are counted).
     progress.cpu_time = usage.ru_utime + usage.ru_stime
-    text = engine_log.read_text(errors="replace") if engine_log.exists() else ""
+    text = _read(engine_log)
     step = last_thermo_step(text)
     if step is not None:
         progress.step = step
