@@ -71,9 +71,10 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
                     "gamma": run.scene["vibration"]["gamma"],
                     "amplitude": run.scene["vibration"]["amplitude"],
                     "friction_grain_wall": run.scene["contact"]["friction_grain_wall"],
+                    "friction_grain_grain": run.scene["contact"]["friction_grain_grain"],
                     "periods_run": m["periods"], "result": row.get("result"),
                     "answer_periods": row.get("rise_time_surface_periods",
-                                              row.get("segregation_time_periods")),
+                                              row.get("crossing_time_periods")),
                     "fixed_height_periods": row.get("rise_time_fixed_height_periods"),
                     "stays": row.get("stays"), "escaped": row.get("escaped_grains"),
                     "stopped_at_answer": bool(

@@ -43,13 +43,18 @@ def committed_answers() -> pd.DataFrame:
     re = pd.read_csv(REST / "reanalysis.csv").set_index("run")
     for run, r in runs.iterrows():
         answer = re.loc[run, "surface_after"] if run in re.index else np.nan
-        if not np.isfinite(answer):
+        # A run below the reference friction that ended without an answer (by its lost grains)
+        # counts for the plan with the period it ended at.
+        ended = (float(r["periods_run"]) if not np.isfinite(answer)
+                 and r["friction_grain_wall"] < 0.5 else np.nan)
+        if not (np.isfinite(answer) or np.isfinite(ended)):
             continue
         role = "check" if np.isclose(r["gamma"], 2.0) else "fit"
         rows.append({"run": run, "source": "fullsize-thesis-fast/facets64 (seed 1)",
                      "scene": r["scene"], "size": r["size"], "gamma": r["gamma"],
                      "amplitude": r["amplitude"], "friction_grain_wall": r["friction_grain_wall"],
-                     "friction_grain_grain": 0.5, "answer_periods": answer, "role": role})
+                     "friction_grain_grain": 0.5, "answer_periods": answer,
+                     "ended_periods": ended, "role": role})
     cad = pd.read_csv(REST / "cadence.csv")
     g47 = cad[(cad["run"] == "tracer4/out8_gamma4.7008") & (cad["outputs_per_period"] == 8)]
     if len(g47):
@@ -68,16 +73,24 @@ def committed_answers() -> pd.DataFrame:
 
 
 def extra_answers(path: Path) -> pd.DataFrame:
-    """Runs of a later batch (bench/fullsize_runs.py's runs.csv), all for checking."""
+    """Runs of a later batch (bench/fullsize_runs.py's runs.csv): those at the reference
+    frictions (or above) for checking; those below it, the only measurements there, give the
+    friction factors ("fit"; a run that ended without an answer with the period it ended)."""
     df = pd.read_csv(path)
+    mu_gg = df.get("friction_grain_grain", pd.Series(0.5, index=df.index)).astype(float)
+    below = (df["friction_grain_wall"].astype(float) < 0.5 - 1e-9) | (mu_gg < 0.5 - 1e-9)
     out = pd.DataFrame({
         "run": df["run"], "source": str(path.parent.relative_to(ROOT / "docs" / "study"))
         if (ROOT / "docs" / "study") in path.parents else str(path.parent),
         "scene": df["scene"], "size": df["size"], "gamma": df["gamma"],
         "amplitude": df["amplitude"], "friction_grain_wall": df["friction_grain_wall"],
-        "friction_grain_grain": df.get("friction_grain_grain", 0.5),
-        "answer_periods": df["answer_periods"], "role": "check"})
-    return out[np.isfinite(out["answer_periods"].astype(float))]
+        "friction_grain_grain": mu_gg,
+        "answer_periods": df["answer_periods"],
+        "ended_periods": np.where(below & ~np.isfinite(df["answer_periods"].astype(float)),
+                                  df["periods_run"].astype(float), np.nan),
+        "role": np.where(below, "fit", "check")})
+    return out[np.isfinite(out["answer_periods"].astype(float))
+               | np.isfinite(out["ended_periods"].astype(float))]
 
 
 def markdown(checked: pd.DataFrame, model: dict, fitted: pd.DataFrame) -> str:
@@ -104,6 +117,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "levers")
     ap.add_argument("--extra", type=Path, nargs="*", default=[])
+    ap.add_argument("--write", action="store_true",
+                    help="store the fitted model as the project's (nutshake/studies/data/"
+                         "answer_model.yaml), which the plan then uses")
     args = ap.parse_args(argv)
     table = pd.concat([committed_answers(), *(extra_answers(p) for p in args.extra)],
                       ignore_index=True)
@@ -115,6 +131,16 @@ def main(argv=None) -> int:
     text = markdown(checked, model, fitted)
     (args.out / "plan_check.md").write_text(text)
     print(text)
+    if args.write:
+        import yaml
+        stored = answers.to_calibration(model)
+        head = ("# The plan's answer time model (nutshake.studies.plan.ANSWER_MODEL), written by\n"
+                "# `bench/plan_check.py --write` from the committed full-size answers "
+                "(docs/study/levers/answers.csv):\n# fitted on the runs named in fitted_on, "
+                "checked on the others (docs/study/levers/plan_check.md).\n")
+        planning.ANSWER_MODEL_FILE.write_text(
+            head + yaml.safe_dump({"answer_model": stored}, sort_keys=False))
+        print(f"written to {planning.ANSWER_MODEL_FILE}")
     return 0
 
 

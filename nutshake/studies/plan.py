@@ -48,9 +48,14 @@ RELAX_TIME_EXPECTED = float(_CAL["relax_time_expected"])
 LARGE_GRAIN_PAIRS = float(_CAL["large_grain_pairs"])
 SIZE_COST = {(kind, float(size)): float(v) for kind, table in _CAL["size_cost"].items()
              for size, v in table.items()}
+# The answer time model: refitted on measured runs by bench/plan_check.py --write (the file it
+# writes, answer_model.yaml, says which runs), else calibration.yaml's.
+ANSWER_MODEL_FILE = CALIBRATION.parent / "answer_model.yaml"
+_ANSWERS = (_load_project_calibration(ANSWER_MODEL_FILE)["answer_model"]
+            if ANSWER_MODEL_FILE.exists() else _CAL["answer_model"])
 ANSWER_MODEL = {key: ({k: v for k, v in entry.items() if k != "provenance"}
                       if isinstance(entry, dict) else entry)
-                for key, entry in _CAL["answer_model"].items()}
+                for key, entry in _ANSWERS.items()}
 for _law in ("tracer", "bidisperse"):
     ANSWER_MODEL[_law]["times"] = {float(k): float(v)
                                    for k, v in ANSWER_MODEL[_law]["times"].items()}
