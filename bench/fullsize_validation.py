@@ -75,7 +75,7 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
                    early_stop: int | None = None, gamma: float = 3.0) -> dict:
     cfg = base_config(seed, case)
     cfg["vibration"]["gamma"] = gamma      # the bed does not depend on it (same amplitude)
-    if setting in ("fast", "comoving", "comoving_mesh"):
+    if setting in ("fast", "comoving", "comoving_mesh", "lammps"):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
         cfg["vibration"]["frame"] = fast["vibration"]["frame"]
@@ -85,6 +85,8 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
     if setting == "comoving_mesh":  # the co-moving frame alone: the 64 facets, standing still
         cfg["vibration"]["frame"] = "comoving"
         cfg["container"]["walls"] = "mesh"
+    if setting == "lammps":         # LAMMPS (Debian's), lab frame, its exact cylinder moved by
+        cfg["engine"] = "lammps"    # fix wall/gran wiggle, on a bed it settled itself
     # Every setting handles grains thrown over the open rim as config/thesis-fast.yaml does
     # (counted and removed, at most 10): at full size a bidisperse bed's large grains at the
     # surface launch small ones over it (in the first attempt one seed of each setting lost a
@@ -98,25 +100,40 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
     return cfg
 
 
-def make_bed(work: Path, seed: int, case: str = "tracer4") -> None:
-    scene = derive_scene(resolve_config(base_config(seed, case)), resolved=True)
-    root = work / f"bed_{_tag(case, seed)}"
+def _bed_dir(work: Path, seed: int, case: str, setting: str | None = None) -> Path:
+    """A seed's settled bed; LAMMPS shakes a bed of its own (its restart files are its own)."""
+    return work / (f"bed_{_tag(case, seed)}" + ("_lammps" if setting == "lammps" else ""))
+
+
+def make_bed(work: Path, seed: int, case: str = "tracer4", setting: str | None = None) -> None:
+    """Pack and settle a seed's bed with the study's settings (LAMMPS: thesis-fast's, in its
+    own exact cylinder: it has no mesh)."""
+    cfg = base_config(seed, case)
+    if setting == "lammps":
+        cfg = setting_config(seed, "lammps", 1, case)
+    scene = derive_scene(resolve_config(cfg), resolved=True)
+    root = _bed_dir(work, seed, case, setting)
     if (root / "relax" / "bed.json").exists():
         return
     for sub in ("pack", "relax"):
         (root / sub).mkdir(parents=True, exist_ok=True)
-    stages.write_mesh(scene, root / "container.stl")
-    stages.pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart")
-    stages.relax(stage_view(scene, "relax"), root / "container.stl",
-                 root / "pack" / "pack.restart", root / "relax" / "relax.restart",
-                 root / "relax" / "bed.dump", root / "relax" / "bed.json")
+    mesh = None
+    if stages.needs_mesh(scene):
+        mesh = root / "container.stl"
+        stages.write_mesh(scene, mesh)
+    stages.pack(stage_view(scene, "pack"), mesh, root / "pack" / "pack.restart")
+    stages.relax(stage_view(scene, "relax"), mesh, root / "pack" / "pack.restart",
+                 root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                 root / "relax" / "bed.json")
 
 
 def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer4",
           early_stop: int | None = None, gamma: float = 3.0) -> dict:
     scene = derive_scene(resolve_config(setting_config(seed, setting, periods, case, early_stop,
                                                        gamma)), resolved=True)
-    bed = work / f"bed_{_tag(case, seed)}"
+    bed = _bed_dir(work, seed, case, setting)
+    if setting == "lammps":
+        make_bed(work, seed, case, "lammps")
     out = work / f"{setting}_{_shake_tag(case, seed, gamma)}"
     done = out / "post" / "segregation.csv"
     if not done.exists():
@@ -175,7 +192,7 @@ def main() -> None:
     ap.add_argument("--periods", type=int, default=20)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--settings", nargs="+", default=["fast", "study"],
-                    help="fast, study, comoving, comoving_mesh")
+                    help="fast, study, comoving, comoving_mesh, lammps")
     ap.add_argument("--case", choices=sorted(CASES), default="tracer4")
     ap.add_argument("--early-stop", type=int, default=None,
                     help="stop a run once its answer has held this many rest samples")

@@ -40,8 +40,12 @@ PAIRS = (("fast", "study", "time step t_c/10 (thesis-fast) against the study's 1
          ("comoving", "comoving_mesh", "the exact cylinder alone (co-moving frame)"),
          ("comoving", "fast", "co-moving frame and exact cylinder together"),
          ("comoving_mesh", "study", "co-moving frame, 64 facets, t_c/10"),
-         ("comoving", "study", "co-moving frame, exact cylinder, t_c/10"))
-SETTINGS = ("study", "fast", "comoving_mesh", "comoving")
+         ("comoving", "study", "co-moving frame, exact cylinder, t_c/10"),
+         ("lammps", "study", "LAMMPS (Debian), its exact cylinder moving, t_c/10"),
+         ("lammps", "fast", "LAMMPS against LIGGGHTS, both t_c/10 in the lab frame"))
+SETTINGS = ("study", "fast", "comoving_mesh", "comoving", "lammps")
+# Settings that shake a bed of their own (not the seed's shared one): compared unpaired.
+OWN_BED = {"lammps"}
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
         9: 2.262}
 
@@ -89,6 +93,14 @@ def paired(df: pd.DataFrame, case: str) -> list[dict]:
         n = len(d)
         mean, sd = float(d.mean()), float(d.std(ddof=1))
         half = T975[n - 1] * sd / np.sqrt(n)
+        if a in OWN_BED or b in OWN_BED:
+            # Beds of its own: the two settings' seeds are independent samples (Welch).
+            xa, xb = by[a][col].to_numpy(float), by[b][col].to_numpy(float)
+            va, vb = xa.var(ddof=1) / len(xa), xb.var(ddof=1) / len(xb)
+            dof = (va + vb) ** 2 / (va ** 2 / (len(xa) - 1) + vb ** 2 / (len(xb) - 1))
+            mean, sd = float(xa.mean() - xb.mean()), float(np.sqrt(va + vb))
+            half = T975[max(1, min(9, int(dof)))] * sd
+            seeds = sorted(set(by[a].index) | set(by[b].index))
         # The CPU ratio from the shakes of this run where both have them (the machine's load
         # then was the same for both), else from all the paired ones.
         fresh = [s for s in seeds if by[a].loc[s, "source"] == by[b].loc[s, "source"]
