@@ -95,6 +95,7 @@ def test_plan_refits_the_answers_and_plans_with_them(tmp_path):
 
 def test_a_measured_low_friction_run_gives_the_plan_its_factor():
     base = answers.from_calibration(answers.to_calibration(planning.ANSWER_MODEL))
+    base["tracer"].pop("frictions", None)           # a model with no friction measured yet
     table = synthetic(base, [("tracer", 4.0, 3.0, 2.0), ("tracer", 3.0, 3.0, 2.0)], "fit")
     low = table.copy()
     low["friction_grain_wall"] = 0.3

@@ -106,10 +106,17 @@ def test_expected_length_is_the_answer_time_then_the_rest_samples():
     assert planning.rest_fraction(2.0) == 1.0
     assert planning.stage_seconds(runs["tracer4_gamma3"], "shake") < 0.2 * (
         planning.stage_seconds(runs["tracer4_gamma3"], "shake", expected=False))
-    # Where the model has no measured answer time, the run counts to its last period.
+    # Below the reference's friction: the measured factor where there is one (the 4 d tracer's
+    # runs at wall friction 0.1 and 0.3); where the model has none (grain friction 0.1 of the
+    # bidisperse bed, before its runs), the run counts to its last period.
     fric = _scenes("thesis-fast.yaml", "tracer_wall_friction")
-    assert planning.planned_periods(fric["tracer4_mu_gw0.1"])[0] == 512
-    assert "below friction_grain_wall" in planning.planned_periods(fric["tracer4_mu_gw0.1"])[1]
+    f01 = planning.ANSWER_MODEL["tracer"]["frictions"]["friction_grain_wall"]["0.1"]["factor"]
+    assert planning.answer_time(fric["tracer4_mu_gw0.1"])[0] == pytest.approx(tau * f01)
+    bare = {k: v for k, v in planning.ANSWER_MODEL["tracer"].items() if k != "frictions"}
+    model = {**planning.ANSWER_MODEL, "tracer": bare}
+    assert planning.planned_periods(fric["tracer4_mu_gw0.1"], model=model)[0] == 512
+    assert "below friction_grain_wall" in planning.planned_periods(fric["tracer4_mu_gw0.1"],
+                                                                   model=model)[1]
     # Higher wall friction speeds the rise: the reference's time, an upper estimate.
     assert planning.answer_time(fric["tracer4_mu_gw0.9"])[0] == pytest.approx(tau)
     # Another bed (thesis-mini's 600 grains in a 10 d cylinder): no full-size answer time.
