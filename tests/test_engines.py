@@ -36,8 +36,17 @@ def test_lammps_tiny_scene_runs_clean(tmp_path, tiny_scene):
     assert np.all(frame["z"] - frame["radius"] >= -0.02)
     series = read_series(tmp_path / "shake" / "series.dat")
     assert len(series) == scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
+    # The series' wall_z is the floor law the deck prints (its own variable) ...
     assert_allclose(series["wall_z"], wall_height(scene["vibration"], series["time"].to_numpy()),
                     atol=1e-6)
+    # ... and the engine's wall is there: no grain below it, and the lowest grain on it at a
+    # quarter of the outputs or more (a wall moved otherwise would fail one or the other).
+    r_min = 0.5 * scene["bed"]["min_diameter"]
+    bottom = series["z_lowest"].to_numpy() - r_min       # the lowest centre, less a radius
+    wall = series["wall_z"].to_numpy()
+    assert (bottom >= wall - 0.5 * (scene["bed"]["max_diameter"] - scene["bed"]["min_diameter"])
+            - 0.02).all()
+    assert np.mean(np.abs(bottom - wall) < 0.12) >= 0.25
     # The floor really moves: the tracer, resting on it, goes down with it by 2 A.
     rel = series["z"].to_numpy()
     assert np.ptp(rel) > 1.5 * scene["vibration"]["amplitude"]
