@@ -4,10 +4,10 @@
 # (docs/study/fullsize-validation, docs/tradeoff.md):
 #   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
 #     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
-#   - the study's own container, a moving 64-facet cylinder: at full size the exact cylinder of
-#     the co-moving frame (1.27x cheaper) made the 4 d tracer rise 1.1 +- 0.5 d less in 24
-#     periods than the 64 facets at the same time step, for all three seeds, while t_c/10 and
-#     1e-4 with the facets agree within the seed spread (docs/study/fullsize-validation);
+#   - the study's own container, a moving 64-facet cylinder: the exact cylinder of the
+#     co-moving frame (1.27x cheaper) is inside the seed spread for the 4 d tracer at Gamma 3
+#     on five paired seeds (-0.33 +- 0.45 d against the study), but is measured on one case of
+#     four and keeps the grains the open rim loses at Gamma 9 (docs/study/levers);
 #   - early stop once the answer has held at 3 rest samples in a row, or once a run that has
 #     not arrived has stalled over 32 periods (run.stall_stop_periods): re-read on the 16
 #     committed full-size runs, 3 rest samples give every arrival and stay verdict that 5 gave
