@@ -39,12 +39,14 @@ def read_table(paths) -> pd.DataFrame:
 
 
 def _reference_rows(table: pd.DataFrame, ref: Mapping) -> pd.DataFrame:
-    """The rows the model speaks for: frictions at the reference's, an answer measured."""
+    """The rows the model speaks for: frictions at the reference's or above (where the plan
+    takes the reference's time: the study finds higher friction speeds the answer), an answer
+    measured."""
     mu = table.get("friction_grain_grain", pd.Series(ref["friction_grain_grain"],
                                                      index=table.index))
     return table[np.isfinite(table["answer_periods"].astype(float))
-                 & np.isclose(table["friction_grain_wall"], ref["friction_grain_wall"])
-                 & np.isclose(mu, ref["friction_grain_grain"])]
+                 & (table["friction_grain_wall"] >= ref["friction_grain_wall"] - 1e-9)
+                 & (mu.astype(float) >= ref["friction_grain_grain"] - 1e-9)]
 
 
 def _shaking(law: Mapping, ref: Mapping, gamma, amplitude):
@@ -116,6 +118,11 @@ def fit_frictions(table: pd.DataFrame, model: Mapping) -> dict:
         row = r._asdict()
         below = [k for k in FRICTIONS
                  if k in row and np.isfinite(row[k]) and row[k] < ref[k] - 1e-9]
+        if len(below) == 2 and np.isclose(row["friction_grain_wall"],
+                                          row["friction_grain_grain"]):
+            # The study's rule: a grain friction below the wall's lowers the grain-wall
+            # contacts to it; the grain friction is what was swept.
+            below = ["friction_grain_grain"]
         if len(below) != 1:
             continue
         length = row["answer_periods"]

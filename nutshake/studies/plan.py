@@ -190,6 +190,10 @@ def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | N
         return None, f"no full-size answer time for {size:g} d"
     factor, basis = 1.0, "answer time model"
     for key in ("friction_grain_grain", "friction_grain_wall"):
+        if (key == "friction_grain_wall" and con[key] < ref[key] - 1e-9
+                and abs(con[key] - con["friction_grain_grain"]) < 1e-9
+                and "friction_grain_grain" in basis):
+            continue    # the wall's friction is the grains' (materials_min): counted with it
         if con[key] < ref[key] - 1e-9:
             # The study's friction rule: the grain-wall contacts' friction is what a wall
             # sweep sets; measured runs at that friction give the factor on the time.

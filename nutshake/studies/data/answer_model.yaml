@@ -50,3 +50,18 @@ answer_model:
     - bidisperse4_seed1
     - large2_gamma3
     - large3_gamma3
+    frictions:
+      friction_grain_grain:
+        '0.1':
+          runs:
+          - mu_gg0.1
+          factor: 7.299212598425196
+        '0.3':
+          runs:
+          - mu_gg0.3
+          factor: 2.0669291338582676
+      friction_grain_wall:
+        '0.1':
+          runs:
+          - mu_gw0.1
+          factor: 4.401574803149606
