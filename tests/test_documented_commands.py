@@ -97,6 +97,8 @@ def test_documented_command(doc, command, tmp_path):
                 "--results", str(tmp_path)]
         if sub == "scene" and len(real) == 1:
             real.append(str(TINY))
+        if sub == "plan":     # a refit or a calibration is written here, not into the checkout
+            real += ["--calibration", str(tmp_path / "calibration.json")]
         run([sys.executable, "-m", "nutshake", *real])
         return
     if words[:2] == [".venv/bin/python", "bench/run.py"]:
