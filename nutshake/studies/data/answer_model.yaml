@@ -65,3 +65,7 @@ answer_model:
           runs:
           - mu_gw0.1
           factor: 4.401574803149606
+        '0.3':
+          runs:
+          - mu_gw0.3
+          factor: 1.6889763779527558
