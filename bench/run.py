@@ -466,14 +466,14 @@ def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400,
         else:
             ps, t = particle_steps(scene, log, longest=True)
         rows.append({"engine": engine + (" (PyPI 2025)" if binary else ""), "frame": frame,
-                     "walls": scene["container"]["walls"], "rate": ps / t, "loop_s": t,
+                     "walls": scene["container"]["walls"], "rate": ps / t, "loop_s": t,  # wall s of the loop
                      "steps": scene["shake"]["steps"]})
     if not rows:
         return
     ref = rows[0]["rate"]
     print(f"\n## 9. Engines and frames at full size (thesis-fast, {grains} grains and a 4 d "
           f"tracer, Gamma 3, {periods} periods, 1 rank, one shake at a time)")
-    print("| engine | frame | walls | shake steps | loop CPU s | particle-steps/s | ratio to "
+    print("| engine | frame | walls | shake steps | loop s | particle-steps/s | ratio to "
           "the first row |\n|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['engine']} | {r['frame']} | {r['walls']} | {r['steps']} | "
