@@ -101,10 +101,13 @@ def paired(df: pd.DataFrame, case: str) -> list[dict]:
             mean, sd = float(xa.mean() - xb.mean()), float(np.sqrt(va + vb))
             half = T975[max(1, min(9, int(dof)))] * sd
             seeds = sorted(set(by[a].index) | set(by[b].index))
+            d = np.array([], float)
+            n = len(xa)
         # The CPU ratio from the shakes of this run where both have them (the machine's load
         # then was the same for both), else from all the paired ones.
-        fresh = [s for s in seeds if by[a].loc[s, "source"] == by[b].loc[s, "source"]
-                 == "this run"] or seeds
+        both = [s for s in seeds if s in by[a].index and s in by[b].index]
+        fresh = [s for s in both if by[a].loc[s, "source"] == by[b].loc[s, "source"]
+                 == "this run"] or both
         cpu = float(by[b].loc[fresh, "cpu_s"].mean() / by[a].loc[fresh, "cpu_s"].mean())
         if abs(mean) >= study_sd:
             verdict = "outside the spread"
