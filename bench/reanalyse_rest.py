@@ -52,6 +52,17 @@ def surfaces_of(trajectory: pd.DataFrame, series: pd.DataFrame, scene) -> dict[i
     return dict(zip(steps.tolist(), trajectory["surface_height"].to_numpy()[rest].tolist()))
 
 
+def collected_runs(folders, known: dict, config):
+    """(folder, run folder, scene, bed name) of every collected run (a folder with a series)
+    that the config knows; the others are named on stderr and left out."""
+    for folder in folders:
+        for run_dir in sorted(p for p in folder.iterdir() if (p / "series.dat").exists()):
+            if run_dir.name not in known:
+                print(f"{run_dir.name}: no such run in {config}", file=sys.stderr)
+                continue
+            yield (folder, run_dir, *known[run_dir.name])
+
+
 def _t(value) -> str:
     return "-" if value is None or not np.isfinite(value) else f"{value:.1f}"
 
@@ -127,14 +138,8 @@ def main(argv=None) -> int:
                     help="the runs' frame, if not the config's")
     args = ap.parse_args(argv)
     known = scenes(args.config, args.frame)
-    rows = []
-    for folder in args.runs:
-        for run_dir in sorted(p for p in folder.iterdir() if (p / "series.dat").exists()):
-            if run_dir.name not in known:
-                print(f"{run_dir.name}: no such run in {args.config}", file=sys.stderr)
-                continue
-            scene, bed_name = known[run_dir.name]
-            rows.append({"folder": folder.name, **reanalyse(run_dir, scene, bed_name)})
+    rows = [{"folder": folder.name, **reanalyse(run_dir, scene, bed_name)}
+            for folder, run_dir, scene, bed_name in collected_runs(args.runs, known, args.config)]
     if not rows:
         print("no collected runs found", file=sys.stderr)
         return 1

@@ -142,15 +142,10 @@ def main(argv=None) -> int:
     ap.add_argument("--config", type=Path, default=ROOT / "config" / "thesis-fast.yaml")
     args = ap.parse_args(argv)
     known = reanalyse_rest.scenes(args.config, None)
-    rows = []
-    for folder in args.runs:
-        for run_dir in sorted(p for p in folder.iterdir() if (p / "series.dat").exists()):
-            if run_dir.name not in known:
-                print(f"{run_dir.name}: no such run in {args.config}", file=sys.stderr)
-                continue
-            scene, bed_name = known[run_dir.name]
-            rows.extend({"folder": folder.name, **r}
-                        for r in streak_rows(run_dir, scene, bed_name))
+    rows = [{"folder": folder.name, **r}
+            for folder, run_dir, scene, bed_name in reanalyse_rest.collected_runs(
+                args.runs, known, args.config)
+            for r in streak_rows(run_dir, scene, bed_name)]
     if not rows:
         print("no collected runs found", file=sys.stderr)
         return 1

@@ -188,11 +188,10 @@ def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | N
     tau = measured_at(law["times"], size)
     if tau is None:
         return None, f"no full-size answer time for {size:g} d"
-    factor, basis = 1.0, "answer time model"
+    factor, basis, grains_counted = 1.0, "answer time model", False
     for key in ("friction_grain_grain", "friction_grain_wall"):
-        if (key == "friction_grain_wall" and con[key] < ref[key] - 1e-9
-                and abs(con[key] - con["friction_grain_grain"]) < 1e-9
-                and "friction_grain_grain" in basis):
+        if (key == "friction_grain_wall" and grains_counted
+                and abs(con[key] - con["friction_grain_grain"]) < 1e-9):
             continue    # the wall's friction is the grains' (materials_min): counted with it
         if con[key] < ref[key] - 1e-9:
             # The study's friction rule: the grain-wall contacts' friction is what a wall
@@ -201,6 +200,7 @@ def answer_time(scene: Mapping, model: Mapping | None = None) -> tuple[float | N
             if measured is None:
                 return None, f"no full-size answer time below {key} {ref[key]:g}"
             factor *= float(measured["factor"])
+            grains_counted = key == "friction_grain_grain"
             basis = (f"answer time model x {measured['factor']:.2f} at {key} "
                      f"{float(con[key]):g} (measured: {', '.join(measured['runs'])})")
     gamma, gamma_ref = vib["gamma"], ref["gamma"]
