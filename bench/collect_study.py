@@ -1,6 +1,7 @@
 """Copy a study's small outputs out of its results folder, in the same layout, for committing.
 
     .venv/bin/python bench/collect_study.py RESULTS OUT [--experiments NAME ...]
+    .venv/bin/python bench/collect_study.py RESULTS OUT --scenes CONFIG
 
 Every finished experiment under RESULTS (its ``segregation.csv`` written) is copied to
 ``OUT/<experiment>/``: its tables and figures, and for each of its runs and beds the small
@@ -18,7 +19,8 @@ import sys
 from pathlib import Path
 
 SMALL = ("segregation.csv", "summary.csv", "trajectory.csv", "series.dat", "progress.json",
-         "benchmark.tsv", "scene.json", "bed.json", "result.json", "rule.log", "table.log")
+         "benchmark.tsv", "scene.json", "bed.json", "result.json", "rule.log", "table.log",
+         "early_stop.plan.json")
 FIGURES = (".png",)
 LARGEST = 5 * 1024 * 1024
 
@@ -58,12 +60,41 @@ def collect(results: Path, out: Path, experiments=None) -> list[str]:
     return done
 
 
+def write_scenes(out: Path, config: Path) -> list[str]:
+    """``scene.json`` for every collected run that recorded no scene of its own (no
+    ``shake/early_stop.plan.json``: collected before this file was copied), derived from
+    ``config``, the config the runs were made with, so that ``nutshake plan --results OUT``
+    recognises them as that config's runs."""
+    import json
+    from nutshake.derive.config import load_yaml
+    from nutshake.derive.experiments import expand
+    written = []
+    for exp in expand(load_yaml(config)).values():
+        for run in exp.runs:
+            run_dir = out / exp.name / "runs" / run.name
+            if not (run_dir / "shake" / "progress.json").exists():
+                continue
+            if (run_dir / "shake" / "early_stop.plan.json").exists() or \
+                    (run_dir / "scene.json").exists():
+                continue
+            (run_dir / "scene.json").write_text(json.dumps(run.scene, indent=1, default=str))
+            written.append(f"{exp.name}/{run.name}")
+    return written
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path)
     ap.add_argument("out", type=Path)
     ap.add_argument("--experiments", nargs="*", default=None)
+    ap.add_argument("--scenes", type=Path, default=None, metavar="CONFIG",
+                    help="also write scene.json, derived from CONFIG, for collected runs "
+                         "that recorded none (OUT's runs made with CONFIG)")
     args = ap.parse_args(argv)
+    if args.scenes:
+        written = write_scenes(args.out, args.scenes)
+        print(f"scene.json written for {len(written)} runs: " + ", ".join(written))
+        return 0
     done = collect(args.results, args.out, args.experiments)
     if not done:
         print(f"no finished experiment under {args.results}", file=sys.stderr)

@@ -51,6 +51,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from nutshake.run import stages
@@ -169,6 +170,9 @@ def benchmark() -> None:
     ap.add_argument("--only-ranks", action="store_true", help="run section 7 only")
     ap.add_argument("--only-skin", action="store_true", help="run section 8 only")
     ap.add_argument("--only-engines", action="store_true", help="run section 9 only")
+    ap.add_argument("--only-snapshots", action="store_true", help="run section 10 only")
+    ap.add_argument("--snapshot-periods", type=int, default=10,
+                    help="periods of each shake of section 10")
     ap.add_argument("--engines", action="store_true", help="also run section 9 (full size)")
     ap.add_argument("--engine-periods", type=int, default=2,
                     help="periods of each shake of section 9")
@@ -196,6 +200,9 @@ def benchmark() -> None:
         return
     if args.only_skin:
         skin_sweep(work, args.fullsize_bed)
+        return
+    if args.only_snapshots:
+        snapshot_cost(work, args.snapshot_periods)
         return
     if args.only_engines:
         engines_at_full_size(work, args.engine_periods, args.engine_list, args.grains,
@@ -562,6 +569,60 @@ def record_overhead(work: Path, periods: int) -> None:
           "gzipped |\n|---|---|---|---|---|")
     for k, (cpu, raw, gz) in rows.items():
         print(f"| {k} | {cpu:.1f} | {cpu / base:.3f} | {raw:.0f} | {gz:.0f} |")
+
+
+def snapshot_cost(work: Path, periods: int) -> None:
+    """Section 10: what the default config's snapshots (run.snapshot_interval) cost: the
+    default scene shaken from one settled bed with the config's snapshot cadence and without
+    snapshots, side by side (the order alternated over two rounds)."""
+    import json
+
+    cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
+    every = cfg["run"].get("snapshot_interval")
+    cfg["name"] = "snapshot_bench"
+    cfg["run"].update(periods=periods, checkpoint_interval=periods + 1,
+                      early_stop_periods=None)
+    root = work / "default_bed"
+    base = derive_scene(resolve_config({**cfg, "run": {**cfg["run"],
+                                                       "snapshot_interval": None}}),
+                        resolved=True)
+    if not (root / "relax" / "relax.restart").exists():
+        for sub in ("pack", "relax"):
+            (root / sub).mkdir(parents=True, exist_ok=True)
+        stages.write_mesh(base, root / "container.stl")
+        stages.pack(stage_view(base, "pack"), root / "container.stl",
+                    root / "pack" / "pack.restart")
+        stages.relax(stage_view(base, "relax"), root / "container.stl",
+                     root / "pack" / "pack.restart", root / "relax" / "relax.restart",
+                     root / "relax" / "bed.dump", root / "relax" / "bed.json")
+    cpu: dict[str, list[float]] = {"no snapshots": [], f"a snapshot every {every} periods": []}
+    size = 0
+    for round_ in range(2):
+        names = list(cpu) if round_ == 0 else list(cpu)[::-1]
+        for name in names:
+            interval = None if name == "no snapshots" else every
+            s = derive_scene(resolve_config({**cfg, "run": {**cfg["run"],
+                                                            "snapshot_interval": interval}}),
+                             resolved=True)
+            out = work / f"snapshots_{'on' if interval else 'off'}"
+            shutil.rmtree(out, ignore_errors=True)
+            res = stages.shake(stage_view(s, "shake"), root / "container.stl",
+                               root / "relax" / "relax.restart", out / "series.dat",
+                               out / "final.dump", out / "shake.restart",
+                               bed_file=root / "relax" / "bed.json")
+            cpu[name].append(res["cpu_time"])
+            snap = out / "snapshots.dump.gz"
+            if interval and snap.exists():
+                size = snap.stat().st_size
+    ref = np.mean(cpu["no snapshots"])
+    print(f"\n## 10. Snapshots of the default config ({base['bed']['grain_count']} grains, "
+          f"{periods} periods, two rounds)")
+    print("| shake | engine CPU s, each round | ratio | snapshot bytes per period (gzipped) |"
+          "\n|---|---|---|---|")
+    for name, values in cpu.items():
+        per = size / periods if name != "no snapshots" else 0
+        print(f"| {name} | {', '.join(f'{v:.1f}' for v in values)} | "
+              f"{np.mean(values) / ref:.3f} | {per:.0f} |")
 
 
 def pipeline_overhead(work: Path, periods: int) -> None:

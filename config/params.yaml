@@ -46,6 +46,7 @@ numerics:
 run:
   periods: 80                # the 3 d tracer reaches the surface near period 55
   output_interval: 0.125    # 8 tracer samples per period
+  snapshot_interval: 1.0     # every grain once a period, for ParaView (`snakemake vtk`)
   relax_max_time: 200.0
 
 seed: 1

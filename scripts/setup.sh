@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 
 # A Debian package counts as present when dpkg has it, or when what it brings is already there:
 # an engine on PATH or named by NUTSHAKE_LIGGGHTS / NUTSHAKE_LAMMPS / NUTSHAKE_YADE (a cluster's
-# environment modules), mpirun, a Python that makes virtual environments. Without root and
+# environment modules), mpirun, a Python that makes virtual environments, ParaView's pvpython
+# (for the snapshots' picture; optional) and a virtual display for it, or a display. Without root and
 # without sudo, what is still missing is reported and the Python side is installed alone.
 provided() {
   case "$1" in
@@ -16,6 +17,8 @@ provided() {
     yade) command -v "${NUTSHAKE_YADE:-yade}" >/dev/null 2>&1 ;;
     openmpi-bin) command -v mpirun >/dev/null 2>&1 ;;
     python3-venv) "${PYTHON:-python3}" -c 'import ensurepip, venv' >/dev/null 2>&1 ;;
+    python3-paraview) command -v pvpython >/dev/null 2>&1 ;;
+    xvfb) command -v Xvfb >/dev/null 2>&1 || [[ -n "${DISPLAY:-}" ]] ;;
     *) return 1 ;;
   esac
 }

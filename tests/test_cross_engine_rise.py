@@ -1,13 +1,27 @@
-"""Cross-engine agreement of the tracer's rise, over seeds.
+"""Cross-engine agreement of the tracer's rise, over seeds, as a statistical test with known
+error rates.
 
 The same small scene (a 3 d tracer under 400 grains in a 10 d cylinder closed by a lid, Gamma 3
 at A = 2 d, the co-moving frame so that both engines have the same exact, analytic walls) is
-run for three seeds by LIGGGHTS and by LAMMPS. The rise is the height the tracer gains from the
-first rest sample to the mean of the last five (in d; 20 periods are too few for this
-bed's tracer to reach the surface in every run, so heights, not arrival times, are compared).
-Each engine places its own bed, so trajectories differ; the mean rise of the two engines must
-agree within the seed-to-seed spread (the two spreads combined), and both tracers must rise.
+run for eight seeds by LIGGGHTS and by LAMMPS. The rise is the height the tracer gains from the
+first rest sample to the mean of the last five (in d; 20 periods are too few for this bed's
+tracer to reach the surface in every run, so heights, not arrival times, are compared). Each
+engine places and settles its own bed (their restart files are their own, so the seeds cannot
+be paired on one settled bed; and the rise is chaotic: the same bed shaken twice with
+round-off-level differences rises differently), so the two samples are independent.
+
+The test: an exact two-sided permutation test of the difference of the mean rises (all
+C(16, 8) = 12 870 splits of the 16 rises), failing at p <= ALPHA = 0.01.
+* False alarm: with identical engines the 16 rises are exchangeable, so the test fails with
+  probability at most 1 % (0.9 % by Monte Carlo on normal rises), whatever their spread.
+* Power: a bias of 2.0 sigma (sigma the seed-to-seed sd of one engine's rise) is detected with
+  probability 0.8 (1.8 sigma: 0.7; Monte Carlo, 3000 draws). With the measured sigma (about
+  0.24 d, docs/engines.md) that is a bias of about 0.5 d, a third of the rise.
+The settled beds: the 99 % confidence interval of the difference of mean bed heights lies
+within 2 % of their height (an equivalence test).
 """
+import functools
+import itertools
 import shutil
 from concurrent.futures import ThreadPoolExecutor
 
@@ -24,8 +38,41 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.engine
-SEEDS = (1, 2, 3)
+SEEDS = tuple(range(1, 9))
 PERIODS = 20
+ALPHA = 0.01
+
+
+@functools.lru_cache(maxsize=4)
+def _splits(total: int, n: int) -> np.ndarray:
+    """Every choice of n of ``total`` values, as rows of a 0/1 matrix."""
+    combos = np.array(list(itertools.combinations(range(total), n)))
+    mask = np.zeros((len(combos), total))
+    mask[np.arange(len(combos))[:, None], combos] = 1.0
+    return mask
+
+
+def permutation_p(a, b) -> float:
+    """Exact two-sided permutation p-value of the difference of the means of a and b."""
+    x = np.concatenate([a, b]).astype(float)
+    n, m = len(a), len(b)
+    sums = _splits(n + m, n) @ x
+    diffs = np.abs(sums / n - (x.sum() - sums) / m)
+    return float(np.mean(diffs >= abs(np.mean(a) - np.mean(b)) - 1e-12))
+
+
+def test_the_permutation_test_has_its_stated_error_rates():
+    """Offline: the test's p-value on known samples (a clear bias, none)."""
+    a = np.array([1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7])
+    assert permutation_p(a, a + 2.0) == pytest.approx(2 / 12870)    # the two extreme splits
+    assert permutation_p(a, a) == 1.0
+    rng = np.random.default_rng(7)
+    false = np.mean([permutation_p(rng.normal(size=8), rng.normal(size=8)) <= ALPHA
+                     for _ in range(300)])
+    assert false <= 0.03                                  # 1 % expected: 3 in 300
+    found = np.mean([permutation_p(rng.normal(size=8) + 2.5, rng.normal(size=8)) <= ALPHA
+                     for _ in range(100)])
+    assert found >= 0.8
 
 
 def scene(engine, seed):
@@ -44,7 +91,7 @@ def rise(root):
     return float(z[-5:].mean() - z[0])
 
 
-def test_tracer_rise_agrees_between_engines_within_the_seed_spread(tmp_path):
+def test_tracer_rise_agrees_between_engines(tmp_path):
     for exe in ("liggghts", "lmp"):
         if shutil.which(exe) is None:
             pytest.fail(f"{exe} is not installed: run `bash scripts/setup.sh`")
@@ -61,12 +108,14 @@ def test_tracer_rise_agrees_between_engines_within_the_seed_spread(tmp_path):
         results = list(pool.map(one, jobs))
     gains = {e: np.array([g for en, g, _ in results if en == e]) for e in ("liggghts", "lammps")}
     heights = {e: np.array([h for en, _, h in results if en == e]) for e in gains}
-    mean = {e: g.mean() for e, g in gains.items()}
-    spread = {e: g.std(ddof=1) for e, g in gains.items()}
-    print({e: (np.round(g, 3).tolist(), round(mean[e], 3), round(spread[e], 3),
-               np.round(heights[e], 3).tolist()) for e, g in gains.items()})
-    assert mean["liggghts"] > 0.5 and mean["lammps"] > 0.5            # both tracers rise
-    combined = np.hypot(spread["liggghts"], spread["lammps"])
-    assert abs(mean["liggghts"] - mean["lammps"]) <= combined, (mean, spread)
-    # The beds they rise through agree too (within 2 %, as the settled-bed test asks).
-    assert abs(heights["liggghts"].mean() / heights["lammps"].mean() - 1) < 0.02
+    p = permutation_p(gains["liggghts"], gains["lammps"])
+    print({e: (np.round(g, 3).tolist(), round(g.mean(), 3), round(g.std(ddof=1), 3),
+               np.round(heights[e], 3).tolist()) for e, g in gains.items()}, "p =", p)
+    assert gains["liggghts"].mean() > 0.5 and gains["lammps"].mean() > 0.5   # both rise
+    assert p > ALPHA, (gains, p)
+    # The beds: the 99 % interval of the difference of mean heights within 2 % of the height.
+    diff = heights["liggghts"].mean() - heights["lammps"].mean()
+    se = np.hypot(heights["liggghts"].std(ddof=1), heights["lammps"].std(ddof=1)) / np.sqrt(
+        len(SEEDS))
+    half = 3.0 * se               # t(0.995, about 10 degrees of freedom) = 3.17; 3 on ~14
+    assert abs(diff) + half < 0.02 * heights["lammps"].mean(), (heights, diff, half)

@@ -40,6 +40,71 @@ def test_cost_follows_steps_grains_and_state():
     assert per_step(mini["tracer4_gamma1"]) > 1.5 * per_step(mini["tracer4_gamma3"])
 
 
+def test_cost_model_known_answers():
+    """The cost model's parts by hand, with the calibration's numbers written out: a change of
+    a rate, of the size or step cost, of the large-grain weighting or of the MPI efficiency
+    moves one of these."""
+    runs = {r.name: r.scene for r in
+            expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"].runs}
+    g3 = runs["tracer4_gamma3"]
+    # A full-size bed: its 6401 atoms times the measured size cost of a 4 d tracer, 1.05.
+    assert planning.cost_particles(g3) == pytest.approx(6401 * 1.05)
+    assert planning.cost_particles(runs["tracer2_gamma3"]) == pytest.approx(6401 * 0.83)
+    # A small bed (no size cost measured there): 600 grains and a 3 d tracer that counts as
+    # 1 + 1.69 (D/d)^2 grains.
+    mini = {r.name: r.scene for r in
+            expand(load_yaml(ROOT / "config" / "thesis-mini.yaml"))["tracer_gamma"].runs}
+    small = mini["tracer3_gamma3"]
+    ratio = small["tracer"]["diameter"] / small["bed"]["mean_diameter"]
+    assert planning.cost_particles(small) == pytest.approx(
+        small["bed"]["grain_count"] + 1 + 1.69 * ratio ** 2)
+    # The large moving-mesh rate, 6.3e6 particle-steps/s at t_c/10, scaled by the step cost
+    # 5.6 per unit of dt / t_c: (1 + 5.6 x 0.1) / (1 + 5.6 f).
+    f = g3["numerics"]["timestep_over_min_collision_time"]
+    rate = 6.3e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f)
+    assert planning.speed(g3, "shaken", ranks=1) == pytest.approx(rate)
+    # Two ranks: 2 x 0.9 (the efficiency per doubling); four: 4 x 0.81.
+    assert planning.speed(g3, "shaken", ranks=2) == pytest.approx(2 * 0.9 * rate)
+    assert planning.speed(g3, "shaken", ranks=4) == pytest.approx(4 * 0.81 * rate)
+    # At rest the large mesh bed runs at 1.3e7 with no step cost; at Gamma 1 at 4.9e6 (t_c/10).
+    assert planning.speed(g3, "rest", ranks=1) == pytest.approx(1.3e7)
+    g1 = runs["tracer4_gamma1"]
+    assert planning.speed(g1, "unlifted", ranks=1) == pytest.approx(
+        4.9e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
+    # 24 periods of the shake, and the settling after it (a sixteenth of its check budget).
+    steps = 24 * g3["shake"]["steps_per_period"]
+    settle = g3["shake"]["settle_checks"] * g3["relax"]["check_steps"] // 16
+    assert planning.stage_seconds(g3, "shake", periods=24) == pytest.approx(
+        steps * 6401 * 1.05 / rate + settle * 6401 * 1.05 / 1.3e7)
+
+
+# The study's full-size runs committed in the results layout (bench/collect_study.py), each
+# with the CPU seconds its engine measured.
+COMMITTED_RUNS = [ROOT / "docs" / "study" / "thesis-fast-seed1"]
+
+
+def test_the_plan_costs_the_committed_full_size_runs_as_measured():
+    """An independent reference for the cost model: every full-size shake committed under
+    docs/study/thesis-fast-seed1, its measured CPU seconds against the plan's for the periods
+    it ran. Those runs shared the two cores with other work (the rates count two jobs on two
+    cores), so they ran slower than the plan's rates: each is within a factor of 2, and their
+    median within -45 % .. +25 %. A rate, a size cost or a step cost wrong by a factor of 2
+    fails it."""
+    experiments = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
+    ratios = {}
+    for folder in COMMITTED_RUNS:
+        for exp in experiments.values():
+            for run in exp.runs:
+                m = planning.measured(folder / exp.name / "runs" / run.name / "shake", run.scene)
+                if m is None:
+                    continue
+                planned = planning.stage_seconds(run.scene, "shake", periods=m["periods"])
+                ratios[f"{exp.name}/{run.name}"] = planned / m["cpu_s"]
+    assert len(ratios) >= 7, sorted(ratios)
+    assert all(0.5 <= r <= 2.0 for r in ratios.values()), ratios
+    assert 0.55 <= float(np.median(list(ratios.values()))) <= 1.25, ratios
+
+
 def test_thesis_fast_is_several_times_cheaper_than_the_study_settings():
     fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
     study = planning.plan(expand(load_yaml(ROOT / "config" / "thesis.yaml")))

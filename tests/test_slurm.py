@@ -1,14 +1,16 @@
 """The cluster path for real: the SLURM profile against a one-node SLURM started on this
-machine by tests/cluster/start-slurm.sh (skipped, with the reason, where it cannot start).
+machine by tests/cluster/start-slurm.sh (skipped, with the reason, where it cannot start; in
+CI it must run, and fails instead).
 
 One pipeline run of tests/configs/slurm.yaml (the tiny scene on 2 MPI ranks) through
-profiles/slurm, with the site's values the profile asks for given on the command line and
-NUTSHAKE_RUNTIME_SCALE making the shake's first time limit one minute, too short for it (the
-pack and the relaxation get 10). Checked: every simulation ran as a SLURM job and the light jobs
-did not; the engine ran under `srun -n 2`; SLURM killed the shake at its limit, Snakemake
-resubmitted it once with 4 times the runtime, and the shake resumed from its last checkpoint;
-the settled bed matches a local run of the same config; the runtime estimates are printed
-beside the measured job times.
+profiles/slurm, with the site's values the profile asks for given on the command line. While
+it runs, the test watches the shake's own progress and cancels its SLURM job (`scancel`) once
+the shake has passed period CANCEL_AT: the kill comes at a known period whatever the machine's
+speed, with no time limit to race. Checked: every simulation ran as a SLURM job and the light
+jobs did not; the engine ran under `srun -n 2`; Snakemake resubmitted the cancelled shake once
+with 4 times the runtime, and the shake resumed from a checkpoint at most one period before
+the cancel; the series has every output once; the settled bed matches a local run of the same
+config; the runtime estimates are printed beside the measured job times.
 """
 import json
 import os
@@ -16,6 +18,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -30,7 +33,8 @@ CONFIG = ROOT / "tests" / "configs" / "slurm.yaml"
 START = ROOT / "tests" / "cluster" / "start-slurm.sh"
 STOP = ROOT / "tests" / "cluster" / "stop-slurm.sh"
 
-# `slurm`: make test runs these alone, after the rest (their time limits assume quiet cores).
+# `slurm`: make test runs these alone, after the rest (the job runs two ranks; its cancel comes at a
+# period of its own progress, so the machine's load changes its time, not its outcome).
 pytestmark = [pytest.mark.engine, pytest.mark.slurm]
 
 
@@ -77,27 +81,62 @@ def minutes(text: str) -> float:
     return (int(days or 0) * 24 + h) * 60 + m + s / 60
 
 
+# The shake is cancelled once its progress has passed this period (of 48; a checkpoint every
+# period), whatever the machine's speed.
+CANCEL_AT = 12
+
+
+def _progress_periods(shake: Path) -> float:
+    try:
+        p = json.loads((shake / "progress.json").read_text())
+        return float(p["step"]) / float(p["steps_per_period"])
+    except (OSError, ValueError, KeyError, TypeError, ZeroDivisionError):
+        return 0.0
+
+
+def _cancel_at_period(proc, out: Path, shake: Path, period: float, deadline: float) -> str:
+    """Wait until the shake's own progress passes ``period``, then scancel its SLURM job;
+    the job id, from the Snakemake log."""
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise AssertionError("the pipeline ended before the shake reached period "
+                                 f"{period}:\n" + out.read_text()[-4000:])
+        jobs = submitted(out.read_text()).get("shake_tracer", [])
+        if jobs and _progress_periods(shake) >= period:
+            subprocess.run(["scancel", jobs[0]], check=True)
+            return jobs[0]
+        time.sleep(0.5)
+    raise AssertionError(f"the shake did not reach period {period} in time")
+
+
 @pytest.fixture(scope="module")
 def run(cluster, tmp_path_factory):
     work = tmp_path_factory.mktemp("slurm")
     (work / "config").mkdir()
     shutil.copy(CONFIG, work / "config" / "params.yaml")
-    env = {**os.environ, "NUTSHAKE_RUNTIME_SCALE": "0.001"}
+    scene = derive_scene(load_config(CONFIG))
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(work),
            "--profile", str(ROOT / "profiles" / "slurm"),
            "--default-resources", "slurm_account=nutshake", "slurm_partition=debug",
            "mem_mb=500", "runtime=5",
-           # The pack and the relaxation get 10 minutes (they take well under one, but the
-           # tests may share the cores); only the shake runs on the scaled, one-minute limit.
-           "--set-resources", "pack:runtime=10", "relax:runtime=10",
            "--slurm-init-seconds-before-status-checks", "5",
            "--slurm-logdir", str(work / "slurm-logs"), "all"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=1500, env=env, cwd=work)
-    log = proc.stdout + proc.stderr
-    (work / "snakemake.out").write_text(log)
+    env = {k: v for k, v in os.environ.items() if k != "NUTSHAKE_RUNTIME_SCALE"}
+    out = work / "snakemake.out"
+    deadline = time.monotonic() + 1500
+    with open(out, "w") as fh:
+        proc = subprocess.Popen(cmd, stdout=fh, stderr=subprocess.STDOUT, text=True, env=env,
+                                cwd=work)
+        try:
+            shake = work / "results" / scene["name"] / "runs" / "base" / "shake"
+            cancelled = _cancel_at_period(proc, out, shake, CANCEL_AT, deadline)
+            proc.wait(timeout=max(1.0, deadline - time.monotonic()))
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+    log = out.read_text()
     assert proc.returncode == 0, log[-4000:]
-    scene = derive_scene(load_config(CONFIG))
-    return work, log, scene
+    return work, log, scene, cancelled
 
 
 def submitted(log: str) -> dict[str, list[str]]:
@@ -110,7 +149,7 @@ def submitted(log: str) -> dict[str, list[str]]:
 
 
 def test_every_simulation_is_a_slurm_job_and_the_light_jobs_are_not(run):
-    work, log, _ = run
+    work, log, _, _ = run
     jobs = submitted(log)
     assert set(jobs) == {"pack", "relax", "shake_tracer"}, jobs
     assert len(re.findall(r"has been submitted with SLURM jobid", log)) == 4   # shake twice
@@ -124,7 +163,7 @@ def test_every_simulation_is_a_slurm_job_and_the_light_jobs_are_not(run):
 
 
 def test_the_engine_ran_its_two_ranks_under_srun(run):
-    work, _, scene = run
+    work, _, scene, _ = run
     shake = work / "results" / scene["name"] / "runs" / "base" / "shake"
     rule_log = (shake / "rule.log").read_text()
     assert re.search(r"running shake in \S+: srun -n 2 \S*liggghts", rule_log), rule_log[-2000:]
@@ -132,15 +171,22 @@ def test_the_engine_ran_its_two_ranks_under_srun(run):
         "2 by 1 by 1 MPI processor grid" in (shake / "liggghts.log").read_text()
 
 
-def test_a_shake_killed_at_its_limit_is_retried_with_more_time_and_resumes(run):
-    work, log, scene = run
+def test_a_cancelled_shake_is_retried_with_more_time_and_resumes(run):
+    work, log, scene, cancelled = run
     first, second = submitted(log)["shake_tracer"]
+    assert first == cancelled
     a, b = scontrol(first), scontrol(second)
-    assert a["JobState"] == "TIMEOUT", a
+    assert a["JobState"] == "CANCELLED", a
     assert b["JobState"] == "COMPLETED", b
-    assert minutes(a["TimeLimit"]) == 1 and minutes(b["TimeLimit"]) == 4
+    assert minutes(b["TimeLimit"]) == 4 * minutes(a["TimeLimit"])       # the retry's time
+    assert minutes(a["TimeLimit"]) == runtime_minutes(scene, "shake")
     shake = work / "results" / scene["name"] / "runs" / "base" / "shake"
-    assert "resuming the shake from its checkpoint at step" in (shake / "rule.log").read_text()
+    resumed = re.findall(r"resuming the shake from its checkpoint at step (\d+)",
+                         (shake / "rule.log").read_text())
+    assert len(resumed) == 1, (shake / "rule.log").read_text()[-2000:]
+    # From a checkpoint at most one period (the checkpoint interval) before the cancel.
+    at = int(resumed[0]) / scene["shake"]["steps_per_period"]
+    assert CANCEL_AT - 1 - 1e-6 <= at < scene["shake"]["periods"], at
     # Nothing lost or doubled: one row per output, in time order.
     series = pd.read_csv(shake / "series.dat", sep=r"\s+", comment="#", header=None)
     assert len(series) == scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
@@ -151,7 +197,7 @@ def test_outputs_match_a_local_run(run, tmp_path):
     """The same config run here without SLURM (pack and relaxation, 2 ranks): the same grain
     count, and the settled bed's height within the cross-engine tests' 2 %."""
     from nutshake.run import stages
-    work, _, scene = run
+    work, _, scene, _ = run
     bed = json.loads((work / "results" / scene["name"] / "beds" / "base" / "relax"
                       / "bed.json").read_text())
     stages.write_mesh(scene, tmp_path / "container.stl")
@@ -169,7 +215,7 @@ def test_outputs_match_a_local_run(run, tmp_path):
 
 
 def test_runtime_estimates_beside_the_measured_job_times(run, capsys):
-    work, log, scene = run
+    work, log, scene, _ = run
     rows = []
     for rule, ids in submitted(log).items():
         stage = "shake" if rule.startswith("shake") else rule
