@@ -132,10 +132,11 @@ def cmd_extremes(args) -> int:
     import tempfile
     from nutshake.studies.extremes import CASES, run_case, table
     rows = []
-    for name in CASES:
-        with tempfile.TemporaryDirectory() as tmp:
-            rows.append(run_case(name, tmp))
-            print(f"{name}: {rows[-1]['outcome']}", file=sys.stderr)
+    with tempfile.TemporaryDirectory() as beds:     # one bed for the cases that only shake
+        for name in CASES:
+            with tempfile.TemporaryDirectory() as tmp:
+                rows.append(run_case(name, tmp, beds=beds))
+                print(f"{name}: {rows[-1]['outcome']}", file=sys.stderr)
     print(table(rows))
     return 0
 

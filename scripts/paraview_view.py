@@ -5,7 +5,7 @@ tracer in orange, the bed grains grey, and the container as a translucent moving
 Run it with ParaView's Python (Debian: `apt-get install python3-paraview`; scripts/setup.sh
 installs it), to a picture:
 
-    pvpython scripts/paraview_view.py results/default/runs/default/shake/snapshots.pvd \
+    pvpython scripts/paraview_view.py results/default/runs/base/shake/snapshots.pvd \
         --png view.png [--time T | --frame N] [--size 900 1200]
 
 Debian's ParaView renders through X: where there is no display, start a virtual one first
@@ -23,7 +23,7 @@ import sys
 
 from paraview import simple as pv
 
-SERIES = "results/default/runs/default/shake/snapshots.pvd"
+SERIES = "results/default/runs/base/shake/snapshots.pvd"
 TRACER_TYPE = 2          # atom type 2: the tracer, or the large family of a bidisperse bed
 BED_GREY = [0.72, 0.72, 0.70]
 TRACER_ORANGE = [0.95, 0.45, 0.05]

@@ -139,3 +139,68 @@ def test_no_function_is_over_80_lines(tmp_path):
     assert not long_functions(), f"functions over {LONGEST} lines: {long_functions()}"
     (tmp_path / "m.py").write_text("def f():\n" + "    x = 1\n" * LONGEST)
     assert long_functions(tmp_path) == [("m.py", "f", LONGEST + 1)]
+
+
+# What runs an engine in a test: the engine runner, the stages, a whole scene or study, or the
+# engines' binaries looked up on PATH.
+ENGINE_CALLS = ("run_deck", "run_scene", "measure", "run_matrix")
+ENGINE_STAGES = ("pack", "relax", "shake")
+ENGINE_BINARIES = ("liggghts", "lmp", "yade")
+
+
+def _marked_engine(decorators) -> bool:
+    return any("mark.engine" in ast.unparse(d) for d in decorators)
+
+
+def _runs_an_engine(node) -> bool:
+    for sub in ast.walk(node):
+        if isinstance(sub, ast.Call):
+            f = sub.func
+            name = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", "")
+            owner = ast.unparse(f.value) if isinstance(f, ast.Attribute) else ""
+            if name in ENGINE_CALLS or (owner == "stages" and name in ENGINE_STAGES):
+                return True
+            if name == "which" and sub.args and isinstance(sub.args[0], ast.Constant) \
+                    and sub.args[0].value in ENGINE_BINARIES:
+                return True
+    return False
+
+
+def unmarked_engine_tests(path: Path) -> list[str]:
+    """Tests of a file that run an engine (directly, or through a fixture of the same file)
+    without the ``engine`` mark (on the test, or on the module's pytestmark)."""
+    tree = ast.parse(path.read_text())
+    module_marked = any(
+        isinstance(n, ast.Assign) and any(getattr(t, "id", "") == "pytestmark" for t in n.targets)
+        and "mark.engine" in ast.unparse(n.value) for n in tree.body)
+    if module_marked:
+        return []
+    functions = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    engine_fixtures = {name for name, f in functions.items() if not name.startswith("test")
+                       and _runs_an_engine(f)}
+    out = []
+    for name, f in functions.items():
+        if not name.startswith("test") or _marked_engine(f.decorator_list):
+            continue
+        uses = {a.arg for a in f.args.args} | {
+            getattr(c.func, "id", "") for c in ast.walk(f) if isinstance(c, ast.Call)}
+        if _runs_an_engine(f) or uses & engine_fixtures:
+            out.append(f"{path.name}::{name}")
+    return out
+
+
+def test_every_test_that_runs_an_engine_is_marked_engine():
+    """`-m "not engine"` must leave out every test that runs LIGGGHTS, LAMMPS or YADE."""
+    found = [t for p in sorted((PACKAGE.parent / "tests").glob("test_*.py"))
+             for t in unmarked_engine_tests(p)]
+    assert not found, found
+
+
+def test_the_engine_mark_check_finds_an_unmarked_engine_test(tmp_path):
+    bad = tmp_path / "test_bad.py"
+    bad.write_text("import shutil\nfrom nutshake.run import stages\n\n"
+                   "def helper(tmp_path):\n    stages.pack({}, None, tmp_path)\n\n"
+                   "def test_a(tmp_path):\n    helper(tmp_path)\n\n"
+                   "def test_b():\n    assert shutil.which('lmp')\n\n"
+                   "def test_c():\n    assert 1\n")
+    assert unmarked_engine_tests(bad) == ["test_bad.py::test_a", "test_bad.py::test_b"]

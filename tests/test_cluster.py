@@ -95,6 +95,7 @@ def test_a_retry_asks_for_four_times_the_runtime(monkeypatch):
     assert runtime_minutes(scene, "shake") == 1      # at least a minute
 
 
+@pytest.mark.engine
 def test_srun_command_line(monkeypatch):
     import shutil
     if shutil.which("liggghts") is None:

@@ -105,4 +105,15 @@ def test_documented_command(doc, command, tmp_path):
         out = run([sys.executable, "bench/run.py", *words[2:], "--dry"])
         assert "| section | scene |" in out
         return
+    if words[:2] == ["pvpython", "scripts/paraview_view.py"]:
+        # ParaView's own Python: its --help here; tests/test_paraview.py renders for real.
+        import os
+        import shutil
+        if shutil.which("pvpython") is None:
+            if os.environ.get("CI"):
+                pytest.fail(f"{doc}: CI: pvpython is not installed (scripts/setup.sh)")
+            pytest.skip(f"{doc}: pvpython is not installed here")
+        out = run(["pvpython", str(ROOT / "scripts" / "paraview_view.py"), "--help"])
+        assert "--png" in out
+        return
     pytest.fail(f"{doc}: no rule runs or lists `{command}`: add one to this test")

@@ -90,6 +90,7 @@ def test_bad_config_is_refused_before_anything_runs(tmp_path, edit, key):
     assert sentinel.read_text() == "kept\n"
 
 
+@pytest.mark.engine
 def test_failed_engine_run_leaves_no_output(tmp_path):
     if shutil.which("liggghts") is None:
         pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
@@ -103,6 +104,7 @@ def test_failed_engine_run_leaves_no_output(tmp_path):
     assert '"status": "failed"' in (tmp_path / "progress.json").read_text()
 
 
+@pytest.mark.engine
 def test_engine_run_renames_outputs_on_success(tmp_path):
     if shutil.which("liggghts") is None:
         pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
@@ -112,6 +114,7 @@ def test_engine_run_renames_outputs_on_success(tmp_path):
     assert (tmp_path / "result.dat").read_text().strip() == "hello"
 
 
+@pytest.mark.engine
 def test_missing_output_is_a_failure(tmp_path):
     if shutil.which("liggghts") is None:
         pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
@@ -120,6 +123,7 @@ def test_missing_output_is_a_failure(tmp_path):
                  outputs=["result.dat"], total_steps=1, poll=0.2)
 
 
+@pytest.mark.engine
 def test_mpi_command_line():
     if shutil.which("liggghts") is None or shutil.which("mpirun") is None:
         pytest.fail("LIGGGHTS or Open MPI is not installed: run `bash scripts/setup.sh`")

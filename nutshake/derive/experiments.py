@@ -91,7 +91,8 @@ def _set(cfg: dict, dotted: str, value: Any) -> None:
     node[parts[-1]] = value
 
 
-def _bed_key(scene: Mapping) -> str:
+def bed_key(scene: Mapping) -> str:
+    """What a settled bed depends on: the pack and relax views of a scene, without names."""
     views = {st: {k: v for k, v in stage_view(scene, st).items() if k != "name"}
              for st in ("pack", "relax")}
     return json.dumps(views, sort_keys=True, default=str)
@@ -244,7 +245,7 @@ def _add_runs_on_beds(exp: Experiment, resolved, keys, envelope) -> None:
         with _run_context(exp.name, run_name):
             scene = derive_scene(cfg, resolved=True, envelope=envelope)
         scenes[run_name] = (values, scene)
-        groups.setdefault(_bed_key(scene), []).append(run_name)
+        groups.setdefault(bed_key(scene), []).append(run_name)
     for members in groups.values():
         constant = [k for k in keys
                     if len({_fmt(scenes[m][0][k]) for m in members}) == 1 and len(members)

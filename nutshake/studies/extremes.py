@@ -96,7 +96,9 @@ def physics_checks(scene: dict, series: pd.DataFrame) -> list[str]:
     return problems
 
 
-def run_case(name: str, workdir: str | Path) -> dict:
+def run_case(name: str, workdir: str | Path, beds: str | Path | None = None) -> dict:
+    """One case of the matrix in ``workdir``; ``beds``: settled beds shared between the cases
+    whose pack and relaxation are the same (the cases that change only the shaking)."""
     expected = CASES[name][1]
     row = {"case": name, "expected": expected}
     start = time.time()
@@ -106,7 +108,7 @@ def run_case(name: str, workdir: str | Path) -> dict:
         row.update(outcome="refused", detail=str(exc))
         return row
     try:
-        out = run_scene(scene, workdir)
+        out = run_scene(scene, workdir, beds=beds)
     except (PhysicsError, EngineError) as exc:
         row.update(outcome="stopped", detail=" ".join(ln.strip() for ln in
                                                      str(exc).splitlines()[:2]),
