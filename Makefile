@@ -5,8 +5,7 @@ run: setup
 	.venv/bin/snakemake -j2 all
 
 # The tests two at a time (pytest-xdist, a test file per worker), then those that take both
-# cores (two MPI ranks) and the real-SLURM test alone: its time limits (one minute for the
-# first try of a shake) assume quiet cores.
+# cores (two MPI ranks: the MPI-ranks test and the real-SLURM test) alone.
 test: setup
 	.venv/bin/python -m pytest -ra -n 2 --dist loadfile --durations=15 -m "not slurm and not alone"
 	.venv/bin/python -m pytest -ra --durations=5 -m "alone or slurm"

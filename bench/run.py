@@ -150,6 +150,19 @@ def main() -> int:
     return 0
 
 
+def settle(scene, root: Path) -> None:
+    """Pack and settle a scene's bed in ``root`` (its mesh too), unless it is there already."""
+    if (root / "relax" / "relax.restart").exists():
+        return
+    for sub in ("pack", "relax"):
+        (root / sub).mkdir(parents=True, exist_ok=True)
+    stages.write_mesh(scene, root / "container.stl")
+    stages.pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart")
+    stages.relax(stage_view(scene, "relax"), root / "container.stl",
+                 root / "pack" / "pack.restart", root / "relax" / "relax.restart",
+                 root / "relax" / "bed.dump", root / "relax" / "bed.json")
+
+
 def benchmark() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--grains", type=int, default=6400)
@@ -211,15 +224,7 @@ def benchmark() -> None:
 
     scene = reference_scene(args.grains, args.steps, 1)
     root = work / "bed"
-    if not (root / "relax" / "relax.restart").exists():
-        for sub in ("pack", "relax"):
-            (root / sub).mkdir(parents=True, exist_ok=True)
-        stages.write_mesh(scene, root / "container.stl")
-        stages.pack(stage_view(scene, "pack"), root / "container.stl",
-                    root / "pack" / "pack.restart")
-        stages.relax(stage_view(scene, "relax"), root / "container.stl",
-                     root / "pack" / "pack.restart", root / "relax" / "relax.restart",
-                     root / "relax" / "bed.dump", root / "relax" / "bed.json")
+    settle(scene, root)
     rates = {}
     for stage in ("pack", "relax"):
         ps, t = particle_steps(scene, root / stage / "liggghts.log")
@@ -586,15 +591,7 @@ def snapshot_cost(work: Path, periods: int) -> None:
     base = derive_scene(resolve_config({**cfg, "run": {**cfg["run"],
                                                        "snapshot_interval": None}}),
                         resolved=True)
-    if not (root / "relax" / "relax.restart").exists():
-        for sub in ("pack", "relax"):
-            (root / sub).mkdir(parents=True, exist_ok=True)
-        stages.write_mesh(base, root / "container.stl")
-        stages.pack(stage_view(base, "pack"), root / "container.stl",
-                    root / "pack" / "pack.restart")
-        stages.relax(stage_view(base, "relax"), root / "container.stl",
-                     root / "pack" / "pack.restart", root / "relax" / "relax.restart",
-                     root / "relax" / "bed.dump", root / "relax" / "bed.json")
+    settle(base, root)
     cpu: dict[str, list[float]] = {"no snapshots": [], f"a snapshot every {every} periods": []}
     size = 0
     for round_ in range(2):

@@ -15,10 +15,14 @@ C(16, 8) = 12 870 splits of the 16 rises), failing at p <= ALPHA = 0.01.
 * False alarm: with identical engines the 16 rises are exchangeable, so the test fails with
   probability at most 1 % (0.9 % by Monte Carlo on normal rises), whatever their spread.
 * Power: a bias of 2.0 sigma (sigma the seed-to-seed sd of one engine's rise) is detected with
-  probability 0.8 (1.8 sigma: 0.7; Monte Carlo, 3000 draws). With the measured sigma (about
-  0.24 d, docs/engines.md) that is a bias of about 0.5 d, a third of the rise.
-The settled beds: the 99 % confidence interval of the difference of mean bed heights lies
-within 2 % of their height (an equivalence test).
+  probability 0.8 (1.8 sigma: 0.7; Monte Carlo, 3000 draws). With the spread measured on these
+  8 seeds (0.32 d in LIGGGHTS, 0.25 d in LAMMPS; mean rises 1.36 and 1.23 d, p = 0.39, ninth
+  session) that is a bias of about 0.6 d, 45 % of the rise: the test catches an engine that
+  rises half as much, not a 10 % one (that would take over 100 seeds a side).
+The settled beds: their mean heights within 2 % of each other. Over 8 seeds the difference of
+the means has a standard error of about 0.6 % of the height (seed sd 1 %, ninth session), so
+two engines that settle alike fail it by chance in a 3.5-sigma event (p about 5e-4), and a
+true difference of 3 % fails it 96 % of the time.
 """
 import functools
 import itertools
@@ -113,9 +117,6 @@ def test_tracer_rise_agrees_between_engines(tmp_path):
                np.round(heights[e], 3).tolist()) for e, g in gains.items()}, "p =", p)
     assert gains["liggghts"].mean() > 0.5 and gains["lammps"].mean() > 0.5   # both rise
     assert p > ALPHA, (gains, p)
-    # The beds: the 99 % interval of the difference of mean heights within 2 % of the height.
+    # The beds: the mean bed heights within 2 % of each other.
     diff = heights["liggghts"].mean() - heights["lammps"].mean()
-    se = np.hypot(heights["liggghts"].std(ddof=1), heights["lammps"].std(ddof=1)) / np.sqrt(
-        len(SEEDS))
-    half = 3.0 * se               # t(0.995, about 10 degrees of freedom) = 3.17; 3 on ~14
-    assert abs(diff) + half < 0.02 * heights["lammps"].mean(), (heights, diff, half)
+    assert abs(diff) < 0.02 * heights["lammps"].mean(), (heights, diff)

@@ -6,18 +6,25 @@ must fail for every one (a mutant that survives names a condition no test decide
     .venv/bin/python tests/mutation/run.py [--tests TESTS]
 
 Prints a table (mutant, what it breaks, killed or survived, the first failing test) and exits
-1 if any mutant survived. The source is restored after each mutant, also on an interrupt.
+1 if any mutant survived. The mutants are made in a private copy of the checkout (its tests
+run there, with that copy first on the import path), so that nothing else running from the
+checkout (a pipeline, another test run) ever imports a mutated module.
 """
 from __future__ import annotations
 
 import argparse
+import os
+import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-SAMPLING = ROOT / "nutshake" / "measure" / "sampling.py"
-ANALYSIS = ROOT / "nutshake" / "measure" / "analysis.py"
+CHECKOUT = Path(__file__).resolve().parents[2]
+SKIP = (".venv", ".git", "build", "results", ".snakemake", "*.egg-info", "__pycache__")
+ROOT = Path(tempfile.mkdtemp(prefix="nutshake-mutation-")) / "checkout"
+SAMPLING = Path("nutshake") / "measure" / "sampling.py"
+ANALYSIS = Path("nutshake") / "measure" / "analysis.py"
 TESTS = ["tests/test_sampling.py", "tests/test_analysis.py", "tests/test_early_stop.py"]
 
 # (name, what it breaks, file, text, replacement)
@@ -65,9 +72,10 @@ MUTANTS = [
 
 
 def run_tests(tests: list[str]) -> tuple[bool, str]:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-m", "not engine",
                            "-p", "no:cacheprovider", *tests], cwd=ROOT, capture_output=True,
-                          text=True)
+                          text=True, env=env)
     failed = next((line.split()[1] for line in proc.stdout.splitlines()
                    if line.startswith("FAILED")), "")
     return proc.returncode == 0, failed
@@ -77,12 +85,21 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tests", nargs="*", default=TESTS)
     args = ap.parse_args(argv)
-    ok, _ = run_tests(args.tests)
+    shutil.copytree(CHECKOUT, ROOT, ignore=shutil.ignore_patterns(*SKIP))
+    try:
+        return mutate(args.tests)
+    finally:
+        shutil.rmtree(ROOT.parent, ignore_errors=True)
+
+
+def mutate(tests: list[str]) -> int:
+    ok, _ = run_tests(tests)
     if not ok:
         print("the tests fail on the unmutated code: nothing to measure", file=sys.stderr)
         return 2
     rows, survived = [], 0
-    for name, what, path, old, new in MUTANTS:
+    for name, what, rel, old, new in MUTANTS:
+        path = ROOT / rel
         source = path.read_text()
         if source.count(old) != 1:
             rows.append((name, what, f"not applied ({source.count(old)} matches)", ""))
@@ -90,7 +107,7 @@ def main(argv=None) -> int:
             continue
         try:
             path.write_text(source.replace(old, new))
-            passed, failed = run_tests(args.tests)
+            passed, failed = run_tests(tests)
         finally:
             path.write_text(source)
         survived += passed
