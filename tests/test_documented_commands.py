@@ -24,7 +24,7 @@ NOT_RUN = {
     ".venv/bin/python -m pytest -m \"not engine\"": "the test suite itself",
     "NUTSHAKE_UPDATE_GOLDEN=1 .venv/bin/python -m pytest tests/test_golden.py":
         "rewrites the golden decks (tests/test_golden.py compares them)",
-    ".venv/bin/python tests/mutation/run.py": "runs the offline tests 16 times (minutes)",
+    ".venv/bin/python tests/mutation/run.py": "runs the offline tests 18 times in a copy of the checkout (minutes)",
     "NUTSHAKE_LIGGGHTS=/opt/liggghts/bin/lmp_auto bash scripts/setup.sh":
         "an example path: setup's rootless branch names an engine that is not here",
     ".venv/bin/snakemake all --report report.html":
