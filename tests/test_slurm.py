@@ -81,9 +81,9 @@ def minutes(text: str) -> float:
     return (int(days or 0) * 24 + h) * 60 + m + s / 60
 
 
-# The shake is cancelled once its progress has passed this period (of 48; a checkpoint every
+# The shake is cancelled once its progress has passed this period (of 32; a checkpoint every
 # period), whatever the machine's speed.
-CANCEL_AT = 12
+CANCEL_AT = 8
 
 
 def _progress_periods(shake: Path) -> float:
