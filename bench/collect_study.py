@@ -1,6 +1,6 @@
 """Copy a study's small outputs out of its results folder, in the same layout, for committing.
 
-    .venv/bin/python bench/collect_study.py RESULTS OUT [--experiments NAME ...]
+    .venv/bin/python bench/collect_study.py RESULTS OUT [--experiments NAME ...] [--partial]
     .venv/bin/python bench/collect_study.py RESULTS OUT --scenes CONFIG
 
 Every finished experiment under RESULTS (its ``segregation.csv`` written) is copied to
@@ -60,6 +60,25 @@ def collect(results: Path, out: Path, experiments=None) -> list[str]:
     return done
 
 
+def collect_partial(results: Path, out: Path, experiments=None) -> list[str]:
+    """The finished runs (``post/segregation.csv`` written) of experiments that have not
+    finished (no experiment ``segregation.csv`` yet), with their beds: a batch stopped part way,
+    committed run by run. Returns them as ``experiment/run``."""
+    done = []
+    for exp in sorted(p for p in results.iterdir() if (p / "runs").is_dir()):
+        if (exp / "segregation.csv").exists() or (experiments and exp.name not in experiments):
+            continue
+        for run in sorted((exp / "runs").iterdir()):
+            if (run / "post" / "segregation.csv").exists():
+                _copy_tree(results, run, out)
+                done.append(f"{exp.name}/{run.name}")
+        if done and (exp / "beds").exists():
+            for bed in sorted((exp / "beds").iterdir()):
+                if (bed / "relax" / "bed.json").exists():
+                    _copy_tree(results, bed, out)
+    return done
+
+
 def write_scenes(out: Path, config: Path) -> list[str]:
     """``scene.json`` for every collected run that recorded no scene of its own (no
     ``shake/early_stop.plan.json``: collected before this file was copied), derived from
@@ -87,6 +106,8 @@ def main(argv=None) -> int:
     ap.add_argument("results", type=Path)
     ap.add_argument("out", type=Path)
     ap.add_argument("--experiments", nargs="*", default=None)
+    ap.add_argument("--partial", action="store_true",
+                    help="also the finished runs of experiments that have not finished")
     ap.add_argument("--scenes", type=Path, default=None, metavar="CONFIG",
                     help="also write scene.json, derived from CONFIG, for collected runs "
                          "that recorded none (OUT's runs made with CONFIG)")
@@ -96,6 +117,10 @@ def main(argv=None) -> int:
         print(f"scene.json written for {len(written)} runs: " + ", ".join(written))
         return 0
     done = collect(args.results, args.out, args.experiments)
+    if args.partial:
+        runs = collect_partial(args.results, args.out, args.experiments)
+        print("collected runs of unfinished experiments: " + (", ".join(runs) or "none"))
+        done += runs
     if not done:
         print(f"no finished experiment under {args.results}", file=sys.stderr)
         return 1

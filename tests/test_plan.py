@@ -87,9 +87,10 @@ def test_the_plan_costs_the_committed_full_size_runs_as_measured():
     """An independent reference for the cost model: every full-size shake committed under
     docs/study/thesis-fast-seed1, its measured CPU seconds against the plan's for the periods
     it ran. Those runs shared the two cores with other work (the rates count two jobs on two
-    cores), so they ran slower than the plan's rates: each is within a factor of 2, and their
-    median within -45 % .. +25 %. A rate, a size cost or a step cost wrong by a factor of 2
-    fails it."""
+    cores; batch 2 ran beside test runs at a load of 4-6), so their engines' CPU seconds came
+    out higher than the plan's rates give: planned/measured 0.48-0.95, median 0.61 (ninth
+    session). Each run must be within 0.4-2 and the median within 0.5-1.1, so that a rate, a
+    size cost or a step cost wrong by a factor of 2 either way fails it."""
     experiments = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
     ratios = {}
     for folder in COMMITTED_RUNS:
@@ -100,9 +101,9 @@ def test_the_plan_costs_the_committed_full_size_runs_as_measured():
                     continue
                 planned = planning.stage_seconds(run.scene, "shake", periods=m["periods"])
                 ratios[f"{exp.name}/{run.name}"] = planned / m["cpu_s"]
-    assert len(ratios) >= 7, sorted(ratios)
-    assert all(0.5 <= r <= 2.0 for r in ratios.values()), ratios
-    assert 0.55 <= float(np.median(list(ratios.values()))) <= 1.25, ratios
+    assert len(ratios) >= 12, sorted(ratios)
+    assert all(0.4 <= r <= 2.0 for r in ratios.values()), ratios
+    assert 0.5 <= float(np.median(list(ratios.values()))) <= 1.1, ratios
 
 
 def test_thesis_fast_is_several_times_cheaper_than_the_study_settings():
