@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import copy
+import os
 from pathlib import Path
 
 import pytest
@@ -11,6 +12,14 @@ from nutshake.derive.config import deep_merge
 from nutshake.derive.scene import derive_scene
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def unavailable(reason: str):
+    """Skip, with the reason, where a tool the test needs cannot run here; in CI (``CI`` set,
+    as .ci/run sets it), where the set-up installs it, fail instead."""
+    if os.environ.get("CI"):
+        pytest.fail(f"CI: {reason}")
+    pytest.skip(reason)
 
 
 @pytest.fixture(scope="session")

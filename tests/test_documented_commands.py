@@ -107,12 +107,10 @@ def test_documented_command(doc, command, tmp_path):
         return
     if words[:2] == ["pvpython", "scripts/paraview_view.py"]:
         # ParaView's own Python: its --help here; tests/test_paraview.py renders for real.
-        import os
         import shutil
+        from conftest import unavailable
         if shutil.which("pvpython") is None:
-            if os.environ.get("CI"):
-                pytest.fail(f"{doc}: CI: pvpython is not installed (scripts/setup.sh)")
-            pytest.skip(f"{doc}: pvpython is not installed here")
+            unavailable(f"{doc}: pvpython is not installed (scripts/setup.sh)")
         out = run(["pvpython", str(ROOT / "scripts" / "paraview_view.py"), "--help"])
         assert "--png" in out
         return

@@ -20,6 +20,7 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
+from conftest import unavailable
 from nutshake.derive.vibration import derive_vibration
 from nutshake.figures import vtk
 
@@ -33,11 +34,8 @@ RADIUS, TRACER_RADIUS, CYLINDER = 0.5, 1.5, 10.0
 def pvpython() -> str:
     exe = shutil.which("pvpython")
     if exe is None:
-        reason = ("ParaView's pvpython is not installed (Debian: apt-get install "
-                  "python3-paraview xvfb)")
-        if os.environ.get("CI"):
-            pytest.fail(f"CI: {reason}")
-        pytest.skip(reason)
+        unavailable("ParaView's pvpython is not installed (Debian: apt-get install "
+                    "python3-paraview xvfb)")
     return exe
 
 
@@ -49,10 +47,8 @@ def display():
         yield os.environ["DISPLAY"]
         return
     if shutil.which("Xvfb") is None:
-        reason = "no display and no Xvfb to render ParaView's view off screen (apt-get install xvfb)"
-        if os.environ.get("CI"):
-            pytest.fail(f"CI: {reason}")
-        pytest.skip(reason)
+        unavailable("no display and no Xvfb to render ParaView's view off screen "
+                    "(apt-get install xvfb)")
     number = next(n for n in range(90, 200) if not Path(f"/tmp/.X11-unix/X{n}").exists()
                   and not Path(f"/tmp/.X{n}-lock").exists())
     server = subprocess.Popen(["Xvfb", f":{number}", "-screen", "0", "1280x1024x24",

@@ -24,6 +24,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from conftest import unavailable
 from nutshake.studies.resources import runtime_minutes
 from nutshake.derive.config import load_config
 from nutshake.derive.scene import derive_scene, stage_view
@@ -36,14 +37,6 @@ STOP = ROOT / "tests" / "cluster" / "stop-slurm.sh"
 # `slurm`: make test runs these alone, after the rest (the job runs two ranks; its cancel comes at a
 # period of its own progress, so the machine's load changes its time, not its outcome).
 pytestmark = [pytest.mark.engine, pytest.mark.slurm]
-
-
-def unavailable(reason: str):
-    """Skip, with the reason; in CI (``CI`` set, as .ci/run sets it) the SLURM test must run,
-    so there it fails instead."""
-    if os.environ.get("CI"):
-        pytest.fail(f"CI: the real-SLURM test could not run: {reason}")
-    pytest.skip(reason)
 
 
 @pytest.fixture(scope="module")
