@@ -55,6 +55,7 @@ import numpy as np
 import yaml
 
 from nutshake.run import stages
+from nutshake.run.local import settle_bed
 from nutshake.derive.config import resolve_config
 from nutshake.io.readers import DumpReader
 from nutshake.derive.scene import derive_scene, stage_view
@@ -154,13 +155,9 @@ def settle(scene, root: Path) -> None:
     """Pack and settle a scene's bed in ``root`` (its mesh too), unless it is there already."""
     if (root / "relax" / "relax.restart").exists():
         return
-    for sub in ("pack", "relax"):
-        (root / sub).mkdir(parents=True, exist_ok=True)
+    root.mkdir(parents=True, exist_ok=True)
     stages.write_mesh(scene, root / "container.stl")
-    stages.pack(stage_view(scene, "pack"), root / "container.stl", root / "pack" / "pack.restart")
-    stages.relax(stage_view(scene, "relax"), root / "container.stl",
-                 root / "pack" / "pack.restart", root / "relax" / "relax.restart",
-                 root / "relax" / "bed.dump", root / "relax" / "bed.json")
+    settle_bed(scene, root, root / "container.stl")
 
 
 def benchmark() -> None:

@@ -12,6 +12,19 @@ from nutshake.derive.scene import stage_view
 from nutshake.run.stages import needs_mesh, pack, post, relax, shake, write_mesh
 
 
+def settle_bed(scene: Mapping, bed_dir: str | Path, mesh_file: Path | None,
+               ranks: int | None = None) -> dict:
+    """Pack and relax a scene's bed in ``bed_dir`` (``pack/``, ``relax/``: the restart, the
+    bed's dump and its summary); returns the summary."""
+    bed_dir = Path(bed_dir)
+    for sub in ("pack", "relax"):
+        (bed_dir / sub).mkdir(parents=True, exist_ok=True)
+    pack(stage_view(scene, "pack"), mesh_file, bed_dir / "pack" / "pack.restart", ranks=ranks)
+    return relax(stage_view(scene, "relax"), mesh_file, bed_dir / "pack" / "pack.restart",
+                 bed_dir / "relax" / "relax.restart", bed_dir / "relax" / "bed.dump",
+                 bed_dir / "relax" / "bed.json", ranks=ranks)
+
+
 def run_scene(scene: Mapping, root: str | Path, *, ranks: int | None = None,
               beds: str | Path | None = None) -> dict:
     """Every stage of one scene in ``root`` (``results/<run>`` layout), without Snakemake: for
@@ -27,18 +40,11 @@ def run_scene(scene: Mapping, root: str | Path, *, ranks: int | None = None,
         write_mesh(scene, mesh_file)
     bed_dir = root
     if beds is not None:
-        key = hashlib.sha1(bed_key(scene).encode()).hexdigest()[:16]
-        bed_dir = Path(beds) / key
+        bed_dir = Path(beds) / hashlib.sha1(bed_key(scene).encode()).hexdigest()[:16]
     if beds is not None and (bed_dir / "relax" / "bed.json").exists():
         bed = json.loads((bed_dir / "relax" / "bed.json").read_text())
     else:
-        for sub in ("pack", "relax"):
-            (bed_dir / sub).mkdir(parents=True, exist_ok=True)
-        pack(stage_view(scene, "pack"), mesh_file, bed_dir / "pack" / "pack.restart",
-             ranks=ranks)
-        bed = relax(stage_view(scene, "relax"), mesh_file, bed_dir / "pack" / "pack.restart",
-                    bed_dir / "relax" / "relax.restart", bed_dir / "relax" / "bed.dump",
-                    bed_dir / "relax" / "bed.json", ranks=ranks)
+        bed = settle_bed(scene, bed_dir, mesh_file, ranks=ranks)
     shaken = shake(stage_view(scene, "shake"), mesh_file,
                    bed_dir / "relax" / "relax.restart", root / "shake" / "series.dat",
                    root / "shake" / "final.dump", root / "shake" / "shake.restart", ranks=ranks,
