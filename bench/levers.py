@@ -17,6 +17,11 @@ in this run where there are such, so that the machine's load was the same), and 
 * **inside the spread, biased**: smaller than the sd, but the interval excludes 0;
 * **outside the spread**: the mean difference is larger than the study's sd.
 
+Where the study's settings did not shake a case, the spread is thesis-fast's seed-to-seed sd
+(the table says which). The answer is the rise over the run, a bidisperse bed's crossing time,
+or above Gamma 5 the rise time by the surface rule (``--answer``); a seed that did not arrive
+in one of the two settings is left out of that pair and counted.
+
 Writes ``OUT/levers_<case>[_gamma<G>].md`` and ``.csv`` (the per-seed rows) and prints the table.
 """
 from __future__ import annotations
@@ -74,19 +79,43 @@ def gather(work: Path, seeds, periods: int, case: str, gamma: float,
     return pd.DataFrame(rows)
 
 
-def answer_column(df: pd.DataFrame, case: str) -> str:
-    return "rise_time_surface_periods" if case == "bidisperse4" else "rise"
+def answer_column(df: pd.DataFrame, case: str, answer: str = "auto",
+                  gamma: float = 3.0) -> str:
+    """The answer compared: a bidisperse bed's crossing time; a tracer's rise between rest
+    samples over the run, or above Gamma 5 its rise time by the surface rule (there the bed
+    rests in a few periods of 24 and flies over several, so the rise over a fixed run reads
+    the flight's phase: those runs go to their arrival)."""
+    if answer != "auto":
+        return answer
+    if case == "bidisperse4" or gamma > 5.0:
+        return "rise_time_surface_periods"
+    return "rise"
 
 
-def paired(df: pd.DataFrame, case: str) -> list[dict]:
-    col = answer_column(df, case)
+def answer_name(col: str, case: str, periods: int) -> str:
+    if col == "rise":
+        return f"rise in {periods} T (d)"
+    return "crossing time (T)" if case == "bidisperse4" else "rise time, surface rule (T)"
+
+
+def paired(df: pd.DataFrame, case: str, col: str | None = None) -> list[dict]:
+    col = col or answer_column(df, case)
     by = {s: g.set_index("seed") for s, g in df.groupby("setting")}
-    study_sd = float(by["study"][col].std(ddof=1)) if "study" in by else float("nan")
+    # The spread a lever is held to: the study's seed-to-seed sd; where the study's settings
+    # did not shake this case, thesis-fast's (the setting every lever is applied to), named.
+    spread_of = "study" if "study" in by and len(by["study"]) > 1 else "fast"
+    study_sd = (float(by[spread_of][col].dropna().std(ddof=1)) if spread_of in by
+                else float("nan"))
     out = []
     for a, b, what in PAIRS:
         if a not in by or b not in by:
             continue
-        seeds = sorted(set(by[a].index) & set(by[b].index))
+        # A seed whose run did not arrive in either setting is left out of the pair (and
+        # counted: `censored`).
+        common = sorted(set(by[a].index) & set(by[b].index))
+        seeds = [s for s in common if np.isfinite(by[a].loc[s, col])
+                 and np.isfinite(by[b].loc[s, col])]
+        censored = len(common) - len(seeds)
         if len(seeds) < 2:
             continue
         d = np.array([by[a].loc[s, col] - by[b].loc[s, col] for s in seeds], float)
@@ -109,7 +138,9 @@ def paired(df: pd.DataFrame, case: str) -> list[dict]:
         fresh = [s for s in both if by[a].loc[s, "source"] == by[b].loc[s, "source"]
                  == "this run"] or both
         cpu = float(by[b].loc[fresh, "cpu_s"].mean() / by[a].loc[fresh, "cpu_s"].mean())
-        if abs(mean) >= study_sd:
+        if not np.isfinite(study_sd):
+            verdict = "no seed spread to compare with"
+        elif abs(mean) >= study_sd:
             verdict = "outside the spread"
         elif mean - half > 0 or mean + half < 0:
             verdict = "inside the spread, biased"
@@ -117,42 +148,48 @@ def paired(df: pd.DataFrame, case: str) -> list[dict]:
             verdict = "inside the spread"
         out.append({"setting": a, "against": b, "what": what, "seeds": seeds, "n": n,
                     "differences": d.tolist(), "mean": mean, "sd": sd, "ci_low": mean - half,
-                    "ci_high": mean + half, "study_sd": study_sd, "speedup": cpu,
+                    "ci_high": mean + half, "study_sd": study_sd, "spread_of": spread_of,
+                    "censored": censored,
+                    "speedup": cpu,
                     "verdict": verdict})
     return out
 
 
 def markdown(df: pd.DataFrame, pairs: list[dict], case: str, periods: int,
-             gamma: float) -> str:
-    col = answer_column(df, case)
-    unit = "T" if col != "rise" else "d"
-    name = {"rise": f"rise in {periods} T (d)",
-            "rise_time_surface_periods": "crossing time (T)"}[col]
+             gamma: float, col: str | None = None) -> str:
+    col = col or answer_column(df, case)
+    unit = "T" if col == "rise_time_surface_periods" else "d"
+    name = answer_name(col, case, periods)
     lines = [f"Case {case}, Gamma {gamma:g}, {periods} periods; the answer: {name}.", "",
              "| setting | seeds | " + name + ", per seed | mean ± sd | CPU s a run (mean) |",
              "|---|---|---|---|---|"]
     for setting, g in df.groupby("setting", sort=False):
         g = g.sort_values("seed")
         lines.append(f"| {setting} | {', '.join(str(int(s)) for s in g['seed'])} | "
-                     + ", ".join(f"{v:.2f}" for v in g[col]) + " | "
+                     + ", ".join(f"{v:.2f}" if np.isfinite(v) else "not arrived"
+                                 for v in g[col]) + " | "
                      f"{g[col].mean():.2f} ± {g[col].std(ddof=1):.2f} | {g['cpu_s'].mean():.0f} |")
     lines += ["", "| lever | against | seeds | differences, per seed | mean ± sd | 95 % interval | "
-              "the study's seed sd | CPU speed-up | verdict |", "|---|---|---|---|---|---|---|---|---|"]
+              "the seed sd held to | CPU speed-up | verdict |", "|---|---|---|---|---|---|---|---|---|"]
     for p in pairs:
-        lines.append(f"| {p['what']} | {p['against']} | {p['n']} | "
+        n = f"{p['n']}" + (f" ({p['censored']} not arrived, left out)" if p.get("censored")
+                           else "")
+        lines.append(f"| {p['what']} | {p['against']} | {n} | "
                      + ", ".join(f"{v:+.2f}" for v in p["differences"])
                      + f" | {p['mean']:+.2f} ± {p['sd']:.2f} {unit} | [{p['ci_low']:+.2f}, "
-                     f"{p['ci_high']:+.2f}] | {p['study_sd']:.2f} | {p['speedup']:.2f} | "
+                     f"{p['ci_high']:+.2f}] | {p['study_sd']:.2f} ({p['spread_of']}) | {p['speedup']:.2f} | "
                      f"{p['verdict']} |")
     src = df.groupby("source").size().to_dict()
     lines += ["", "Sources: " + ", ".join(f"{v} shakes {k}" for k, v in src.items()) + "."]
     return "\n".join(lines) + "\n"
 
 
-def reproduced(df: pd.DataFrame, case: str, gamma: float) -> str:
+def reproduced(df: pd.DataFrame, case: str, gamma: float, col: str | None = None) -> str:
     """How the shakes present both here and in the committed table agree."""
     old = committed(case, gamma)
-    col = answer_column(df, case)
+    col = col or answer_column(df, case)
+    if col not in old:
+        return ""
     here = df[df["source"] == "this run"]
     both = [(r.setting, r.seed, getattr(r, col), float(old[(old.setting == r.setting)
                                                            & (old.seed == r.seed)][col].iloc[0]))
@@ -175,14 +212,19 @@ def main(argv=None) -> int:
     ap.add_argument("--gamma", type=float, default=3.0)
     ap.add_argument("--early-stop", type=int, default=None)
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "levers")
+    ap.add_argument("--answer", default="auto", choices=["auto", "rise", "rise_time_surface_periods"],
+                    help="the answer compared (auto: the crossing time of a bidisperse bed, "
+                         "a tracer's rise between rest samples, above Gamma 5 its rise time "
+                         "by the surface rule)")
     args = ap.parse_args(argv)
     df = gather(args.work, args.seeds, args.periods, args.case, args.gamma, args.early_stop)
     if not len(df):
         print("no shakes found", file=sys.stderr)
         return 1
-    pairs = paired(df, args.case)
-    text = markdown(df, pairs, args.case, args.periods, args.gamma) + "\n" + reproduced(
-        df, args.case, args.gamma)
+    col = answer_column(df, args.case, args.answer, args.gamma)
+    pairs = paired(df, args.case, col)
+    text = markdown(df, pairs, args.case, args.periods, args.gamma, col) + "\n" + reproduced(
+        df, args.case, args.gamma, col)
     args.out.mkdir(parents=True, exist_ok=True)
     stem = f"levers_{args.case}" + ("" if args.gamma == 3.0 else f"_gamma{args.gamma:g}")
     df.to_csv(args.out / f"{stem}.csv", index=False, float_format="%.6g")

@@ -1,0 +1,101 @@
+"""bench/levers.py's paired statistics on hand-made seeds: the paired difference, its standard
+deviation, the Student 95 % interval and the verdict against the seed spread, computed here by
+hand (no engine)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
+import levers  # noqa: E402
+
+STUDY = [5.0, 6.0, 4.0, 5.5, 4.5]          # seed sd 0.7906 (by hand: sqrt(2.5 / 4))
+FAST = [4.0, 5.0, 3.0, 4.5, 3.5]
+
+
+def table(settings: dict[str, list[float]], cpu: dict[str, float]) -> pd.DataFrame:
+    return pd.DataFrame([{"setting": st, "seed": seed, "rise": v, "cpu_s": cpu[st],
+                          "source": "this run"}
+                         for st, values in settings.items()
+                         for seed, v in enumerate(values, start=1)])
+
+
+def pair(rows, a, b):
+    (hit,) = [p for p in rows if p["setting"] == a and p["against"] == b]
+    return hit
+
+
+def test_a_paired_lever_by_hand():
+    d = np.array([0.5, -0.5, 1.0, 0.0, 0.5])
+    df = table({"study": STUDY, "fast": FAST, "comoving": list(np.array(FAST) + d)},
+               {"study": 1000.0, "fast": 250.0, "comoving": 200.0})
+    p = pair(levers.paired(df, "tracer4"), "comoving", "fast")
+    assert p["n"] == 5 and p["seeds"] == [1, 2, 3, 4, 5]
+    assert_allclose(p["differences"], d, atol=1e-12)
+    assert_allclose([p["mean"], p["sd"]], [0.3, 0.5700877], rtol=1e-6)
+    # t(0.975, 4) = 2.776: half-width 2.776 x 0.5701 / sqrt(5) = 0.7077
+    assert_allclose([p["ci_low"], p["ci_high"]], [0.3 - 0.7077439, 0.3 + 0.7077439], rtol=1e-6)
+    assert_allclose(p["study_sd"], 0.7905694, rtol=1e-6)
+    assert p["spread_of"] == "study"
+    assert_allclose(p["speedup"], 1.25)
+    assert p["verdict"] == "inside the spread"
+    # thesis-fast against the study: 1 d on every seed, larger than the study's sd
+    q = pair(levers.paired(df, "tracer4"), "fast", "study")
+    assert_allclose([q["mean"], q["sd"]], [-1.0, 0.0], atol=1e-12)
+    assert q["verdict"] == "outside the spread"
+
+
+def test_a_small_steady_bias_is_named():
+    d = np.array([0.5, 0.6, 0.4, 0.5, 0.55])   # mean 0.51 < 0.79, interval well above 0
+    df = table({"study": STUDY, "fast": FAST, "comoving": list(np.array(FAST) + d)},
+               {"study": 1000.0, "fast": 250.0, "comoving": 200.0})
+    p = pair(levers.paired(df, "tracer4"), "comoving", "fast")
+    assert p["ci_low"] > 0
+    assert p["verdict"] == "inside the spread, biased"
+
+
+@pytest.mark.parametrize("with_fast_spread", [True, False])
+def test_without_the_study_the_spread_is_thesis_fasts_and_says_so(with_fast_spread):
+    fast = FAST if with_fast_spread else FAST[:1]
+    d = np.array([0.5, -0.5, 1.0, 0.0, 0.5])[:len(fast)]
+    df = table({"fast": fast, "comoving": list(np.array(fast) + d)},
+               {"fast": 250.0, "comoving": 200.0})
+    rows = levers.paired(df, "tracer4")
+    if not with_fast_spread:          # one seed: no pair, and no spread to hold a lever to
+        assert rows == []
+        return
+    p = pair(rows, "comoving", "fast")
+    assert p["spread_of"] == "fast"
+    assert_allclose(p["study_sd"], np.std(FAST, ddof=1))
+    assert p["verdict"] == "inside the spread"
+    assert "(fast)" in levers.markdown(df, rows, "tracer4", 24, 9.0)
+
+
+def test_a_bidisperse_lever_compares_crossing_times():
+    df = table({"study": STUDY, "fast": FAST, "comoving": FAST},
+               {"study": 600.0, "fast": 150.0, "comoving": 120.0})
+    df["rise_time_surface_periods"] = df["rise"] * 3        # crossing times (T)
+    p = pair(levers.paired(df, "bidisperse4"), "fast", "study")
+    assert_allclose(p["mean"], -3.0)
+    assert_allclose(p["study_sd"], 3 * 0.7905694, rtol=1e-6)
+
+
+def test_a_run_that_did_not_arrive_leaves_its_seed_out_and_is_counted():
+    fast = [30.0, 28.0, np.nan, 31.0, 29.0]
+    comoving = [31.0, 27.0, 33.0, 30.0, 30.0]
+    df = table({"fast": fast, "comoving": comoving}, {"fast": 400.0, "comoving": 300.0})
+    df["rise_time_surface_periods"] = df["rise"]
+    assert levers.answer_column(df, "tracer4", gamma=9.0) == "rise_time_surface_periods"
+    assert levers.answer_column(df, "tracer4", gamma=3.0) == "rise"
+    rows = levers.paired(df, "tracer4", "rise_time_surface_periods")
+    p = pair(rows, "comoving", "fast")
+    assert p["seeds"] == [1, 2, 4, 5] and p["censored"] == 1
+    assert_allclose(p["differences"], [1.0, -1.0, -1.0, 1.0])
+    assert_allclose(p["study_sd"], np.std([30.0, 28.0, 31.0, 29.0], ddof=1))
+    text = levers.markdown(df, rows, "tracer4", 48, 9.0, "rise_time_surface_periods")
+    assert "not arrived" in text and "rise time, surface rule (T)" in text
