@@ -91,16 +91,16 @@ def test_the_plan_costs_the_committed_full_size_runs_as_measured():
     out higher than the plan's rates give: planned/measured 0.48-0.95, median 0.61 (ninth
     session). Each run must be within 0.4-2 and the median within 0.5-1.1, so that a rate, a
     size cost or a step cost wrong by a factor of 2 either way fails it."""
-    experiments = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
     ratios = {}
     for folder in COMMITTED_RUNS:
-        for exp in experiments.values():
-            for run in exp.runs:
-                m = planning.measured(folder / exp.name / "runs" / run.name / "shake", run.scene)
-                if m is None:
-                    continue
-                planned = planning.stage_seconds(run.scene, "shake", periods=m["periods"])
-                ratios[f"{exp.name}/{run.name}"] = planned / m["cpu_s"]
+        for shake in sorted(folder.glob("*/runs/*/shake")):
+            # Each run planned as the scene it recorded (the config has changed since some ran).
+            scene = planning.recorded_scene(shake)
+            m = planning.measured(shake, scene)
+            if m is None:
+                continue
+            planned = planning.stage_seconds(scene, "shake", periods=m["periods"])
+            ratios[f"{shake.parent.parent.parent.name}/{shake.parent.name}"] = planned / m["cpu_s"]
     assert len(ratios) >= 12, sorted(ratios)
     assert all(0.4 <= r <= 2.0 for r in ratios.values()), ratios
     assert 0.5 <= float(np.median(list(ratios.values()))) <= 1.1, ratios
@@ -285,3 +285,24 @@ def test_calibration_measures_this_machine(tmp_path):
         ref = planning.RATES[("liggghts", "analytic", "small")][state]
         assert ref / 3 < rates[state] < 3 * ref, rates
     assert json.loads((tmp_path / "cal.json").read_text()) == out
+
+
+def test_a_run_of_another_frame_or_walls_is_not_counted_as_measured(tmp_path):
+    """`nutshake plan --results` counts a finished run at its measured CPU only if it ran the
+    planned simulation's steps, bed, time step, frame, walls and engine."""
+    import json
+    scene = _scenes("thesis-fast.yaml", "tracer_gamma")["tracer4_gamma3"]
+    shake = tmp_path / "runs" / "tracer4_gamma3" / "shake"
+    shake.mkdir(parents=True)
+    (shake / "progress.json").write_text(json.dumps(
+        {"status": "done", "cpu_time": 1234.0, "step": 10, "total_steps": 10,
+         "steps_per_period": 5}))
+    (shake.parent / "scene.json").write_text(json.dumps(scene, default=str))
+    assert planning.measured(shake, scene) == {"cpu_s": 1234.0, "periods": 2.0}
+    for key, sub, other in (("vibration", "frame", "comoving" if scene["vibration"]["frame"]
+                             == "lab" else "lab"), ("container", "walls", "other"),
+                            ("numerics", "timestep", 1e-5)):
+        changed = {**scene, key: {**scene[key], sub: other}}
+        assert planning.measured(shake, changed) is None, key
+    assert planning.measured(shake, {**scene, "engine": "lammps"}) is None
+    assert planning.recorded_scene(shake)["name"] == scene["name"]

@@ -292,31 +292,45 @@ def schedule(jobs: list[tuple[str, float, str | None]], workers: int) -> float:
     return max(done_at.values()) if done_at else 0.0
 
 
+def recorded_scene(stage_dir: Path) -> dict | None:
+    """The scene a finished simulation ran: its run's ``scene.json``, or the scene its shake's
+    early stop was given; None if neither is there."""
+    for recorded, key in ((Path(stage_dir).parent / "scene.json", None),
+                          (Path(stage_dir) / "early_stop.plan.json", "scene")):
+        try:
+            other = json.loads(recorded.read_text())
+        except (OSError, ValueError):
+            continue
+        other = other.get(key) if key else other
+        if isinstance(other, dict):
+            return other
+    return None
+
+
+# What makes a recorded run another simulation than a planned one of the same name, for its
+# cost: the steps, the bed, the time step, the frame and the walls.
+SAME_COST = (("shake", "steps_per_period"), ("shake", "periods"), ("bed", "grain_count"),
+             ("numerics", "timestep"), ("vibration", "frame"), ("container", "walls"),
+             ("engine", None))
+
+
 def measured(stage_dir: Path, scene: Mapping | None = None) -> dict | None:
     """A finished simulation's CPU seconds (and, for a shake, the periods it ran) from its
     ``progress.json`` (and the run's ``post/segregation.csv``); None if it has not finished,
-    or if the run's ``scene.json`` (or, without it, the scene the shake's early stop was given)
-    is not that of ``scene`` (another config's run of the same name: thesis and thesis-mini
-    share their experiments' names)."""
+    or if the run's recorded scene (:func:`recorded_scene`) is not that of ``scene`` in its
+    steps, bed, time step, frame, walls or engine (another config's run of the same name:
+    thesis and thesis-mini share their experiments' names)."""
     progress = stage_dir / "progress.json"
     if not progress.exists():
         return None
     if scene is not None:
-        other = None
-        for recorded, key in ((stage_dir.parent / "scene.json", None),
-                              (stage_dir / "early_stop.plan.json", "scene")):
-            try:
-                other = json.loads(recorded.read_text())
-            except (OSError, ValueError):
-                continue
-            other = other.get(key) if key else other
-            break
-        if not isinstance(other, dict):
+        other = recorded_scene(stage_dir)
+        if other is None:
             return None
-        same = all(other.get(a, {}).get(b) == scene[a][b] for a, b in (
-            ("shake", "steps_per_period"), ("shake", "periods"), ("bed", "grain_count"),
-            ("numerics", "timestep")))
-        if not same:
+
+        def value(sc, a, b):
+            return sc.get(a) if b is None else (sc.get(a) or {}).get(b)
+        if any(value(other, a, b) != value(scene, a, b) for a, b in SAME_COST):
             return None
     try:
         p = json.loads(progress.read_text())
