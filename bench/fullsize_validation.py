@@ -75,7 +75,7 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
                    early_stop: int | None = None, gamma: float = 3.0) -> dict:
     cfg = base_config(seed, case)
     cfg["vibration"]["gamma"] = gamma      # the bed does not depend on it (same amplitude)
-    if setting in ("fast", "comoving", "comoving_mesh", "lammps"):
+    if setting in ("fast", "comoving", "comoving_mesh", "lammps", "yade"):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
         cfg["vibration"]["frame"] = fast["vibration"]["frame"]
@@ -87,6 +87,8 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
         cfg["container"]["walls"] = "mesh"
     if setting == "lammps":         # LAMMPS (Debian's), lab frame, its exact cylinder moved by
         cfg["engine"] = "lammps"    # fix wall/gran wiggle, on a bed it settled itself
+    if setting == "yade":           # YADE (the study's engine), lab frame, its 64 facets moving,
+        cfg["engine"] = "yade"      # on the seed's LIGGGHTS-settled bed, settled again in YADE
     # Every setting handles grains thrown over the open rim as config/thesis-fast.yaml does
     # (counted and removed, at most 10): at full size a bidisperse bed's large grains at the
     # surface launch small ones over it (in the first attempt one seed of each setting lost a
@@ -94,6 +96,9 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
     # and bounds the overlaps as it does (a 4 d grain reaches 0.10 d with either time step).
     fast_checks = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())["checks"]
     cfg["checks"] = {**cfg.get("checks", {}), **fast_checks}
+    if setting == "yade":           # the YADE scripts stop at a lost grain (they cannot remove one)
+        cfg["checks"].update(escapes="stop")
+        cfg["checks"].pop("max_escapes", None)
     cfg["run"].update(periods=periods, checkpoint_interval=periods,
                       early_stop_periods=early_stop)
     cfg["name"] = f"{setting}_{_shake_tag(case, seed, gamma)}"
@@ -102,15 +107,20 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
 
 def _bed_dir(work: Path, seed: int, case: str, setting: str | None = None) -> Path:
     """A seed's settled bed; LAMMPS shakes a bed of its own (its restart files are its own)."""
-    return work / (f"bed_{_tag(case, seed)}" + ("_lammps" if setting == "lammps" else ""))
+    return work / (f"bed_{_tag(case, seed)}" + (f"_{setting}" if setting in OWN_BED else ""))
+
+
+# Settings whose engine shakes a bed of its own: LAMMPS packs and settles it itself (its restart
+# files are its own); YADE settles the seed's LIGGGHTS bed again (stages.transfer_bed).
+OWN_BED = ("lammps", "yade")
 
 
 def make_bed(work: Path, seed: int, case: str = "tracer4", setting: str | None = None) -> None:
     """Pack and settle a seed's bed with the study's settings (LAMMPS: thesis-fast's, in its
     own exact cylinder: it has no mesh)."""
     cfg = base_config(seed, case)
-    if setting == "lammps":
-        cfg = setting_config(seed, "lammps", 1, case)
+    if setting in OWN_BED:
+        cfg = setting_config(seed, setting, 1, case)
     scene = derive_scene(resolve_config(cfg), resolved=True)
     root = _bed_dir(work, seed, case, setting)
     if (root / "relax" / "bed.json").exists():
@@ -121,7 +131,13 @@ def make_bed(work: Path, seed: int, case: str = "tracer4", setting: str | None =
     if stages.needs_mesh(scene):
         mesh = root / "container.stl"
         stages.write_mesh(scene, mesh)
-    stages.pack(stage_view(scene, "pack"), mesh, root / "pack" / "pack.restart")
+    if setting == "yade":      # the seed's LIGGGHTS bed, placed as it lay and settled in YADE
+        make_bed(work, seed, case)
+        stages.transfer_bed(stage_view(scene, "pack"), mesh,
+                            _bed_dir(work, seed, case) / "relax" / "bed.dump",
+                            root / "pack" / "pack.restart")
+    else:
+        stages.pack(stage_view(scene, "pack"), mesh, root / "pack" / "pack.restart")
     stages.relax(stage_view(scene, "relax"), mesh, root / "pack" / "pack.restart",
                  root / "relax" / "relax.restart", root / "relax" / "bed.dump",
                  root / "relax" / "bed.json")
@@ -132,8 +148,8 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
     scene = derive_scene(resolve_config(setting_config(seed, setting, periods, case, early_stop,
                                                        gamma)), resolved=True)
     bed = _bed_dir(work, seed, case, setting)
-    if setting == "lammps":
-        make_bed(work, seed, case, "lammps")
+    if setting in OWN_BED:
+        make_bed(work, seed, case, setting)
     out = work / f"{setting}_{_shake_tag(case, seed, gamma)}"
     done = out / "post" / "segregation.csv"
     if not done.exists():

@@ -47,8 +47,9 @@ PAIRS = (("fast", "study", "time step t_c/10 (thesis-fast) against the study's 1
          ("comoving_mesh", "study", "co-moving frame, 64 facets, t_c/10"),
          ("comoving", "study", "co-moving frame, exact cylinder, t_c/10"),
          ("lammps", "study", "LAMMPS (Debian), its exact cylinder moving, t_c/10"),
-         ("lammps", "fast", "LAMMPS against LIGGGHTS, both t_c/10 in the lab frame"))
-SETTINGS = ("study", "fast", "comoving_mesh", "comoving", "lammps")
+         ("lammps", "fast", "LAMMPS against LIGGGHTS, both t_c/10 in the lab frame"),
+         ("yade", "fast", "YADE against LIGGGHTS on the seed's bed, both t_c/10 in the lab frame"))
+SETTINGS = ("study", "fast", "comoving_mesh", "comoving", "lammps", "yade")
 # Settings that shake a bed of their own (not the seed's shared one): compared unpaired.
 OWN_BED = {"lammps"}
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,

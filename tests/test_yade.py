@@ -136,3 +136,85 @@ def test_yade_two_body_collision_matches_the_closed_form(tmp_path, pair):
     m = measure(s, pair, tmp_path)
     assert abs(m["restitution_error"]) < 0.01, m
     assert abs(m["collision_time_error"]) < 0.01, m
+
+
+def _settled_liggghts_bed(root, tiny_scene):
+    """The tiny scene packed and settled by LIGGGHTS: its bed dump and summary."""
+    s = tiny_scene()
+    for sub in ("pack", "relax"):
+        (root / sub).mkdir(parents=True)
+    mesh = None
+    if stages.needs_mesh(s):
+        mesh = root / "container.stl"
+        stages.write_mesh(s, mesh)
+    stages.pack(stage_view(s, "pack"), mesh, root / "pack" / "pack.restart")
+    bed = stages.relax(stage_view(s, "relax"), mesh, root / "pack" / "pack.restart",
+                       root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                       root / "relax" / "bed.json")
+    return root / "relax" / "bed.dump", bed
+
+
+@pytest.mark.engine
+def test_yade_settles_the_bed_liggghts_settled(tmp_path, tiny_scene):
+    """One settled bed for two engines (the full-size YADE cross-check): LIGGGHTS's settled
+    tiny bed placed in YADE as it lay settles there without moving: the same grains, the
+    tracer within a tenth of a grain of where it was, the bed's height within 2 %."""
+    _need_yade()
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    dump, bed = _settled_liggghts_bed(tmp_path / "liggghts", tiny_scene)
+    s = tiny_scene(engine="yade")
+    root = tmp_path / "yade"
+    for sub in ("pack", "relax"):
+        (root / sub).mkdir(parents=True)
+    stages.transfer_bed(stage_view(s, "pack"), None, dump, root / "pack" / "pack.restart")
+    deck = "".join(p.read_text() for p in (root / "pack").glob("*.py"))
+    assert "a bed settled by another engine (bed.dump)" in deck
+    moved = stages.relax(stage_view(s, "relax"), None, root / "pack" / "pack.restart",
+                         root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                         root / "relax" / "bed.json")
+    assert (moved["n_bed"], moved["n_large"]) == (bed["n_bed"], bed["n_large"]) == (250, 1)
+    assert moved["bed_height"] == pytest.approx(bed["bed_height"], rel=0.02)
+    before, after = DumpReader(dump)[-1], DumpReader(root / "relax" / "bed.dump")[-1]
+    big = s["types"]["large"]
+    t0 = before.positions()[before["type"] == big][0]
+    t1 = after.positions()[after["type"] == big][0]
+    assert np.linalg.norm(t1 - t0) < 0.1, (t0, t1)
+    assert_allclose(np.sort(after["radius"]), np.sort(before["radius"]), atol=1e-6)
+
+
+def test_a_bed_of_another_scene_is_refused_before_the_engine_starts(tmp_path, tiny_scene):
+    """transfer_bed checks the bed against the scene first: its families' counts, the
+    container, the engine."""
+    from nutshake.io.readers import Frame
+    rng = np.random.default_rng(1)
+    n = 251
+    r = np.full(n, 0.5)
+    r[0] = 1.0
+    cols = {"id": np.arange(1, n + 1), "type": np.r_[2, np.ones(n - 1)],
+            "x": rng.uniform(-1.5, 1.5, n), "y": rng.uniform(-1.5, 1.5, n),
+            "z": rng.uniform(1.0, 9.0, n), "radius": r}
+    path = tmp_path / "bed.dump"
+
+    def write(c):
+        lines = ["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ATOMS", str(len(c["id"])),
+                 "ITEM: BOX BOUNDS ff ff ff", "-5 5", "-5 5", "0 30",
+                 "ITEM: ATOMS id type x y z radius"]
+        lines += [" ".join(f"{c[k][i]:.6g}" for k in ("id", "type", "x", "y", "z", "radius"))
+                  for i in range(len(c["id"]))]
+        path.write_text("\n".join(lines) + "\n")
+    s = tiny_scene(engine="yade")
+    assert s["types"]["large"] == 2 and s["types"]["bed"] == 1
+    out = tmp_path / "pack" / "pack.restart"
+    write({k: v[:-10] for k, v in cols.items()})
+    with pytest.raises(ValueError, match="240 bed and 1 large grains; the scene has 250 and 1"):
+        stages.transfer_bed(stage_view(s, "pack"), None, path, out)
+    far = dict(cols, x=cols["x"] + np.r_[np.zeros(n - 1), 5.0])
+    write(far)
+    with pytest.raises(ValueError, match="1 grains of the settled bed lie outside"):
+        stages.transfer_bed(stage_view(s, "pack"), None, path, out)
+    write(cols)
+    with pytest.raises(ValueError, match="transferred to LAMMPS or YADE"):
+        stages.transfer_bed(stage_view(tiny_scene(), "pack"), None, path, out)
+    assert not out.exists() and not (tmp_path / "pack" / "yade.log").exists()
+    assert isinstance(DumpReader(path)[-1], Frame)

@@ -73,10 +73,18 @@ def bed_diameters(scene: Mapping) -> np.ndarray:
     return d
 
 
-def write_lammps_data(scene: Mapping, path: str | Path) -> int:
+def write_lammps_data(scene: Mapping, path: str | Path, grains=None) -> int:
     """A LAMMPS data file (atom_style sphere) with the tracer or the large family and the bed's
-    cloud; returns the number of atoms."""
-    box = scene["box"]
+    cloud; returns the number of atoms. ``grains``: (type, diameter, x, y, z) rows to write
+    instead, in atom-id order (a bed settled by another engine, :func:`settled_grains`)."""
+    if grains is not None:
+        density = {scene["types"]["large"]: (scene["tracer"]["density"]
+                                             if scene["scene"] == "tracer"
+                                             else scene["large"]["density"]),
+                   scene["types"]["bed"]: scene["bed"]["density"]}
+        atoms = [(int(ty), float(d), density[int(ty)], float(x), float(y), float(z))
+                 for ty, d, x, y, z in grains]
+        return _write_data(scene, path, atoms)
     atoms = []   # (type, diameter, density, x, y, z)
     if scene["scene"] == "tracer":
         t = scene["tracer"]
@@ -93,6 +101,38 @@ def write_lammps_data(scene: Mapping, path: str | Path) -> int:
                            scene["seeds"]["insertion"], square=square)
     for di, (x, y, z) in zip(d, centres):
         atoms.append((scene["types"]["bed"], float(di), scene["bed"]["density"], x, y, z))
+    return _write_data(scene, path, atoms)
+
+
+def settled_grains(frame, scene: Mapping) -> list[tuple]:
+    """The (type, diameter, x, y, z) rows of a settled bed's dump frame (any engine's), in atom-id
+    order, checked against the scene: its families' counts, and every grain inside the
+    container."""
+    ids = frame["id"] if "id" in frame.columns else np.arange(1, frame.n_atoms + 1)
+    order = np.argsort(ids)
+    types = frame["type"][order].astype(int)
+    d = 2.0 * frame["radius"][order]
+    x, y, z = (frame[c][order] for c in ("x", "y", "z"))
+    n_large = 1 if scene["scene"] == "tracer" else scene["large"]["grain_count"]
+    got = {"large": int((types == scene["types"]["large"]).sum()),
+           "bed": int((types == scene["types"]["bed"]).sum())}
+    want = {"large": n_large, "bed": int(scene["bed"]["grain_count"])}
+    if got != want:
+        raise ValueError(f"the settled bed holds {got['bed']} bed and {got['large']} large "
+                         f"grains; the scene has {want['bed']} and {want['large']}")
+    if scene["container"].get("shape", "cylinder") == "cylinder":
+        outside = np.hypot(x, y) + 0.5 * d > scene["container"]["radius"] * (1 + 1e-3)
+        if outside.any():
+            raise ValueError(f"{int(outside.sum())} grains of the settled bed lie outside the "
+                             f"scene's {scene['container']['diameter']:g} d container")
+    if (z - 0.5 * d < -0.01 * d).any():
+        raise ValueError("grains of the settled bed lie below the floor (z = 0): not a bed "
+                         "settled in this scene's lab frame")
+    return list(zip(types, d, x, y, z))
+
+
+def _write_data(scene: Mapping, path: str | Path, atoms: list[tuple]) -> int:
+    box = scene["box"]
     lines = [f"nutshake {scene['name']}: {len(atoms)} grains placed by nutshake.derive.placement", "",
              f"{len(atoms)} atoms", f"{scene['types']['count']} atom types", "",
              f"{box['xlo']:.10g} {box['xhi']:.10g} xlo xhi",

@@ -93,6 +93,34 @@ def pack(scene: Mapping, mesh_file: str | Path | None, restart_out: str | Path,
     return result
 
 
+def transfer_bed(scene: Mapping, mesh_file: str | Path | None, bed_dump: str | Path,
+                 restart_out: str | Path, ranks: int | None = None,
+                 launcher: str | None = None) -> dict:
+    """The pack stage of a data-file engine (LAMMPS, YADE) started from another engine's settled
+    bed instead of a cloud: the grains of ``bed_dump``'s last frame (ids, types, radii,
+    positions; velocities dropped) placed as they lie, then a twentieth of the pack's steps
+    (its report interval). The relaxation (:func:`relax`) then settles them in this engine: the engines
+    shake one settled bed. Raises ValueError, before the engine starts, if the bed is not this
+    scene's (its families' counts, the container)."""
+    if scene["engine"] not in ("lammps", "yade"):
+        raise ValueError(f"engine {scene['engine']!r}: a bed is transferred to LAMMPS or YADE "
+                         f"(LIGGGHTS shakes its own restart files)")
+    from nutshake.derive.placement import settled_grains, write_lammps_data
+    grains = settled_grains(readers.DumpReader(bed_dump)[-1], scene)
+    workdir = Path(restart_out).parent
+    workdir.mkdir(parents=True, exist_ok=True)
+    write_lammps_data(scene, workdir / "bed.data", grains)
+    steps = int(scene["pack"]["thermo_every"])      # a twentieth of a pack: a short settling
+    moved = {**scene, "pack": {**scene["pack"], "steps": steps}}
+    name = Path(restart_out).name
+    deck = render_deck(scene["engine"], "pack", moved, mesh_file=_rel(mesh_file, workdir),
+                       restart_out=name + ".part", data_file="bed.data",
+                       settled_bed=Path(bed_dump).name)
+    return run_deck(deck, workdir, engine=scene["engine"], stage="pack", run=scene["name"],
+                    outputs=[name], total_steps=steps, ranks=_ranks(scene, ranks),
+                    launcher=launcher)
+
+
 def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
           restart_out: str | Path, bed_dump: str | Path, summary_out: str | Path,
           ranks: int | None = None, launcher: str | None = None) -> dict:
