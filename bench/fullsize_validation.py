@@ -78,7 +78,9 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
     if setting in ("fast", "comoving", "comoving_mesh", "lammps", "yade"):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
-        cfg["vibration"]["frame"] = fast["vibration"]["frame"]
+        # `fast`: thesis-fast's time step and cadence in the study's lab frame, its 64 facets
+        # moving (thesis-fast itself until the tenth session; since then `comoving` is).
+        cfg["vibration"]["frame"] = "lab"
         cfg["run"]["output_interval"] = fast["run"]["output_interval"]
     if setting == "comoving":       # the fast time step in the co-moving frame: exact cylinder
         cfg["vibration"]["frame"] = "comoving"

@@ -134,8 +134,9 @@ def main(argv=None) -> int:
     ap.add_argument("runs", nargs="+", type=Path)
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "rest-samples")
     ap.add_argument("--config", type=Path, default=ROOT / "config" / "thesis-fast.yaml")
-    ap.add_argument("--frame", choices=["lab", "comoving"], default=None,
-                    help="the runs' frame, if not the config's")
+    ap.add_argument("--frame", choices=["lab", "comoving"], default="lab",
+                    help="the runs' frame (the committed facets64 runs: lab, the 64 facets "
+                         "moving; thesis-fast's own since the tenth session is comoving)")
     args = ap.parse_args(argv)
     known = scenes(args.config, args.frame)
     rows = [{"folder": folder.name, **reanalyse(run_dir, scene, bed_name)}

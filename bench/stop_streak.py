@@ -141,7 +141,9 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "levers")
     ap.add_argument("--config", type=Path, default=ROOT / "config" / "thesis-fast.yaml")
     args = ap.parse_args(argv)
-    known = reanalyse_rest.scenes(args.config, None)
+    # The committed runs it re-reads shook the study's 64 facets in the lab frame (thesis-fast
+    # until the tenth session).
+    known = reanalyse_rest.scenes(args.config, "lab")
     rows = [{"folder": folder.name, **r}
             for folder, run_dir, scene, bed_name in reanalyse_rest.collected_runs(
                 args.runs, known, args.config)
