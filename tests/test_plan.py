@@ -23,8 +23,16 @@ def test_schedule_is_a_list_schedule_with_dependencies():
     assert planning.schedule(jobs, 10) == pytest.approx(7.0)      # the bed-a chain
 
 
+def _thesis_fast_lab() -> dict:
+    """thesis-fast with the study's moving 64-facet cylinder (its frame until the tenth
+    session): the cost model's measured rates are the moving mesh's."""
+    cfg = load_yaml(ROOT / "config" / "thesis-fast.yaml")
+    cfg["vibration"]["frame"] = "lab"
+    return cfg
+
+
 def test_cost_follows_steps_grains_and_state():
-    exp = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"]
+    exp = expand(_thesis_fast_lab())["tracer_gamma"]
     runs = {r.name: r.scene for r in exp.runs}
     g1, g3 = runs["tracer4_gamma1"], runs["tracer4_gamma3"]
     # Gamma 1: the bed rides the floor, every contact closed; Gamma 3: shaken, part of every
@@ -44,8 +52,7 @@ def test_cost_model_known_answers():
     """The cost model's parts by hand, with the calibration's numbers written out: a change of
     a rate, of the size or step cost, of the large-grain weighting or of the MPI efficiency
     moves one of these."""
-    runs = {r.name: r.scene for r in
-            expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"].runs}
+    runs = {r.name: r.scene for r in expand(_thesis_fast_lab())["tracer_gamma"].runs}
     g3 = runs["tracer4_gamma3"]
     # A full-size bed: its 6401 atoms times the measured size cost of a 4 d tracer, 1.05.
     assert planning.cost_particles(g3) == pytest.approx(6401 * 1.05)
@@ -76,6 +83,16 @@ def test_cost_model_known_answers():
     settle = g3["shake"]["settle_checks"] * g3["relax"]["check_steps"] // 16
     assert planning.stage_seconds(g3, "shake", periods=24) == pytest.approx(
         steps * 6401 * 1.05 / rate + settle * 6401 * 1.05 / 1.3e7)
+    # thesis-fast itself (the co-moving frame, the exact cylinder): 7.9e6 shaken, 1.5e7 at
+    # rest, 6.1e6 riding the floor (the mesh's 4.9e6 scaled by 7.9 / 6.3, not measured).
+    fast = {r.name: r.scene for r in
+            expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"].runs}
+    assert fast["tracer4_gamma3"]["container"]["walls"] == "analytic"
+    assert planning.speed(fast["tracer4_gamma3"], "shaken", ranks=1) == pytest.approx(
+        7.9e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
+    assert planning.speed(fast["tracer4_gamma3"], "rest", ranks=1) == pytest.approx(1.5e7)
+    assert planning.speed(fast["tracer4_gamma1"], "unlifted", ranks=1) == pytest.approx(
+        6.1e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
 
 
 # The study's full-size runs committed in the results layout (bench/collect_study.py), each
@@ -139,12 +156,14 @@ def test_shakes_at_gamma_1_count_the_stall_window_only():
 def test_a_run_that_is_another_runs_simulation_costs_nothing():
     fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
     same = [r for r in fast["rows"] if r.get("same_as")]
-    assert len(same) == 13 and all(r["cpu_h"] == r["bound_cpu_h"] == 0.0 for r in same)
+    # 13 under the friction rule, and the amplitude sweeps' A = 2 (the co-moving frame's box
+    # does not follow the amplitude): 17.
+    assert len(same) == 17 and all(r["cpu_h"] == r["bound_cpu_h"] == 0.0 for r in same)
     assert {r["basis"] for r in same if r["run"] == "tracer4_mu_gw0.9"} == {
         "the same simulation as tracer_gamma/tracer4_gamma3"}
     # Nor are the beds only they would shake settled: 22 of the 35.
     assert len([r for r in fast["rows"] if r["stage"] == "relax"]) == 22
-    assert len(fast["jobs"]) == 22 + 65
+    assert len(fast["jobs"]) == 22 + 61
 
 
 def _scenes(config, exp):
@@ -269,7 +288,7 @@ def test_a_stored_calibration_is_used(tmp_path):
     cal = tmp_path / "cal.json"
     cal.write_text(json.dumps({"liggghts/mesh/large": {"rest": 1.3e6, "shaken": 6.3e5,
                                                      "unlifted": 4.9e5}}))
-    exps = expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))
+    exps = expand(_thesis_fast_lab())
     slow = planning.plan(exps, planning.rates(planning.load_calibration(cal)))
     base = planning.plan(exps)
     assert slow["cpu_h"] == pytest.approx(10 * base["cpu_h"], rel=1e-6)

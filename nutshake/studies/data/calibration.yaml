@@ -18,6 +18,11 @@ rates:
     rest: 1.5e+7
     shaken: 7.9e+6
     shaken_at: 0.1
+    # Not measured: the moving mesh's Gamma 1 rate (4.9e6) times this walls' shaken rate over
+    # the mesh's (7.9e6 / 6.3e6); without it a shake riding the floor would count at the rest
+    # rate, 3 times cheaper than the mesh measured it.
+    unlifted: 6.1e+6
+    unlifted_at: 0.1
     provenance: "the full-size validation's co-moving runs (6400 grains, t_c/10, Gamma 3, three seeds) over the shake and its settling; at rest the relaxation of a 6400-grain bed at t_c/10 (docs/study/fullsize-validation, fifth session)"
   liggghts/mesh/small:
     rest: 5.0e+6
