@@ -9,7 +9,7 @@ installs it), to a picture:
         --png view.png [--time T | --frame N] [--size 900 1200]
 
 Debian's ParaView renders through X: where there is no display, start a virtual one first
-(`Xvfb :99 -nolisten tcp &` then `DISPLAY=:99 pvpython ...`). Or in the ParaView GUI: View >
+(`Xvfb :99 -nolisten tcp -noreset &` then `DISPLAY=:99 pvpython ...`). Or in the ParaView GUI: View >
 Python Shell > Run Script, after setting SERIES below, which gives the same view to play with
 the animation controls. The series is what `snakemake vtk` writes for a run with
 run.snapshot_interval set (the default config writes one a period): a `.pvd` collection of

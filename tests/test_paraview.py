@@ -51,20 +51,41 @@ def display():
                     "(apt-get install xvfb)")
     number = next(n for n in range(90, 200) if not Path(f"/tmp/.X11-unix/X{n}").exists()
                   and not Path(f"/tmp/.X{n}-lock").exists())
+    # -noreset: by default Xvfb resets when its last client leaves, and a pvpython that
+    # connects during the reset aborts ("bad X server connection"; 1 start in 10 here).
     server = subprocess.Popen(["Xvfb", f":{number}", "-screen", "0", "1280x1024x24",
-                               "-nolisten", "tcp"], stdout=subprocess.DEVNULL,
+                               "-nolisten", "tcp", "-noreset"], stdout=subprocess.DEVNULL,
                               stderr=subprocess.DEVNULL)
     try:
-        for _ in range(100):
-            if Path(f"/tmp/.X11-unix/X{number}").exists():
+        # Ready when it answers an X11 connection set-up (its socket appears before that).
+        for _ in range(300):
+            if x_server_answers(Path(f"/tmp/.X11-unix/X{number}")):
                 break
+            if server.poll() is not None:
+                pytest.fail(f"Xvfb :{number} exited with {server.returncode}")
             time.sleep(0.1)
         else:
-            pytest.fail(f"Xvfb :{number} did not start")
+            pytest.fail(f"Xvfb :{number} did not answer within 30 s")
         yield f":{number}"
     finally:
         server.terminate()
         server.wait(timeout=10)
+
+
+def x_server_answers(socket_path: Path) -> bool:
+    """True if the X server on ``socket_path`` accepts a connection: the X11 set-up request
+    (little-endian, protocol 11.0, no authorisation) answered with Success (1)."""
+    import socket
+    if not socket_path.exists():
+        return False
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as sock:
+        sock.settimeout(2.0)
+        try:
+            sock.connect(str(socket_path))
+            sock.sendall(b"l\x00\x0b\x00\x00\x00\x00\x00\x00\x00\x00\x00")
+            return sock.recv(1) == b"\x01"
+        except OSError:
+            return False
 
 
 def bed_grains(tracer_z: float) -> list[tuple]:
@@ -114,7 +135,8 @@ def render(series: Path, out: Path, frame: int, display: str) -> np.ndarray:
                            "--frame", str(frame), "--size", "400", "600"],
                           capture_output=True, text=True, timeout=300,
                           env={**os.environ, "DISPLAY": display})
-    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
+    # The cause comes first in ParaView's stderr, its stack trace after.
+    assert proc.returncode == 0, proc.stdout[-1000:] + proc.stderr[:2500]
     assert out.exists(), proc.stdout + proc.stderr
     return mpimg.imread(out)[..., :3]
 
