@@ -187,7 +187,10 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
               "walls": scene["container"]["walls"],
               "shake_steps": int(round(row["periods_run"] * scene["shake"]["steps_per_period"])),
               "cpu_s": progress["cpu_time"], "wall_s": progress.get("elapsed"),
-              "rest_samples": int(len(rest)), "bed_height": row["bed_height_before"]}
+              "rest_samples": int(len(rest)), "bed_height": row["bed_height_before"],
+              "escaped_grains": row.get("escaped_grains", 0),
+              "rise_time_study_rule_periods": row.get("rise_time_study_rule_periods",
+                                                      float("nan"))}
     if scene["scene"] == "bidisperse":     # the answer: the separation gained, the crossing
         return {**common, "start_height": float(rest["separation"].iloc[0]),
                 "final_height": float(rest["separation"].iloc[-5:].mean()),
@@ -195,6 +198,10 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
                               - rest["separation"].iloc[0]),
                 "final_surface": float("nan"),
                 "rise_time_surface_periods": row["crossing_time_periods"]}
+    if len(rest) < 2:          # Gamma 9: the bed may rest once in 40 periods
+        return {**common, "start_height": float("nan"), "final_height": float("nan"),
+                "rise": float("nan"), "final_surface": float("nan"),
+                "rise_time_surface_periods": row["rise_time_surface_periods"]}
     return {**common,
             "start_height": float(rest["z"].iloc[0]),
             "final_height": float(rest["z"].iloc[-5:].mean()),

@@ -19,7 +19,7 @@ in this run where there are such, so that the machine's load was the same), and 
 
 Where the study's settings did not shake a case, the spread is thesis-fast's seed-to-seed sd
 (the table says which). The answer is the rise over the run, a bidisperse bed's crossing time,
-or above Gamma 5 the rise time by the surface rule (``--answer``); a seed that did not arrive
+or above Gamma 5 the rise time by the study's rule (``--answer``); a seed that did not arrive
 in one of the two settings is left out of that pair and counted.
 
 Writes ``OUT/levers_<case>[_gamma<G>].md`` and ``.csv`` (the per-seed rows) and prints the table.
@@ -88,14 +88,16 @@ def answer_column(df: pd.DataFrame, case: str, answer: str = "auto",
     the flight's phase: those runs go to their arrival)."""
     if answer != "auto":
         return answer
-    if case == "bidisperse4" or gamma > 5.0:
+    if case == "bidisperse4":
         return "rise_time_surface_periods"
-    return "rise"
+    return "rise_time_study_rule_periods" if gamma > 5.0 else "rise"
 
 
 def answer_name(col: str, case: str, periods: int) -> str:
     if col == "rise":
         return f"rise in {periods} T (d)"
+    if col == "rise_time_study_rule_periods":
+        return "rise time, the study's rule (T)"
     return "crossing time (T)" if case == "bidisperse4" else "rise time, surface rule (T)"
 
 
@@ -213,10 +215,11 @@ def main(argv=None) -> int:
     ap.add_argument("--gamma", type=float, default=3.0)
     ap.add_argument("--early-stop", type=int, default=None)
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "levers")
-    ap.add_argument("--answer", default="auto", choices=["auto", "rise", "rise_time_surface_periods"],
+    ap.add_argument("--answer", default="auto", choices=["auto", "rise", "rise_time_surface_periods",
+                             "rise_time_study_rule_periods"],
                     help="the answer compared (auto: the crossing time of a bidisperse bed, "
                          "a tracer's rise between rest samples, above Gamma 5 its rise time "
-                         "by the surface rule)")
+                         "by the study's rule)")
     args = ap.parse_args(argv)
     df = gather(args.work, args.seeds, args.periods, args.case, args.gamma, args.early_stop)
     if not len(df):

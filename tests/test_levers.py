@@ -90,7 +90,7 @@ def test_a_run_that_did_not_arrive_leaves_its_seed_out_and_is_counted():
     comoving = [31.0, 27.0, 33.0, 30.0, 30.0]
     df = table({"fast": fast, "comoving": comoving}, {"fast": 400.0, "comoving": 300.0})
     df["rise_time_surface_periods"] = df["rise"]
-    assert levers.answer_column(df, "tracer4", gamma=9.0) == "rise_time_surface_periods"
+    assert levers.answer_column(df, "tracer4", gamma=9.0) == "rise_time_study_rule_periods"
     assert levers.answer_column(df, "tracer4", gamma=3.0) == "rise"
     rows = levers.paired(df, "tracer4", "rise_time_surface_periods")
     p = pair(rows, "comoving", "fast")
