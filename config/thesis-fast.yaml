@@ -4,15 +4,13 @@
 # (docs/study/fullsize-validation, docs/tradeoff.md):
 #   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
 #     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
-#   - the co-moving frame (the container stands still, gravity is modulated) with its exact
-#     cylinder instead of the study's moving 64-facet cylinder: 1.2-1.35x cheaper a shake, and
-#     inside the seed spread on five paired seeds of the validation cases (docs/study/levers,
-#     section 7: the 4 d and 3 d tracers and the size-ratio-4 bidisperse bed at Gamma 3, the
-#     4 d tracer at Gamma 9). Its cylinder has no rim: the grains the study's open container
-#     loses at Gamma 9 (about one a period) stay in the bed. In this frame the amplitude
-#     sweep's box does not follow the amplitude, so its A = 2 runs are the Gamma sweep's
-#     Gamma 3 runs (shaken once). docs/study/thesis-fast-seed1's first two batches ran with
-#     the moving facets (thesis-fast until the tenth session);
+#   - the study's own container, a moving 64-facet cylinder. The exact cylinder of the
+#     co-moving frame is 1.2-1.6x cheaper a shake and inside the seed spread on five paired
+#     seeds for the 4 d and 3 d tracers and the size-ratio-4 bidisperse bed at Gamma 3
+#     (docs/study/levers, section 7), but not yet checked at Gamma 9, where on the first seed
+#     the two differ beyond the other cases (the open rim lost 67 grains in 39 periods, the
+#     exact cylinder 4; the bed rested in 1 and 8 periods): not applied until it is. With it
+#     `nutshake plan` expects 6.7 CPU h (59.6 h bound) instead of 8.9 (79.4);
 #   - early stop once the answer has held at 3 rest samples in a row, or once a run that has
 #     not arrived has stalled over 32 periods (run.stall_stop_periods): re-read on the 16
 #     committed full-size runs, 3 rest samples give every arrival and stay verdict that 5 gave
@@ -72,7 +70,7 @@ vibration:
   amplitude: 2.0
   phase: 0.0
   law: cosine                    # YADE HarmonicMotionEngine: z = A (cos wt - 1)
-  frame: comoving                # the exact cylinder standing still (see the header)
+  frame: lab                     # the study's 64-facet cylinder, moving (see the header)
 
 numerics:
   timestep_fraction: 0.1         # t_c/10 of the smallest grain pair
