@@ -141,7 +141,9 @@ def paired(df: pd.DataFrame, case: str, col: str | None = None) -> list[dict]:
         fresh = [s for s in both if by[a].loc[s, "source"] == by[b].loc[s, "source"]
                  == "this run"] or both
         cpu = float(by[b].loc[fresh, "cpu_s"].mean() / by[a].loc[fresh, "cpu_s"].mean())
-        if not np.isfinite(study_sd):
+        if n < 3:
+            verdict = f"too few seeds to tell ({n})"
+        elif not np.isfinite(study_sd):
             verdict = "no seed spread to compare with"
         elif abs(mean) >= study_sd:
             verdict = "outside the spread"
@@ -161,7 +163,7 @@ def paired(df: pd.DataFrame, case: str, col: str | None = None) -> list[dict]:
 def markdown(df: pd.DataFrame, pairs: list[dict], case: str, periods: int,
              gamma: float, col: str | None = None) -> str:
     col = col or answer_column(df, case)
-    unit = "T" if col == "rise_time_surface_periods" else "d"
+    unit = "d" if col == "rise" else "T"
     name = answer_name(col, case, periods)
     lines = [f"Case {case}, Gamma {gamma:g}, {periods} periods; the answer: {name}.", "",
              "| setting | seeds | " + name + ", per seed | mean ± sd | CPU s a run (mean) |",

@@ -99,3 +99,15 @@ def test_a_run_that_did_not_arrive_leaves_its_seed_out_and_is_counted():
     assert_allclose(p["study_sd"], np.std([30.0, 28.0, 31.0, 29.0], ddof=1))
     text = levers.markdown(df, rows, "tracer4", 48, 9.0, "rise_time_surface_periods")
     assert "not arrived" in text and "rise time, surface rule (T)" in text
+
+
+def test_two_seeds_are_too_few_for_a_verdict():
+    df = table({"fast": [12.0, 19.0], "comoving": [18.0, 17.0]},
+               {"fast": 400.0, "comoving": 350.0})
+    df["rise_time_study_rule_periods"] = df["rise"]
+    rows = levers.paired(df, "tracer4", "rise_time_study_rule_periods")
+    p = pair(rows, "comoving", "fast")
+    assert p["verdict"] == "too few seeds to tell (2)"
+    assert "+2.00 ± " in levers.markdown(df, rows, "tracer4", 48, 9.0,
+                                          "rise_time_study_rule_periods").replace(" T", " T")
+    assert " T | [" in levers.markdown(df, rows, "tracer4", 48, 9.0, "rise_time_study_rule_periods")
