@@ -7,9 +7,10 @@
 #   - the study's own container, a moving 64-facet cylinder. The exact cylinder of the
 #     co-moving frame is 1.2-1.6x cheaper a shake and inside the seed spread on five paired
 #     seeds for the 4 d and 3 d tracers and the size-ratio-4 bidisperse bed at Gamma 3
-#     (docs/study/levers, section 7), but not yet checked at Gamma 9, where on the first seed
-#     the two differ beyond the other cases (the open rim lost 67 grains in 39 periods, the
-#     exact cylinder 4; the bed rested in 1 and 8 periods): not applied until it is. With it
+#     (docs/study/levers, section 7), but not yet checked at Gamma 9, the case it was held
+#     back for (no rim): there the open rim lost 53-67 grains in 39-48 periods and the exact
+#     cylinder 4, and two seeds cannot tell the rise times apart (+6.6 and -2.3 T): not
+#     applied until five seeds do. With it
 #     `nutshake plan` expects 6.7 CPU h (59.6 h bound) instead of 8.9 (79.4);
 #   - early stop once the answer has held at 3 rest samples in a row, or once a run that has
 #     not arrived has stalled over 32 periods (run.stall_stop_periods): re-read on the 16
