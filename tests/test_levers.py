@@ -108,6 +108,5 @@ def test_two_seeds_are_too_few_for_a_verdict():
     rows = levers.paired(df, "tracer4", "rise_time_study_rule_periods")
     p = pair(rows, "comoving", "fast")
     assert p["verdict"] == "too few seeds to tell (2)"
-    assert "+2.00 ± " in levers.markdown(df, rows, "tracer4", 48, 9.0,
-                                          "rise_time_study_rule_periods").replace(" T", " T")
-    assert " T | [" in levers.markdown(df, rows, "tracer4", 48, 9.0, "rise_time_study_rule_periods")
+    text = levers.markdown(df, rows, "tracer4", 48, 9.0, "rise_time_study_rule_periods")
+    assert "+2.00 ± 5.66 T | [" in text    # differences +6, -2: sd sqrt(32); a time, in T
