@@ -5,7 +5,7 @@
 #   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
 #     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
 #   - the study's own container, a moving 64-facet cylinder. The exact cylinder of the
-#     co-moving frame is 1.2-1.6x cheaper a shake and inside the seed spread on five paired
+#     co-moving frame is 1.1-1.6x cheaper a shake (CPU, paired runs, mostly under load) and inside the seed spread on five paired
 #     seeds for the 4 d and 3 d tracers and the size-ratio-4 bidisperse bed at Gamma 3
 #     (docs/study/levers, section 7), but not yet checked at Gamma 9, the case it was held
 #     back for (no rim): there the open rim lost 53-67 grains in 39-48 periods and the exact
