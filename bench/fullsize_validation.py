@@ -36,6 +36,8 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from nutshake.io import readers  # noqa: E402
+from nutshake.measure import sampling  # noqa: E402
 from nutshake.run import stages  # noqa: E402
 from nutshake.derive.config import resolve_config  # noqa: E402
 from nutshake.derive.scene import derive_scene, stage_view  # noqa: E402
@@ -189,6 +191,8 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
               "cpu_s": progress["cpu_time"], "wall_s": progress.get("elapsed"),
               "rest_samples": int(len(rest)), "bed_height": row["bed_height_before"],
               "escaped_grains": row.get("escaped_grains", 0),
+              **{f"lost_{k}": v for k, v in sampling.escape_routes(
+                  readers.read_series(out / "shake" / "series.dat")).items() if k != "lost"},
               "rise_time_study_rule_periods": row.get("rise_time_study_rule_periods",
                                                       float("nan"))}
     if scene["scene"] == "bidisperse":     # the answer: the separation gained, the crossing

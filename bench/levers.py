@@ -165,15 +165,23 @@ def markdown(df: pd.DataFrame, pairs: list[dict], case: str, periods: int,
     col = col or answer_column(df, case)
     unit = "d" if col == "rise" else "T"
     name = answer_name(col, case, periods)
+    # Where grains were lost, how: over the rim / through the box's top, per seed.
+    routes = ("lost_over_rim" in df and "lost_through_top" in df
+              and (df["lost_over_rim"].fillna(0) + df["lost_through_top"].fillna(0)).sum() > 0)
     lines = [f"Case {case}, Gamma {gamma:g}, {periods} periods; the answer: {name}.", "",
-             "| setting | seeds | " + name + ", per seed | mean ± sd | CPU s a run (mean) |",
-             "|---|---|---|---|---|"]
+             "| setting | seeds | " + name + ", per seed | mean ± sd | CPU s a run (mean) |"
+             + (" grains lost over the rim / through the top, per seed |" if routes else ""),
+             "|---|---|---|---|---|" + ("---|" if routes else "")]
     for setting, g in df.groupby("setting", sort=False):
         g = g.sort_values("seed")
+        lost = (" " + ", ".join("?" if not np.isfinite(r) else f"{r:.0f}/{t:.0f}"
+                                for r, t in zip(g["lost_over_rim"], g["lost_through_top"]))
+                + " |") if routes else ""
         lines.append(f"| {setting} | {', '.join(str(int(s)) for s in g['seed'])} | "
                      + ", ".join(f"{v:.2f}" if np.isfinite(v) else "not arrived"
                                  for v in g[col]) + " | "
-                     f"{g[col].mean():.2f} ± {g[col].std(ddof=1):.2f} | {g['cpu_s'].mean():.0f} |")
+                     f"{g[col].mean():.2f} ± {g[col].std(ddof=1):.2f} | {g['cpu_s'].mean():.0f} |"
+                     + lost)
     lines += ["", "| lever | against | seeds | differences, per seed | mean ± sd | 95 % interval | "
               "the seed sd held to | CPU speed-up | verdict |", "|---|---|---|---|---|---|---|---|---|"]
     for p in pairs:

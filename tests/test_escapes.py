@@ -8,6 +8,7 @@ import pytest
 from nutshake.derive.config import deep_merge
 from nutshake.studies.extremes import BASE
 from nutshake.io.readers import read_series
+from nutshake.measure import sampling
 from nutshake.derive.scene import derive_scene
 from nutshake.run.local import run_scene
 from nutshake.run.stages import PhysicsError
@@ -39,6 +40,9 @@ def test_removed_grains_are_counted_and_the_run_goes_on(tmp_path):
     assert lost > 0                          # grains did leave over the rim
     row = out["result"]
     assert row["escaped_grains"] >= lost and row["periods_run"] == 3
+    # The short open cylinder's grains leave over its rim (beyond the wall, then lost).
+    routes = sampling.escape_routes(series)
+    assert 0 < routes["over_rim"] <= routes["lost"] <= lost
     log = (tmp_path / "shake" / "liggghts.log").read_text()
     assert "NUTSHAKE early_stop period" in log and "lost ignore" in log
 

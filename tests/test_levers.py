@@ -110,3 +110,17 @@ def test_two_seeds_are_too_few_for_a_verdict():
     assert p["verdict"] == "too few seeds to tell (2)"
     text = levers.markdown(df, rows, "tracer4", 48, 9.0, "rise_time_study_rule_periods")
     assert "+2.00 ± 5.66 T | [" in text    # differences +6, -2: sd sqrt(32); a time, in T
+
+
+def test_the_grains_lost_are_shown_by_route_where_any_were_lost():
+    df = table({"fast": [12.0, 19.0, 15.0], "comoving": [18.0, 17.0, 16.0]},
+               {"fast": 400.0, "comoving": 350.0})
+    df["lost_over_rim"] = [57, 41, 30, 0, 0, 0]
+    df["lost_through_top"] = [8, 12, 5, 4, 4, 3]
+    rows = levers.paired(df, "tracer4")
+    text = levers.markdown(df, rows, "tracer4", 48, 9.0)
+    assert "grains lost over the rim / through the top" in text
+    assert "| 57/8, 41/12, 30/5 |" in text and "| 0/4, 0/4, 0/3 |" in text
+    # None lost anywhere: no column.
+    df[["lost_over_rim", "lost_through_top"]] = 0
+    assert "over the rim" not in levers.markdown(df, rows, "tracer4", 48, 9.0)

@@ -505,3 +505,17 @@ def test_stall_reads_only_the_window():
     z = np.where(t <= 32, 0.3 * t, 9.6)
     v = sampling.stall(t, z, 15.0, False, 48, _stall_scene())
     assert v["stalled"] and v["rate"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_lost_grains_are_sorted_by_the_way_they_left():
+    # Output by output: two grains pass over the rim (outside 0 -> 1 -> 2), one of them is lost
+    # at the box's floor (outside 2 -> 1, atoms 100 -> 99); one grain leaves through the top
+    # (atoms 99 -> 98, outside unchanged); the second outside grain is lost (1 -> 0, 98 -> 97).
+    series = {"n_atoms": np.array([100, 100, 100, 99, 98, 97]),
+              "n_outside": np.array([0, 1, 2, 1, 1, 0])}
+    assert sampling.escape_routes(series) == {"lost": 3, "over_rim": 2, "through_top": 1}
+    # A rimless container: nothing is ever outside, every loss is through the top.
+    rimless = {"n_atoms": np.array([10, 9, 9, 7]), "n_outside": np.zeros(4)}
+    assert sampling.escape_routes(rimless) == {"lost": 3, "over_rim": 0, "through_top": 3}
+    # Nothing removed (no atom count): nothing to sort.
+    assert sampling.escape_routes({"n_outside": np.array([0, 3])})["lost"] == 0

@@ -417,3 +417,23 @@ def escaped_grains(series: Mapping, scene: Mapping) -> np.ndarray:
     if "n_atoms" in series:
         return scene["checks"]["atoms"] - np.asarray(series["n_atoms"], float) + outside
     return outside
+
+
+def escape_routes(series: Mapping) -> dict[str, int]:
+    """How the grains the engine lost (checks.escapes 'remove') left: over the rim, or
+    otherwise (through the box's top).
+
+    A grain beyond the wall's radius has passed over the rim (a closed side wall lets none
+    through; the exact cylinder of the co-moving frame has no rim, so none passes it). It
+    falls outside the container to the box's floor and is lost there, seconds later: a loss
+    at an output where the count beyond the wall drops by as many is a grain lost over the
+    rim. The other losses left through the box's top. Without an atom count (nothing
+    removed) or an outside count, there is nothing to sort: zeros."""
+    if "n_atoms" not in series or "n_outside" not in series or len(series["n_atoms"]) < 2:
+        return {"lost": 0, "over_rim": 0, "through_top": 0}
+    atoms = np.asarray(series["n_atoms"], float)
+    outside = np.asarray(series["n_outside"], float)
+    lost = np.maximum(0.0, -np.diff(atoms))
+    over_rim = np.minimum(lost, np.maximum(0.0, -np.diff(outside)))
+    return {"lost": int(lost.sum()), "over_rim": int(over_rim.sum()),
+            "through_top": int((lost - over_rim).sum())}
