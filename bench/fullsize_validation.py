@@ -53,6 +53,11 @@ CASES = {
 }
 
 
+# thesis-fast's settings (`fast`: lab frame, the 64 facets moving) with a longer time step:
+# the setting's name and N in dt = t_c/N (thesis-fast: 10, its stability limit).
+DT_SETTINGS = {"fast_dt6": 6}
+
+
 def _tag(case: str, seed: int) -> str:
     return f"seed{seed}" if case == "tracer4" else f"{case}_seed{seed}"
 
@@ -77,13 +82,16 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
                    early_stop: int | None = None, gamma: float = 3.0) -> dict:
     cfg = base_config(seed, case)
     cfg["vibration"]["gamma"] = gamma      # the bed does not depend on it (same amplitude)
-    if setting in ("fast", "comoving", "comoving_mesh", "lammps", "yade"):
+    if setting in ("fast", "comoving", "comoving_mesh", "lammps", "yade", *DT_SETTINGS):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1}
         # `fast`: thesis-fast's time step and cadence in the study's lab frame, its 64 facets
         # moving (thesis-fast itself until the tenth session; since then `comoving` is).
         cfg["vibration"]["frame"] = "lab"
         cfg["run"]["output_interval"] = fast["run"]["output_interval"]
+    if setting in DT_SETTINGS:      # thesis-fast (`fast`) with a longer time step, t_c/N, and
+        fraction = 1.0 / DT_SETTINGS[setting]   # the stability limit raised to it
+        cfg["numerics"].update(timestep_fraction=fraction, max_timestep_fraction=fraction)
     if setting == "comoving":       # the fast time step in the co-moving frame: exact cylinder
         cfg["vibration"]["frame"] = "comoving"
     if setting == "comoving_mesh":  # the co-moving frame alone: the 64 facets, standing still
@@ -221,7 +229,7 @@ def main() -> None:
     ap.add_argument("--periods", type=int, default=20)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--settings", nargs="+", default=["fast", "study"],
-                    help="fast, study, comoving, comoving_mesh, lammps")
+                    help="fast, study, comoving, comoving_mesh, lammps, yade, " + ", ".join(DT_SETTINGS))
     ap.add_argument("--case", choices=sorted(CASES), default="tracer4")
     ap.add_argument("--early-stop", type=int, default=None,
                     help="stop a run once its answer has held this many rest samples")
