@@ -53,9 +53,10 @@ CASES = {
 }
 
 
-# thesis-fast's settings (`fast`: lab frame, the 64 facets moving) with a longer time step:
-# the setting's name and N in dt = t_c/N (thesis-fast: 10, its stability limit).
-DT_SETTINGS = {"fast_dt6": 6}
+# Settings with a longer time step than thesis-fast's t_c/10 (its stability limit, raised to
+# it): the setting's name, N in dt = t_c/N, and the frame (lab: the 64 facets moving, as
+# `fast`; comoving: the exact cylinder, as `comoving`).
+DT_SETTINGS = {"fast_dt6": (6, "lab"), "comoving_dt6": (6, "comoving")}
 
 
 def _tag(case: str, seed: int) -> str:
@@ -89,9 +90,10 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
         # moving (thesis-fast itself until the tenth session; since then `comoving` is).
         cfg["vibration"]["frame"] = "lab"
         cfg["run"]["output_interval"] = fast["run"]["output_interval"]
-    if setting in DT_SETTINGS:      # thesis-fast (`fast`) with a longer time step, t_c/N, and
-        fraction = 1.0 / DT_SETTINGS[setting]   # the stability limit raised to it
-        cfg["numerics"].update(timestep_fraction=fraction, max_timestep_fraction=fraction)
+    if setting in DT_SETTINGS:      # a longer time step, t_c/N, the stability limit raised to it
+        steps, frame = DT_SETTINGS[setting]
+        cfg["numerics"].update(timestep_fraction=1.0 / steps, max_timestep_fraction=1.0 / steps)
+        cfg["vibration"]["frame"] = frame
     if setting == "comoving":       # the fast time step in the co-moving frame: exact cylinder
         cfg["vibration"]["frame"] = "comoving"
     if setting == "comoving_mesh":  # the co-moving frame alone: the 64 facets, standing still

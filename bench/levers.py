@@ -50,8 +50,12 @@ PAIRS = (("fast", "study", "time step t_c/10 (thesis-fast) against the study's 1
          ("lammps", "fast", "LAMMPS against LIGGGHTS, both t_c/10 in the lab frame"),
          ("yade", "fast", "YADE against LIGGGHTS on the seed's bed, both t_c/10 in the lab frame"),
          ("fast_dt6", "fast", "time step t_c/6 against thesis-fast's t_c/10"),
-         ("fast_dt6", "study", "time step t_c/6 against the study's 1e-4"))
-SETTINGS = ("study", "fast", "comoving_mesh", "comoving", "lammps", "yade", "fast_dt6")
+         ("fast_dt6", "study", "time step t_c/6 against the study's 1e-4"),
+         ("comoving_dt6", "comoving", "time step t_c/6 against t_c/10, both in the co-moving frame"),
+         ("comoving_dt6", "fast", "co-moving frame, exact cylinder and t_c/6 against thesis-fast"),
+         ("comoving_dt6", "study", "co-moving frame, exact cylinder and t_c/6 against the study"))
+SETTINGS = ("study", "fast", "comoving_mesh", "comoving", "lammps", "yade", "fast_dt6",
+            "comoving_dt6")
 # Settings that shake a bed of their own (not the seed's shared one): compared unpaired.
 OWN_BED = {"lammps"}
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
