@@ -56,3 +56,19 @@ def test_a_sliding_grain_loses_the_coulomb_share_of_its_speed(tmp_path, engine, 
     assert m["friction"] == pytest.approx(expected, rel=0.01), m
     assert m["slide_after"] > 0.5                  # still sliding forward: Coulomb throughout
     assert abs(m["restitution_error"]) < 0.01, m
+
+
+def test_a_coarse_step_errs_by_where_in_a_step_the_contact_begins(tmp_path):
+    """Six steps a collision (thesis-fast's t_c/6 lever): the restitution depends on the
+    phase of the first touch within a step (the engine's error, not noise), stays within 5 %
+    of the closed form at every phase, and within 0.5 % at 400 steps."""
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    scene = derive_scene({"contact": CONTACTS["absolute (seed)"], "tracer": {"diameter": 1.5}})
+    coarse = [measure(scene, "grain-wall", tmp_path / f"c{k}", steps_per_collision=6,
+                      phase=k / 4)["restitution_error"] for k in range(4)]
+    fine = [measure(scene, "grain-wall", tmp_path / f"f{k}", steps_per_collision=400,
+                    phase=k / 4)["restitution_error"] for k in range(2)]
+    assert max(coarse) - min(coarse) > 0.005, coarse       # the phase moves the answer
+    assert max(abs(e) for e in coarse) < 0.05, coarse
+    assert max(abs(e) for e in fine) < 0.005, fine

@@ -41,13 +41,15 @@ def bodies(scene: Mapping, pair: str, gap: float, speed: float,
 
 
 def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collision: int = 400,
-            speed: float = 0.1, slide: float = 0.0) -> dict:
+            speed: float = 0.1, slide: float = 0.0, phase: float = 0.0) -> dict:
     """One collision of ``pair`` at ``speed`` of approach, against the scene's closed forms:
     the restitution and the contact duration. ``slide`` (grain-wall): the grain also moves
     along the plate at this speed, fast enough that it slides through the whole contact
     (more than 3.5 mu (1 + e) times the approach speed, for a sphere without spin): the
     tangential speed it loses over the normal impulse per unit mass is then the Coulomb
-    friction coefficient of the contact, returned as ``friction``."""
+    friction coefficient of the contact, returned as ``friction``. ``phase``: the first touch
+    falls this fraction of a step later (a coarse step's error depends on where in a step the
+    contact begins)."""
     if slide and pair != "grain-wall":
         raise ValueError("the sliding check is of a grain on the wall")
     if pair not in PAIRS:
@@ -57,7 +59,7 @@ def measure(scene: Mapping, pair: str, workdir: str | Path, *, steps_per_collisi
     predicted = next(p for p in scene["contact"]["pairs"] if p["name"] == pair)
     t_c = predicted["collision_time"]
     dt = t_c / steps_per_collision
-    gap = 0.2 * speed * t_c * 5        # a few collision times of free flight first
+    gap = 0.2 * speed * t_c * 5 + phase * speed * dt   # a collision time of free flight first
     steps = int(round((gap / speed + 3.0 * t_c) / dt))
     if pair == "grain-wall" and scene["engine"] == "liggghts":
         plate = np.array([[[0, -1, -1], [0, 1, -1], [0, 1, 1]], [[0, -1, -1], [0, 1, 1],
