@@ -4,27 +4,33 @@
 # (docs/study/fullsize-validation, docs/tradeoff.md):
 #   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
 #     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
-#   - the study's own container, a moving 64-facet cylinder. The exact cylinder of the
-#     co-moving frame is 1.1-1.6x cheaper a shake (CPU, paired runs, mostly under load) and inside the seed spread on five paired
-#     seeds for the 4 d and 3 d tracers and the size-ratio-4 bidisperse bed at Gamma 3
-#     (docs/study/levers, section 7), but not yet checked at Gamma 9, the case it was held
-#     back for (no rim): there the open rim lost 53-67 grains in 39-48 periods and the exact
-#     cylinder 4, and two seeds cannot tell the rise times apart (+6.6 and -2.3 T): not
-#     applied until five seeds do. With it
-#     `nutshake plan` expects 6.7 CPU h (59.6 h bound) instead of 8.9 (79.4);
+#   - the exact cylinder of the co-moving frame (1.1-1.6x cheaper a shake than the study's
+#     moving 64 facets, CPU, paired runs, mostly under load; inside the seed spread on five
+#     paired seeds for the 4 d and 3 d tracers and the size-ratio-4 bidisperse bed at Gamma 3,
+#     docs/study/levers sections 7-8), except where the floor's peak speed A omega reaches
+#     sqrt(18 g d) (Gamma 9 at A = 2 d, A = 6 d at Gamma 3: the `overrides` of those sweeps):
+#     there the bed throws grains over the study's 60 d rim (41-57 of 6400 in 35-48 periods at
+#     Gamma 9, five seeds), which the rimless exact cylinder keeps, and its answer came 4 T
+#     later by the study's rule (+4.2 ± 5.9 T, and +4.0 ± 2.8 T, 95 % interval +0.5 to +7.4,
+#     with t_c/6): those 10 runs keep the study's moving facets, each on a bed of its own.
+#     `nutshake plan` expects 6.9 CPU h (62.1 h bound) instead of 8.9 (79.4) with the facets
+#     everywhere;
 #   - early stop once the answer has held at 3 rest samples in a row, or once a run that has
 #     not arrived has stalled over 32 periods (run.stall_stop_periods): re-read on the 16
 #     committed full-size runs, 3 rest samples give every arrival and stay verdict that 5 gave
 #     (2 or fewer changed two "does not stay" verdicts), and a 32-period window stops the
 #     Gamma 1 runs at period 32 and no other run (docs/study/levers/stop_streak.md);
 #   - a run that is the very simulation of another (under the friction rule the wall sweep's
-#     0.5, 0.7 and 0.9 are the Gamma sweep's Gamma 3 run) is shaken once;
+#     0.5, 0.7 and 0.9 are the Gamma sweep's Gamma 3 run; in the co-moving frame the box does
+#     not follow the amplitude, so the amplitude sweep's A = 2 is it too) is shaken once: 17 of 78;
 #   - neighbour skin 0.3 d (4 % cheaper than 0.2 at full size; the lists are exact at any skin);
 #   - 16 outputs a period: a rest sample needs the bed moving with the floor, and at Gamma 5
 #     the full-size bed rests in 16 of 39 periods at 16 outputs a period against 12 at 8, for
 #     4.5 % more CPU (at Gamma 9 it rests in none: docs/study/rest-samples);
-#   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 64
-#     (1 % of the bed; at Gamma 9 the full-size bed lost 15-18 in 15-30 periods);
+#   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 128
+#     (2 % of the bed, 0.4 d of its height): at Gamma 9 the study's container lost 53-67 grains
+#     in 35-48 periods (five seeds), and two of five runs reached the former limit of 64 before
+#     48 periods;
 #   - one MPI rank per run and two runs at once (snakemake -j2): measured on this bed, two
 #     1-rank runs at once do 1.90x the runs per hour of one alone, one run on 2 ranks 1.34x
 #     (bench/run.py section 7).
@@ -71,7 +77,8 @@ vibration:
   amplitude: 2.0
   phase: 0.0
   law: cosine                    # YADE HarmonicMotionEngine: z = A (cos wt - 1)
-  frame: lab                     # the study's 64-facet cylinder, moving (see the header)
+  frame: comoving                # the exact cylinder; the study's moving 64 facets where the
+                                 # floor's speed throws grains over the rim (see the header)
 
 numerics:
   timestep_fraction: 0.1         # t_c/10 of the smallest grain pair
@@ -93,16 +100,16 @@ run:
 
 # A grain thrown over the open rim (seen at ordinary Gamma once a heavy tracer rides the
 # surface) is counted and removed instead of ending hours of work. At Gamma 9 the full-size bed
-# loses grains from the tenth period on (15 and 18 of 6400 by the 15th and 30th periods with
-# the 3 d and 4 d tracers): up to 64 (1 % of the bed, 0.2 d of bed height) may leave before
-# the run stops.
+# loses grains from the tenth period on, about 1.3 a period (41-57 over the rim and 6-17 through
+# the box's top in 35-48 periods, five seeds of the 4 d tracer): up to 128 (2 % of the bed,
+# 0.4 d of bed height) may leave before the run stops.
 # The study's stiffness lets a 4 d grain (64 times a small grain's mass) overlap the floor or
 # another grain by up to 0.10 d (2.5 % of its radius) when the floor strikes it, with the
 # study's time step as with t_c/10 (full-size bidisperse validation): the overlap bound is
 # 0.2 d instead of the default 0.1 d, which the size-ratio-4 beds would trip.
 checks:
   escapes: remove
-  max_escapes: 64
+  max_escapes: 128
   max_overlap: 0.2
 
 seed: 1
@@ -119,12 +126,16 @@ experiments:
     sweep:
       tracer.diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 4.7008, 5.0, 9.0]
+    overrides: &over_the_rim_gamma
+      - {when: {vibration.gamma: 9.0}, set: {vibration: {frame: lab}}}
   tracer_amplitude:
     description: "Tracer 2, 3, 4 d; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
     set: {vibration: {gamma: 3.0}}
     sweep:
       tracer.diameter: [2.0, 3.0, 4.0]
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
+    overrides: &over_the_rim_amplitude
+      - {when: {vibration.amplitude: 6.0}, set: {vibration: {frame: lab}}}
   tracer_wall_friction:
     description: "Tracer 2, 3, 4 d; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
     set: {vibration: {gamma: 3.0}}
@@ -137,12 +148,14 @@ experiments:
     sweep:
       large.grain_diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
+    overrides: *over_the_rim_gamma
   bidisperse_amplitude:
     description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
     set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
           vibration: {gamma: 3.0}}
     sweep:
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
+    overrides: *over_the_rim_amplitude
   bidisperse_wall_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
     set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},

@@ -24,8 +24,9 @@ def test_schedule_is_a_list_schedule_with_dependencies():
 
 
 def _thesis_fast_lab() -> dict:
-    """thesis-fast with the study's moving 64-facet cylinder, whatever its frame: the cost
-    model's measured rates are the moving mesh's."""
+    """thesis-fast with the study's moving 64-facet cylinder everywhere (its frame until the
+    eleventh session; since then at Gamma 9 and A = 6 d only): the cost model's measured rates
+    are the moving mesh's."""
     cfg = load_yaml(ROOT / "config" / "thesis-fast.yaml")
     cfg["vibration"]["frame"] = "lab"
     return cfg
@@ -83,11 +84,10 @@ def test_cost_model_known_answers():
     settle = g3["shake"]["settle_checks"] * g3["relax"]["check_steps"] // 16
     assert planning.stage_seconds(g3, "shake", periods=24) == pytest.approx(
         steps * 6401 * 1.05 / rate + settle * 6401 * 1.05 / 1.3e7)
-    # thesis-fast in the co-moving frame (the exact cylinder): 7.9e6 shaken, 1.5e7 at rest,
-    # 6.1e6 riding the floor (the mesh's 4.9e6 scaled by 7.9 / 6.3, not measured).
-    comoving = load_yaml(ROOT / "config" / "thesis-fast.yaml")
-    comoving["vibration"]["frame"] = "comoving"
-    fast = {r.name: r.scene for r in expand(comoving)["tracer_gamma"].runs}
+    # thesis-fast itself (the co-moving frame, the exact cylinder): 7.9e6 shaken, 1.5e7 at
+    # rest, 6.1e6 riding the floor (the mesh's 4.9e6 scaled by 7.9 / 6.3, not measured).
+    fast = {r.name: r.scene for r in
+            expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"].runs}
     assert fast["tracer4_gamma3"]["container"]["walls"] == "analytic"
     assert planning.speed(fast["tracer4_gamma3"], "shaken", ranks=1) == pytest.approx(
         7.9e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
@@ -157,12 +157,15 @@ def test_shakes_at_gamma_1_count_the_stall_window_only():
 def test_a_run_that_is_another_runs_simulation_costs_nothing():
     fast = planning.plan(expand(load_yaml(ROOT / "config" / "thesis-fast.yaml")))
     same = [r for r in fast["rows"] if r.get("same_as")]
-    assert len(same) == 13 and all(r["cpu_h"] == r["bound_cpu_h"] == 0.0 for r in same)
+    # 13 under the friction rule, and the amplitude sweeps' A = 2 (the co-moving frame's box
+    # does not follow the amplitude): 17.
+    assert len(same) == 17 and all(r["cpu_h"] == r["bound_cpu_h"] == 0.0 for r in same)
     assert {r["basis"] for r in same if r["run"] == "tracer4_mu_gw0.9"} == {
         "the same simulation as tracer_gamma/tracer4_gamma3"}
-    # Nor are the beds only they would shake settled: 22 of the 35.
-    assert len([r for r in fast["rows"] if r["stage"] == "relax"]) == 22
-    assert len(fast["jobs"]) == 22 + 65
+    # Nor are the beds only they would shake settled: 22 of the 35, and one bed of its own for
+    # each of the 10 runs in the lab frame (Gamma 9, A = 6: the study's moving facets).
+    assert len([r for r in fast["rows"] if r["stage"] == "relax"]) == 22 + 10
+    assert len(fast["jobs"]) == 22 + 10 + 61
 
 
 def _scenes(config, exp):

@@ -19,7 +19,7 @@ def thesis_fast():
 
 def test_the_friction_rule_makes_the_wall_sweep_at_and_above_the_grains_one_run(thesis_fast):
     same = same_runs(expand(thesis_fast))
-    assert len(same) == 13
+    assert len(same) == 17
     for tracer in (2, 3, 4):
         for mu in ("0.5", "0.7", "0.9"):
             assert same[("tracer_wall_friction", f"tracer{tracer}_mu_gw{mu}")] == (
@@ -30,23 +30,26 @@ def test_the_friction_rule_makes_the_wall_sweep_at_and_above_the_grains_one_run(
         assert same[(exp, run)] == ("bidisperse_gamma", "large4_gamma3")
     # Below the grains' friction the wall friction is the contacts' own: simulated.
     assert ("tracer_wall_friction", "tracer4_mu_gw0.3") not in same
-    # A = 2 shakes a bed whose box is sized for A = 6: another simulation, kept.
-    assert ("tracer_amplitude", "tracer4_A2") not in same
-    # The grain sweep's 0.7 changes the grain-grain contacts.
-    assert ("bidisperse_grain_friction", "mu_gg0.7") not in same
-
-
-def test_in_the_comoving_frame_the_amplitude_sweeps_a2_is_the_gamma_sweeps_gamma3(thesis_fast):
-    """With the container standing still the box does not follow the amplitude: the amplitude
-    sweeps' A = 2 runs are the Gamma sweeps' Gamma 3 runs (tracer and bidisperse)."""
-    cfg = copy.deepcopy(thesis_fast)
-    cfg["vibration"]["frame"] = "comoving"
-    same = same_runs(expand(cfg))
-    assert len(same) == 17
+    # In the co-moving frame the box does not follow the amplitude: the amplitude sweep's A = 2
+    # is the Gamma sweep's Gamma 3 run (tracer and bidisperse).
     for tracer in (2, 3, 4):
         assert same[("tracer_amplitude", f"tracer{tracer}_A2")] == ("tracer_gamma",
                                                                    f"tracer{tracer}_gamma3")
     assert same[("bidisperse_amplitude", "A2")] == ("bidisperse_gamma", "large4_gamma3")
+    # The grain sweep's 0.7 changes the grain-grain contacts.
+    assert ("bidisperse_grain_friction", "mu_gg0.7") not in same
+
+
+def test_in_the_lab_frame_the_amplitude_sweeps_box_makes_another_simulation(thesis_fast):
+    """With the moving container the box is sized for the sweep's largest amplitude (A = 6):
+    its A = 2 bed is another simulation than the Gamma sweep's, and is kept."""
+    cfg = copy.deepcopy(thesis_fast)
+    cfg["vibration"]["frame"] = "lab"
+    same = same_runs(expand(cfg))
+    assert len(same) == 13
+    assert ("tracer_amplitude", "tracer4_A2") not in same
+    assert same[("tracer_wall_friction", "tracer4_mu_gw0.9")] == ("tracer_gamma",
+                                                                  "tracer4_gamma3")
 
 
 def test_with_pair_friction_every_wall_friction_is_its_own_run(thesis_fast):

@@ -4,7 +4,10 @@ An experiment names overrides of the base scene (``set``) and lists to sweep (``
 keys such as ``vibration.gamma``); every combination is a run. An experiment may also name
 ``variants``, settings that each change several keys at once (one knob of the trade-off study:
 ``dt_1_20: {numerics: {timestep_fraction: 0.05}}``); every variant is crossed with the sweep
-and its name is the run's ``variant`` value. Runs whose pack and relax stages
+and its name is the run's ``variant`` value. ``overrides`` set keys for some runs only: each
+names the swept values it applies to (``when``, dotted keys of the sweep) and the keys it sets
+(``set``), as in ``{when: {vibration.gamma: 9.0}, set: {vibration: {frame: lab}}}``; the runs
+keep their names. Runs whose pack and relax stages
 would be identical (a Gamma or amplitude sweep on one bed) share one settled bed, so that the
 swept values start from the same grains, as in the reference study. The simulation box of a
 shared bed is sized for the lowest and highest floor positions of every run of the experiment.
@@ -101,7 +104,7 @@ def bed_key(scene: Mapping) -> str:
 NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 NAME_LENGTH = 64          # experiment names (a folder under results/)
 RUN_NAME_LENGTH = 120     # run names, made of the swept values (a folder too)
-SPEC_KEYS = {"description", "set", "sweep", "variants", "reference", "figure"}
+SPEC_KEYS = {"description", "set", "sweep", "variants", "reference", "figure", "overrides"}
 FIGURES = ("aspect_ratio", "density_ratio")
 
 
@@ -186,8 +189,44 @@ def _sweep_of(exp_name: str, spec: Mapping) -> tuple[dict, Mapping | None, str |
     return sweep, variants, reference
 
 
+def _overrides_of(exp_name: str, spec: Mapping, sweep: Mapping) -> list[tuple[dict, dict]]:
+    """An experiment's overrides, checked: (the swept values they apply to, the keys they
+    set). A ``when`` names swept keys and values of their sweeps; one that no run matches is
+    an error (a typo would otherwise change nothing)."""
+    overrides = spec.get("overrides")
+    if overrides is None:
+        return []
+    key = f"experiments.{exp_name}.overrides"
+    if not isinstance(overrides, list):
+        raise ConfigError(key, overrides, "overrides are a list of {when: ..., set: ...}")
+    out = []
+    for i, item in enumerate(overrides):
+        where = f"{key}[{i}]"
+        if not isinstance(item, Mapping) or set(item) != {"when", "set"}:
+            raise ConfigError(where, item, "an override has exactly the keys 'when' (swept "
+                              "values) and 'set' (the keys it sets)")
+        when, values = item["when"], item["set"]
+        if not isinstance(when, Mapping) or not when:
+            raise ConfigError(f"{where}.when", when, "a mapping of swept keys to values")
+        for k, v in when.items():
+            if k not in sweep:
+                raise ConfigError(f"{where}.when.{k}", v, "not a swept key of this experiment "
+                                  f"(swept: {', '.join(sweep) or 'none'})")
+            if _fmt(v) not in {_fmt(x) for x in sweep[k]}:
+                raise ConfigError(f"{where}.when.{k}", v, f"not one of the swept values "
+                                  f"{sweep[k]}: no run would take this override")
+        if not isinstance(values, Mapping) or not values:
+            raise ConfigError(f"{where}.set", values, "a mapping of the config keys to set")
+        if "name" in values or "experiments" in values:
+            raise ConfigError(f"{where}.set", values, "an override sets physical keys, not "
+                              "the run's name or the experiments")
+        out.append((dict(when), dict(values)))
+    return out
+
+
 def _resolve_runs(exp_name: str, start: Mapping, sweep: Mapping,
-                  variants: Mapping | None) -> list[tuple[str, dict, dict]]:
+                  variants: Mapping | None,
+                  overrides: list[tuple[dict, dict]] = ()) -> list[tuple[str, dict, dict]]:
     """(name, swept values, resolved config) of every combination of the sweep, with names
     that are distinct and usable as folders."""
     keys = list(sweep)
@@ -202,6 +241,9 @@ def _resolve_runs(exp_name: str, start: Mapping, sweep: Mapping,
                 cfg = deep_merge(cfg, variants[v] or {})
             else:
                 _set(cfg, k, v)
+        for when, values_set in overrides:
+            if all(_fmt(values[k]) == _fmt(v) for k, v in when.items()):
+                cfg = deep_merge(cfg, values_set)
         run_name = "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
                             for k, v in values.items()) or "base"
         if run_name in names:
@@ -295,7 +337,7 @@ def expand(config: Mapping) -> dict[str, Experiment]:
         sweep, variants, reference = _sweep_of(exp_name, spec)
         keys = list(sweep)
         resolved = _resolve_runs(exp_name, deep_merge(raw, spec.get("set") or {}), sweep,
-                                 variants)
+                                 variants, _overrides_of(exp_name, spec, sweep))
         exp = Experiment(name=exp_name, description=spec.get("description", ""),
                          scene_kind=resolved[0][2]["scene"], swept=keys, reference=reference,
                          figure=spec.get("figure"))

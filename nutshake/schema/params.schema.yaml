@@ -719,6 +719,24 @@ properties:
           type: object
         reference:
           type: string
+        overrides:
+          description: >
+            Keys set for some runs of the sweep only: each item names the swept values it
+            applies to ('when', dotted keys of the sweep) and the keys it sets ('set'), e.g.
+            {when: {vibration.gamma: 9.0}, set: {vibration: {frame: lab}}}. The runs keep
+            their names.
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            properties:
+              when:
+                type: object
+                minProperties: 1
+              set:
+                type: object
+                minProperties: 1
+            required: [when, set]
         figure:
           description: >
             A figure of the experiment's rise times against a derived quantity:
