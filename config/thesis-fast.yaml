@@ -2,8 +2,20 @@
 # config/thesis.yaml (20 d x 60 d, 6400 grains, 512 periods at most), with the settings that
 # the speed-accuracy study and the full-size validation found inside the seed-to-seed spread
 # (docs/study/fullsize-validation, docs/tradeoff.md):
-#   - time step t_c/10 (the trade-off: 2.0x cheaper, inside the spread; the limit
-#     numerics.max_timestep_fraction) instead of the seed's 1e-4 (about t_c/54);
+#   - time step t_c/6 of the smallest grain pair in the exact cylinder (the stability limit
+#     raised to it), t_c/10 in the moving facets, instead of the seed's 1e-4 (about t_c/54).
+#     t_c/10 was inside the seed spread on the full-size cases; t_c/6 against t_c/10 in the
+#     exact cylinder, five paired seeds each, moved the 4 d tracer's rise in 24 T by
+#     +0.14 ± 0.52 d, the 3 d one's by -0.01 ± 0.59 d, the bidisperse crossing by
+#     -0.60 ± 1.13 T and, at Gamma 9, the study's-rule time by -0.25 ± 3.73 T; against the
+#     study's own settings the exact cylinder at t_c/6 is -0.19 ± 0.87 d, -0.14 ± 0.42 d and
+#     -0.38 ± 1.14 T (5, 3 and 3 seeds), but against the facets at t_c/10 (thesis-fast until
+#     the eleventh session) the bidisperse crossing moved -1.23 ± 1.34 T, more than the
+#     study's 3-seed sd of 1.00 T (docs/study/levers, section 8). The engine's restitution at
+#     6 steps a collision: within 0.3 % on the mean, 1.2-1.7 % from one contact to the next
+#     (bench/timestep_restitution.py). A period costs 1.38 times less side by side at Gamma 3
+#     (neighbour-list builds, set by the fastest grains, do not follow the step; over whole
+#     Gamma 9 runs the saving vanished, so the facet runs keep t_c/10);
 #   - the exact cylinder of the co-moving frame (1.1-1.6x cheaper a shake than the study's
 #     moving 64 facets, CPU, paired runs, mostly under load; inside the seed spread on five
 #     paired seeds for the 4 d and 3 d tracers and the size-ratio-4 bidisperse bed at Gamma 3,
@@ -12,9 +24,10 @@
 #     there the bed throws grains over the study's 60 d rim (41-57 of 6400 in 35-48 periods at
 #     Gamma 9, five seeds), which the rimless exact cylinder keeps, and its answer came 4 T
 #     later by the study's rule (+4.2 ± 5.9 T, and +4.0 ± 2.8 T, 95 % interval +0.5 to +7.4,
-#     with t_c/6): those 10 runs keep the study's moving facets, each on a bed of its own.
-#     `nutshake plan` expects 6.9 CPU h (62.1 h bound) instead of 8.9 (79.4) with the facets
-#     everywhere;
+#     with t_c/6): those 10 runs keep the study's moving facets and t_c/10, thesis-fast's
+#     former settings, each on a bed of its own. With both, `nutshake plan` expects 5.3 CPU h
+#     (49.3 h bound; 2.7 h with -j2 here), against 8.9 (79.4) with the facets and t_c/10
+#     everywhere and 6.9 (62.1) with this container at t_c/10;
 #   - early stop once the answer has held at 3 rest samples in a row, or once a run that has
 #     not arrived has stalled over 32 periods (run.stall_stop_periods): re-read on the 16
 #     committed full-size runs, 3 rest samples give every arrival and stay verdict that 5 gave
@@ -81,7 +94,8 @@ vibration:
                                  # floor's speed throws grains over the rim (see the header)
 
 numerics:
-  timestep_fraction: 0.1         # t_c/10 of the smallest grain pair
+  timestep_fraction: 0.16666667  # t_c/6 of the smallest grain pair; t_c/10 at Gamma 9, A = 6 d
+  max_timestep_fraction: 0.16666667   # the stability limit raised to it (default t_c/10)
   skin: 0.3                      # 4 % cheaper than 0.2 at full size, lists exact (bench section 8)
   mpi_ranks: 1
 
@@ -126,8 +140,9 @@ experiments:
     sweep:
       tracer.diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 4.7008, 5.0, 9.0]
-    overrides: &over_the_rim_gamma
-      - {when: {vibration.gamma: 9.0}, set: {vibration: {frame: lab}}}
+    overrides: &over_the_rim_gamma       # the study's moving facets, at t_c/10 (see the header)
+      - {when: {vibration.gamma: 9.0},
+         set: {vibration: {frame: lab}, numerics: {timestep_fraction: 0.1}}}
   tracer_amplitude:
     description: "Tracer 2, 3, 4 d; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
     set: {vibration: {gamma: 3.0}}
@@ -135,7 +150,8 @@ experiments:
       tracer.diameter: [2.0, 3.0, 4.0]
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
     overrides: &over_the_rim_amplitude
-      - {when: {vibration.amplitude: 6.0}, set: {vibration: {frame: lab}}}
+      - {when: {vibration.amplitude: 6.0},
+         set: {vibration: {frame: lab}, numerics: {timestep_fraction: 0.1}}}
   tracer_wall_friction:
     description: "Tracer 2, 3, 4 d; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
     set: {vibration: {gamma: 3.0}}

@@ -78,9 +78,10 @@ def test_an_override_that_sets_a_bad_value_names_the_key_and_the_run():
 
 
 def test_thesis_fast_keeps_the_studys_rim_where_the_floor_throws_grains_over_it():
-    """config/thesis-fast.yaml: the exact cylinder (co-moving frame) everywhere but where the
-    floor's peak speed A omega reaches sqrt(18 g d) (Gamma 9 at A = 2 d, A = 6 d at Gamma 3):
-    there the study's moving 64-facet cylinder, whose rim the grains fly over."""
+    """config/thesis-fast.yaml: the exact cylinder (co-moving frame) at t_c/6 everywhere but
+    where the floor's peak speed A omega reaches sqrt(18 g d) (Gamma 9 at A = 2 d, A = 6 d at
+    Gamma 3): there the study's moving 64-facet cylinder, whose rim the grains fly over, at
+    t_c/10."""
     from pathlib import Path
     from nutshake.derive.config import load_yaml
     cfg = load_yaml(Path(__file__).resolve().parent.parent / "config" / "thesis-fast.yaml")
@@ -92,5 +93,8 @@ def test_thesis_fast_keeps_the_studys_rim_where_the_floor_throws_grains_over_it(
             assert (v["frame"] == "lab") == (v["amplitude"] * v["omega"] > 4.0), (r.name, v)
             assert r.scene["container"]["walls"] == ("mesh" if v["frame"] == "lab"
                                                      else "analytic")
+            # t_c/6 in the exact cylinder, t_c/10 in the facets (thesis-fast's former settings)
+            f = r.scene["numerics"]["timestep_over_min_collision_time"]
+            assert f == pytest.approx(0.1 if v["frame"] == "lab" else 1 / 6, rel=1e-3), (r.name, f)
     assert len(lab) == 3 + 3 + 3 + 1 and len(comoving) == 78 - 10
     assert ("tracer_gamma", "tracer4_gamma9") in lab and ("tracer_amplitude", "tracer4_A6") in lab

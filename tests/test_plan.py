@@ -98,12 +98,12 @@ def test_cost_model_known_answers():
 
 # The study's full-size runs committed in the results layout (bench/collect_study.py), each
 # with the CPU seconds its engine measured.
-COMMITTED_RUNS = [ROOT / "docs" / "study" / "thesis-fast-seed1"]
+COMMITTED_RUNS = [ROOT / "docs" / "study" / "thesis-fast-seed1-facets"]
 
 
 def test_the_plan_costs_the_committed_full_size_runs_as_measured():
     """An independent reference for the cost model: every full-size shake committed under
-    docs/study/thesis-fast-seed1, its measured CPU seconds against the plan's for the periods
+    docs/study/thesis-fast-seed1-facets, its measured CPU seconds against the plan's for the periods
     it ran. Those runs shared the two cores with other work (the rates count two jobs on two
     cores; batch 2 ran beside test runs at a load of 4-6), so their engines' CPU seconds came
     out higher than the plan's rates give: planned/measured 0.48-0.95, median 0.61 (ninth
