@@ -63,6 +63,8 @@ def test_overridden_runs_are_not_taken_for_the_same_simulation():
      "experiments.sweep.overrides[0].set", "a mapping"),
     ([{"when": {"vibration.gamma": 9.0}, "set": {"name": "x"}}],
      "experiments.sweep.overrides[0].set", "physical keys"),
+    ([{"when": {"vibration.gamma": 9.0}, "set": {"vibration": {"gamma": 5.0}}}],
+     "experiments.sweep.overrides[0].set.vibration.gamma", "a swept key"),
 ])
 def test_a_bad_override_is_refused_naming_the_key(overrides, key, reason):
     with pytest.raises(ConfigError) as err:

@@ -189,6 +189,17 @@ def _sweep_of(exp_name: str, spec: Mapping) -> tuple[dict, Mapping | None, str |
     return sweep, variants, reference
 
 
+def _dotted(values: Mapping, prefix: str = "") -> list[str]:
+    """The dotted paths of a nested mapping's leaves (and of its inner keys)."""
+    out = []
+    for k, v in values.items():
+        path = f"{prefix}{k}"
+        out.append(path)
+        if isinstance(v, Mapping):
+            out += _dotted(v, path + ".")
+    return out
+
+
 def _overrides_of(exp_name: str, spec: Mapping, sweep: Mapping) -> list[tuple[dict, dict]]:
     """An experiment's overrides, checked: (the swept values they apply to, the keys they
     set). A ``when`` names swept keys and values of their sweeps; one that no run matches is
@@ -220,6 +231,10 @@ def _overrides_of(exp_name: str, spec: Mapping, sweep: Mapping) -> list[tuple[di
         if "name" in values or "experiments" in values:
             raise ConfigError(f"{where}.set", values, "an override sets physical keys, not "
                               "the run's name or the experiments")
+        swept = sorted(k for k in _dotted(values) if k in sweep)
+        if swept:
+            raise ConfigError(f"{where}.set.{swept[0]}", values, "a swept key: the run's "
+                              "name says its swept value, so an override may not change it")
         out.append((dict(when), dict(values)))
     return out
 
