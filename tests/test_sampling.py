@@ -507,6 +507,27 @@ def test_stall_reads_only_the_window():
     assert v["stalled"] and v["rate"] == pytest.approx(0.0, abs=1e-9)
 
 
+def test_a_compacting_bidisperse_bed_is_stalled_a_segregating_one_is_not():
+    """The stall test of a bidisperse bed reads the large family's own rise: a loose bed that
+    compacts (the small family's centre falls 0.01 d a period, the large one's rises 0.001),
+    480 periods left, is stalled (4 x 0.001 x 480 = 1.9 d < 6.1 d to go) though the families'
+    separation closes fast enough to keep it (4 x 0.011 x 480 = 21 d); large grains rising
+    0.05 d a period are kept."""
+    t = np.arange(1, 33, dtype=float)
+    scene = {**_stall_scene(periods=512), "scene": "bidisperse"}
+    compacting = {"time_periods": t, "large_zcm": 6.0 + 0.001 * t, "small_zcm": 12.4 - 0.01 * t,
+                  "crossed": np.zeros(32, bool)}
+    v = sampling.stall_of_samples(compacting, scene, {}, 32)
+    assert v["stalled"] and v["rate"] == pytest.approx(0.001)
+    assert v["left"] == pytest.approx(12.4 - 0.01 * 28.5 - 6.0 - 0.001 * 30.5, abs=0.02)
+    # The separation alone (the test before) would have kept it: 0.011 d a period closing.
+    assert not sampling.stall(t, compacting["large_zcm"] - compacting["small_zcm"], 0.0,
+                              False, 32, scene)["stalled"]
+    rising = {"time_periods": t, "large_zcm": 6.0 + 0.05 * t, "small_zcm": np.full(32, 13.6),
+              "crossed": np.zeros(32, bool)}
+    assert not sampling.stall_of_samples(rising, scene, {}, 32)["stalled"]
+
+
 def test_lost_grains_are_sorted_by_the_way_they_left():
     # Output by output: two grains pass over the rim (outside 0 -> 1 -> 2), one of them is lost
     # at the box's floor (outside 2 -> 1, atoms 100 -> 99); one grain leaves through the top

@@ -331,8 +331,8 @@ def stall(time_periods, progress, target: float, arrived: bool, periods_seen: fl
     arrived stopped getting anywhere?
 
     ``progress`` is what must reach ``target`` at the rest samples (the tracer's top, against
-    the free surface less the tolerance; the large family's centre of mass less the small
-    one's, against 0), at ``time_periods``. Over the last ``stall_periods`` periods its rate is
+    the free surface less the tolerance; the large family's centre of mass, against the small
+    one's of the last samples), at ``time_periods``. Over the last ``stall_periods`` periods its rate is
     the least-squares slope; the run is stalled when, even at ``stall_margin`` times that rate
     for every period left, it would not reach the target. A run that ever arrived (a tracer
     riding the convection rolls back down) is never stalled. None when the test does not
@@ -367,9 +367,14 @@ def stall_of_samples(samples: Mapping, scene: Mapping, bed: Mapping,
         progress = np.asarray(samples["tracer_top"], float)
         target = top - scene["analysis"]["surface_tolerance"]
     else:
-        progress = np.asarray(samples["large_zcm"], float) - np.asarray(samples["small_zcm"],
-                                                                         float)
-        target = 0.0
+        # The large family's own rise, against where the small family's centre is now: a
+        # loose bed compacting under shaking lowers the small family's centre, which moves
+        # their separation without any large grain rising (Gamma 1 at full size: the
+        # separation grew 0.006-0.010 d a period, the large centre moved 0.001 d a period).
+        small = np.asarray(samples["small_zcm"], float)
+        recent = small[np.isfinite(small)][-8:]
+        progress = np.asarray(samples["large_zcm"], float)
+        target = float(np.median(recent)) if len(recent) else 0.0
     return stall(samples["time_periods"], progress, target, bool(flags.any()), periods_seen,
                  scene)
 
