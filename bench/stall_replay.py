@@ -1,0 +1,64 @@
+"""The stall test of the early stop, replayed on finished bidisperse runs: does it stop a run
+that went on to cross, and where does it stop the ones that did not?
+
+    .venv/bin/python bench/stall_replay.py FOLDER [FOLDER ...] [--config config/thesis-fast.yaml]
+
+FOLDER is a results folder (or a committed copy of one: docs/study/thesis-fast-seed1). Every
+bidisperse run's rest samples (``post/trajectory.csv``) are read period by period from the
+stall window on, as the early stop reads them (``sampling.stall_of_samples`` with the run's
+scene from CONFIG, found by experiment and run name), and the first period at which the test
+would stop the run is printed beside the run's first crossing."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from nutshake.derive.config import load_yaml  # noqa: E402
+from nutshake.derive.experiments import expand  # noqa: E402
+from nutshake.measure import sampling  # noqa: E402
+
+
+def replay(rest: pd.DataFrame, scene) -> float | None:
+    """The first period at which the stall test stops a run with these rest samples."""
+    window = scene["shake"]["early_stop"]["stall_periods"]
+    for seen in range(int(window), int(rest["time_periods"].max()) + 1):
+        sub = rest[rest["time_periods"] <= seen]
+        verdict = sampling.stall_of_samples({k: sub[k].to_numpy() for k in sub.columns},
+                                            scene, {}, seen)
+        if verdict and verdict["stalled"]:
+            return float(seen)
+    return None
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("folders", type=Path, nargs="+")
+    ap.add_argument("--config", type=Path, default=ROOT / "config" / "thesis-fast.yaml")
+    args = ap.parse_args(argv)
+    scenes = {(e.name, r.name): r.scene for e in expand(load_yaml(args.config)).values()
+              for r in e.runs if r.scene["scene"] == "bidisperse"}
+    print("| folder | experiment | run | first crossing (T) | the stall test stops it at (T) |")
+    print("|---|---|---|---|---|")
+    for folder in args.folders:
+        for table in sorted(folder.glob("*/runs/*/post/trajectory.csv")):
+            exp, run = table.parts[-5], table.parts[-3]
+            if (exp, run) not in scenes:
+                continue
+            t = pd.read_csv(table)
+            rest = t[t["rest_sample"].astype(bool)]
+            crossed = rest["time_periods"][rest["large_zcm"] > rest["small_zcm"]]
+            stop = replay(rest, scenes[(exp, run)])
+            first = f"{crossed.min():.1f}" if len(crossed) else "none"
+            stops = f"{stop:.0f}" if stop is not None else "never"
+            print(f"| {folder} | {exp} | {run} | {first} | {stops} |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
