@@ -5,8 +5,8 @@ that went on to cross, and where does it stop the ones that did not?
 
 FOLDER is a results folder (or a committed copy of one: docs/study/thesis-fast-seed1). Every
 bidisperse run's rest samples (``post/trajectory.csv``) are read period by period from the
-stall window on, as the early stop reads them (``sampling.stall_of_samples`` with the run's
-scene from CONFIG, found by experiment and run name), and the first period at which the test
+stall window on, as the early stop reads them (``stop_streak.stall_period``: the early stop's
+``sampling.stall_of_samples`` with the run's scene from CONFIG, found by experiment and run name), and the first period at which the test
 would stop the run is printed beside the run's first crossing."""
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -21,19 +22,8 @@ sys.path.insert(0, str(ROOT))
 
 from nutshake.derive.config import load_yaml  # noqa: E402
 from nutshake.derive.experiments import expand  # noqa: E402
-from nutshake.measure import sampling  # noqa: E402
-
-
-def replay(rest: pd.DataFrame, scene) -> float | None:
-    """The first period at which the stall test stops a run with these rest samples."""
-    window = scene["shake"]["early_stop"]["stall_periods"]
-    for seen in range(int(window), int(rest["time_periods"].max()) + 1):
-        sub = rest[rest["time_periods"] <= seen]
-        verdict = sampling.stall_of_samples({k: sub[k].to_numpy() for k in sub.columns},
-                                            scene, {}, seen)
-        if verdict and verdict["stalled"]:
-            return float(seen)
-    return None
+sys.path.insert(0, str(ROOT / "bench"))
+from stop_streak import stall_period  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -53,9 +43,11 @@ def main(argv=None) -> int:
             t = pd.read_csv(table)
             rest = t[t["rest_sample"].astype(bool)]
             crossed = rest["time_periods"][rest["large_zcm"] > rest["small_zcm"]]
-            stop = replay(rest, scenes[(exp, run)])
+            scene = scenes[(exp, run)]
+            stop = stall_period(rest, scene, {}, scene["shake"]["early_stop"]["stall_periods"],
+                                float(rest["time_periods"].max()))
             first = f"{crossed.min():.1f}" if len(crossed) else "none"
-            stops = f"{stop:.0f}" if stop is not None else "never"
+            stops = f"{stop:.0f}" if np.isfinite(stop) else "never"
             print(f"| {folder} | {exp} | {run} | {first} | {stops} |")
     return 0
 
