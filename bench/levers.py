@@ -142,11 +142,13 @@ def paired(df: pd.DataFrame, case: str, col: str | None = None) -> list[dict]:
             d = np.array([], float)
             n = len(xa)
         # The CPU ratio from the shakes of this run where both have them (the machine's load
-        # then was the same for both), else from all the paired ones.
+        # then was the same for both), else from all the paired ones, flagged: shakes of
+        # different runs ran under different loads, and their CPU seconds are not comparable.
         both = [s for s in seeds if s in by[a].index and s in by[b].index]
         fresh = [s for s in both if by[a].loc[s, "source"] == by[b].loc[s, "source"]
-                 == "this run"] or both
-        cpu = float(by[b].loc[fresh, "cpu_s"].mean() / by[a].loc[fresh, "cpu_s"].mean())
+                 == "this run"]
+        cpu = float(by[b].loc[fresh or both, "cpu_s"].mean()
+                    / by[a].loc[fresh or both, "cpu_s"].mean())
         if n < 3:
             verdict = f"too few seeds to tell ({n})"
         elif not np.isfinite(study_sd):
@@ -161,7 +163,7 @@ def paired(df: pd.DataFrame, case: str, col: str | None = None) -> list[dict]:
                     "differences": d.tolist(), "mean": mean, "sd": sd, "ci_low": mean - half,
                     "ci_high": mean + half, "study_sd": study_sd, "spread_of": spread_of,
                     "censored": censored,
-                    "speedup": cpu,
+                    "speedup": cpu, "speedup_side_by_side": bool(fresh),
                     "verdict": verdict})
     return out
 
@@ -196,7 +198,10 @@ def markdown(df: pd.DataFrame, pairs: list[dict], case: str, periods: int,
         lines.append(f"| {p['what']} | {p['against']} | {n} | "
                      + ", ".join(f"{v:+.2f}" for v in p["differences"])
                      + f" | {p['mean']:+.2f} ± {p['sd']:.2f} {unit} | [{p['ci_low']:+.2f}, "
-                     f"{p['ci_high']:+.2f}] | {p['study_sd']:.2f} ({p['spread_of']}) | {p['speedup']:.2f} | "
+                     f"{p['ci_high']:+.2f}] | {p['study_sd']:.2f} ({p['spread_of']}) | {p['speedup']:.2f}"
+                     + ("" if p.get("speedup_side_by_side", True)
+                        else " (shakes of other runs, other loads: not a measured speed-up)")
+                     + " | "
                      f"{p['verdict']} |")
     src = df.groupby("source").size().to_dict()
     lines += ["", "Sources: " + ", ".join(f"{v} shakes {k}" for k, v in src.items()) + "."]

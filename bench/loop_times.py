@@ -10,30 +10,23 @@ run two settings side by side on the same bed (two runs on the two cores) and th
 the cost of a period of one against the other."""
 from __future__ import annotations
 
-import re
 import sys
-from collections import Counter
 from pathlib import Path
 
-LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps.*?\n"
-                  r"Pair  time \(%\) = ([0-9.eE+-]+).*?\nNeigh time \(%\) = ([0-9.eE+-]+)"
-                  r".*?Neighbor list builds = (\d+)", re.S)
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from engine_log import shake_loops  # noqa: E402  (bench/engine_log.py)
 
 
 def periods(log: Path) -> dict:
     """The mean wall, pair and neighbour seconds and list builds of a shake's periods (the
     loops of the largest step count that repeats: the settling's checks are shorter)."""
-    loops = [(float(w), int(n), float(p), float(nb), int(b))
-             for w, n, p, nb, b in LOOP.findall(log.read_text(errors="replace"))]
-    if not loops:
-        raise ValueError(f"{log}: no loop timings")
-    counts = Counter(n for _, n, *_ in loops if n > 0)
-    steps = max((n for n, c in counts.items() if c > 1), default=max(counts))
-    shake = [x for x in loops if x[1] == steps]
+    shake = shake_loops(log)
+    if any(x["pair"] is None or x["builds"] is None for x in shake):
+        raise ValueError(f"{log}: the loops have no pair, neighbour or list-build lines "
+                         "(a LIGGGHTS log is needed)")
     k = len(shake)
-    mean = [sum(x[i] for x in shake) / k for i in (0, 2, 3, 4)]
-    return {"periods": k, "steps": steps, "wall": mean[0], "pair": mean[1], "neigh": mean[2],
-            "builds": mean[3]}
+    mean = {key: sum(x[key] for x in shake) / k for key in ("wall", "pair", "neigh", "builds")}
+    return {"periods": k, "steps": shake[0]["steps"], **mean}
 
 
 def main(argv=None) -> int:

@@ -47,6 +47,7 @@ import argparse
 import copy
 import gzip
 import shutil
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -59,6 +60,9 @@ from nutshake.run.local import settle_bed
 from nutshake.derive.config import resolve_config
 from nutshake.io.readers import DumpReader
 from nutshake.derive.scene import derive_scene, stage_view
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from engine_log import particle_steps  # noqa: E402  (bench/engine_log.py)
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -77,18 +81,6 @@ def reference_scene(grains: int, shake_steps: int, ranks: int, settle: bool = Tr
     if not settle:     # shake only: one short settling check after the shaking
         cfg["run"]["relax_max_time"] = 4 * cfg["run"].get("relax_check_interval", 1.0)
     return derive_scene(resolve_config(cfg), resolved=True)
-
-
-def particle_steps(scene: dict, log: Path, longest: bool = False) -> tuple[int, float]:
-    """(particle-steps, loop seconds) summed over the engine's 'Loop time' lines, or of the
-    longest run only (the shaking, without the settling after it)."""
-    import re
-    runs = [(int(m.group(2)) * int(m.group(3)), float(m.group(1))) for m in re.finditer(
-        r"Loop time of ([\d.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms",
-        log.read_text())]
-    if longest:
-        return max(runs)
-    return sum(r[0] for r in runs), sum(r[1] for r in runs)
 
 
 QUICK_GRAINS = 2000
@@ -224,21 +216,21 @@ def benchmark() -> None:
     settle(scene, root)
     rates = {}
     for stage in ("pack", "relax"):
-        ps, t = particle_steps(scene, root / stage / "liggghts.log")
+        ps, t = particle_steps(root / stage / "liggghts.log")
         rates[f"{stage}, 1 rank"] = ps / t
     for ranks in (1, 2):
         s = reference_scene(args.grains, args.steps, ranks, settle=False)
         out = work / f"shake{ranks}"
         shutil.rmtree(out, ignore_errors=True)
         measured_shake(s, root / "container.stl", root, out, ranks)
-        ps, t = particle_steps(s, out / "liggghts.log", longest=True)
+        ps, t = particle_steps(out / "liggghts.log", shake_only=True)
         rates[f"shake, {ranks} ranks"] = ps / t
     # The co-moving frame on the same settled bed: analytic walls at rest, gravity modulated.
     s = reference_scene(args.grains, args.steps, 1, settle=False, frame="comoving")
     out = work / "shake_comoving"
     shutil.rmtree(out, ignore_errors=True)
     measured_shake(s, None, root, out, 1)
-    ps, t = particle_steps(s, out / "liggghts.log", longest=True)
+    ps, t = particle_steps(out / "liggghts.log", shake_only=True)
     rates["shake, co-moving frame, 1 rank"] = ps / t
     print("\n## 1. Engine speed (LIGGGHTS, particle-steps per second)")
     print("| stage | particle-steps/s | ratio to the shake on 1 rank |\n|---|---|---|")
@@ -326,16 +318,13 @@ if stages.needs_mesh(s):
 res = stages.shake(stage_view(s, "shake"), mesh, bed / "relax" / "relax.restart",
                    out / "series.dat", out / "final.dump", out / "shake.restart", ranks=ranks,
                    bed_file=bed / "relax" / "bed.json")
-log = (out / "liggghts.log").read_text()
-import re
-# Each `run`: its loop time, steps and neighbour-list builds; the shake is the longest run.
-loops = [(float(t), int(n), int(b)) for t, n, b in re.findall(
-    r"Loop time of ([0-9.e+-]+) on \\d+ procs for (\\d+) steps.*?Neighbor list builds = (\\d+)",
-    log, re.S)]
-shake_loop = max(loops, key=lambda l: l[1])
+import engine_log
+# The shake's periods (a `run` each), from LIGGGHTS's loop summaries.
+shake = engine_log.shake_loops(out / "liggghts.log")
 print(json.dumps({{"wall": res["wall_time"], "cpu": res["cpu_time"],
-                  "shake_loop_s": shake_loop[0], "shake_steps": shake_loop[1],
-                  "builds": shake_loop[2],
+                  "shake_loop_s": sum(x["wall"] for x in shake),
+                  "shake_steps": sum(x["steps"] for x in shake),
+                  "builds": sum(x["builds"] for x in shake),
                   "tracer_z": float(open(out / "series.dat").read().split("\\n")[-2].split()[3])}}))
 """
 
@@ -473,7 +462,7 @@ def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400,
             progress = json.loads((out / "progress.json").read_text())
             ps, t = scene["shake"]["steps"] * scene["checks"]["atoms"], progress["cpu_time"]
         else:
-            ps, t = particle_steps(scene, log, longest=True)
+            ps, t = particle_steps(log, shake_only=True)
         rows.append({"engine": engine + (" (PyPI 2025)" if binary else ""), "frame": frame,
                      "walls": scene["container"]["walls"], "rate": ps / t, "loop_s": t,  # wall s of the loop
                      "steps": scene["shake"]["steps"]})

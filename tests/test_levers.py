@@ -124,3 +124,16 @@ def test_the_grains_lost_are_shown_by_route_where_any_were_lost():
     # None lost anywhere: no column.
     df[["lost_over_rim", "lost_through_top"]] = 0
     assert "over the rim" not in levers.markdown(df, rows, "tracer4", 48, 9.0)
+
+
+def test_a_cpu_ratio_of_shakes_run_at_other_times_is_flagged_not_a_speed_up():
+    df = table({"study": STUDY, "fast": FAST}, {"study": 1000.0, "fast": 250.0})
+    df.loc[df["setting"] == "study", "source"] = "committed"
+    p = pair(levers.paired(df, "tracer4"), "fast", "study")
+    assert_allclose(p["speedup"], 4.0)
+    assert p["speedup_side_by_side"] is False
+    assert "not a measured speed-up" in levers.markdown(df, [p], "tracer4", 24, 3.0)
+    same = pair(levers.paired(table({"study": STUDY, "fast": FAST},
+                                    {"study": 1000.0, "fast": 250.0}), "tracer4"), "fast", "study")
+    assert same["speedup_side_by_side"] is True
+    assert "not a measured" not in levers.markdown(df, [same], "tracer4", 24, 3.0)
