@@ -128,6 +128,11 @@ checks:
 
 seed: 1
 
+# The tracer rise times of experiments 1 and 2 against the vibration velocity A omega and
+# against Gamma, in periods and in time units, each tracer size fitted alone as well
+# (target `collapse`, results/collapse/; part of `all`).
+collapse: [tracer_gamma, tracer_amplitude]
+
 # The seven experiments of the study (docs/reference.md). Runs of one experiment that differ
 # only in their shaking (Gamma, amplitude) shake the same settled bed.
 experiments:

@@ -144,8 +144,9 @@ rule collapse:
                       subcategory="collapse", caption="../report/collapse.rst"),
     params:
         experiments=COLLAPSE,
-        vibrations={name: {r.name: {k: r.scene["vibration"][k]
-                                    for k in ("gamma", "amplitude", "omega")}
+        vibrations={name: {r.name: {**{k: r.scene["vibration"][k]
+                                       for k in ("gamma", "amplitude", "omega")},
+                                    "tracer_diameter": r.scene["tracer"]["diameter"]}
                            for r in EXPERIMENTS[name].runs} for name in COLLAPSE},
     log:
         f"{RESULTS}/collapse/collapse.log",

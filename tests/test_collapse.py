@@ -101,3 +101,30 @@ def test_derived_rows_and_figure(tmp_path):
     assert (tmp_path / "d.png").stat().st_size > 10_000
     collapse.derived_figure("aspect_ratio", table, runs, "t", tmp_path / "a.png")
     assert (tmp_path / "a.png").exists()
+
+
+def test_tracers_of_several_sizes_are_fitted_each_alone_as_well(tmp_path):
+    """Two tracer sizes on the same sweeps, the larger rising twice as fast at every vibration:
+    each size alone collapses exactly, with its own prefactor; every run together scatters by
+    the size, and the figure draws both sizes."""
+    results, vibrations = {}, {}
+    for d, c in ((2.0, 80.0), (4.0, 40.0)):
+        res, vib = _sweeps(lambda v: c * (v["amplitude"] * v["omega"]) ** -1.5)
+        for exp in res:
+            res[exp]["run"] = [f"tracer{d:g}_{r}" for r in res[exp]["run"]]
+            results.setdefault(exp, []).append(res[exp])
+            vibrations.setdefault(exp, {}).update(
+                {f"tracer{d:g}_{r}": {**v, "tracer_diameter": d} for r, v in vib[exp].items()})
+    results = {exp: pd.concat(parts, ignore_index=True) for exp, parts in results.items()}
+    table = collapse.collapse_table(results, vibrations)
+    assert len(table) == 14                       # Gamma 3 at A = 2: once per tracer size
+    fits = collapse.collapse(table)
+    assert list(dict.fromkeys(fits["tracer"])) == ["all", "tracer 2 d", "tracer 4 d"]
+    per = fits[(fits["units"] == "periods") & (fits["variable"] == "A omega")].set_index("tracer")
+    assert_allclose(per.loc[["tracer 2 d", "tracer 4 d"], "exponent"], [-1.5, -1.5], rtol=1e-9)
+    assert_allclose(per.loc[["tracer 2 d", "tracer 4 d"], "prefactor"], [80.0, 40.0], rtol=1e-9)
+    assert_allclose(per.loc[["tracer 2 d", "tracer 4 d"], "scatter_factor"], 1.0, atol=1e-9)
+    assert per.loc["all", "scatter_factor"] > 1.3     # sizes together: a factor 2 apart
+    assert set(per["points"]) == {14, 7}
+    collapse.figures.collapse_figure(table, fits, tmp_path / "c.png")
+    assert (tmp_path / "c.png").stat().st_size > 10_000

@@ -116,6 +116,13 @@ def test_yade_tiny_scene_runs_clean_and_resumes(tmp_path, tiny_scene):
     assert np.ptp(series["z"]) > 1.5 * v["amplitude"]       # the tracer rides the floor
     log = (root / "shake" / "yade.log").read_text()
     assert "NUTSHAKE early_stop period 3" in log and "NUTSHAKE settle final" in log
+    # The settling after the shake reports its progress, a line a check, its step going on
+    # from the shake's last (the hang watchdog sees it move; the rule's log shows it).
+    settling = log[log.index("NUTSHAKE shake done"):log.index("NUTSHAKE settle final")]
+    steps = [int(line.split()[0]) for line in settling.splitlines()
+             if len(line.split()) == 3 and line.split()[0].isdigit()]
+    assert steps and steps[0] == s["shake"]["steps"] + s["relax"]["check_steps"]
+    assert np.all(np.diff(steps) == s["relax"]["check_steps"])
     rise = stages.post(stage_view(s, "post"), root / "shake" / "series.dat",
                        root / "relax" / "bed.json", root / "post" / "trajectory.csv",
                        root / "post" / "segregation.csv", root / "shake" / "final.dump",

@@ -17,35 +17,53 @@ ARRIVED = "arrived_surface"
 
 
 def collapse_figure(table: pd.DataFrame, fits: pd.DataFrame, out: str | Path) -> None:
-    """Two panels: the rise times against A omega and against Gamma, log-log, each experiment
-    in its colour, the fitted power law and its scatter; censored runs as open triangles at the
-    length of their run."""
+    """Two panels (three with the time units): the rise times against A omega and against
+    Gamma, log-log, each experiment in its colour, the fitted power law and its scatter;
+    censored runs as open triangles at the length of their run. Where the experiments shake
+    tracers of several sizes (a ``tracer`` column in the fits), each size has its colour and
+    its own fitted law, and the experiments their markers."""
     time_units = "rise_time" in table and "units" in fits
     fig, axes = plt.subplots(1, 3 if time_units else 2, figsize=(13.0 if time_units else 9.0, 3.9),
                              constrained_layout=True)
     experiments = list(dict.fromkeys(table["experiment"]))
+    sizes = [g for g in dict.fromkeys(fits.get("tracer", pd.Series(["all"]))) if g != "all"]
+    by_size = bool(sizes)
     panels = [("A omega", "A ω", "velocity", "vibration velocity A ω (√(g d))", "periods"),
               ("Gamma", "Γ", "gamma", "Γ = A ω² / g", "periods")]
     if time_units:
         panels.append(("A omega", "A ω", "velocity", "vibration velocity A ω (√(g d))", "time"))
+    markers = "osD^v<>"
     for ax, (variable, symbol, column, label, units) in zip(axes, panels):
         rise, censored = (("rise_time_periods", table["periods_run"]) if units == "periods"
                           else ("rise_time", table["periods_run"] * table["period"]))
-        for i, exp in enumerate(experiments):
-            sub = table[table["experiment"] == exp]
-            done, cens = sub[sub["arrived"]], sub[~sub["arrived"]]
-            colour = plt.cm.tab10(i)
-            ax.plot(done[column], done[rise], "o", color=colour, label=exp)
-            ax.plot(cens[column], censored[cens.index], "^", mfc="none", color=colour)
-        pick = fits["variable"] == variable
-        if "units" in fits:
-            pick &= fits["units"] == units
-        fit = fits[pick].iloc[0]
-        if np.isfinite(fit["exponent"]):
-            xs = np.geomspace(table[column].min(), table[column].max(), 50)
-            ax.plot(xs, fit["prefactor"] * xs ** fit["exponent"], color="0.3", lw=1.0,
-                    label=(f"T = {fit['prefactor']:.3g} x^{fit['exponent']:.2f}, scatter "
-                           f"x{fit['scatter_factor']:.2f}"))
+        if by_size:
+            groups = [(g, table["tracer_diameter"] == float(g.split()[1])) for g in sizes]
+        else:
+            groups = [("all", pd.Series(True, index=table.index))]
+        for j, exp in enumerate(experiments):
+            for i, (group, pick) in enumerate(groups):
+                sub = table[pick & (table["experiment"] == exp)]
+                done, cens = sub[sub["arrived"]], sub[~sub["arrived"]]
+                colour = plt.cm.tab10(i if by_size else j)
+                mark = markers[j % len(markers)] if by_size else "o"
+                name = (f"{group}, {exp}" if by_size else exp)
+                ax.plot(done[column], done[rise], mark, color=colour, label=name)
+                ax.plot(cens[column], censored[cens.index], "^", mfc="none", color=colour)
+        for i, (group, pick) in enumerate(groups):
+            chosen = fits["variable"] == variable
+            if "units" in fits:
+                chosen &= fits["units"] == units
+            if "tracer" in fits:
+                chosen &= fits["tracer"] == group
+            if not chosen.any():
+                continue
+            fit = fits[chosen].iloc[0]
+            if np.isfinite(fit["exponent"]):
+                xs = np.geomspace(table.loc[pick, column].min(), table.loc[pick, column].max(), 50)
+                ax.plot(xs, fit["prefactor"] * xs ** fit["exponent"],
+                        color=plt.cm.tab10(i) if by_size else "0.3", lw=1.0,
+                        label=(f"{group + ': ' if by_size else ''}T = {fit['prefactor']:.3g} "
+                               f"x^{fit['exponent']:.2f}, scatter x{fit['scatter_factor']:.2f}"))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(label)
@@ -53,7 +71,7 @@ def collapse_figure(table: pd.DataFrame, fits: pd.DataFrame, out: str | Path) ->
                      + (", in time units" if units == "time" else ", in periods"), fontsize=9)
         ax.set_ylabel("rise time, surface rule (" + ("periods" if units == "periods"
                                                      else "time units √(d/g)") + ")")
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=6 if by_size else 7)
     fig.suptitle("tracer rise times of the Γ and amplitude sweeps (open triangles: not "
                  "arrived within the run)", fontsize=9)
     fig.savefig(out, dpi=130)

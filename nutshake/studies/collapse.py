@@ -46,7 +46,8 @@ def collapse_table(results: Mapping[str, pd.DataFrame],
                    vibrations: Mapping[str, Mapping[str, Mapping]]) -> pd.DataFrame:
     """One row per run of the named experiments: its Gamma, A, omega, A omega and rise time.
     ``results`` maps an experiment to its segregation table (one row per run);
-    ``vibrations`` maps experiment -> run -> the run's derived vibration."""
+    ``vibrations`` maps experiment -> run -> the run's derived vibration, with the tracer's
+    ``tracer_diameter`` (d) where known."""
     rows = []
     for exp, table in results.items():
         for _, r in table.iterrows():
@@ -61,26 +62,42 @@ def collapse_table(results: Mapping[str, pd.DataFrame],
                                        if bool(r[ARRIVED]) else math.nan),
                          "period": 2.0 * math.pi / v["omega"],
                          "periods_run": float(r["periods_run"]),
+                         "tracer_diameter": float(v.get("tracer_diameter", math.nan)),
                          "seed": r.get("seed", math.nan)})
     table = pd.DataFrame(rows)
     # The setting both sweeps share (Gamma 3 at A = 2 d, say) is one run per seed, not two: the
     # same setting and seed render the same decks, so the copies are dropped.
-    key = ["gamma", "amplitude", "seed", "rise_time_periods", "periods_run"]
+    key = ["gamma", "amplitude", "tracer_diameter", "seed", "rise_time_periods", "periods_run"]
     return table[~table.round(9).duplicated(subset=key)].reset_index(drop=True)
+
+
+def tracer_groups(table: pd.DataFrame) -> list[tuple[str, pd.Series]]:
+    """The groups a collapse is fitted on: every run ("all"), and where the experiments shake
+    tracers of several sizes, each size alone ("tracer 4 d"): a larger tracer rises faster at
+    the same vibration, so sizes fitted together scatter by their size as well."""
+    groups = [("all", pd.Series(True, index=table.index))]
+    sizes = sorted(d for d in table.get("tracer_diameter", pd.Series(dtype=float)).unique()
+                   if np.isfinite(d))
+    if len(sizes) > 1:
+        groups += [(f"tracer {d:g} d", table["tracer_diameter"] == d) for d in sizes]
+    return groups
 
 
 def collapse(table: pd.DataFrame) -> pd.DataFrame:
     """The power-law fit of the arrived rise times against A omega and against Gamma, in
-    periods and in time units (sqrt(d / g))."""
-    done = table[table["arrived"]]
+    periods and in time units (sqrt(d / g)): over every run, and for each tracer size alone
+    where there are several (column ``tracer``)."""
     out = []
-    for units, rise in (("periods", "rise_time_periods"), ("time", "rise_time")):
-        if rise not in done:
-            continue
-        for variable, column in (("A omega", "velocity"), ("Gamma", "gamma")):
-            fit = power_law_fit(done[column], done[rise])
-            out.append({"variable": variable, "units": units, **fit,
-                        "censored": int((~table["arrived"]).sum())})
+    for group, pick in tracer_groups(table):
+        sub = table[pick]
+        done = sub[sub["arrived"]]
+        for units, rise in (("periods", "rise_time_periods"), ("time", "rise_time")):
+            if rise not in done:
+                continue
+            for variable, column in (("A omega", "velocity"), ("Gamma", "gamma")):
+                fit = power_law_fit(done[column], done[rise])
+                out.append({"tracer": group, "variable": variable, "units": units, **fit,
+                            "censored": int((~sub["arrived"]).sum())})
     return pd.DataFrame(out)
 
 
