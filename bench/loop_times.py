@@ -14,13 +14,13 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from engine_log import shake_loops  # noqa: E402  (bench/engine_log.py)
+from engine_log import period_loops  # noqa: E402  (bench/engine_log.py)
 
 
 def periods(log: Path) -> dict:
-    """The mean wall, pair and neighbour seconds and list builds of a shake's periods (the
-    loops of the largest step count that repeats: the settling's checks are shorter)."""
-    shake = shake_loops(log)
+    """The mean wall, pair and neighbour seconds and list builds of a shake's periods (its
+    loops of the step count that repeats, before the shake's end: not the settling checks)."""
+    shake = period_loops(log)
     if any(x["pair"] is None or x["builds"] is None for x in shake):
         raise ValueError(f"{log}: the loops have no pair, neighbour or list-build lines "
                          "(a LIGGGHTS log is needed)")
