@@ -2,8 +2,8 @@
 error rates.
 
 The same small scene (a 3 d tracer under 400 grains in a 10 d cylinder closed by a lid, Gamma 3
-at A = 2 d, the co-moving frame so that both engines have the same exact, analytic walls) is
-run for eight seeds by LIGGGHTS and by LAMMPS. The rise is the height the tracer gains from the
+at A = 2 d, the co-moving frame so that both engines have the same exact, analytic walls, at
+t_c/10, the largest step allowed by default) is run for eight seeds by LIGGGHTS and by LAMMPS. The rise is the height the tracer gains from the
 first rest sample to the mean of the last five (in d; 20 periods are too few for this bed's
 tracer to reach the surface in every run, so heights, not arrival times, are compared). Each
 engine places and settles its own bed (their restart files are their own, so the seeds cannot
@@ -16,9 +16,10 @@ C(16, 8) = 12 870 splits of the 16 rises), failing at p <= ALPHA = 0.01.
   probability at most 1 % (0.9 % by Monte Carlo on normal rises), whatever their spread.
 * Power: a bias of 2.0 sigma (sigma the seed-to-seed sd of one engine's rise) is detected with
   probability 0.8 (1.8 sigma: 0.7; Monte Carlo, 3000 draws). With the spread measured on these
-  8 seeds (0.32 d in LIGGGHTS, 0.25 d in LAMMPS; mean rises 1.36 and 1.23 d, p = 0.39, ninth
-  session) that is a bias of about 0.6 d, 45 % of the rise: the test catches an engine that
-  rises half as much, not a 10 % one (that would take over 100 seeds a side).
+  8 seeds at t_c/10 (0.45 d in LIGGGHTS, 0.35 d in LAMMPS; mean rises 1.38 and 1.30 d, p = 0.70,
+  twelfth session; at t_c/25 in the ninth: 0.32 and 0.25 d, 1.36 and 1.23 d, p = 0.39) that is
+  a bias of about 0.8 d, 60 % of the rise: the test catches an engine that rises half as much,
+  not a 10 % one (that would take over 100 seeds a side).
 The settled beds: their mean heights within 2 % of each other. Over 8 seeds the difference of
 the means has a standard error of about 0.6 % of the height (seed sd 1 %, ninth session), so
 two engines that settle alike fail it by chance in a 3.5-sigma event (p about 5e-4), and a
@@ -86,6 +87,7 @@ def scene(engine, seed):
     cfg["bed"]["grain_count"] = 400
     cfg["vibration"].update(gamma=3.0, amplitude=2.0, frame="comoving")
     cfg["run"].update(periods=PERIODS, early_stop_periods=None, checkpoint_interval=PERIODS)
+    cfg["numerics"]["timestep_fraction"] = 0.1       # t_c/10, the largest step allowed by default
     return derive_scene(resolve_config(cfg), resolved=True)
 
 

@@ -28,6 +28,9 @@ BASE = {
     "tracer": {"diameter": 2.0},
     "vibration": {"gamma": 3.0, "amplitude": 1.0},
     "run": {"periods": 2, "relax_max_time": 100.0},
+    # Every case at the largest time step allowed by default, t_c/10 of its own contacts (the
+    # full-size study's step): the hardest test of stability, at a fifth of the default's steps.
+    "numerics": {"timestep_fraction": 0.1},
     "seed": 11,
 }
 SEED_E, SEED_TC = 0.8914233, 7.0298489e-3     # the seed's grain-grain contact (limitForce on)
@@ -65,7 +68,9 @@ CASES = {
     "stiffness /100 (dt follows)": (_stiffness(0.01), "stopped"),
     "polydispersity 0": ({"bed": {"size_spread": 0.0}}, "clean"),
     "polydispersity 40 %": ({"bed": {"size_spread": 0.4}}, "clean"),
-    "time step at the limit (t_c/10)": ({"numerics": {"timestep_fraction": 0.1}}, "clean"),
+    # thesis-fast's step in the exact cylinder, allowed by raising the limit to it.
+    "time step t_c/6, the limit raised to it": (
+        {"numerics": {"timestep_fraction": 1 / 6, "max_timestep_fraction": 1 / 6}}, "clean"),
     "time step above the limit (t_c/5)": ({"numerics": {"timestep_fraction": 0.2}}, "refused"),
 }
 
