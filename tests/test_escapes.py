@@ -72,3 +72,47 @@ def test_a_failed_shake_keeps_what_it_computed_beside_its_outputs(tmp_path):
     # Not an output (nothing downstream takes it for a finished run), but kept for a look.
     kept = read_series(tmp_path / "shake" / "series.dat.failed")
     assert len(kept) > 0
+
+
+BOILERPLATE = {
+    "liggghts": "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
+                "communicate single vel yes\nunits si\n",
+    "lammps": "atom_style sphere\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n"
+              "units lj\n",
+}
+
+
+@pytest.mark.parametrize("engine,exe", [("liggghts", "liggghts"), ("lammps", "lmp")])
+def test_the_lowest_grain_is_one_within_the_wall_not_one_thrown_over_the_rim(tmp_path, engine,
+                                                                            exe):
+    """The shake deck's own lines for the lowest grain centre, run by the engine on two grains:
+    one in the bed at z = 1, one thrown over the rim that has fallen outside the cylinder to
+    z = -3, below the floor's height (a full-size Gamma 9 run was failed as 'a grain fell
+    through the floor' by such a grain, twelfth session). The lowest centre is the bed's."""
+    from nutshake.derive.scene import stage_view
+    from nutshake.run.render import render_deck
+    import subprocess
+    s = derive_scene(deep_merge(BASE, {"engine": engine}))
+    files = {"mesh_file": "../container.stl", "restart_in": "in.restart",
+             "restart_out": "out.restart.part", "series_out": "series.dat.part",
+             "final_dump": "final.dump.part", "mesh_dump": "mesh/container_*.stl",
+             "checkpoint": "checkpoint.*.restart", "resume_step": None,
+             "snapshots": "snapshots.dump.part", "es": None, "sr": None}
+    deck = render_deck(engine, "shake", stage_view(s, "shake"), **files)
+    lines = [ln for ln in deck.splitlines()
+             if ln.startswith(("region          within_wall", "variable        z_lowest"))]
+    assert len(lines) == 2 and "bound(all,zmin,within_wall)" in lines[1], lines
+    r = s["checks"]["escape_radius"]
+    deck = (BOILERPLATE[engine]
+            + f"region box block {-r - 5} {r + 5} {-r - 5} {r + 5} -10 10 units box\n"
+            + "create_box 1 box\n"
+            + "create_atoms 1 single 0 0 1 units box\n"
+            + f"create_atoms 1 single {r + 2} 0 -3 units box\n"
+            + "\n".join(lines) + "\n"
+            + 'print "LOWEST ${z_lowest}"\n')
+    (tmp_path / "in.test").write_text(deck)
+    proc = subprocess.run([exe, "-in", "in.test", "-log", "none"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60)
+    printed = [ln for ln in proc.stdout.splitlines() if ln.startswith("LOWEST ")]
+    assert printed, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert float(printed[0].split()[1]) == pytest.approx(1.0)
