@@ -54,10 +54,7 @@ def main(argv=None) -> int:
                 continue
             tables[name] = Path(tmp) / f"{name}.csv"
             pd.concat(rows, ignore_index=True).to_csv(tables[name], index=False)
-            vibrations[name] = {r.name: {**{k: r.scene["vibration"][k]
-                                            for k in ("gamma", "amplitude", "omega")},
-                                         "tracer_diameter": r.scene["tracer"]["diameter"]}
-                                for r in ex[name].runs}
+            vibrations[name] = {r.name: collapse.run_vibration(r.scene) for r in ex[name].runs}
             print(f"{name}: {len(rows)} of {len(ex[name].runs)} runs finished")
         if not tables:
             raise SystemExit("no finished run of " + ", ".join(names))

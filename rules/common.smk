@@ -12,6 +12,7 @@ from nutshake.derive.config import ConfigError
 from nutshake.run.render import template_files
 from nutshake.derive.scene import stage_view
 from nutshake.derive.experiments import same_runs
+from nutshake.studies.collapse import run_vibration
 from nutshake.run.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
 
 try:

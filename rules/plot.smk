@@ -144,10 +144,8 @@ rule collapse:
                       subcategory="collapse", caption="../report/collapse.rst"),
     params:
         experiments=COLLAPSE,
-        vibrations={name: {r.name: {**{k: r.scene["vibration"][k]
-                                       for k in ("gamma", "amplitude", "omega")},
-                                    "tracer_diameter": r.scene["tracer"]["diameter"]}
-                           for r in EXPERIMENTS[name].runs} for name in COLLAPSE},
+        vibrations={name: {r.name: run_vibration(r.scene) for r in EXPERIMENTS[name].runs}
+                    for name in COLLAPSE},
     log:
         f"{RESULTS}/collapse/collapse.log",
     script:
