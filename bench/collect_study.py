@@ -2,6 +2,7 @@
 
     .venv/bin/python bench/collect_study.py RESULTS OUT [--experiments NAME ...] [--partial]
     .venv/bin/python bench/collect_study.py RESULTS OUT --scenes CONFIG
+    .venv/bin/python bench/collect_study.py OUT --tables CONFIG
 
 Every finished experiment under RESULTS (its ``segregation.csv`` written) is copied to
 ``OUT/<experiment>/``: its tables and figures, and for each of its runs and beds the small
@@ -10,6 +11,14 @@ scene, the settled bed's figures), never a dump, a restart, a mesh or the upper-
 OUT then reads as a results folder: ``nutshake tables --results OUT [OUT2 ...]`` prints its
 tables (over several batches or seeds at once) and ``nutshake plan CONFIG --results OUT`` sets
 the finished runs' measured CPU beside the plan.
+
+A study run in batches of runs rather than of whole experiments (a fresh machine has lost the
+earlier batches' results folder, and shaking them again would cost hours) has its experiments'
+tables built with ``--tables CONFIG``: for every experiment of CONFIG whose runs are all in
+OUT (a run that is the very simulation of another read from that one's folder, as the pipeline
+does) and that has no table yet, ``segregation.csv`` and ``summary.csv`` are written by the
+pipeline's own ``experiment_table`` (the rule ``experiment_table``'s function), with a
+``table.log`` saying so.
 """
 from __future__ import annotations
 
@@ -101,17 +110,63 @@ def write_scenes(out: Path, config: Path) -> list[str]:
     return written
 
 
+def write_tables(out: Path, config: Path) -> tuple[list[str], dict[str, list[str]]]:
+    """The tables of the experiments of ``config`` whose runs are all collected in ``out`` and
+    that have none yet; returns those written and, per experiment left, its missing runs."""
+    from nutshake.derive.config import load_yaml
+    from nutshake.derive.experiments import expand, same_runs
+    from nutshake.measure.tables import experiment_table
+    experiments = expand(load_yaml(config))
+    same = same_runs(experiments)
+    written, missing = [], {}
+    for name, exp in experiments.items():
+        if (out / name / "segregation.csv").exists():
+            continue
+        files, runs, lacking = [], [], []
+        for run in exp.runs:
+            shaken = same.get((name, run.name), (name, run.name))
+            path = out / shaken[0] / "runs" / shaken[1] / "post" / "segregation.csv"
+            if not path.exists():
+                lacking.append(run.name)
+            files.append(str(path))
+            runs.append([run.name, run.bed, run.values,
+                         "/".join(shaken) if (name, run.name) in same else None])
+        if lacking:
+            missing[name] = lacking
+            continue
+        experiment_table(files, runs, exp.swept, out / name / "segregation.csv",
+                         out / name / "summary.csv")
+        (out / name / "table.log").write_text(
+            f"built by bench/collect_study.py --tables {config} from the collected runs' "
+            f"post/segregation.csv ({len(runs)} runs; nutshake.measure.tables.experiment_table)\n")
+        written.append(name)
+    return written, missing
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path)
-    ap.add_argument("out", type=Path)
+    ap.add_argument("out", type=Path, nargs="?")
     ap.add_argument("--experiments", nargs="*", default=None)
     ap.add_argument("--partial", action="store_true",
                     help="also the finished runs of experiments that have not finished")
     ap.add_argument("--scenes", type=Path, default=None, metavar="CONFIG",
                     help="also write scene.json, derived from CONFIG, for collected runs "
                          "that recorded none (OUT's runs made with CONFIG)")
+    ap.add_argument("--tables", type=Path, default=None, metavar="CONFIG",
+                    help="build the tables of CONFIG's experiments whose runs are all in the "
+                         "folder given (the only folder argument)")
     args = ap.parse_args(argv)
+    if args.tables:
+        if args.out is not None:
+            ap.error("--tables takes one folder, the collected study")
+        written, missing = write_tables(args.results, args.tables)
+        print("tables written: " + (", ".join(written) or "none"))
+        for name, runs in missing.items():
+            print(f"{name}: not all runs collected, {len(runs)} missing: {', '.join(runs)}")
+        return 0
+    if args.out is None:
+        ap.error("OUT is required")
     if args.scenes:
         written = write_scenes(args.out, args.scenes)
         print(f"scene.json written for {len(written)} runs: " + ", ".join(written))

@@ -1,0 +1,71 @@
+"""bench/collect_study.py --tables: a study collected run by run (batches of runs on machines
+that lost the earlier batches' results folder) gets its experiments' tables from the runs'
+own results, the same tables the pipeline's rule writes. Checked against the two tables of
+docs/study/thesis-fast-seed1 that Snakemake wrote (tracer_gamma: 18 runs; the wall sweep of
+the bidisperse bed, three of whose runs are another experiment's simulation)."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+STUDY = ROOT / "docs" / "study" / "thesis-fast-seed1"
+CONFIG = ROOT / "config" / "thesis-fast.yaml"
+
+
+def _copy_runs(out: Path, experiment: str) -> None:
+    for result in (STUDY / experiment / "runs").glob("*/post/segregation.csv"):
+        dest = out / result.relative_to(STUDY)
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(result, dest)
+
+
+def _build(out: Path) -> str:
+    proc = subprocess.run([sys.executable, str(ROOT / "bench" / "collect_study.py"), str(out),
+                           "--tables", str(CONFIG)], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout
+
+
+@pytest.mark.parametrize("experiment,others", [("tracer_gamma", []),
+                                               ("bidisperse_wall_friction", ["bidisperse_gamma"])])
+def test_tables_built_from_runs_are_the_pipeline_tables(tmp_path, experiment, others):
+    for name in [experiment, *others]:
+        _copy_runs(tmp_path, name)
+    stdout = _build(tmp_path)
+    assert experiment in stdout.split("tables written:")[1].splitlines()[0]
+    built = pd.read_csv(tmp_path / experiment / "segregation.csv")
+    golden = pd.read_csv(STUDY / experiment / "segregation.csv")
+    assert list(built.columns) == list(golden.columns)
+    assert list(built["run"]) == list(golden["run"])
+    for column in golden.columns:
+        if pd.api.types.is_numeric_dtype(golden[column]) and not \
+                pd.api.types.is_bool_dtype(golden[column]):
+            np.testing.assert_allclose(built[column].to_numpy(float),
+                                       golden[column].to_numpy(float), rtol=1e-5,
+                                       equal_nan=True, err_msg=column)
+        else:
+            assert built[column].fillna("").astype(str).tolist() == \
+                golden[column].fillna("").astype(str).tolist(), column
+    summary = pd.read_csv(tmp_path / experiment / "summary.csv")
+    assert len(summary) == len(pd.read_csv(STUDY / experiment / "summary.csv"))
+    assert "experiment_table" in (tmp_path / experiment / "table.log").read_text()
+
+
+def test_an_experiment_with_a_missing_run_gets_no_table(tmp_path):
+    _copy_runs(tmp_path, "bidisperse_wall_friction")     # its 0.5-0.9 are bidisperse_gamma's
+    stdout = _build(tmp_path)
+    assert not (tmp_path / "bidisperse_wall_friction" / "segregation.csv").exists()
+    line = next(l for l in stdout.splitlines() if l.startswith("bidisperse_wall_friction:"))
+    assert "3 missing: mu_gw0.5, mu_gw0.7, mu_gw0.9" in line
+
+
+def test_a_table_already_written_is_kept(tmp_path):
+    _copy_runs(tmp_path, "tracer_gamma")
+    (tmp_path / "tracer_gamma" / "segregation.csv").write_text("run\nkept\n")
+    _build(tmp_path)
+    assert (tmp_path / "tracer_gamma" / "segregation.csv").read_text() == "run\nkept\n"
