@@ -128,3 +128,21 @@ def test_tracers_of_several_sizes_are_fitted_each_alone_as_well(tmp_path):
     assert set(per["points"]) == {14, 7}
     collapse.figures.collapse_figure(table, fits, tmp_path / "c.png")
     assert (tmp_path / "c.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("named,why", [("bidisperse_gamma", "a bidisperse experiment"),
+                                       ("tracer_wall_friction", "sweeps no vibration key"),
+                                       ("no_such_experiment", "not an experiment")])
+def test_collapse_naming_an_experiment_it_cannot_use_is_a_config_error(named, why):
+    """Before any rule's params: a `collapse` entry that is not a tracer experiment sweeping
+    the vibration is refused with its key, not a KeyError in the rule."""
+    from pathlib import Path
+
+    from nutshake.derive.config import ConfigError, load_yaml
+    from nutshake.derive.experiments import expand
+    config = load_yaml(Path(__file__).resolve().parent.parent / "config" / "thesis-fast.yaml")
+    config["collapse"] = ["tracer_gamma", named]
+    with pytest.raises(ConfigError) as err:
+        expand(config)
+    assert err.value.key == "collapse[1]", why
+    assert "name tracer experiments of this config" in str(err.value)
