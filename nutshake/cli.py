@@ -143,23 +143,13 @@ def cmd_extremes(args) -> int:
 
 def cmd_tables(args) -> int:
     """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
-    import pandas as pd
-
-    from nutshake.derive.experiments import GROUP_KEYS
-    from nutshake.measure.tables import markdown_table
+    from nutshake.measure.tables import markdown_table, table_keys, tables_over_folders
     found = False
     folders = args.results or [args.results_folder or "results"]
     # One table per experiment over every folder (batches of a study, other seeds).
-    tables: dict[str, list] = {}
-    for folder in folders:
-        for path in sorted(Path(folder).glob("*/segregation.csv")):
-            tables.setdefault(path.parent.name, []).append(pd.read_csv(path))
-    for name in sorted(tables):
-        table = pd.concat(tables[name], ignore_index=True)
+    for name, (table, _) in tables_over_folders(folders).items():
         path = Path(name) / "segregation.csv"
-        swept = [c for c in table.columns[2:] if "." in c or c == "seed"]
-        group = next((k for k in swept if k in GROUP_KEYS), None)
-        x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)
+        group, x = table_keys(table)
         if "rise_time_surface_periods" in table:
             rules = (("surface", "tracer's top within the tolerance of the free surface",
                       "arrived_surface"),
@@ -179,6 +169,19 @@ def cmd_tables(args) -> int:
     if not found:
         print(f"no experiment tables under {', '.join(map(str, folders))}", file=sys.stderr)
         return 1
+    return 0
+
+
+def cmd_figures(args) -> int:
+    """Every experiment's segregation-time figure over one or more results folders."""
+    from nutshake.figures.experiment import segregation_time_over_folders
+    written = segregation_time_over_folders(args.results, args.out)
+    if not written:
+        print(f"no experiment tables with a swept value under {', '.join(args.results)}",
+              file=sys.stderr)
+        return 1
+    for path in written:
+        print(path)
     return 0
 
 
@@ -378,6 +381,12 @@ def main(argv=None) -> int:
     p.add_argument("--results", nargs="+", default=None,
                    help="results folders (default: results); an experiment's tables in "
                         "several folders (batches, seeds) are read as one")
+    p = command("figures", "draw every experiment's rise or crossing time against its swept "
+                "value over several results folders (seeds: the mean, the sd and every run)",
+                cmd_figures)
+    p.add_argument("--results", nargs="+", required=True,
+                   help="results folders; an experiment's tables in several are read as one")
+    p.add_argument("--out", required=True, help="folder of the figures (written if missing)")
     p = command("plan", "print the steps, CPU time and wall time of a config's runs, before "
                 "anything runs", cmd_plan, config=True)
     p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")

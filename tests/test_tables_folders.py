@@ -27,3 +27,27 @@ def test_tables_over_two_folders_give_mean_and_sd(tmp_path):
     one = subprocess.run([sys.executable, "-m", "nutshake", "tables", "--results",
                           str(tmp_path / "seed1")], capture_output=True, text=True)
     assert "| 4 d | 50.0 T |" in one.stdout
+
+
+def test_figures_over_two_folders_draw_the_mean_the_sd_and_every_seed(tmp_path):
+    from nutshake.figures.experiment import segregation_time_over_folders
+    write(tmp_path / "seed1", 1, 50.0)
+    write(tmp_path / "seed2", 2, 54.0)
+    drawn = segregation_time_over_folders([tmp_path / "seed1", tmp_path / "seed2"],
+                                          tmp_path / "figures")
+    (path, lines), = drawn.items()
+    assert path == tmp_path / "figures" / "tracer_gamma_segregation_time.png"
+    assert path.stat().st_size > 10_000
+    surface = next(l for l in lines if "surface rule" in l["label"])
+    assert surface["x"] == [3.0] and surface["mean"] == [52.0]
+    assert abs(surface["sd"][0] - 2.828) < 1e-3
+    assert sorted(surface["points"]) == [(3.0, 50.0), (3.0, 54.0)]
+    proc = subprocess.run([sys.executable, "-m", "nutshake", "figures", "--results",
+                           str(tmp_path / "seed1"), "--out", str(tmp_path / "one")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "one" / "tracer_gamma_segregation_time.png").exists()
+    empty = subprocess.run([sys.executable, "-m", "nutshake", "figures", "--results",
+                            str(tmp_path / "nothing"), "--out", str(tmp_path / "none")],
+                           capture_output=True, text=True)
+    assert empty.returncode == 1 and "no experiment tables" in empty.stderr

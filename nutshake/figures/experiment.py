@@ -39,10 +39,13 @@ def _label(key: str | None, value) -> str:
     return f"{_name(key)} {value:g}{unit}"
 
 
-def _segregation_time_figure(table, experiment: Mapping, groups, out) -> None:
-    """The rise (or crossing) time against the swept value, a line per group and rule; runs
-    that did not arrive within their run as open triangles at their last period."""
+def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[dict]:
+    """The rise (or crossing) time against the swept value, a line per group and rule through
+    the mean over the seeds (error bars: their sd), every seed's run a small point; runs that
+    did not arrive within their run as open triangles at their last period. Returns each
+    line drawn: its label, x values, means, sds and every run's point."""
     gkey, xkey = experiment["group"], experiment["x"]
+    lines = []
     tracer = experiment["kind"] == "tracer"
     measures = ([("rise_time_surface_periods", "arrived_surface", "-", "surface rule"),
                  ("rise_time_fixed_height_periods", "reached_fixed_height", "--",
@@ -55,13 +58,17 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> None:
             ((gi, g), m) for gi, g in enumerate(groups) for m in measures):
         sub = table if g is None else table[table[gkey] == g]
         colour = plt.cm.tab10(gi)
-        xs, means, stds = [], [], []
+        xs, means, stds, points = [], [], [], []
         for x, grp in (sub.groupby(xkey) if done_col in sub else []):
             done = grp[grp[done_col].astype(bool)]
             if len(done):
                 xs.append(x)
                 means.append(done[measure].mean())
                 stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
+            if len(grp) > 1:     # seeds: every run as a small point beside the mean
+                ax.plot([x] * len(done), done[measure], marker=".", ms=4, color=colour,
+                        alpha=0.6, ls="none")
+            points += [(x, float(v)) for v in done[measure]]
             if len(done) < len(grp):   # censored: not within the run
                 ax.plot([x], [grp["periods_run"].max()], marker="^", mfc="none",
                         color=colour, ls="none")
@@ -70,6 +77,7 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> None:
         name = ", ".join(x for x in (_label(gkey, g) if g is not None else None, rule) if x)
         ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour, ls=style,
                     label=name or None)
+        lines.append({"label": name, "x": xs, "mean": means, "sd": stds, "points": points})
     ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
     ax.text(ax.get_xlim()[0], table["periods_run"].max(), " open triangles: not within the run",
             fontsize=7, va="bottom", color="0.4")
@@ -81,6 +89,7 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> None:
     ax.set_title(f"{experiment['name']}", fontsize=9)
     fig.savefig(out, dpi=130)
     plt.close(fig)
+    return lines
 
 
 def _container_outline(ax, experiment: Mapping, top: float) -> None:
@@ -158,3 +167,25 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
               for ax in axes[0]]
     plt.close(fig)
     return panels
+
+
+def segregation_time_over_folders(folders, out_dir: str | Path) -> dict[Path, list[dict]]:
+    """The segregation-time figure of every experiment whose table (``segregation.csv``) is
+    in one or more of ``folders`` (batches of a study, other seeds), their runs read as one
+    table: the mean and sd over the seeds and every seed's run. Returns the figures written,
+    ``out_dir/<experiment>_segregation_time.png``, each with its lines."""
+    from nutshake.measure.tables import table_keys, tables_over_folders
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = {}
+    for name, (table, n_folders) in tables_over_folders(folders).items():
+        group, x = table_keys(table)
+        if x is None:
+            continue
+        experiment = {"name": f"{name} ({n_folders} folder{'s' if n_folders != 1 else ''})",
+                      "group": group, "x": x,
+                      "kind": "tracer" if "rise_time_surface_periods" in table else "bidisperse"}
+        groups = sorted(table[group].unique()) if group else [None]
+        out = out_dir / f"{name}_segregation_time.png"
+        written[out] = _segregation_time_figure(table, experiment, groups, out)
+    return written

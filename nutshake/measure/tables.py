@@ -151,3 +151,25 @@ def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None
             cells.append(cell_summary(runs, definition))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def tables_over_folders(folders: Sequence[str | Path]) -> dict[str, tuple[pd.DataFrame, int]]:
+    """Every experiment's table (``<experiment>/segregation.csv``) in one or more results
+    folders (batches of a study, other seeds), read as one: experiment -> (its runs, how many
+    folders held a table of it)."""
+    tables: dict[str, list] = {}
+    for folder in folders:
+        for path in sorted(Path(folder).glob("*/segregation.csv")):
+            tables.setdefault(path.parent.name, []).append(pd.read_csv(path))
+    return {name: (pd.concat(parts, ignore_index=True), len(parts))
+            for name, parts in sorted(tables.items())}
+
+
+def table_keys(table: pd.DataFrame) -> tuple[str | None, str | None]:
+    """(group key, x key) of an experiment's table: the tracer or large diameter it is grouped
+    by, and the other swept value (the seed is neither)."""
+    from nutshake.derive.experiments import GROUP_KEYS
+    swept = [c for c in table.columns[2:] if "." in c or c == "seed"]
+    group = next((k for k in swept if k in GROUP_KEYS), None)
+    x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)
+    return group, x
