@@ -3,8 +3,10 @@
 # profile by hand): installs munge, slurmctld, slurmd and the client tools from Debian if they
 # are missing, writes a slurm.conf for this host (all its CPUs, one partition "debug"), and
 # starts munged, slurmctld and slurmd (srun's MPI plugin: pmix, which Debian's Open MPI speaks). Accounting is off (no slurmdbd, no database): job states
-# come from squeue and scontrol, which keep a finished job for MinJobAge = 900 s, so the
-# profile's status command is squeue (profiles/slurm). Idempotent; needs root.
+# come from squeue and scontrol, which keep a finished job for MinJobAge = 86400 s (a day:
+# with 900 s a test pipeline slowed to 21 minutes by a loaded machine lost its first jobs'
+# records before the test read them; 0, "never purge", is refused by Debian's slurmctld,
+# which then takes 2 s), so the profile's status command is squeue (profiles/slurm). Idempotent; needs root.
 #   tests/cluster/start-slurm.sh      # prints the node's line of `sinfo` when it is up
 #   tests/cluster/stop-slurm.sh
 set -euo pipefail
@@ -63,7 +65,7 @@ ReturnToService=2
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/none
-MinJobAge=900
+MinJobAge=86400
 KillWait=5
 OverTimeLimit=0
 InactiveLimit=0
@@ -73,6 +75,8 @@ NodeName=${host} NodeAddr=127.0.0.1 CPUs=${cpus} RealMemory=${mem} State=UNKNOWN
 PartitionName=debug Nodes=${host} Default=YES MaxTime=INFINITE State=UP
 CONF
 
+# Daemons left running by an earlier start read this slurm.conf again.
+pgrep -x slurmctld >/dev/null && { scontrol reconfigure >/dev/null 2>&1 || true; }
 pgrep -x slurmctld >/dev/null || slurmctld
 pgrep -x slurmd >/dev/null || slurmd
 for _ in $(seq 60); do
