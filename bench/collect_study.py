@@ -114,7 +114,7 @@ def write_tables(out: Path, config: Path) -> tuple[list[str], dict[str, list[str
     """The tables of the experiments of ``config`` whose runs are all collected in ``out`` and
     that have none yet; returns those written and, per experiment left, its missing runs."""
     from nutshake.derive.config import load_yaml
-    from nutshake.derive.experiments import expand, same_runs
+    from nutshake.derive.experiments import expand, same_runs, simulated_as, table_rows
     from nutshake.measure.tables import experiment_table
     experiments = expand(load_yaml(config))
     same = same_runs(experiments)
@@ -122,15 +122,14 @@ def write_tables(out: Path, config: Path) -> tuple[list[str], dict[str, list[str
     for name, exp in experiments.items():
         if (out / name / "segregation.csv").exists():
             continue
-        files, runs, lacking = [], [], []
+        files, lacking = [], []
         for run in exp.runs:
-            shaken = same.get((name, run.name), (name, run.name))
+            shaken = simulated_as(exp, run.name, same)
             path = out / shaken[0] / "runs" / shaken[1] / "post" / "segregation.csv"
             if not path.exists():
                 lacking.append(run.name)
             files.append(str(path))
-            runs.append([run.name, run.bed, run.values,
-                         "/".join(shaken) if (name, run.name) in same else None])
+        runs = table_rows(exp, same)
         if lacking:
             missing[name] = lacking
             continue

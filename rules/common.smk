@@ -11,7 +11,7 @@ from nutshake.studies.resources import mem_mb, mpi_resource, runtime_minutes
 from nutshake.derive.config import ConfigError
 from nutshake.run.render import template_files
 from nutshake.derive.scene import stage_view
-from nutshake.derive.experiments import same_runs
+from nutshake.derive.experiments import same_runs, simulated_as as _simulated_as, table_rows
 from nutshake.studies.collapse import run_vibration
 from nutshake.run.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
 
@@ -117,7 +117,7 @@ def run_ranks(wildcards):
 def simulated_as(name, run):
     """The (experiment, run) whose directory holds a run: its own, or the earlier run it is
     the same simulation as (SAME)."""
-    return SAME.get((name, run), (name, run))
+    return _simulated_as(EXPERIMENTS[name], run, SAME)
 
 
 def experiment_runs(name, pattern):
@@ -258,9 +258,7 @@ def experiment_swept(wildcards):
 def experiment_run_values(wildcards):
     """[name, bed, swept values, the run it is simulated as ("experiment/run", or None)]
     per run of the experiment."""
-    return [[r.name, r.bed, r.values,
-             "/".join(SAME[(wildcards.exp, r.name)]) if (wildcards.exp, r.name) in SAME
-             else None] for r in EXPERIMENTS[wildcards.exp].runs]
+    return table_rows(EXPERIMENTS[wildcards.exp], SAME)
 
 
 def tradeoff_results(wildcards):

@@ -6,7 +6,8 @@ import pandas as pd
 import pytest
 
 from nutshake.derive.config import load_yaml
-from nutshake.derive.experiments import expand, run_fingerprint, same_runs
+from nutshake.derive.experiments import (expand, run_fingerprint, same_runs, simulated_as,
+                                         table_rows)
 from nutshake.measure import tables
 
 from conftest import ROOT
@@ -38,6 +39,23 @@ def test_the_friction_rule_makes_the_wall_sweep_at_and_above_the_grains_one_run(
     assert same[("bidisperse_amplitude", "A2")] == ("bidisperse_gamma", "large4_gamma3")
     # The grain sweep's 0.7 changes the grain-grain contacts.
     assert ("bidisperse_grain_friction", "mu_gg0.7") not in same
+
+
+def test_a_table_reads_a_shared_run_from_the_run_it_is_simulated_as(thesis_fast):
+    """The pipeline's table rule and bench/collect_study.py --tables take their rows from
+    table_rows and their files from simulated_as."""
+    experiments = expand(thesis_fast)
+    same = same_runs(experiments)
+    wall = experiments["tracer_wall_friction"]
+    rows = {row[0]: row for row in table_rows(wall, same)}
+    assert [r.name for r in wall.runs] == list(rows)
+    assert rows["tracer3_mu_gw0.7"][3] == "tracer_gamma/tracer3_gamma3"
+    assert rows["tracer3_mu_gw0.3"][3] is None
+    assert rows["tracer3_mu_gw0.3"][2] == wall.runs[[r.name for r in wall.runs]
+                                                     .index("tracer3_mu_gw0.3")].values
+    assert simulated_as(wall, "tracer3_mu_gw0.7", same) == ("tracer_gamma", "tracer3_gamma3")
+    assert simulated_as(wall, "tracer3_mu_gw0.3", same) == ("tracer_wall_friction",
+                                                            "tracer3_mu_gw0.3")
 
 
 def test_in_the_lab_frame_the_amplitude_sweeps_box_makes_another_simulation(thesis_fast):

@@ -413,3 +413,18 @@ def same_runs(experiments: Mapping[str, Experiment]) -> dict[tuple[str, str], tu
             else:
                 first[key] = (exp.name, run.name)
     return same
+
+
+def simulated_as(exp: Experiment, run_name: str,
+                 same: Mapping[tuple[str, str], tuple[str, str]]) -> tuple[str, str]:
+    """The (experiment, run) whose directory holds a run: its own, or the earlier run it is
+    the same simulation as (``same``, from :func:`same_runs`)."""
+    return same.get((exp.name, run_name), (exp.name, run_name))
+
+
+def table_rows(exp: Experiment, same: Mapping[tuple[str, str], tuple[str, str]]) -> list[list]:
+    """What an experiment's table needs of each run: [name, bed, swept values, the run it is
+    simulated as ("experiment/run", or None when it is simulated in its own directory)]."""
+    return [[r.name, r.bed, r.values,
+             "/".join(same[(exp.name, r.name)]) if (exp.name, r.name) in same else None]
+            for r in exp.runs]
