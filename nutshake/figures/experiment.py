@@ -53,7 +53,11 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
                  ("rise_time_study_rule_periods", "reached_study_rule", ":",
                   "study's rule")] if tracer else
                 [("crossing_time_periods", "crossed", "-", None)])
-    fig, ax = plt.subplots(figsize=(6.0, 4.0), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(6.0, 4.4), constrained_layout=True)
+    values = sorted(float(v) for v in table[xkey].unique()) if xkey in table else [0.0]
+    # Every run's point and every censored triangle a little to the right of the mean, each
+    # group at its own offset, so that neither hides behind the mean's marker or another group.
+    step = 0.012 * ((values[-1] - values[0]) or 1.0)
     for (gi, g), (measure, done_col, style, rule) in (
             ((gi, g), m) for gi, g in enumerate(groups) for m in measures):
         sub = table if g is None else table[table[gkey] == g]
@@ -65,12 +69,13 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
                 xs.append(x)
                 means.append(done[measure].mean())
                 stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
+            beside = x + step * (1.5 + gi)
             if len(grp) > 1:     # seeds: every run as a small point beside the mean
-                ax.plot([x] * len(done), done[measure], marker=".", ms=4, color=colour,
-                        alpha=0.6, ls="none")
+                ax.plot([beside] * len(done), done[measure], marker="o", ms=3, mfc="none",
+                        mew=0.8, color=colour, alpha=0.8, ls="none")
             points += [(x, float(v)) for v in done[measure]]
             if len(done) < len(grp):   # censored: not within the run
-                ax.plot([x], [grp["periods_run"].max()], marker="^", mfc="none",
+                ax.plot([beside], [grp["periods_run"].max()], marker="^", mfc="none",
                         color=colour, ls="none")
         if done_col not in sub:
             continue
@@ -79,14 +84,15 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
                     label=name or None)
         lines.append({"label": name, "x": xs, "mean": means, "sd": stds, "points": points})
     ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
-    ax.text(ax.get_xlim()[0], table["periods_run"].max(), " open triangles: not within the run",
-            fontsize=7, va="bottom", color="0.4")
     ax.set_xlabel(_name(xkey))
     ax.set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
     ax.set_ylim(bottom=0)
     if gkey or tracer:
         ax.legend(fontsize=7)
-    ax.set_title(f"{experiment['name']}", fontsize=9)
+    seeds = int(table.groupby([c for c in (gkey, xkey) if c]).size().max()) if xkey else 1
+    ax.set_title(f"{experiment['name']}\n" + ("mean ± sd over the seeds; small circles: each "
+                 "run\n" if seeds > 1 else "") + "open triangles: not within the run (at its "
+                 "last period)", fontsize=8)
     fig.savefig(out, dpi=130)
     plt.close(fig)
     return lines
