@@ -24,7 +24,7 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from nutshake.derive.experiments import same_runs, simulated_as  # noqa: E402
+from nutshake.derive.experiments import run_files, same_runs  # noqa: E402
 from nutshake.run.workflow import load_experiments  # noqa: E402
 from nutshake.studies import collapse  # noqa: E402
 
@@ -45,10 +45,9 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
             rows = []
-            for run in ex[name].runs:
-                e, r = simulated_as(ex[name], run.name, same)
-                path = args.results / e / "runs" / r / "post" / "segregation.csv"
-                if path.exists():
+            for run, path in zip(ex[name].runs,
+                                 run_files(args.results, ex[name], same, "post/segregation.csv")):
+                if Path(path).exists():
                     rows.append(pd.read_csv(path).assign(run=run.name))
             if not rows:
                 continue

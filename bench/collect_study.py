@@ -2,7 +2,7 @@
 
     .venv/bin/python bench/collect_study.py RESULTS OUT [--experiments NAME ...] [--partial]
     .venv/bin/python bench/collect_study.py RESULTS OUT --scenes CONFIG
-    .venv/bin/python bench/collect_study.py OUT --tables CONFIG
+    .venv/bin/python bench/collect_study.py OUT --tables CONFIG [--partial]
 
 Every finished experiment under RESULTS (its ``segregation.csv`` written) is copied to
 ``OUT/<experiment>/``: its tables and figures, and for each of its runs and beds the small
@@ -18,7 +18,10 @@ tables built with ``--tables CONFIG``: for every experiment of CONFIG whose runs
 OUT (a run that is the very simulation of another read from that one's folder, as the pipeline
 does) and that has no table yet, ``segregation.csv`` and ``summary.csv`` are written by the
 pipeline's own ``experiment_table`` (the rule ``experiment_table``'s function), with a
-``table.log`` saying so.
+``table.log`` saying so. With ``--partial`` an experiment with only some of its runs in OUT
+(a seed run in part) gets a table of those: its ``table.log`` starts ``partial table:`` and
+names the runs missing, ``nutshake tables`` over several folders counts its runs in each
+cell, and the next ``--tables`` rebuilds it (the whole table once every run is there).
 """
 from __future__ import annotations
 
@@ -110,35 +113,54 @@ def write_scenes(out: Path, config: Path) -> list[str]:
     return written
 
 
-def write_tables(out: Path, config: Path) -> tuple[list[str], dict[str, list[str]]]:
+PARTIAL = "partial table:"
+
+
+def _is_partial(folder: Path) -> bool:
+    """Whether an experiment's table in ``folder`` was built from some of its runs only."""
+    log = folder / "table.log"
+    return log.exists() and log.read_text().startswith(PARTIAL)
+
+
+def write_tables(out: Path, config: Path, partial: bool = False
+                 ) -> tuple[list[str], dict[str, list[str]]]:
     """The tables of the experiments of ``config`` whose runs are all collected in ``out`` and
-    that have none yet; returns those written and, per experiment left, its missing runs."""
+    that have none yet; returns those written and, per experiment left, its missing runs.
+    With ``partial`` an experiment with some of its own runs collected (not only runs it
+    shares with another experiment) gets a table of the runs collected (its
+    table.log says so and names the runs missing; a partial table is rebuilt on every call,
+    and gives way to the whole table once every run is there)."""
     from nutshake.derive.config import load_yaml
-    from nutshake.derive.experiments import expand, same_runs, simulated_as, table_rows
+    from nutshake.derive.experiments import expand, run_files, same_runs, table_rows
     from nutshake.measure.tables import experiment_table
     experiments = expand(load_yaml(config))
     same = same_runs(experiments)
     written, missing = [], {}
     for name, exp in experiments.items():
-        if (out / name / "segregation.csv").exists():
+        folder = out / name
+        if (folder / "segregation.csv").exists() and not _is_partial(folder):
             continue
-        files, lacking = [], []
-        for run in exp.runs:
-            shaken = simulated_as(exp, run.name, same)
-            path = out / shaken[0] / "runs" / shaken[1] / "post" / "segregation.csv"
-            if not path.exists():
-                lacking.append(run.name)
-            files.append(str(path))
+        files = run_files(out, exp, same, "post/segregation.csv")
         runs = table_rows(exp, same)
+        have = [Path(f).exists() for f in files]
+        lacking = [run.name for run, h in zip(exp.runs, have) if not h]
         if lacking:
             missing[name] = lacking
-            continue
-        experiment_table(files, runs, exp.swept, out / name / "segregation.csv",
-                         out / name / "summary.csv")
-        (out / name / "table.log").write_text(
-            f"built by bench/collect_study.py --tables {config} from the collected runs' "
-            f"post/segregation.csv ({len(runs)} runs; nutshake.measure.tables.experiment_table)\n")
-        written.append(name)
+            own = [h for r, h in zip(exp.runs, have) if (name, r.name) not in same]
+            if not partial or not any(own):     # only other experiments' runs: no table
+                continue
+            files = [f for f, h in zip(files, have) if h]
+            runs = [r for r, h in zip(runs, have) if h]
+        experiment_table(files, runs, exp.swept, folder / "segregation.csv",
+                         folder / "summary.csv")
+        built = (f"built by bench/collect_study.py --tables {config} from the collected runs' "
+                 f"post/segregation.csv ({len(runs)} runs; "
+                 f"nutshake.measure.tables.experiment_table)\n")
+        head = (f"{PARTIAL} {len(runs)} of {len(exp.runs)} runs collected; missing: "
+                f"{', '.join(lacking)}\n" if lacking else "")
+        (folder / "table.log").write_text(head + built)
+        written.append(name + (f" (partial, {len(runs)} of {len(exp.runs)} runs)"
+                               if lacking else ""))
     return written, missing
 
 
@@ -148,7 +170,9 @@ def main(argv=None) -> int:
     ap.add_argument("out", type=Path, nargs="?")
     ap.add_argument("--experiments", nargs="*", default=None)
     ap.add_argument("--partial", action="store_true",
-                    help="also the finished runs of experiments that have not finished")
+                    help="also the finished runs of experiments that have not finished; with "
+                         "--tables, a table of the runs collected for such an experiment "
+                         "(its table.log says it is partial and which runs are missing)")
     ap.add_argument("--scenes", type=Path, default=None, metavar="CONFIG",
                     help="also write scene.json, derived from CONFIG, for collected runs "
                          "that recorded none (OUT's runs made with CONFIG)")
@@ -159,7 +183,7 @@ def main(argv=None) -> int:
     if args.tables:
         if args.out is not None:
             ap.error("--tables takes one folder, the collected study")
-        written, missing = write_tables(args.results, args.tables)
+        written, missing = write_tables(args.results, args.tables, args.partial)
         print("tables written: " + (", ".join(written) or "none"))
         for name, runs in missing.items():
             print(f"{name}: not all runs collected, {len(runs)} missing: {', '.join(runs)}")

@@ -150,6 +150,10 @@ def cmd_tables(args) -> int:
     for name, (table, _) in tables_over_folders(folders).items():
         path = Path(name) / "segregation.csv"
         group, x = table_keys(table)
+        # A table built from some of an experiment's runs (a seed run in part) says so.
+        partial = [f"{folder}: {log.read_text().splitlines()[0]}" for folder in folders
+                   if (log := Path(folder) / name / "table.log").exists()
+                   and log.read_text().startswith("partial table:")]
         if "rise_time_surface_periods" in table:
             rules = (("surface", "tracer's top within the tolerance of the free surface",
                       "arrived_surface"),
@@ -161,9 +165,11 @@ def cmd_tables(args) -> int:
                 if column not in table:     # a table analysed before the rule existed
                     continue
                 print(f"\n### {path.parent.name}: rise time, {words}\n")
+                print("".join(f"{line}\n\n" for line in partial), end="")
                 print(markdown_table(table, x, group, definition))
         else:
             print(f"\n### {path.parent.name}\n")
+            print("".join(f"{line}\n\n" for line in partial), end="")
             print(markdown_table(table, x, group))
         found = True
     if not found:

@@ -11,7 +11,7 @@ from nutshake.studies.resources import mem_mb, mpi_resource, runtime_minutes
 from nutshake.derive.config import ConfigError
 from nutshake.run.render import template_files
 from nutshake.derive.scene import stage_view
-from nutshake.derive.experiments import same_runs, simulated_as as _simulated_as, table_rows
+from nutshake.derive.experiments import run_files, same_runs, table_rows
 from nutshake.studies.collapse import run_vibration
 from nutshake.run.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
 
@@ -114,17 +114,10 @@ def run_ranks(wildcards):
     return RUNS[(wildcards.exp, wildcards.run)].scene["numerics"]["mpi_ranks"]
 
 
-def simulated_as(name, run):
-    """The (experiment, run) whose directory holds a run: its own, or the earlier run it is
-    the same simulation as (SAME)."""
-    return _simulated_as(EXPERIMENTS[name], run, SAME)
-
-
 def experiment_runs(name, pattern):
     """``pattern`` (a path under the run directory) for every run of an experiment: a run that
     is the same simulation as an earlier one is read from that one's directory."""
-    return [f"{RESULTS}/{e}/runs/{r}/{pattern}"
-            for e, r in (simulated_as(name, run.name) for run in EXPERIMENTS[name].runs)]
+    return run_files(RESULTS, EXPERIMENTS[name], SAME, pattern)
 
 
 def simulated_beds(name):

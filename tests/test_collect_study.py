@@ -24,9 +24,10 @@ def _copy_runs(out: Path, experiment: str) -> None:
         shutil.copy2(result, dest)
 
 
-def _build(out: Path) -> str:
+def _build(out: Path, *more: str) -> str:
     proc = subprocess.run([sys.executable, str(ROOT / "bench" / "collect_study.py"), str(out),
-                           "--tables", str(CONFIG)], capture_output=True, text=True, cwd=ROOT)
+                           "--tables", str(CONFIG), *more], capture_output=True, text=True,
+                          cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
     return proc.stdout
 
@@ -69,3 +70,33 @@ def test_a_table_already_written_is_kept(tmp_path):
     (tmp_path / "tracer_gamma" / "segregation.csv").write_text("run\nkept\n")
     _build(tmp_path)
     assert (tmp_path / "tracer_gamma" / "segregation.csv").read_text() == "run\nkept\n"
+
+
+def test_a_partial_table_holds_the_runs_collected_and_gives_way_to_the_whole(tmp_path):
+    """--partial: a seed run in part gets a table of its runs, marked partial, rebuilt once
+    the others arrive; a whole table is never replaced by it."""
+    _copy_runs(tmp_path, "tracer_gamma")
+    runs = tmp_path / "tracer_gamma" / "runs"
+    held = tmp_path / "held"
+    shutil.move(runs / "tracer2_gamma5", held)
+    stdout = _build(tmp_path, "--partial")
+    assert "tracer_gamma (partial, 17 of 18 runs)" in stdout
+    table = pd.read_csv(tmp_path / "tracer_gamma" / "segregation.csv")
+    golden = pd.read_csv(STUDY / "tracer_gamma" / "segregation.csv")
+    assert list(table["run"]) == [r for r in golden["run"] if r != "tracer2_gamma5"]
+    np.testing.assert_allclose(
+        table["rise_time_surface_periods"].to_numpy(float),
+        golden[golden["run"] != "tracer2_gamma5"]["rise_time_surface_periods"].to_numpy(float),
+        rtol=1e-5, equal_nan=True)
+    log = (tmp_path / "tracer_gamma" / "table.log").read_text()
+    assert log.startswith("partial table: 17 of 18 runs collected; missing: tracer2_gamma5")
+    # Without --partial nothing is built from a part, and the missing run is named.
+    assert "1 missing: tracer2_gamma5" in _build(tmp_path)
+    # The run arrives: the next build writes the whole table in place of the partial one.
+    shutil.move(held, runs / "tracer2_gamma5")
+    assert "tracer_gamma\n" in _build(tmp_path).split("tables written: ")[1]
+    assert len(pd.read_csv(tmp_path / "tracer_gamma" / "segregation.csv")) == 18
+    assert not (tmp_path / "tracer_gamma" / "table.log").read_text().startswith("partial")
+    # ... and a whole table stays whole.
+    _build(tmp_path, "--partial")
+    assert len(pd.read_csv(tmp_path / "tracer_gamma" / "segregation.csv")) == 18

@@ -6,8 +6,8 @@ import pandas as pd
 import pytest
 
 from nutshake.derive.config import load_yaml
-from nutshake.derive.experiments import (expand, run_fingerprint, same_runs, simulated_as,
-                                         table_rows)
+from nutshake.derive.experiments import (expand, run_files, run_fingerprint, same_runs,
+                                         simulated_as, table_rows)
 from nutshake.measure import tables
 
 from conftest import ROOT
@@ -43,7 +43,7 @@ def test_the_friction_rule_makes_the_wall_sweep_at_and_above_the_grains_one_run(
 
 def test_a_table_reads_a_shared_run_from_the_run_it_is_simulated_as(thesis_fast):
     """The pipeline's table rule and bench/collect_study.py --tables take their rows from
-    table_rows and their files from simulated_as."""
+    table_rows and their files from run_files (through simulated_as)."""
     experiments = expand(thesis_fast)
     same = same_runs(experiments)
     wall = experiments["tracer_wall_friction"]
@@ -56,6 +56,12 @@ def test_a_table_reads_a_shared_run_from_the_run_it_is_simulated_as(thesis_fast)
     assert simulated_as(wall, "tracer3_mu_gw0.7", same) == ("tracer_gamma", "tracer3_gamma3")
     assert simulated_as(wall, "tracer3_mu_gw0.3", same) == ("tracer_wall_friction",
                                                             "tracer3_mu_gw0.3")
+    files = run_files("R", wall, same, "post/segregation.csv")
+    assert len(files) == len(wall.runs)
+    by_run = dict(zip((r.name for r in wall.runs), files))
+    assert by_run["tracer3_mu_gw0.7"] == "R/tracer_gamma/runs/tracer3_gamma3/post/segregation.csv"
+    assert by_run["tracer3_mu_gw0.3"] == ("R/tracer_wall_friction/runs/tracer3_mu_gw0.3/"
+                                          "post/segregation.csv")
 
 
 def test_in_the_lab_frame_the_amplitude_sweeps_box_makes_another_simulation(thesis_fast):

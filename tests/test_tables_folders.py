@@ -27,6 +27,16 @@ def test_tables_over_two_folders_give_mean_and_sd(tmp_path):
     one = subprocess.run([sys.executable, "-m", "nutshake", "tables", "--results",
                           str(tmp_path / "seed1")], capture_output=True, text=True)
     assert "| 4 d | 50.0 T |" in one.stdout
+    # A folder whose table holds some of the experiment's runs says so above the table.
+    assert "partial table" not in proc.stdout
+    (tmp_path / "seed2" / "tracer_gamma" / "table.log").write_text(
+        "partial table: 1 of 18 runs collected; missing: tracer2_gamma1\nbuilt by ...\n")
+    part = subprocess.run([sys.executable, "-m", "nutshake", "tables", "--results",
+                           str(tmp_path / "seed1"), str(tmp_path / "seed2")],
+                          capture_output=True, text=True)
+    assert (f"{tmp_path / 'seed2'}: partial table: 1 of 18 runs collected; missing: "
+            "tracer2_gamma1") in part.stdout
+    assert str(tmp_path / "seed1") + ":" not in part.stdout
 
 
 def test_figures_over_two_folders_draw_the_mean_the_sd_and_every_seed(tmp_path):

@@ -422,6 +422,17 @@ def simulated_as(exp: Experiment, run_name: str,
     return same.get((exp.name, run_name), (exp.name, run_name))
 
 
+def run_files(root: Any, exp: Experiment, same: Mapping[tuple[str, str], tuple[str, str]],
+              pattern: str) -> list[str]:
+    """``pattern`` (a path under a run's directory, e.g. ``post/segregation.csv``) for every run
+    of ``exp``, in its runs' order, under the results layout rooted at ``root``
+    (``<root>/<experiment>/runs/<run>/<pattern>``): a run that is the same simulation as an
+    earlier one (``same``) is read from that one's directory. The pipeline's input functions,
+    ``bench/collect_study.py`` and ``bench/collapse_runs.py`` all find runs through it."""
+    return [f"{root}/{e}/runs/{r}/{pattern}"
+            for e, r in (simulated_as(exp, run.name, same) for run in exp.runs)]
+
+
 def table_rows(exp: Experiment, same: Mapping[tuple[str, str], tuple[str, str]]) -> list[list]:
     """What an experiment's table needs of each run: [name, bed, swept values, the run it is
     simulated as ("experiment/run", or None when it is simulated in its own directory)]."""
