@@ -141,6 +141,20 @@ def cmd_extremes(args) -> int:
     return 0
 
 
+def cmd_stop(args) -> int:
+    """Ask a shake under way to stop at its next period check, keeping what it has."""
+    from nutshake.run.stages import request_hand_stop
+    try:
+        path = request_hand_stop(args.run, args.reason)
+    except ValueError as err:
+        print(f"nutshake stop: {err}", file=sys.stderr)
+        return 2
+    print(f"{path}: the shake stops at its next check (the end of the period under way), "
+          f"settles and writes its outputs as at an early stop; the pipeline then goes on, "
+          f"and the run's result says it was stopped by hand at that period")
+    return 0
+
+
 def cmd_tables(args) -> int:
     """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
     from nutshake.measure.tables import markdown_table, table_keys, tables_over_folders
@@ -351,6 +365,26 @@ def cmd_twobody(args) -> int:
 CONFIG_HELP = "the config file (default: config/params.yaml)"
 
 
+def _dispatch(args, extra) -> int:
+    """Run the chosen command; a bad config or a closed pipe ends it with a line, not a trace."""
+    try:
+        if args.command == "run":
+            return cmd_run(args, extra)
+        return args.func(args)
+    except ConfigError as exc:
+        if exc.key == "<file>":     # the file itself: no such file, not UTF-8, not YAML
+            print(f"nutshake: {exc.reason}: {exc.value}", file=sys.stderr)
+        else:
+            print(f"nutshake: invalid config: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:         # `nutshake status | head`
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            pass
+        return 0
+
+
 def main(argv=None) -> int:
     from nutshake import __version__
     parser = argparse.ArgumentParser(prog="nutshake", description=__doc__,
@@ -370,6 +404,10 @@ def main(argv=None) -> int:
     p.add_argument("-j", "--jobs", type=int, default=2, help="jobs at once (default: 2)")
     p = command("status", "list every simulation under results/ with its progress", cmd_status)
     p.add_argument("--results", default="results", help="the results folder (default: results)")
+    p = command("stop", "stop a shake under way at its next period, keeping its outputs",
+                cmd_stop)
+    p.add_argument("run", help="results/<experiment>/runs/<run>, or its shake/ folder")
+    p.add_argument("--reason", required=True, help="why (written into the run's result)")
     p = command("scene", "print the derived scene of a config as JSON", cmd_scene, config=True)
     p.add_argument("--run", help="EXPERIMENT/RUN: that run's scene (default: the base scene)")
     p = sub.add_parser("render", help="print one stage's deck for a config",
@@ -398,8 +436,8 @@ def main(argv=None) -> int:
     p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")
     p.add_argument("--calibrate", action="store_true",
                    help="measure this machine's throughput first (runs LIGGGHTS, about a minute)")
-    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"),
-                   help="this machine's measured throughput (default: results/calibration.json)")
+    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"), help=(
+        "this machine's measured throughput (default: results/calibration.json)"))
     p.add_argument("--calibrate-answers", nargs="+", default=None, metavar="TABLE",
                    help="refit the answer time model on measured runs first (CSV tables with "
                         "a role column, 'fit' or 'check': nutshake.studies.answers) and store "
@@ -409,27 +447,11 @@ def main(argv=None) -> int:
                    help="the results folder of this config's study under way: finished "
                         "simulations count at their measured CPU time")
     command("twobody", "measure one collision per pair type in the engine against the derived "
-            "restitution and collision time (runs the engine, seconds)", cmd_twobody,
-            config=True)
+            "restitution and collision time (runs the engine, seconds)", cmd_twobody, True)
     args, extra = parser.parse_known_args(argv)
     if extra and args.command != "run":
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
-    try:
-        if args.command == "run":
-            return cmd_run(args, extra)
-        return args.func(args)
-    except ConfigError as exc:
-        if exc.key == "<file>":     # the file itself: no such file, not UTF-8, not YAML
-            print(f"nutshake: {exc.reason}: {exc.value}", file=sys.stderr)
-        else:
-            print(f"nutshake: invalid config: {exc}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:         # `nutshake status | head`
-        try:
-            sys.stdout = open(os.devnull, "w")
-        except OSError:
-            pass
-        return 0
+    return _dispatch(args, extra)
 
 
 if __name__ == "__main__":

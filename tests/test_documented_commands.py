@@ -31,7 +31,8 @@ NOT_RUN = {
         "the report of finished results: tests/test_pipeline.py::test_html_report",
 }
 ENGINE_SUBCOMMANDS = {"twobody": "runs one collision in the engine",
-                      "extremes": "runs the stability matrix in the engine (minutes)"}
+                      "extremes": "runs the stability matrix in the engine (minutes)",
+                      "stop": "acts on a shake under way (tests/test_hand_stop.py stops one)"}
 
 
 def documented_commands() -> list[tuple[str, str]]:

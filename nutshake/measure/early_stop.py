@@ -6,8 +6,10 @@ functions the analysis uses) and writes the verdict as an engine include file:
 ``variable stop equal 1`` once the answer (tracer at the surface, or the families crossed) has
 held at ``stay_periods`` rest samples in a row, once a run that has not arrived has stalled
 (:func:`nutshake.measure.sampling.stall`, with ``run.stall_stop_periods``), or once more grains have
-left the container than ``checks.max_escapes`` (with ``checks.escapes: remove``), else 0. The surfaces already computed are kept
-in a state file with the record's byte offset, so each check reads only the new frames.
+left the container than ``checks.max_escapes`` (with ``checks.escapes: remove``), or once the user
+has asked for a stop by hand (``nutshake stop RUN``: the file :data:`HAND_STOP` in the shake's
+folder), else 0. The surfaces already computed are kept in a state file with the record's byte
+offset, so each check reads only the new frames.
 
 PLAN is a JSON file the shake stage writes beside the deck: the shake stage's scene, the settled
 bed's figures and the file names (relative to the deck's folder). A check that fails writes
@@ -24,6 +26,11 @@ from nutshake.io import markers
 from nutshake.io import readers
 from nutshake.measure import sampling
 from nutshake.io.files import atomic_write_text
+
+HAND_STOP = "stop_by_hand"
+"""A file in a shake's folder that asks its next check to stop the run (``nutshake stop``): the
+engine ends the shake as at an early stop (whole periods, the settle, every output written),
+and the post stage's result says the run was stopped by hand, censored where it had no answer."""
 
 
 def verdict(plan: dict, workdir: Path) -> dict:
@@ -80,6 +87,8 @@ def main(argv: list[str] | None = None) -> int:
     out = workdir / plan["files"]["verdict"]
     try:
         v = verdict(plan, workdir)
+        if (workdir / HAND_STOP).exists():
+            v["stop"] = True
         text = (f"variable stop equal {int(v['stop'])}\n"
                 + markers.EARLY_STOP_CHECK.print(
                     periods=v["periods"], samples=v["samples"], streak=v["streak"],

@@ -19,8 +19,9 @@ import pandas as pd
 
 from nutshake.derive import mesh
 from nutshake.io import markers, readers
-from nutshake.io.files import FAILED, PART, atomic_path, atomic_write_json
+from nutshake.io.files import FAILED, PART, atomic_path, atomic_write_json, atomic_write_text
 from nutshake.measure import analysis, sampling
+from nutshake.measure.early_stop import HAND_STOP
 from nutshake.measure.health import (PhysicsError, at_rest, check_series, escape_stop,
                                      flight_report, flight_words, shake_report)
 from nutshake.run import resume as resuming
@@ -230,6 +231,38 @@ def _write_early_stop_plan(scene: Mapping, workdir: Path, bed_summary: Mapping |
                   "log": "early_stop.log"}})
 
 
+def hand_stop(shake_dir: str | Path) -> str | None:
+    """The reason given for a stop asked by hand in a shake's folder (``nutshake stop``), or
+    None when none was asked."""
+    path = Path(shake_dir) / HAND_STOP
+    if not path.exists():
+        return None
+    return path.read_text().strip() or "no reason given"
+
+
+def request_hand_stop(shake_dir: str | Path, reason: str) -> Path:
+    """Ask a shake under way to stop at its next check (once a period), keeping everything it
+    has computed. Raises ValueError, naming why, where no such stop can be made: no shake under
+    way there, one already finished, or a deck without a check a period."""
+    shake_dir = Path(shake_dir)
+    if (shake_dir / "shake").is_dir():
+        shake_dir = shake_dir / "shake"
+    if not (shake_dir / "progress.json").exists():
+        raise ValueError(f"{shake_dir}: no shake here (no progress.json); give a run's "
+                         f"directory, results/<experiment>/runs/<run>, or its shake/ folder")
+    if (shake_dir / "series.dat").exists():
+        raise ValueError(f"{shake_dir}: this shake has finished (series.dat is written)")
+    if not (shake_dir / EARLY_STOP_PLAN).exists():
+        raise ValueError(f"{shake_dir}: this shake's deck has no check a period "
+                         f"(shake.early_stop is off and checks.escapes is not remove), so it "
+                         f"cannot stop on request; stopping its engine leaves it to resume "
+                         f"from its last checkpoint")
+    if not reason.strip():
+        raise ValueError("reason: say why the run is stopped (it goes into the result)")
+    atomic_write_text(shake_dir / HAND_STOP, reason.strip() + "\n")
+    return shake_dir / HAND_STOP
+
+
 def _checked_shake(scene: Mapping, workdir: Path, names: list[str], result: dict) -> dict:
     """Check a finished shake's outputs (the deck's report, the series' length and health, the
     record) and note in ``result`` why it stopped early; returns the deck's report. A shake
@@ -249,9 +282,11 @@ def _checked_shake(scene: Mapping, workdir: Path, names: list[str], result: dict
         lost = escape_stop(series, scene)
         if report["stopped_early"]:
             result["stopped_early_at_period"] = end / scene["shake"]["steps_per_period"]
+            hand = hand_stop(workdir)
             why = ("the run had stalled (run.stall_stop_periods)" if report["stalled"]
                    else f"{lost['grains']} grains had left the container, more than "
                         f"checks.max_escapes ({scene['checks']['max_escapes']})" if lost
+                   else f"stopped by hand ({hand})" if hand is not None
                    else "the answer held")
             result["stop_reason"] = why
             log.info("early stop at %.3f periods of %d: %s",
@@ -292,6 +327,8 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
     series_part = workdir / (names[0] + PART)
     resume = resuming.prepare(scene, workdir, restart_in, series_part,
                               [workdir / ("snapshots.dump" + PART), record_part])
+    if resume is None:      # a stop asked of an earlier try is not this one's
+        (workdir / HAND_STOP).unlink(missing_ok=True)
     if resume is None:
         start_file = _rel(restart_in, workdir)
     else:
@@ -370,6 +407,11 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
     result.update(flight)
     if flight_words(flight, scene):
         result["result"] += "; " + flight_words(flight, scene)
+    hand = hand_stop(Path(series_file).parent)
+    result["stopped_by_hand"] = bool(
+        hand is not None and result["periods_run"] < scene["shake"]["periods"] - 1e-6)
+    if result["stopped_by_hand"]:
+        result["result"] += f"; stopped by hand at {result['periods_run']:g} periods ({hand})"
     lost = escape_stop(series, scene)
     result["escape_stop"] = lost is not None
     if lost:
