@@ -32,7 +32,8 @@ from pathlib import Path
 
 SMALL = ("segregation.csv", "summary.csv", "trajectory.csv", "series.dat", "progress.json",
          "benchmark.tsv", "scene.json", "bed.json", "result.json", "rule.log", "table.log",
-         "early_stop.plan.json")
+         "early_stop.plan.json",
+         "stop_by_hand")        # a stop asked by hand and its reason (nutshake stop)
 FIGURES = (".png",)
 LARGEST = 5 * 1024 * 1024
 
