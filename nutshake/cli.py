@@ -165,7 +165,8 @@ def cmd_tables(args) -> int:
         path = Path(name) / "segregation.csv"
         group, x = table_keys(table)
         # A table built from some of an experiment's runs (a seed run in part) says so.
-        partial = [f"{folder}: {log.read_text().splitlines()[0]}" for folder in folders
+        partial = [f"{folder}: {log.read_text().split('; missing')[0]} (its other runs not "
+                   f"there; table.log names them)" for folder in folders
                    if (log := Path(folder) / name / "table.log").exists()
                    and log.read_text().startswith("partial table:")]
         if "rise_time_surface_periods" in table:

@@ -34,8 +34,8 @@ def test_tables_over_two_folders_give_mean_and_sd(tmp_path):
     part = subprocess.run([sys.executable, "-m", "nutshake", "tables", "--results",
                            str(tmp_path / "seed1"), str(tmp_path / "seed2")],
                           capture_output=True, text=True)
-    assert (f"{tmp_path / 'seed2'}: partial table: 1 of 18 runs collected; missing: "
-            "tracer2_gamma1") in part.stdout
+    assert (f"{tmp_path / 'seed2'}: partial table: 1 of 18 runs collected (its other runs "
+            "not there; table.log names them)") in part.stdout
     assert str(tmp_path / "seed1") + ":" not in part.stdout
 
 
