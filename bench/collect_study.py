@@ -114,15 +114,6 @@ def write_scenes(out: Path, config: Path) -> list[str]:
     return written
 
 
-PARTIAL = "partial table:"
-
-
-def _is_partial(folder: Path) -> bool:
-    """Whether an experiment's table in ``folder`` was built from some of its runs only."""
-    log = folder / "table.log"
-    return log.exists() and log.read_text().startswith(PARTIAL)
-
-
 def write_tables(out: Path, config: Path, partial: bool = False
                  ) -> tuple[list[str], dict[str, list[str]]]:
     """The tables of the experiments of ``config`` whose runs are all collected in ``out`` and
@@ -133,13 +124,13 @@ def write_tables(out: Path, config: Path, partial: bool = False
     and gives way to the whole table once every run is there)."""
     from nutshake.derive.config import load_yaml
     from nutshake.derive.experiments import expand, run_files, same_runs, table_rows
-    from nutshake.measure.tables import experiment_table
+    from nutshake.measure.tables import PARTIAL, experiment_table, partial_note
     experiments = expand(load_yaml(config))
     same = same_runs(experiments)
     written, missing = [], {}
     for name, exp in experiments.items():
         folder = out / name
-        if (folder / "segregation.csv").exists() and not _is_partial(folder):
+        if (folder / "segregation.csv").exists() and partial_note(folder) is None:
             continue
         files = run_files(out, exp, same, "post/segregation.csv")
         runs = table_rows(exp, same)

@@ -157,7 +157,8 @@ def cmd_stop(args) -> int:
 
 def cmd_tables(args) -> int:
     """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
-    from nutshake.measure.tables import markdown_table, table_keys, tables_over_folders
+    from nutshake.measure.tables import (markdown_table, partial_note, table_keys,
+                                         tables_over_folders)
     found = False
     folders = args.results or [args.results_folder or "results"]
     # One table per experiment over every folder (batches of a study, other seeds).
@@ -165,10 +166,8 @@ def cmd_tables(args) -> int:
         path = Path(name) / "segregation.csv"
         group, x = table_keys(table)
         # A table built from some of an experiment's runs (a seed run in part) says so.
-        partial = [f"{folder}: {log.read_text().split('; missing')[0]} (its other runs not "
-                   f"there; table.log names them)" for folder in folders
-                   if (log := Path(folder) / name / "table.log").exists()
-                   and log.read_text().startswith("partial table:")]
+        partial = [f"{folder}: {note} (its other runs not there; table.log names them)"
+                   for folder in folders if (note := partial_note(Path(folder) / name))]
         if "rise_time_surface_periods" in table:
             rules = (("surface", "tracer's top within the tolerance of the free surface",
                       "arrived_surface"),
@@ -437,8 +436,8 @@ def main(argv=None) -> int:
     p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")
     p.add_argument("--calibrate", action="store_true",
                    help="measure this machine's throughput first (runs LIGGGHTS, about a minute)")
-    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"), help=(
-        "this machine's measured throughput (default: results/calibration.json)"))
+    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"),
+                   help="this machine's measured throughput (default: results/calibration.json)")
     p.add_argument("--calibrate-answers", nargs="+", default=None, metavar="TABLE",
                    help="refit the answer time model on measured runs first (CSV tables with "
                         "a role column, 'fit' or 'check': nutshake.studies.answers) and store "
@@ -448,7 +447,8 @@ def main(argv=None) -> int:
                    help="the results folder of this config's study under way: finished "
                         "simulations count at their measured CPU time")
     command("twobody", "measure one collision per pair type in the engine against the derived "
-            "restitution and collision time (runs the engine, seconds)", cmd_twobody, True)
+            "restitution and collision time (runs the engine, seconds)", cmd_twobody,
+            config=True)
     args, extra = parser.parse_known_args(argv)
     if extra and args.command != "run":
         parser.error(f"unrecognized arguments: {' '.join(extra)}")

@@ -153,6 +153,20 @@ def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None
     return "\n".join(lines)
 
 
+PARTIAL = "partial table:"
+"""How a table.log starts whose table holds only some of its experiment's runs (a seed run in
+part: ``bench/collect_study.py OUT --tables CONFIG --partial``)."""
+
+
+def partial_note(experiment_folder: str | Path) -> str | None:
+    """The count of a partial table in ``<folder>/<experiment>`` ("partial table: k of n runs
+    collected"), or None when its table is whole or absent."""
+    log = Path(experiment_folder) / "table.log"
+    if not log.exists() or not log.read_text().startswith(PARTIAL):
+        return None
+    return log.read_text().splitlines()[0].split("; missing")[0]
+
+
 def tables_over_folders(folders: Sequence[str | Path]) -> dict[str, tuple[pd.DataFrame, int]]:
     """Every experiment's table (``<experiment>/segregation.csv``) in one or more results
     folders (batches of a study, other seeds), read as one: experiment -> (its runs, how many
