@@ -48,7 +48,12 @@ def test_figures_over_two_folders_draw_the_mean_the_sd_and_every_seed(tmp_path):
     (path, lines), = drawn.items()
     assert path == tmp_path / "figures" / "tracer_gamma_segregation_time.png"
     assert path.stat().st_size > 10_000
+    # A tracer experiment: one panel per rule side by side, so the figure is wide.
+    from matplotlib.image import imread
+    height, width = imread(path).shape[:2]
+    assert width > 2 * height
     surface = next(l for l in lines if "surface rule" in l["label"])
+    assert surface["panel"] == "surface rule"
     assert surface["x"] == [3.0] and surface["mean"] == [52.0]
     assert abs(surface["sd"][0] - 2.828) < 1e-3
     assert sorted(surface["points"]) == [(3.0, 50.0), (3.0, 54.0)]

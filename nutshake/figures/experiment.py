@@ -40,58 +40,65 @@ def _label(key: str | None, value) -> str:
 
 
 def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[dict]:
-    """The rise (or crossing) time against the swept value, a line per group and rule through
-    the mean over the seeds (error bars: their sd), every seed's run a small point; runs that
-    did not arrive within their run as open triangles at their last period. Returns each
-    line drawn: its label, x values, means, sds and every run's point."""
+    """The rise (or crossing) time against the swept value: for a tracer experiment one panel
+    per rule (surface, fixed height at rest, the study's), sharing their axis of time. In each,
+    a line per group through the mean over the seeds (error bars: their sd), every seed's run a
+    small point; runs that did not arrive within their run as open triangles at their last
+    period. Returns each line drawn: its label, panel, x values, means, sds and every run's
+    point."""
     gkey, xkey = experiment["group"], experiment["x"]
     lines = []
     tracer = experiment["kind"] == "tracer"
-    measures = ([("rise_time_surface_periods", "arrived_surface", "-", "surface rule"),
-                 ("rise_time_fixed_height_periods", "reached_fixed_height", "--",
+    measures = ([("rise_time_surface_periods", "arrived_surface", "surface rule"),
+                 ("rise_time_fixed_height_periods", "reached_fixed_height",
                   "fixed height at rest"),
-                 ("rise_time_study_rule_periods", "reached_study_rule", ":",
-                  "study's rule")] if tracer else
-                [("crossing_time_periods", "crossed", "-", None)])
-    fig, ax = plt.subplots(figsize=(6.0, 4.4), constrained_layout=True)
+                 ("rise_time_study_rule_periods", "reached_study_rule", "study's rule")]
+                if tracer else [("crossing_time_periods", "crossed", None)])
+    fig, axes = plt.subplots(1, len(measures), figsize=(max(6.0, 3.3 * len(measures) + 0.8), 4.4),
+                             sharey=True, constrained_layout=True, squeeze=False)
     values = sorted(float(v) for v in table[xkey].unique()) if xkey in table else [0.0]
     # Every run's point and every censored triangle a little to the right of the mean, each
     # group at its own offset, so that neither hides behind the mean's marker or another group.
     step = 0.012 * ((values[-1] - values[0]) or 1.0)
-    for (gi, g), (measure, done_col, style, rule) in (
-            ((gi, g), m) for gi, g in enumerate(groups) for m in measures):
-        sub = table if g is None else table[table[gkey] == g]
-        colour = plt.cm.tab10(gi)
-        xs, means, stds, points = [], [], [], []
-        for x, grp in (sub.groupby(xkey) if done_col in sub else []):
-            done = grp[grp[done_col].astype(bool)]
-            if len(done):
-                xs.append(x)
-                means.append(done[measure].mean())
-                stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
-            beside = x + step * (1.5 + gi)
-            if len(grp) > 1:     # seeds: every run as a small point beside the mean
-                ax.plot([beside] * len(done), done[measure], marker="o", ms=3, mfc="none",
-                        mew=0.8, color=colour, alpha=0.8, ls="none")
-            points += [(x, float(v)) for v in done[measure]]
-            if len(done) < len(grp):   # censored: not within the run
-                ax.plot([beside], [grp["periods_run"].max()], marker="^", mfc="none",
-                        color=colour, ls="none")
-        if done_col not in sub:
-            continue
-        name = ", ".join(x for x in (_label(gkey, g) if g is not None else None, rule) if x)
-        ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour, ls=style,
-                    label=name or None)
-        lines.append({"label": name, "x": xs, "mean": means, "sd": stds, "points": points})
-    ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
-    ax.set_xlabel(_name(xkey))
-    ax.set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
-    ax.set_ylim(bottom=0)
-    if gkey or tracer:
-        ax.legend(fontsize=7)
+    for ax, (measure, done_col, rule) in zip(axes[0], measures):
+        for gi, g in enumerate(groups):
+            sub = table if g is None else table[table[gkey] == g]
+            if done_col not in sub:
+                continue
+            colour = plt.cm.tab10(gi)
+            xs, means, stds, points = [], [], [], []
+            for x, grp in sub.groupby(xkey):
+                done = grp[grp[done_col].astype(bool)]
+                if len(done):
+                    xs.append(x)
+                    means.append(done[measure].mean())
+                    stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
+                beside = x + step * (1.5 + gi)
+                if len(grp) > 1:     # seeds: every run as a small point beside the mean
+                    ax.plot([beside] * len(done), done[measure], marker="o", ms=3, mfc="none",
+                            mew=0.8, color=colour, alpha=0.8, ls="none")
+                points += [(x, float(v)) for v in done[measure]]
+                if len(done) < len(grp):   # censored: not within the run
+                    ax.plot([beside], [grp["periods_run"].max()], marker="^", mfc="none",
+                            color=colour, ls="none")
+            group = _label(gkey, g) if g is not None else None
+            ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour,
+                        label=group)
+            name = ", ".join(x for x in (group, rule) if x)
+            lines.append({"label": name, "panel": rule, "x": xs, "mean": means, "sd": stds,
+                          "points": points})
+        ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
+        ax.set_xlabel(_name(xkey))
+        if rule:
+            ax.set_title(rule, fontsize=9)
+    axes[0][0].set_ylabel(("rise time" if tracer else "crossing time") + " (periods)")
+    axes[0][0].set_ylim(bottom=0)
+    if gkey:
+        axes[0][0].legend(fontsize=7)
     seeds = int(table.groupby([c for c in (gkey, xkey) if c]).size().max()) if xkey else 1
-    ax.set_title(f"{experiment['name']}\n" + ("mean ± sd over the seeds; small circles: each "
-                 "run\n" if seeds > 1 else "") + "open triangles: not within the run (at its "
+    fig.suptitle(f"{experiment['name']}\n" + ("mean ± sd over the seeds; small circles: each "
+                 "run" + ("; " if len(measures) > 1 else "\n")
+                 if seeds > 1 else "") + "open triangles: not within the run (at its "
                  "last period)", fontsize=8)
     fig.savefig(out, dpi=130)
     plt.close(fig)
