@@ -120,7 +120,9 @@ run:
 # The study's stiffness lets a 4 d grain (64 times a small grain's mass) overlap the floor or
 # another grain by up to 0.10 d (2.5 % of its radius) when the floor strikes it, with the
 # study's time step as with t_c/10 (full-size bidisperse validation): the overlap bound is
-# 0.2 d instead of the default 0.1 d, which the size-ratio-4 beds would trip.
+# 0.2 d instead of the default 0.1 d, which the size-ratio-4 beds would trip. On these settings
+# that bed's largest overlap is 0.125-0.136 d at Gamma 3 and 0.16-0.21 d at Gamma 9 (seeds
+# 1-3): at Gamma 9 the bound stopped seed 3's run (docs/study/thesis-fast-seed3).
 checks:
   escapes: remove
   max_escapes: 128
