@@ -6,11 +6,13 @@ import sys
 import pandas as pd
 
 
-def write(folder, seed, time):
+def write(folder, seed, time, periods_run=60):
+    """One seed's run of the 4 d tracer at Gamma 3; ``time`` None: it did not arrive."""
     (folder / "tracer_gamma").mkdir(parents=True)
     pd.DataFrame([{"run": f"tracer4_gamma3_seed{seed}", "bed": f"tracer4_seed{seed}",
                    "tracer.diameter": 4.0, "vibration.gamma": 3.0, "seed": seed,
-                   "simulated_as": "", "periods_run": 60, "arrived_surface": True,
+                   "simulated_as": "", "periods_run": periods_run,
+                   "arrived_surface": time is not None,
                    "rise_time_surface_periods": time, "stays": True, "final_height": 15.0,
                    "start_height": 2.0}]).to_csv(folder / "tracer_gamma" / "segregation.csv",
                                                  index=False)
@@ -57,6 +59,7 @@ def test_figures_over_two_folders_draw_the_mean_the_sd_and_every_seed(tmp_path):
     assert surface["x"] == [3.0] and surface["mean"] == [52.0]
     assert abs(surface["sd"][0] - 2.828) < 1e-3
     assert sorted(surface["points"]) == [(3.0, 50.0), (3.0, 54.0)]
+    assert surface["censored"] == []
     proc = subprocess.run([sys.executable, "-m", "nutshake", "figures", "--results",
                            str(tmp_path / "seed1"), "--out", str(tmp_path / "one")],
                           capture_output=True, text=True)
@@ -66,3 +69,17 @@ def test_figures_over_two_folders_draw_the_mean_the_sd_and_every_seed(tmp_path):
                             str(tmp_path / "nothing"), "--out", str(tmp_path / "none")],
                            capture_output=True, text=True)
     assert empty.returncode == 1 and "no experiment tables" in empty.stderr
+
+
+def test_figure_marks_every_censored_seed_at_the_period_its_run_ended(tmp_path):
+    from nutshake.figures.experiment import segregation_time_over_folders
+    write(tmp_path / "seed1", 1, 50.0)
+    write(tmp_path / "seed2", 2, None, periods_run=60)
+    write(tmp_path / "seed3", 3, None, periods_run=80)
+    drawn = segregation_time_over_folders([tmp_path / f"seed{s}" for s in (1, 2, 3)],
+                                          tmp_path / "figures")
+    (path, lines), = drawn.items()
+    surface = next(l for l in lines if "surface rule" in l["label"])
+    # The mean is over the run that arrived; each censored seed keeps its own triangle.
+    assert surface["mean"] == [50.0] and surface["points"] == [(3.0, 50.0)]
+    assert sorted(surface["censored"]) == [(3.0, 60.0), (3.0, 80.0)]

@@ -43,9 +43,9 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
     """The rise (or crossing) time against the swept value: for a tracer experiment one panel
     per rule (surface, fixed height at rest, the study's), sharing their axis of time. In each,
     a line per group through the mean over the seeds (error bars: their sd), every seed's run a
-    small point; runs that did not arrive within their run as open triangles at their last
-    period. Returns each line drawn: its label, panel, x values, means, sds and every run's
-    point."""
+    small point; each run that did not arrive within its run as an open triangle at its own
+    last period. Returns each line drawn: its label, panel, x values, means, sds, every run's
+    point and every censored run's (x, last period)."""
     gkey, xkey = experiment["group"], experiment["x"]
     lines = []
     tracer = experiment["kind"] == "tracer"
@@ -66,7 +66,7 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
             if done_col not in sub:
                 continue
             colour = plt.cm.tab10(gi)
-            xs, means, stds, points = [], [], [], []
+            xs, means, stds, points, censored = [], [], [], [], []
             for x, grp in sub.groupby(xkey):
                 done = grp[grp[done_col].astype(bool)]
                 if len(done):
@@ -78,15 +78,18 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
                     ax.plot([beside] * len(done), done[measure], marker="o", ms=3, mfc="none",
                             mew=0.8, color=colour, alpha=0.8, ls="none")
                 points += [(x, float(v)) for v in done[measure]]
-                if len(done) < len(grp):   # censored: not within the run
-                    ax.plot([beside], [grp["periods_run"].max()], marker="^", mfc="none",
+                # Censored: not within the run; each seed at the period its own run ended.
+                last = grp.loc[~grp[done_col].astype(bool), "periods_run"]
+                if len(last):
+                    ax.plot([beside] * len(last), last, marker="^", mfc="none",
                             color=colour, ls="none")
+                censored += [(x, float(v)) for v in last]
             group = _label(gkey, g) if g is not None else None
             ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour,
                         label=group)
             name = ", ".join(x for x in (group, rule) if x)
             lines.append({"label": name, "panel": rule, "x": xs, "mean": means, "sd": stds,
-                          "points": points})
+                          "points": points, "censored": censored})
         ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
         ax.set_xlabel(_name(xkey))
         if rule:
@@ -98,8 +101,8 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
     seeds = int(table.groupby([c for c in (gkey, xkey) if c]).size().max()) if xkey else 1
     fig.suptitle(f"{experiment['name']}\n" + ("mean ± sd over the seeds; small circles: each "
                  "run" + ("; " if len(measures) > 1 else "\n")
-                 if seeds > 1 else "") + "open triangles: not within the run (at its "
-                 "last period)", fontsize=8)
+                 if seeds > 1 else "") + "open triangles: a run that did not arrive (at the "
+                 "period it ended)", fontsize=8)
     fig.savefig(out, dpi=130)
     plt.close(fig)
     return lines
