@@ -68,7 +68,8 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
             colour = plt.cm.tab10(gi)
             xs, means, stds, points, censored = [], [], [], [], []
             for x, grp in sub.groupby(xkey):
-                done = grp[grp[done_col].astype(bool)]
+                arrived = grp[done_col].astype(bool)
+                done = grp[arrived]
                 if len(done):
                     xs.append(x)
                     means.append(done[measure].mean())
@@ -79,7 +80,7 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
                             mew=0.8, color=colour, alpha=0.8, ls="none")
                 points += [(x, float(v)) for v in done[measure]]
                 # Censored: not within the run; each seed at the period its own run ended.
-                last = grp.loc[~grp[done_col].astype(bool), "periods_run"]
+                last = grp.loc[~arrived, "periods_run"]
                 if len(last):
                     ax.plot([beside] * len(last), last, marker="^", mfc="none",
                             color=colour, ls="none")
