@@ -44,6 +44,17 @@ def small(path: Path) -> bool:
 
 
 def _copy_tree(results: Path, top: Path, out: Path) -> None:
+    """Copy ``top``'s small files to OUT, and drop from OUT's copy of each of its folders the
+    collectable files the source no longer has (a run shaken again: its old ``stop_by_hand``,
+    removed by the fresh start, must not outlive it). Other files in OUT (notes, ``.failed``
+    records copied by hand) stay."""
+    for folder in [top, *sorted(p for p in top.rglob("*") if p.is_dir())]:
+        copy = out / folder.relative_to(results)
+        if copy.is_dir():
+            for stale in copy.iterdir():
+                if (stale.is_file() and (stale.name in SMALL or stale.suffix in FIGURES)
+                        and not (folder / stale.name).exists()):
+                    stale.unlink()
     for path in sorted(p for p in top.rglob("*") if p.is_file() and small(p)):
         dest = out / path.relative_to(results)
         dest.parent.mkdir(parents=True, exist_ok=True)

@@ -100,3 +100,28 @@ def test_a_partial_table_holds_the_runs_collected_and_gives_way_to_the_whole(tmp
     # ... and a whole table stays whole.
     _build(tmp_path, "--partial")
     assert len(pd.read_csv(tmp_path / "tracer_gamma" / "segregation.csv")) == 18
+
+
+def test_a_run_collected_again_loses_the_files_its_new_run_has_not(tmp_path):
+    """A run stopped by hand, collected, then shaken again from the start (which removes its
+    stop_by_hand): collected again, its copy keeps no stop_by_hand, but keeps the notes added
+    by hand beside it."""
+    results, out = tmp_path / "results", tmp_path / "out"
+    shake = results / "tracer_gamma" / "runs" / "tracer4_gamma3" / "shake"
+    (shake.parent / "post").mkdir(parents=True)
+    shake.mkdir()
+    (shake / "stop_by_hand").write_text("out of time\n")
+    (shake / "series.dat").write_text("# time z\n0 1\n")
+    (shake.parent / "post" / "segregation.csv").write_text("run,periods_run\ntracer4_gamma3,34\n")
+    run = [sys.executable, str(ROOT / "bench" / "collect_study.py"), str(results), str(out),
+           "--partial"]
+    assert subprocess.run(run, capture_output=True, text=True).returncode == 0
+    copy = out / "tracer_gamma" / "runs" / "tracer4_gamma3" / "shake"
+    assert (copy / "stop_by_hand").read_text() == "out of time\n"
+    (copy / "STOPPED.md").write_text("a note\n")
+    (shake / "stop_by_hand").unlink()                  # shaken again from the start
+    (shake / "series.dat").write_text("# time z\n0 1\n1 2\n")
+    assert subprocess.run(run, capture_output=True, text=True).returncode == 0
+    assert not (copy / "stop_by_hand").exists()
+    assert (copy / "series.dat").read_text().endswith("1 2\n")
+    assert (copy / "STOPPED.md").exists()
