@@ -1,0 +1,83 @@
+# The bed's state against Gamma: the study's full-size bed (20 d x 60 d, 6400 grains, a 3 d
+# tracer) shaken for a fixed 32 periods, without early stop, so that every run is long enough to
+# classify its flights (period-1, period-2, period-3, irregular; docs/physics.md, "The bed's
+# state"). The scene and the numerics are config/thesis-fast.yaml's (the exact cylinder of the
+# co-moving frame at t_c/6). Target: the experiments' tables, e.g.
+#   snakemake results/state_gamma/segregation.csv -j2 --configfile config/state-map.yaml
+# The measured map: docs/study/state-map.
+name: state-map
+
+container:
+  diameter: 20.0
+  height: 60.0
+  mesh_segments: 64
+  headroom: 30.0
+
+bed:
+  grain_diameter: 1.0
+  size_spread: 0.2
+  size_classes: 5
+  density: 1.91
+  grain_count: 6400
+
+tracer:
+  diameter: 3.0
+  density: 1.91
+  start_height: 0.0
+
+contact:
+  specify: stiffness
+  damping: absolute
+  kn: 1.0e+5
+  kt: 5.0e+4
+  gamma_n: 16.75
+  gamma_t: 8.375
+  friction_grain_grain: 0.5
+  friction_grain_wall: 0.5
+  friction_rule: materials_min
+  limit_force: true
+
+vibration:
+  gamma: 3.0
+  amplitude: 2.0
+  phase: 0.0
+  law: cosine
+  frame: comoving
+
+numerics:
+  timestep_fraction: 0.16666667
+  max_timestep_fraction: 0.16666667
+  skin: 0.3
+  mpi_ranks: 1
+
+run:
+  insertion_fraction: 0.3
+  relax_max_time: 400.0
+  periods: 32                    # every period run: the state needs the flights, not an answer
+  output_interval: 0.0625        # 16 outputs a period, as the committed full-size runs
+  early_stop_periods: null
+  stall_stop_periods: null
+
+checks:
+  escapes: remove
+  max_escapes: 320               # 5 % of the bed: Gamma 10 at A = 2 d throws grains out of the box
+  max_overlap: 0.2
+
+seed: 1
+
+experiments:
+  state_gamma:
+    description: "The bed's state, 3 d tracer, A = 2 d: Gamma 1 to 10"
+    sweep:
+      vibration.gamma: [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.3, 4.7008, 5.0, 5.5, 6.0, 7.0,
+                        8.0, 9.0, 10.0]
+  state_small_amplitude:
+    description: "The bed's state, 3 d tracer, A = 0.7 d: Gamma 2, 3, 5, 7"
+    set: {vibration: {amplitude: 0.7}}
+    sweep:
+      vibration.gamma: [2.0, 3.0, 5.0, 7.0]
+  state_large_amplitude:
+    description: "The bed's state, 3 d tracer, A = 6 d: Gamma 3, 5"
+    set: {vibration: {amplitude: 6.0}}
+    sweep:
+      vibration.gamma: [3.0, 5.0]
