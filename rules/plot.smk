@@ -2,10 +2,11 @@
 
 
 rule plot_trajectory:
-    """The run's figure: the tracer's height with the free surface and the three rules, or the families."""
+    """The run's figure: the tracer's height with the free surface and the three rules, or the families, over a strip of the bed's state."""
     input:
         table=f"{RUN_DIR}/post/trajectory.csv",
         result=f"{RUN_DIR}/post/segregation.csv",
+        flights=f"{RUN_DIR}/post/flights.csv",
     output:
         figure=report(f"{RUN_DIR}/plots/trajectory.png", caption="../report/trajectory.rst",
                       category="Runs", subcategory="{exp}", labels={"run": "{run}"}),

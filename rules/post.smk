@@ -3,7 +3,7 @@
 
 
 rule post:
-    """The trajectory table (heights from the floor, rest samples) and the run's rise or crossing time."""
+    """The trajectory table (heights from the floor, rest samples), the run's rise or crossing time and its bed state, and the bed's flight period by period."""
     input:
         series=f"{RUN_DIR}/shake/series.dat",
         final_dump=f"{RUN_DIR}/shake/final.dump",
@@ -12,6 +12,7 @@ rule post:
     output:
         table=f"{RUN_DIR}/post/trajectory.csv",
         result=f"{RUN_DIR}/post/segregation.csv",
+        flights=f"{RUN_DIR}/post/flights.csv",
     params:
         scene=run_params("post"),
     log:

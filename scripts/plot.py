@@ -3,4 +3,4 @@ from nutshake.run.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):
     run_figure.figure(snakemake.params.scene, snakemake.input.table, snakemake.input.result,
-                      snakemake.output.figure)
+                      snakemake.output.figure, flights_file=snakemake.input.flights)

@@ -15,6 +15,8 @@ from __future__ import annotations
 import math
 from typing import Mapping, TypedDict
 
+import numpy as np
+
 from nutshake.derive.config import ConfigError
 
 GRAVITY = 1.0   # reduced units: g = 1
@@ -78,7 +80,6 @@ def displacement_range(vibration: Mapping) -> tuple[float, float]:
 
 def wall_height(vibration: Mapping, t):
     """Height of the container's floor at time ``t`` since shaking began (the floor law)."""
-    import numpy as np
     return vibration["amplitude"] * (np.cos(vibration["omega"] * np.asarray(t)
                                             + vibration["cos_phase"]) - vibration["cos_offset"])
 
@@ -86,7 +87,6 @@ def wall_height(vibration: Mapping, t):
 def floor_in_run_frame(vibration: Mapping, t):
     """Height of the floor in the coordinates of the run's dumps at time ``t``: the law's
     height in the lab frame, 0 in the co-moving frame (where the container stands still)."""
-    import numpy as np
     if vibration.get("frame", "lab") == "comoving":
         return np.zeros_like(np.asarray(t, dtype=float))
     return wall_height(vibration, t)
@@ -95,7 +95,6 @@ def floor_in_run_frame(vibration: Mapping, t):
 def floor_velocity(vibration: Mapping, t):
     """Vertical velocity of the container's floor at time ``t`` (the floor law's derivative:
     velocity_amplitude sin(omega t + cos_phase), velocity_amplitude = -A omega)."""
-    import numpy as np
     return vibration["velocity_amplitude"] * np.sin(vibration["omega"] * np.asarray(t)
                                                     + vibration["cos_phase"])
 
@@ -105,7 +104,6 @@ def inelastic_flight(vibration: Mapping, samples: int = 20000) -> float:
     floor: it leaves the floor where the floor, moving up, decelerates at g (cos(omega t +
     cos_phase) = 1/Gamma), with the floor's speed there, flies ballistically and lands on the
     floor again; the largest separation of the two on the way (0 at Gamma <= 1)."""
-    import numpy as np
     gamma, a, w = vibration["gamma"], vibration["amplitude"], vibration["omega"]
     if gamma <= 1.0:
         return 0.0
@@ -118,3 +116,69 @@ def inelastic_flight(vibration: Mapping, samples: int = 20000) -> float:
     landed = np.flatnonzero((gap < 0) & (t > 1e-9))
     end = landed[0] if len(landed) else len(t)
     return float(gap[:end].max())
+
+
+def _floor_acceleration(vibration: Mapping, t: float) -> float:
+    return -vibration["amplitude"] * vibration["omega"] ** 2 * math.cos(
+        vibration["omega"] * t + vibration["cos_phase"])
+
+
+def _next_takeoff(vibration: Mapping, t: float) -> float:
+    """The first time at or after ``t`` at which the floor's acceleration falls through -g
+    (cos(omega t + cos_phase) rising through 1/Gamma): a body resting on it leaves there."""
+    w, c = vibration["omega"], vibration["cos_phase"]
+    if _floor_acceleration(vibration, t) < -GRAVITY:
+        return t
+    base = 2.0 * math.pi - math.acos(1.0 / vibration["gamma"])     # the phase of take-off
+    turns = math.ceil(((w * t + c) - base) / (2.0 * math.pi) - 1e-12)
+    return (base + 2.0 * math.pi * turns - c) / w
+
+
+def inelastic_ball(vibration: Mapping, periods: float, *, resolution: int = 4000) -> dict:
+    """A completely inelastic ball on this floor, from rest on it at t = 0: it leaves the floor
+    where the floor decelerates faster than g, flies ballistically, and at each landing takes
+    the floor's velocity (it leaves again at once if the floor still decelerates faster than
+    g). Returns ``takeoff`` and ``landing`` times of each flight (landing found by bisection on
+    the gap between ball and floor, to 1e-12 of a period) up to ``periods`` periods, and
+    ``height(t)``, the ball's height above the floor at times t (0 on the floor). Gamma > 1."""
+    if vibration["gamma"] <= 1.0:
+        raise ValueError(f"Gamma {vibration['gamma']:g}: the ball never leaves a floor whose "
+                         f"acceleration stays within g")
+    period, end = vibration["period"], periods * vibration["period"]
+    takeoffs, landings, launch = [], [], []
+    t = _next_takeoff(vibration, 0.0)
+    while t < end:
+        z0 = float(wall_height(vibration, t))
+        v0 = float(floor_velocity(vibration, t))
+
+        def gap(s, t0=t, z0=z0, v0=v0):
+            return z0 + v0 * (s - t0) - 0.5 * GRAVITY * (s - t0) ** 2 - float(
+                wall_height(vibration, s))
+        # March until the ball is under the floor, then bisect.
+        step = period / resolution
+        a, b = t + step, t + 2 * step
+        while gap(b) > 0.0:
+            a, b = b, b + step
+        for _ in range(200):
+            m = 0.5 * (a + b)
+            a, b = (m, b) if gap(m) > 0.0 else (a, m)
+            if b - a < 1e-12 * period:
+                break
+        land = 0.5 * (a + b)
+        takeoffs.append(t)
+        landings.append(land)
+        launch.append((z0, v0))
+        t = _next_takeoff(vibration, land)
+    take, lands = np.asarray(takeoffs), np.asarray(landings)
+
+    def height(times):
+        times = np.asarray(times, float)
+        out = np.zeros_like(times)
+        i = np.searchsorted(take, times, side="right") - 1
+        for j in np.unique(i[i >= 0]):
+            sel = (i == j) & (times < lands[j])
+            s = times[sel] - take[j]
+            z0, v0 = launch[j]
+            out[sel] = z0 + v0 * s - 0.5 * GRAVITY * s ** 2 - wall_height(vibration, times[sel])
+        return np.maximum(out, 0.0)
+    return {"takeoff": take, "landing": lands, "height": height}

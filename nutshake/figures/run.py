@@ -14,10 +14,48 @@ from nutshake.figures.style import plt
 from nutshake.io.files import atomic_path
 
 
-def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str | Path) -> None:
+STATE_COLOURS = {"no flight": "0.85", "period-1": "tab:green", "period-2": "tab:blue",
+                 "period-3": "tab:purple", "longer": "tab:orange", "irregular": "tab:red"}
+"""The colour of each bed state (nutshake.measure.state.CLASSES) in the state strip."""
+
+
+def _axes(flights: pd.DataFrame | None):
+    """The figure and its axes: the trajectory, and beneath it the state strip when the run's
+    per-period flights are given."""
+    if flights is None:
+        fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+        return fig, ax, None
+    fig, (ax, strip) = plt.subplots(2, 1, figsize=(7.0, 4.9), sharex=True,
+                                    constrained_layout=True,
+                                    gridspec_kw={"height_ratios": [5.0, 1.0]})
+    return fig, ax, strip
+
+
+def state_strip(ax, flights: pd.DataFrame, transient: int) -> None:
+    """The bed's state, period by period: a coloured cell per period at the height of the bed's
+    peak flight (d above rest), the transient shaded."""
+    periods = flights["period"].to_numpy()
+    colours = [STATE_COLOURS.get(c, "0.5") for c in flights["state"]]
+    ax.bar(periods - 0.5, flights["peak_height"], width=1.0, color=colours, align="center",
+           lw=0)
+    ax.axvspan(0, transient, color="0.92", lw=0, zorder=-1)
+    seen = [c for c in STATE_COLOURS if c in set(flights["state"])]
+    handles = [plt.Rectangle((0, 0), 1, 1, color=STATE_COLOURS[c]) for c in seen]
+    ax.legend(handles, seen, fontsize=6, ncol=len(seen) or 1, loc="upper left",
+              framealpha=0.9, handlelength=1.0, columnspacing=0.8)
+    ax.set_ylabel("peak (d)", fontsize=7)
+    top = float(np.nanmax(flights["peak_height"])) if len(flights) else 1.0
+    ax.set_ylim(0, 1.6 * top if np.isfinite(top) and top > 0 else 1.0)
+    ax.set_xlabel("time (periods); strip: the bed's peak flight a period, coloured by state "
+                  f"(shaded: the first {transient} periods, not counted)", fontsize=7)
+
+
+def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str | Path,
+                  flights: pd.DataFrame | None = None) -> None:
     """z(t) of the tracer's centre and top, with the free surface the rise test uses (at the
-    rest samples, with its tolerance band) and the fixed height of the study's definition."""
-    fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+    rest samples, with its tolerance band) and the fixed height of the study's definition;
+    beneath, the bed's state period by period (``flights``)."""
+    fig, ax, strip = _axes(flights)
     t = table["time_periods"]
     # Four legend entries; the every-output line, the tolerance band and the rules' times are
     # told by their look and their labels on the plot (the band in the figure's caption).
@@ -56,14 +94,17 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
                      float(table["tracer_top"].max()), h or 0.0])
     ax.set_ylim(0, 1.45 * top if np.isfinite(top) else None)
     ax.legend(fontsize=6.5, loc="upper left", ncol=2, framealpha=0.9)   # 4 entries at most
+    if strip is not None:
+        ax.set_xlabel("")
+        state_strip(strip, flights, int(scene["analysis"]["state_transient"]))
     fig.savefig(out, dpi=130)
     plt.close(fig)
 
 
 def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
-                   out: str | Path) -> None:
-    """z_cm(t) of the small and the large family, from the floor."""
-    fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+                   out: str | Path, flights: pd.DataFrame | None = None) -> None:
+    """z_cm(t) of the small and the large family, from the floor; beneath, the bed's state."""
+    fig, ax, strip = _axes(flights)
     t = table["time_periods"]
     s = table[table["rest_sample"].astype(bool)]
     ax.plot(t, table["small_zcm"], lw=0.6, color="tab:blue", alpha=0.4)
@@ -84,17 +125,22 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
     # To the end of the run (an early stop ends it before run.periods).
     ax.set_xlim(0, max(float(t.max()) if len(t) else 0.0, 1.0) * 1.02)
     ax.legend(fontsize=7, loc="best")
+    if strip is not None:
+        ax.set_xlabel("")
+        state_strip(strip, flights, int(scene["analysis"]["state_transient"]))
     fig.savefig(out, dpi=130)
     plt.close(fig)
 
 
 def figure(scene: Mapping, table_file: str | Path, result_file: str | Path,
-           out: str | Path) -> None:
-    """z(t) of the tracer with the surface, or of both families' centres of mass."""
+           out: str | Path, flights_file: str | Path | None = None) -> None:
+    """z(t) of the tracer with the surface, or of both families' centres of mass, over the
+    strip of the bed's state (``flights_file``: the run's post/flights.csv)."""
     table = pd.read_csv(table_file)
     result = pd.read_csv(result_file).iloc[0].to_dict()
+    flights = pd.read_csv(flights_file) if flights_file is not None else None
     with atomic_path(out, keep_suffix=True) as tmp:
         if scene["scene"] == "tracer":
-            tracer_height(table, result, scene, tmp)
+            tracer_height(table, result, scene, tmp, flights)
         else:
-            family_heights(table, result, scene, tmp)
+            family_heights(table, result, scene, tmp, flights)

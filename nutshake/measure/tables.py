@@ -73,6 +73,13 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
                          f"{row['periods_run']} periods"
                          + (f", mean {row[f'{measure}_mean']:.1f} T" if len(done) else "")
                          + (f" ({n_out} not within)" if n_out else ""))
+        if "state" in g and g["state"].notna().any():
+            states = g["state"].fillna("unknown").value_counts()
+            row["states"] = ", ".join(f"{k}: {v}" for k, v in states.items())
+            row["state_split"] = len(states) > 1
+            if len(states) > 1:
+                words.append("the seeds split by the bed's state: " + "; ".join(
+                    _state_words(sub, defs[0], state) for state, sub in _by_state(g)))
         row["result"] = "; ".join(words)
         if "final_separation_rel" in g:
             row["final_separation_rel_mean"] = float(g["final_separation_rel"].mean())
@@ -85,11 +92,37 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+STATE_TAGS = {"no flight": "rest", "period-1": "P1", "period-2": "P2", "period-3": "P3",
+              "longer": "long", "irregular": "irr", "unknown": "?"}
+"""The bed's state (nutshake.measure.state) in a table cell: ``[P2]`` after the answer."""
+
+
+def state_of(row: Mapping) -> str | None:
+    """The run's bed state, or None for a row analysed before the state was measured."""
+    value = row.get("state") if hasattr(row, "get") else None
+    return value if isinstance(value, str) and value else None
+
+
+def _state_words(runs: pd.DataFrame, rule: tuple[str, str], state: str | None) -> str:
+    """One state's seeds of a setting: how many, how many arrived, and their mean time."""
+    arrived, measure = rule
+    done = runs[runs[arrived].astype(bool)][measure].astype(float)
+    mean = (f", {done.mean():.1f} ± {done.std(ddof=1):.1f} T" if len(done) > 1 else
+            f", {done.iloc[0]:.1f} T" if len(done) else "")
+    return f"{state} {len(done)}/{len(runs)}{mean}"
+
+
 def cell_text(row: Mapping, definition: str = "surface") -> str:
-    """One run's answer in words, for a table in the study's units; ``definition`` picks the
-    tracer's rise-time rule ("surface", "fixed_height": the centre at the fixed height at the
-    rest samples, or "study_rule": the centre at the fixed height in the lab frame, any phase,
-    as the study read it)."""
+    """One run's answer in words, for a table in the study's units, with its bed state
+    (:data:`STATE_TAGS`); ``definition`` picks the tracer's rise-time rule ("surface",
+    "fixed_height": the centre at the fixed height at the rest samples, or "study_rule": the
+    centre at the fixed height in the lab frame, any phase, as the study read it)."""
+    text = _answer_text(row, definition)
+    state = state_of(row)
+    return f"{text} [{STATE_TAGS.get(state, state)}]" if state else text
+
+
+def _answer_text(row: Mapping, definition: str) -> str:
     periods = int(row["periods_run"])
     if "rise_time_surface_periods" in row:
         gain = float(row["final_height"]) - float(row["start_height"])
@@ -126,10 +159,25 @@ def cell_summary(runs: pd.DataFrame, definition: str = "surface") -> str:
         return each
     done_col, value = (_RULE_COLUMNS[definition] if "rise_time_surface_periods" in runs
                        else ("crossed", "crossing_time_periods"))
-    done = runs[runs[done_col].astype(bool)][value].astype(float)
-    lead = (f"**{done.mean():.1f} ± {done.std(ddof=1):.1f} T**" if len(done) > 1 else
-            f"**{done.iloc[0]:.1f} T**" if len(done) else "**none**")
-    return f"{lead} ({len(done)} of {len(runs)}): {each}"
+    parts = []
+    for state, group in _by_state(runs):
+        done = group[group[done_col].astype(bool)][value].astype(float)
+        lead = (f"**{done.mean():.1f} ± {done.std(ddof=1):.1f} T**" if len(done) > 1 else
+                f"**{done.iloc[0]:.1f} T**" if len(done) else "**none**")
+        tag = f" {STATE_TAGS.get(state, state)}" if state else ""
+        parts.append(f"{lead} ({len(done)} of {len(group)}{tag})")
+    return f"{', '.join(parts)}: {each}"
+
+
+def _by_state(runs: pd.DataFrame) -> list[tuple[str | None, pd.DataFrame]]:
+    """The runs of one setting split by the bed's state, the most frequent state first; one
+    group (state None) when the rows carry no state or all share one."""
+    if "state" not in runs or runs["state"].isna().all() or runs["state"].nunique() < 2:
+        state = runs["state"].dropna().iloc[0] if "state" in runs and \
+            runs["state"].notna().any() else None
+        return [(state, runs)]
+    order = runs["state"].value_counts(sort=True)
+    return [(str(s), runs[runs["state"] == s]) for s in order.index]
 
 
 def markdown_table(table: pd.DataFrame, x_key: str | None, group_key: str | None,

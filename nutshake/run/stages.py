@@ -20,7 +20,7 @@ import pandas as pd
 from nutshake.derive import mesh
 from nutshake.io import markers, readers
 from nutshake.io.files import FAILED, PART, atomic_path, atomic_write_json, atomic_write_text
-from nutshake.measure import analysis, sampling
+from nutshake.measure import analysis, sampling, state
 from nutshake.measure.early_stop import HAND_STOP
 from nutshake.measure.health import (PhysicsError, at_rest, check_series, escape_stop,
                                      flight_report, flight_words, shake_report)
@@ -384,10 +384,13 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
 
 def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
          table_out: str | Path, result_out: str | Path,
-         final_dump: str | Path | None = None, surface_file: str | Path | None = None) -> dict:
+         final_dump: str | Path | None = None, surface_file: str | Path | None = None,
+         flights_out: str | Path | None = None) -> dict:
     """The trajectory table (heights from the floor) and the one-row segregation result: the
     tracer's rise times (both definitions, from the rest samples and the free surface of the
-    upper-layer record ``surface_file``), or the families' crossing time and final separation."""
+    upper-layer record ``surface_file``), or the families' crossing time and final separation,
+    with the bed's state (:mod:`nutshake.measure.state`; its per-period flights in
+    ``flights_out``)."""
     import pandas as pd
     series = readers.read_series(series_file)
     bed = json.loads(Path(bed_file).read_text())
@@ -403,6 +406,8 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
     if "n_outside" in series:
         result["escaped_grains"] = int(sampling.escaped_grains(series, scene).max()) \
             if len(series) else 0
+    flights, bed_state = state.of_run(series, scene, bed)
+    result.update(bed_state)
     flight = flight_report(series, scene, bed)
     result.update(flight)
     if flight_words(flight, scene):
@@ -426,7 +431,10 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
         result.update(bed_height_after=after["bed_height"],
                       packing_fraction_after=after["packing_fraction"],
                       packing_fraction_bulk_after=after["packing_fraction_bulk"])
-    for df, out in ((table, table_out), (pd.DataFrame([result]), result_out)):
+    outputs = [(table, table_out), (pd.DataFrame([result]), result_out)]
+    if flights_out is not None:
+        outputs.append((flights, flights_out))
+    for df, out in outputs:
         with atomic_path(out) as tmp:
             df.to_csv(tmp, index=False, float_format="%.6g")
     log.info("segregation: %s", result["result"])

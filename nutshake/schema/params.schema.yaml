@@ -689,6 +689,39 @@ properties:
         minimum: 1.0
         maximum: 100.0
         default: 3.0
+      state_transient:
+        description: >
+          The bed's state (nutshake.measure.state) is counted after this many periods: the
+          full-size bed takes 5 to 25 periods to settle into its cycle of flights at Gamma 5.
+        unit: periods
+        type: integer
+        minimum: 0
+        default: 8
+      state_window:
+        description: >
+          Number of consecutive periods whose peak heights are compared to name the cycle of
+          the flights (period-1, -2, -3, up to period-6 as 'longer'; otherwise irregular).
+        unit: periods
+        type: integer
+        minimum: 4
+        maximum: 64
+        default: 12
+      state_tolerance:
+        description: >
+          Two periods of a cycle repeat when the bed's peak heights differ on average by at most
+          this, or by state_relative_tolerance of their mean if that is larger. At Gamma 2-5 the
+          full-size bed's peaks scatter by 0.1-0.6 d about their cycle.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 0.3
+      state_relative_tolerance:
+        description: The relative bound of state_tolerance (a fraction of the window's mean peak height).
+        unit: "-"
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.1
 
   experiments:
     description: >

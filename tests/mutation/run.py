@@ -25,10 +25,38 @@ SKIP = (".venv", ".git", "build", "results", ".snakemake", "*.egg-info", "__pyca
 ROOT = Path(tempfile.mkdtemp(prefix="nutshake-mutation-")) / "checkout"
 SAMPLING = Path("nutshake") / "measure" / "sampling.py"
 ANALYSIS = Path("nutshake") / "measure" / "analysis.py"
-TESTS = ["tests/test_sampling.py", "tests/test_analysis.py", "tests/test_early_stop.py"]
+STATE = Path("nutshake") / "measure" / "state.py"
+BALL = Path("nutshake") / "derive" / "vibration.py"
+TESTS = ["tests/test_sampling.py", "tests/test_analysis.py", "tests/test_early_stop.py",
+         "tests/test_state.py"]
 
 # (name, what it breaks, file, text, replacement)
 MUTANTS = [
+    ("state_bound", "state: a cycle within the bound (boundary)", STATE,
+     "if diff <= bound or (p > 1", "if diff < bound - 0.02 or (p > 1"),
+    ("state_relative", "state: the bound relative to the mean peak", STATE,
+     "bound = max(tolerance, relative * float(", "bound = max(tolerance, 0.5 * relative * float("),
+    ("state_contrast", "state: the contrast of a noisy cycle (constant)", STATE,
+     "CONTRAST = 0.25 ", "CONTRAST = 0.3 "),
+    ("state_contrast_lag1", "state: no contrast at lag 1", STATE,
+     "(p > 1 and diff <= CONTRAST * smallest)", "(diff <= CONTRAST * smallest)"),
+    ("state_smallest_p", "state: the smallest cycle of the windows", STATE,
+     "            if key < old:", "            if key > old or old == max_cycle + 1:"),
+    ("state_no_flight", "state: no flight where nothing leaves the floor", STATE,
+     "cycle = 0 if not np.any(air[sl] > 0) else", "cycle = 0 if False else"),
+    ("state_segment", "state: a blip is no switch (off by one)", STATE,
+     "MIN_SEGMENT = 3 ", "MIN_SEGMENT = 4 "),
+    ("state_transient", "state: the transient left out", STATE,
+     'after = table[table["period"] > transient]', 'after = table[table["period"] >= transient]'),
+    ("state_takeoff", "state: the take-off interpolated", STATE,
+     "return t0 + (level - g0) * (t1 - t0) / (g1 - g0)", "return t1"),
+    ("state_slack", "state: airborne above the touch slack", STATE,
+     "trips = flights(t, gap, TOUCH_SLACK)", "trips = flights(t, gap, 0.0)"),
+    ("ball_takeoff", "ball: it leaves where the floor decelerates at g", BALL,
+     "base = 2.0 * math.pi - math.acos(1.0 / vibration[\"gamma\"])",
+     "base = 2.0 * math.pi - math.acos(0.9 / vibration[\"gamma\"])"),
+    ("ball_inelastic", "ball: it leaves again at once on a decelerating floor", BALL,
+     "    if _floor_acceleration(vibration, t) < -GRAVITY:\n        return t\n", ""),
     ("rest_velocity", "rest: the bed moving with the floor", SAMPLING,
      "else ~(np.abs(rel) <= velocity_tolerance))", "else np.zeros(len(k), bool))"),
     ("rest_touch", "rest: a grain on the floor", SAMPLING,

@@ -1,0 +1,171 @@
+"""The bed's state in YADE (the study's engine) beside LIGGGHTS, on one settled full-size bed.
+
+    .venv/bin/python bench/yade_state.py --work /work/ys [--cases gamma5 wall0.3] [--periods 32]
+        [--engines liggghts yade]
+
+Each case is a run of config/thesis-fast.yaml (seed 1): ``gamma5`` the 3 d tracer at Gamma 5,
+A = 2 d; ``wall0.3`` the 4 d tracer at Gamma 3 with grain-wall friction 0.3. Its settled bed
+is packed and settled by LIGGGHTS exactly as the pipeline does (the experiment's bed scene, so
+that bed.json can be set beside the committed one of docs/study/thesis-fast-seed1). Then:
+
+* ``liggghts``: thesis-fast's own shake of that bed (the co-moving frame's exact cylinder at
+  t_c/6), PERIODS periods without early stop;
+* ``yade``: the bed placed in YADE as it lay (``stages.transfer_bed``), settled again there,
+  and shaken in the lab frame, the study's 64 facets moving, at t_c/10 (YADE's backend has no
+  co-moving frame), PERIODS periods. The settling after the shake is cut to a few checks: the
+  state needs nothing after the last period.
+
+The state of each shake (nutshake.measure.state) goes to WORK/state.csv and its per-period
+flights to WORK/<case>_<engine>_periods.csv; the small files are copied to --out.
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import shutil
+from pathlib import Path
+
+import pandas as pd
+
+from nutshake.derive.config import load_yaml
+from nutshake.derive.experiments import expand
+from nutshake.derive.scene import stage_view
+from nutshake.io import readers
+from nutshake.measure import state
+from nutshake.run import stages
+
+ROOT = Path(__file__).resolve().parent.parent
+CASES = {
+    "gamma5": ("tracer_gamma", "tracer3_gamma5"),
+    "wall0.3": ("tracer_wall_friction", "tracer4_mu_gw0.3"),
+}
+SETTLE_CHECKS = 5
+
+
+def case_run(case: str, periods: int, engine: str):
+    """The run of thesis-fast (seed 1) for a case and an engine: its experiment and run."""
+    cfg = load_yaml(ROOT / "config" / "thesis-fast.yaml")
+    cfg["seed"] = 1
+    cfg["run"].update(periods=periods, early_stop_periods=None, stall_stop_periods=None)
+    exp_name, run_name = CASES[case]
+    if engine == "yade":
+        cfg["engine"] = "yade"
+        cfg["vibration"]["frame"] = "lab"
+        cfg["numerics"].update(timestep_fraction=0.1, max_timestep_fraction=0.1)
+        cfg["checks"].update(escapes="stop")
+        cfg["checks"].pop("max_escapes", None)
+    cfg["experiments"] = {exp_name: cfg["experiments"][exp_name]}
+    cfg.pop("collapse", None)
+    exp = expand(cfg)[exp_name]
+    run = next(r for r in exp.runs if r.name == run_name)
+    return exp, run
+
+
+def liggghts_bed(work: Path, case: str) -> Path:
+    exp, run = case_run(case, 1, "liggghts")
+    root = work / case / "bed_liggghts"
+    if not (root / "relax" / "bed.json").exists():
+        bed = exp.beds[run.bed]
+        for sub in ("pack", "relax"):
+            (root / sub).mkdir(parents=True, exist_ok=True)
+        stages.pack(stage_view(bed, "pack"), None, root / "pack" / "pack.restart")
+        stages.relax(stage_view(bed, "relax"), None, root / "pack" / "pack.restart",
+                     root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                     root / "relax" / "bed.json")
+    return root
+
+
+def yade_bed(work: Path, case: str, periods: int) -> tuple[Path, Path]:
+    exp, run = case_run(case, periods, "yade")
+    source = liggghts_bed(work, case)
+    root = work / case / "bed_yade"
+    mesh = root / "container.stl"
+    if not (root / "relax" / "bed.json").exists():
+        bed = exp.beds[run.bed]
+        for sub in ("pack", "relax"):
+            (root / sub).mkdir(parents=True, exist_ok=True)
+        stages.write_mesh(bed, mesh)
+        stages.transfer_bed(stage_view(bed, "pack"), mesh, source / "relax" / "bed.dump",
+                            root / "pack" / "pack.restart")
+        stages.relax(stage_view(bed, "relax"), mesh, root / "pack" / "pack.restart",
+                     root / "relax" / "relax.restart", root / "relax" / "bed.dump",
+                     root / "relax" / "bed.json")
+    return root, mesh
+
+
+def shake(work: Path, case: str, engine: str, periods: int) -> tuple[dict, Path, Path]:
+    """Shake a case's bed with an engine (once: a finished series is kept); returns the shake's
+    scene, its settled bed's folder and the shake's folder."""
+    exp, run = case_run(case, periods, engine)
+    scene = copy.deepcopy(run.scene)
+    if engine == "yade":
+        bed, mesh = yade_bed(work, case, periods)
+        scene["shake"]["settle_checks"] = SETTLE_CHECKS
+        run_mesh = work / case / engine / "shake" / "container.stl"
+        run_mesh.parent.mkdir(parents=True, exist_ok=True)
+        stages.write_mesh(scene, run_mesh)
+        mesh = run_mesh
+    else:
+        bed, mesh = liggghts_bed(work, case), None
+    out = work / case / engine / "shake"
+    series = out / "series.dat"
+    if not series.exists():
+        out.mkdir(parents=True, exist_ok=True)
+        stages.shake(stage_view(scene, "shake"), mesh, bed / "relax" / "relax.restart", series,
+                     out / "final.dump", out / "shake.restart",
+                     bed_file=bed / "relax" / "bed.json")
+    return scene, bed, out
+
+
+def summarise(work: Path, case: str, engine: str, periods: int) -> dict:
+    """The state of a finished shake, with its per-period flights in WORK."""
+    exp, run = case_run(case, periods, engine)
+    scene, bed, out = shake(work, case, engine, periods)
+    series = out / "series.dat"
+    bed_json = json.loads((bed / "relax" / "bed.json").read_text())
+    data = readers.read_series(series)
+    periods_table = state.period_table(data, scene, bed_json)
+    periods_table.to_csv(work / f"{case}_{engine}_periods.csv", index=False,
+                         float_format="%.5g")
+    progress = json.loads((out / "progress.json").read_text())
+    return {"case": case, "engine": engine, "experiment": exp.name, "run": run.name,
+            "frame": scene["vibration"]["frame"], "timestep": scene["shake"]["timestep"],
+            "cpu_s": progress.get("cpu_time"), "bed_height": bed_json["bed_height"],
+            **state.run_state(periods_table)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--work", type=Path, required=True)
+    ap.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
+    ap.add_argument("--engines", nargs="+", default=["liggghts", "yade"])
+    ap.add_argument("--periods", type=int, default=32)
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "yade-state")
+    ap.add_argument("--stage", choices=["shake", "table"], default="table",
+                    help="shake: run the shakes only; table: run what is missing, then the states")
+    args = ap.parse_args()
+    if args.stage == "shake":
+        for case in args.cases:
+            for engine in args.engines:
+                shake(args.work, case, engine, args.periods)
+        return
+    rows = []
+    for case in args.cases:
+        for engine in args.engines:
+            rows.append(summarise(args.work, case, engine, args.periods))
+            pd.DataFrame(rows).to_csv(args.work / "state.csv", index=False,
+                                      float_format="%.5g")
+            print(pd.DataFrame(rows).to_string(index=False), flush=True)
+    args.out.mkdir(parents=True, exist_ok=True)
+    for f in [args.work / "state.csv", *args.work.glob("*_periods.csv")]:
+        shutil.copy(f, args.out / f.name)
+    for case in args.cases:
+        for kind in ("liggghts", "yade"):
+            src = args.work / case / f"bed_{kind}" / "relax" / "bed.json"
+            if src.exists():
+                shutil.copy(src, args.out / f"{case}_bed_{kind}.json")
+
+
+if __name__ == "__main__":
+    main()
