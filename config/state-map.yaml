@@ -81,3 +81,23 @@ experiments:
     set: {vibration: {amplitude: 6.0}}
     sweep:
       vibration.gamma: [3.0, 5.0]
+  # Is a run's state decided by its settled bed, or a coin toss? The same settled beds as three
+  # committed runs of config/thesis-fast.yaml (same scene and seed: the packing is
+  # deterministic), shaken again with the floor's phase moved by 1e-6 and 1e-4 rad (a
+  # round-off-level change of the start) for 48 periods: phase 0 is the committed run.
+  state_replica_gamma5:
+    description: "3 d tracer, Gamma 5, A = 2 d, seed 1 (committed: irregular), the phase moved"
+    set: {vibration: {gamma: 5.0}, run: {periods: 48}}
+    sweep:
+      vibration.phase: [1.0e-6, 1.0e-4]
+  state_replica_wall_tracer3:
+    description: "3 d tracer, Gamma 3, wall friction 0.3, seed 3 (committed: period-2), the phase moved"
+    set: {seed: 3, contact: {friction_grain_wall: 0.3}, run: {periods: 48}}
+    sweep:
+      vibration.phase: [1.0e-6, 1.0e-4]
+  state_replica_wall_tracer2:
+    description: "2 d tracer, Gamma 3, wall friction 0.3, seed 2 (committed: period-2), the phase moved"
+    set: {seed: 2, tracer: {diameter: 2.0}, contact: {friction_grain_wall: 0.3},
+          run: {periods: 48}}
+    sweep:
+      vibration.phase: [1.0e-6, 1.0e-4]
