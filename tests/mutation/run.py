@@ -1,14 +1,18 @@
-"""Mutation check of the rise-time code: each mutant below breaks one condition of the rest
-test, of the tracer's flight test, of the at-surface test, of the free surface (its bulk
-fraction and its crossing) or of the study's rule, and the offline tests of the rise-time code
-must fail for every one (a mutant that survives names a condition no test decides).
+"""Mutation check of the physics: each mutant below makes one change a reviewer might make by
+mistake (a condition deleted, `<=` for `<`, a length off by one, a constant scaled) in the rest
+test, the tracer's flight test, the at-surface test, the free surface, the study's rule, the
+early stop's streak and stall test, the stay fraction, the rise-time units, the bed's state,
+the inelastic ball, the contact law and friction rules, the time-step bound, the floor law, the
+plan and the config's validation; the offline tests (no golden deck among them) must fail for
+every one (a mutant that survives names a rule no test decides).
 
     .venv/bin/python tests/mutation/run.py [--tests TESTS]
 
 Prints a table (mutant, what it breaks, killed or survived, the first failing test) and exits
-1 if any mutant survived. The mutants are made in a private copy of the checkout (its tests
-run there, with that copy first on the import path), so that nothing else running from the
-checkout (a pipeline, another test run) ever imports a mutated module.
+1 if any mutant survived; `make test` (and so CI) runs it. The mutants are made in a private
+copy of the checkout (its tests run there, with that copy first on the import path), so that
+nothing else running from the checkout (a pipeline, another test run) ever imports a mutated
+module.
 """
 from __future__ import annotations
 
@@ -26,12 +30,54 @@ ROOT = Path(tempfile.mkdtemp(prefix="nutshake-mutation-")) / "checkout"
 SAMPLING = Path("nutshake") / "measure" / "sampling.py"
 ANALYSIS = Path("nutshake") / "measure" / "analysis.py"
 STATE = Path("nutshake") / "measure" / "state.py"
+CONTACT = Path("nutshake") / "derive" / "contact.py"
+SCENE = Path("nutshake") / "derive" / "scene.py"
+CONFIG = Path("nutshake") / "derive" / "config.py"
+PLAN = Path("nutshake") / "studies" / "plan.py"
 BALL = Path("nutshake") / "derive" / "vibration.py"
 TESTS = ["tests/test_sampling.py", "tests/test_analysis.py", "tests/test_early_stop.py",
-         "tests/test_state.py"]
+         "tests/test_state.py", "tests/test_known_answers.py"]
 
 # (name, what it breaks, file, text, replacement)
 MUTANTS = [
+    ("streak_length", "early stop: the streak's length (off by one)", SAMPLING,
+     "        if run >= length:", "        if run > length:"),
+    ("stall_margin", "stall: the reach at its boundary (constant)", SAMPLING,
+     '"stalled": bool(left > reach)', '"stalled": bool(left > 0.99 * reach)'),
+    ("stall_sinking", "stall: a sinking tracer is no progress", SAMPLING,
+     "max(rate, 0.0)", "abs(rate)"),
+    ("stall_arrived", "stall: a run that arrived is never stalled", SAMPLING,
+     "if not window or arrived or periods_seen < window:",
+     "if not window or periods_seen < window:"),
+    ("stall_window", "stall: decided from its window on (boundary)", SAMPLING,
+     "if not window or arrived or periods_seen < window:",
+     "if not window or arrived or periods_seen <= window:"),
+    ("stay_boundary", "stay fraction: at least, not more than (boundary)", ANALYSIS,
+     "stays=bool(frac >= stay_fraction)", "stays=bool(frac > stay_fraction)"),
+    ("rise_units", "rise time in time units", ANALYSIS,
+     "rise_time_surface=tp * period,", "rise_time_surface=tp,"),
+    ("touch_slack", "rest: the floor-touch slack (constant)", SAMPLING,
+     "TOUCH_SLACK = 0.05 ", "TOUCH_SLACK = 0.06 "),
+    ("reduced_mass", "contact: the reduced mass of a pair", CONTACT,
+     "    return m1 * m2 / (m1 + m2)", "    return min(m1, m2) / 2.0"),
+    ("wall_mass", "contact: a wall has infinite mass", CONTACT,
+     "    if m2 is None:\n        return m1\n", "    if m2 is None:\n        return m1 / 2.0\n"),
+    ("mass_scaled", "contact: mass-scaled damping times the reduced mass", CONTACT,
+     "c = damping if absolute else damping * m_eff", "c = damping"),
+    ("friction_rule", "contact: the smaller friction under materials_min", SCENE,
+     "        mu_gw = min(mu_gg, mu_gw)", "        mu_gw = mu_gw"),
+    ("timestep_pair", "time step: bounded by the smallest grains", SCENE,
+     'pair("smallest grain-grain", (BED, BED), m_min, m_min),',
+     'pair("smallest grain-grain", (BED, BED), m_mean, m_mean),'),
+    ("plan_amplitude", "plan: a larger amplitude is no slower", PLAN,
+     '** -law["amplitude_exponent"]', '** law["amplitude_exponent"]'),
+    ("vibration_omega", "vibration: omega from Gamma and A", BALL,
+     "omega = math.sqrt(gamma * GRAVITY / amp)", "omega = math.sqrt(gamma * GRAVITY / amp / 2.0)"),
+    ("config_tolerance", "config: the surface tolerance's bound (constant)", SCENE,
+     'if ana["surface_tolerance"] > 2.0 * d_mean:', 'if ana["surface_tolerance"] > 2.1 * d_mean:'),
+    ("config_finite", "config: a non-finite value refused", CONFIG,
+     "    if isinstance(value, float) and not math.isfinite(value):",
+     "    if False:"),
     ("state_bound", "state: a cycle within the bound (boundary)", STATE,
      "if diff <= bound or (p > 1", "if diff < bound - 0.02 or (p > 1"),
     ("state_relative", "state: the bound relative to the mean peak", STATE,
