@@ -85,13 +85,17 @@ def test_markdown_table_of_golden_runs():
             dict(r20, **{"tracer.diameter": 4.0, "vibration.gamma": 2.0})]
     lines = markdown_table(pd.DataFrame(rows), "vibration.gamma", "tracer.diameter").splitlines()
     assert lines[0] == "| diameter | gamma 2 | gamma 5 |"
-    gain = r20["final_height"] - r20["start_height"]
+    # The rise, read off the golden trajectory by hand: the tracer's centre at its last rest
+    # sample within 20 T less at its first (the row's own start and final heights not used).
+    rest = cut[cut["rest_sample"].astype(bool)]
+    gain = float(rest["z"].iloc[-1] - rest["z"].iloc[0])
     assert lines[2] == f"| 4 d | not within 20 T (rose {gain:.2f} d) | 26.8 T |"
     lines = markdown_table(pd.DataFrame(rows), "vibration.gamma", "tracer.diameter",
                            "fixed_height").splitlines()
     # The tracer's centre never rests at 8 d (its top rests at the 8 d surface), ...
-    assert lines[2] == (f"| 4 d | not within 20 T (centre at {r20['final_height']:.2f} d) | "
-                        f"not within 31 T (centre at {r5['final_height']:.2f} d) |")
+    rest5 = t5[t5["rest_sample"].astype(bool)]
+    assert lines[2] == (f"| 4 d | not within 20 T (centre at {rest['z'].iloc[-1]:.2f} d) | "
+                        f"not within 31 T (centre at {rest5['z'].iloc[-1]:.2f} d) |")
     # ... while the study's rule (lab frame, any phase) is met once it is near the surface.
     lines = markdown_table(pd.DataFrame(rows), "vibration.gamma", "tracer.diameter",
                            "study_rule").splitlines()

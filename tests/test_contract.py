@@ -22,19 +22,40 @@ from nutshake.run.workflow import TRADEOFF_SETTINGS, load_experiments, tradeoff_
 
 # --- the sections ----------------------------------------------------------------------------
 
-def test_derive_scene_is_its_sections(tiny_config):
-    """derive_scene only assembles: every section equals its function's result."""
+def test_derive_scene_gives_the_hand_values(tiny_config):
+    """The assembled scene against values computed here from the config: the floor's period
+    and peak speed, the time step from the smallest grains' closed-form collision time, the
+    steps and outputs a period, the type ids, and the settle budget after the shake."""
     cfg = resolve_config(tiny_config())
     s = scene_mod.derive_scene(cfg, resolved=True)
-    grains = scene_mod.derive_grains(cfg)
-    assert {k: s[k] for k in ("bed", "tracer", "large")} == grains
-    assert s["contact"] == scene_mod.derive_contact(cfg, grains)
-    assert s["vibration"] == derive_vibration(cfg["vibration"])
-    cadence = scene_mod.derive_cadence(cfg, s["contact"], s["vibration"], s["container"])
-    assert s["numerics"] == cadence["numerics"]
-    assert {k: v for k, v in s["shake"].items() if k != "settle_checks"} == cadence["shake"]
-    assert s["box"] == scene_mod.derive_box(cfg, s["vibration"])
-    assert s["relax"] == scene_mod.derive_relax(cfg, s["numerics"]["timestep"])
+    vib, num = cfg["vibration"], cfg["numerics"]
+    period = 2 * math.pi * math.sqrt(vib["amplitude"] / vib["gamma"])     # g = 1
+    assert_allclose(s["vibration"]["period"], period, rtol=1e-12)
+    assert_allclose(-s["vibration"]["velocity_amplitude"],
+                    math.sqrt(vib["gamma"] * vib["amplitude"]), rtol=1e-12)
+    # n size classes at the centres of n equal bins of d (1 -+ spread): the smallest is
+    # d (1 - spread (1 - 1/n)).
+    bed = cfg["bed"]
+    rho = bed["density"]
+    d_min = bed["grain_diameter"] * (1 - bed["size_spread"] * (1 - 1 / bed["size_classes"]))
+    m = math.pi / 6 * rho * d_min ** 3 / 2          # two smallest grains' reduced mass
+    con = cfg["contact"]
+    c = con["gamma_n"] if con["damping"] == "absolute" else con["gamma_n"] * m
+    w0 = math.sqrt(con["kn"] / m)
+    zeta = c / (2 * math.sqrt(con["kn"] * m))
+    smallest = [p for p in s["contact"]["pairs"] if p["name"] == "smallest grain-grain"][0]
+    if not con["limit_force"]:
+        assert_allclose(smallest["collision_time"], math.pi / (w0 * math.sqrt(1 - zeta ** 2)),
+                        rtol=1e-9)
+    assert_allclose(smallest["m_eff"], m, rtol=1e-9)
+    assert_allclose(s["numerics"]["timestep"],
+                    num["timestep_fraction"] * smallest["collision_time"], rtol=1e-12)
+    # Whole steps an output and whole outputs a period, the step shortened to fit.
+    outputs = round(1 / cfg["run"]["output_interval"])
+    per_output = math.ceil(period / s["numerics"]["timestep"] / outputs)
+    assert s["shake"]["steps_per_period"] == outputs * per_output
+    assert_allclose(s["shake"]["timestep"], period / (outputs * per_output), rtol=1e-12)
+    assert s["shake"]["steps"] == outputs * per_output * cfg["run"]["periods"]
     assert s["shake"]["settle_checks"] == s["relax"]["max_checks"]
     assert s["types"] == {"bed": 1, "large": 2, "wall": 3, "count": 3}
 
@@ -259,3 +280,21 @@ def test_progress_line_past_the_planned_steps_says_settling():
     p.step = 1200
     assert p.eta is None
     assert p.line() == "shake: the 1000 steps done, the bed settling (step 1200), elapsed 10s"
+
+
+@pytest.mark.parametrize("key, value", [("rest_velocity", 0.2), ("surface_tolerance", 0.7),
+                                        ("rest_dilation", 0.3), ("stay_fraction", 0.6),
+                                        ("state_window", 16)])
+def test_a_post_only_key_leaves_the_shake_alone_without_the_early_stop(tiny_config, key,
+                                                                       value):
+    """Without an early stop the shake deck reads no rule of the analysis (only the upper-layer
+    window of its record): editing one re-runs post, not the shake. With the early stop, the
+    rest and surface tests are the deck's own."""
+    def views(early):
+        run = {"early_stop_periods": early, "stall_stop_periods": None}
+        base = scene_mod.derive_scene(tiny_config(run=run))
+        edited = scene_mod.derive_scene(tiny_config(run=run, analysis={key: value}))
+        return (scene_mod.stage_view(base, "shake") == scene_mod.stage_view(edited, "shake"),
+                scene_mod.stage_view(base, "post") == scene_mod.stage_view(edited, "post"))
+    assert views(None) == (True, False)
+    assert views(3)[0] is (key not in scene_mod.SHAKE_ANALYSIS_KEYS)

@@ -42,7 +42,6 @@ from nutshake.run.local import run_scene
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-pytestmark = pytest.mark.engine
 SEEDS = tuple(range(1, 9))
 PERIODS = 20
 ALPHA = 0.01
@@ -97,6 +96,7 @@ def rise(root):
     return float(z[-5:].mean() - z[0])
 
 
+@pytest.mark.engine
 def test_tracer_rise_agrees_between_engines(tmp_path):
     for exe in ("liggghts", "lmp"):
         if shutil.which(exe) is None:

@@ -172,45 +172,25 @@ def _scenes(config, exp):
     return {r.name: r.scene for r in expand(load_yaml(ROOT / "config" / config))[exp].runs}
 
 
-def test_expected_length_is_the_answer_time_then_the_rest_samples():
+def test_the_answer_time_model_meets_the_committed_full_size_runs():
+    """The plan's expected answer time of experiment 1 against the rise times measured at full
+    size on seeds 1-3 (docs/study/thesis-fast-seed1..3, surface rule): within 25 % of their
+    mean for every size at Gamma 2, 3 and 4.70, and the plan's length of a run (answer time,
+    then the rest samples of the early stop) at least the measured periods less 25 %."""
+    import pandas as pd
     runs = _scenes("thesis-fast.yaml", "tracer_gamma")
-    stay = runs["tracer4_gamma3"]["shake"]["early_stop"]["stay_periods"]
-    tau = planning.ANSWER_MODEL["tracer"]["times"][4.0]
-    assert planning.answer_time(runs["tracer4_gamma3"]) == (pytest.approx(tau),
-                                                            "answer time model")
-    periods, basis = planning.planned_periods(runs["tracer4_gamma3"])
-    assert periods == pytest.approx(tau + stay) and basis.startswith(f"answer at {tau:.0f} T")
-    # The rise time falls as Gamma grows (the study's finding), by the model's exponent over
-    # Gamma - 1, up to Gamma 5; at Gamma 9 the bed rests in fewer periods, and the last rest
-    # samples take longer.
-    b = planning.ANSWER_MODEL["tracer"]["gamma_exponent"]
-    assert planning.answer_time(runs["tracer4_gamma2"])[0] == pytest.approx(tau * 0.5 ** -b)
-    assert planning.answer_time(runs["tracer4_gamma5"])[0] == pytest.approx(tau * 2.0 ** -b)
-    assert planning.answer_time(runs["tracer4_gamma9"])[0] == pytest.approx(tau * 2.0 ** -b)
-    g9 = planning.planned_periods(runs["tracer4_gamma9"])[0]
-    assert g9 == pytest.approx(tau * 2.0 ** -b + stay / planning.rest_fraction(9.0))
-    assert planning.rest_fraction(9.0) < 0.5 < planning.rest_fraction(5.0) < 1.0
-    assert planning.rest_fraction(2.0) == 1.0
-    assert planning.stage_seconds(runs["tracer4_gamma3"], "shake") < 0.2 * (
-        planning.stage_seconds(runs["tracer4_gamma3"], "shake", expected=False))
-    # Below the reference's friction: the measured factor where there is one (the 4 d tracer's
-    # runs at wall friction 0.1 and 0.3); where the model has none (grain friction 0.1 of the
-    # bidisperse bed, before its runs), the run counts to its last period.
-    fric = _scenes("thesis-fast.yaml", "tracer_wall_friction")
-    f01 = planning.ANSWER_MODEL["tracer"]["frictions"]["friction_grain_wall"]["0.1"]["factor"]
-    assert planning.answer_time(fric["tracer4_mu_gw0.1"])[0] == pytest.approx(tau * f01)
-    bare = {k: v for k, v in planning.ANSWER_MODEL["tracer"].items() if k != "frictions"}
-    model = {**planning.ANSWER_MODEL, "tracer": bare}
-    assert planning.planned_periods(fric["tracer4_mu_gw0.1"], model=model)[0] == 512
-    assert "below friction_grain_wall" in planning.planned_periods(fric["tracer4_mu_gw0.1"],
-                                                                   model=model)[1]
-    # Higher wall friction speeds the rise: the reference's time, an upper estimate.
-    assert planning.answer_time(fric["tracer4_mu_gw0.9"])[0] == pytest.approx(tau)
-    # Another bed (thesis-mini's 600 grains in a 10 d cylinder): no full-size answer time.
-    mini = _scenes("thesis-mini.yaml", "tracer_gamma")
-    assert planning.answer_time(mini["tracer4_gamma3"])[0] is None
-    assert planning.planned_periods(mini["tracer4_gamma3"])[0] == mini["tracer4_gamma3"][
-        "shake"]["periods"]
+    measured = pd.concat([pd.read_csv(ROOT / "docs" / "study" / f"thesis-fast-seed{k}" /
+                                      "tracer_gamma" / "segregation.csv") for k in (1, 2, 3)])
+    for size in (2, 3, 4):
+        for gamma in (2, 3, 4.7008):
+            name = f"tracer{size}_gamma{gamma:g}"
+            rows = measured[measured["run"] == name]
+            arrived = rows[rows["arrived_surface"].astype(bool)]
+            assert len(arrived) == 3, name
+            tau = planning.answer_time(runs[name])[0]
+            mean = arrived["rise_time_surface_periods"].mean()
+            assert abs(tau / mean - 1) < 0.25, (name, tau, mean)
+            assert planning.planned_periods(runs[name])[0] >= 0.75 * rows["periods_run"].mean()
 
 
 def test_expected_stall_period_is_where_the_stall_test_fires_on_a_steady_climb():

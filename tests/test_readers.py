@@ -110,3 +110,11 @@ def test_whole_series_lines_stop_at_the_first_row_that_is_not_whole():
     assert columns == ["time", "a", "b"] and lines == ["# time a b\n", "1 2 3\n", "2 3 4\n"]
     assert whole_series_lines("# time a b\n1 2 3\n2 3\n3 4 5\n")[1] == ["# time a b\n", "1 2 3\n"]
     assert whole_series_lines("# time a b\n1 2 x\n")[1] == ["# time a b\n"]
+
+
+def test_a_series_value_that_is_not_finite_is_refused_by_line_and_column(tmp_path):
+    from nutshake.io.readers import read_series
+    path = tmp_path / "series.dat"
+    path.write_text("# time x y z\n0.1 0 0 1.0\n0.2 0 0 nan\n")
+    with pytest.raises(ValueError, match=r"series.dat:3: column z is nan"):
+        read_series(path)

@@ -38,9 +38,17 @@ def test_yade_refuses_the_periodic_box(tiny_config):
     assert err.value.key == "container.shape"
 
 
-def test_yade_materials_are_twice_the_contact(tiny_scene):
-    c = tiny_scene(engine="yade")["contact"]
-    assert c["yade"]["material_kn"] == 2 * c["kn"] and c["yade"]["material_cs"] == 2 * c["gamma_t"]
+def test_yade_materials_are_the_seeds_own(tiny_scene):
+    """The study's scripts give every body ViscElMat kn 2e5, ks 1e5, cn 33.5, cs 16.75
+    (docs/physics.md); YADE puts two such materials in series, k1 k2 / (k1 + k2), which is
+    the configured contact (kn 1e5, kt 5e4, gamma_n 16.75, gamma_t 8.375)."""
+    c = tiny_scene(engine="yade", contact={"specify": "stiffness", "kn": 1e5, "kt": 5e4,
+                                           "gamma_n": 16.75, "gamma_t": 8.375})["contact"]
+    materials = [c["yade"][k] for k in ("material_kn", "material_ks", "material_cn",
+                                        "material_cs")]
+    assert materials == [2e5, 1e5, 33.5, 16.75]
+    for k in materials:
+        assert k * k / (k + k) in (1e5, 5e4, 16.75, 8.375)
 
 
 

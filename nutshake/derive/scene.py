@@ -741,8 +741,11 @@ def stage_view(scene: Mapping, stage: str) -> dict:
     }[stage]
     view = {k: scene[k] for k in keys}
     if stage == "shake":
-        # The shake reads only the analysis keys of its record and of the early stop's test:
-        # a change of the other rules (the fixed height, the stay fraction) re-runs the
-        # post-processing, not the simulation.
-        view["analysis"] = {k: scene["analysis"][k] for k in SHAKE_ANALYSIS_KEYS}
+        # The shake reads only the analysis keys of its record (a tracer scene's upper-layer
+        # window) and, when it stops early, of the early stop's test: a change of any other
+        # rule (the fixed height, the stay fraction; the rest test without an early stop)
+        # re-runs the post-processing, not the simulation.
+        needed = (SHAKE_ANALYSIS_KEYS if scene["shake"]["early_stop"] else
+                  ("surface_window",) if scene["scene"] == "tracer" else ())
+        view["analysis"] = {k: scene["analysis"][k] for k in needed}
     return view

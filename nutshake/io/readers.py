@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import gzip
 import io
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -224,7 +225,8 @@ def read_series_arrays(path: str | Path) -> dict[str, np.ndarray]:
 
     The columns are mapped from the title line (``# time x y z ...``) when the file has one,
     else they are :data:`SERIES_COLUMNS`. Rows are sorted by time; rows repeated by a resumed
-    run (same time) keep the last copy."""
+    run (same time) keep the last copy. A row that is short, holds a word or a value that is
+    not finite (nan, inf) is refused by file, line and column."""
     path = Path(path)
     rows, columns = [], None
     with open(path) as fh:
@@ -242,9 +244,15 @@ def read_series_arrays(path: str | Path) -> dict[str, np.ndarray]:
                 raise ValueError(f"{path}:{lineno}: expected {len(cols)} values "
                                  f"({' '.join(cols)}), got {len(parts)}")
             try:
-                rows.append([float(p) for p in parts])
+                values = [float(p) for p in parts]
             except ValueError:
                 raise ValueError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
+            for name, value in zip(cols, values):
+                if not math.isfinite(value):
+                    raise ValueError(f"{path}:{lineno}: column {name} is {value}: a series "
+                                     f"holds finite numbers only (the engine's run went wrong "
+                                     f"at that output)")
+            rows.append(values)
     names = columns or SERIES_COLUMNS
     data = np.array(rows, dtype=float).reshape(-1, len(names))
     if "time" in names and len(data):
