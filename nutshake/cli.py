@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import socket
 import sys
 import time
 from pathlib import Path
@@ -37,16 +38,30 @@ def _alive(pid) -> bool:
 def simulation_status(results: str | Path = "results") -> list[dict]:
     """One row per simulation stage found under ``results`` (its ``progress.json``)."""
     rows = []
+    here = socket.gethostname()
     for progress in sorted(Path(results).glob("**/progress.json")):
         try:
             p = json.loads(progress.read_text())
-        except (OSError, json.JSONDecodeError):
+            if not isinstance(p, dict):
+                raise ValueError(f"a {type(p).__name__}, not a record")
+            float(p.get("updated") or 0)
+        except (OSError, ValueError, TypeError) as exc:
+            rows.append({"path": str(progress.parent), "stage": None, "status": "unreadable",
+                         "fraction": 0.0, "periods": "-", "elapsed": None, "eta": None,
+                         "message": f"{progress.name} unreadable ({exc}): the stage's own "
+                                    f"rule.log says what it did"})
             continue
         status = p.get("status", "?")
-        if status == "running" and not _alive(p.get("pid")):
+        host = p.get("host")
+        elsewhere = bool(host) and host != here
+        if status == "running" and elsewhere:
+            # A job on another host (a SLURM compute node seen from the login node): its pid
+            # means nothing here; only its record's age tells.
+            p["message"] = p.get("message") or f"running on {host}"
+        elif status == "running" and not _alive(p.get("pid")):
             status = "failed"  # the process is gone without saying so: killed
             p["message"] = p.get("message") or "process no longer running (killed?)"
-        if status == "running" and time.time() - p.get("updated", 0) > 120:
+        if status == "running" and time.time() - float(p.get("updated") or 0) > 120:
             status = "stalled"
         total = p.get("total_steps") or 0
         step = p.get("step") or 0
@@ -377,6 +392,11 @@ def _dispatch(args, extra) -> int:
         else:
             print(f"nutshake: invalid config: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:       # Ctrl-C: a line, not a traceback
+        print("nutshake: interrupted. Finished stages are kept; an interrupted shake resumes "
+              "from its last checkpoint when the same command runs again (add --unlock first "
+              "if Snakemake says the folder is locked: docs/reliability.md).", file=sys.stderr)
+        return 130
     except BrokenPipeError:         # `nutshake status | head`
         try:
             sys.stdout = open(os.devnull, "w")

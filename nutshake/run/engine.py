@@ -16,6 +16,7 @@ import os
 import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -200,6 +201,7 @@ class Progress:
                                            "message", "cpu_time")}
         d["elapsed"] = self.elapsed
         d["eta"] = self.eta
+        d["host"] = socket.gethostname()     # a pid means something on its own host only
         return d
 
     def write(self, path: Path) -> None:
