@@ -94,45 +94,55 @@ def yade_bed(work: Path, case: str, periods: int) -> tuple[Path, Path]:
     return root, mesh
 
 
-def shake(work: Path, case: str, engine: str, periods: int) -> tuple[dict, Path, Path]:
-    """Shake a case's bed with an engine (once: a finished series is kept); returns the shake's
-    scene, its settled bed's folder and the shake's folder."""
-    exp, run = case_run(case, periods, engine)
-    scene = copy.deepcopy(run.scene)
+def layout(work: Path, case: str, engine: str, periods: int) -> tuple[dict, Path, Path]:
+    """A shake's scene (YADE's settling after the shake cut to SETTLE_CHECKS), its settled
+    bed's folder and its own folder, as :func:`shake` uses them; nothing runs."""
+    scene = copy.deepcopy(case_run(case, periods, engine)[1].scene)
     if engine == "yade":
-        bed, mesh = yade_bed(work, case, periods)
         scene["shake"]["settle_checks"] = SETTLE_CHECKS
-        run_mesh = work / case / engine / "shake" / "container.stl"
-        run_mesh.parent.mkdir(parents=True, exist_ok=True)
-        stages.write_mesh(scene, run_mesh)
-        mesh = run_mesh
+    bed = work / case / ("bed_yade" if engine == "yade" else "bed_liggghts")
+    return scene, bed, work / case / engine / "shake"
+
+
+def shake(work: Path, case: str, engine: str, periods: int) -> None:
+    """Shake a case's bed with an engine (once: a finished series is kept)."""
+    scene, bed, out = layout(work, case, engine, periods)
+    if engine == "yade":
+        yade_bed(work, case, periods)
+        mesh = out / "container.stl"
+        out.mkdir(parents=True, exist_ok=True)
+        stages.write_mesh(scene, mesh)
     else:
-        bed, mesh = liggghts_bed(work, case), None
-    out = work / case / engine / "shake"
+        liggghts_bed(work, case)
+        mesh = None
     series = out / "series.dat"
     if not series.exists():
         out.mkdir(parents=True, exist_ok=True)
         stages.shake(stage_view(scene, "shake"), mesh, bed / "relax" / "relax.restart", series,
                      out / "final.dump", out / "shake.restart",
                      bed_file=bed / "relax" / "bed.json")
-    return scene, bed, out
 
 
 def summarise(work: Path, case: str, engine: str, periods: int) -> dict:
-    """The state of a finished shake, with its per-period flights in WORK."""
-    exp, run = case_run(case, periods, engine)
-    scene, bed, out = shake(work, case, engine, periods)
+    """The state of a shake from its series (the partial one of a shake stopped in its
+    settling after the last period: the state needs nothing after it), with its per-period
+    flights written to WORK."""
+    scene, bed, out = layout(work, case, engine, periods)
     series = out / "series.dat"
+    if not series.exists():
+        series = series.with_name(series.name + ".part")
     bed_json = json.loads((bed / "relax" / "bed.json").read_text())
-    data = readers.read_series(series)
-    periods_table = state.period_table(data, scene, bed_json)
+    periods_table, run_state = state.of_run(readers.read_series(series), scene, bed_json)
     periods_table.to_csv(work / f"{case}_{engine}_periods.csv", index=False,
                          float_format="%.5g")
     progress = json.loads((out / "progress.json").read_text())
+    exp, run = case_run(case, periods, engine)
     return {"case": case, "engine": engine, "experiment": exp.name, "run": run.name,
             "frame": scene["vibration"]["frame"], "timestep": scene["shake"]["timestep"],
-            "cpu_s": progress.get("cpu_time"), "bed_height": bed_json["bed_height"],
-            **state.run_state(periods_table)}
+            "cpu_s": progress.get("cpu_time"), "elapsed_s": progress.get("elapsed"),
+            "bed_height": bed_json["bed_height"],
+            "periods": int(periods_table["period"].max()) if len(periods_table) else 0,
+            **run_state}
 
 
 def main() -> None:

@@ -36,7 +36,7 @@ CONFIG = Path("nutshake") / "derive" / "config.py"
 PLAN = Path("nutshake") / "studies" / "plan.py"
 BALL = Path("nutshake") / "derive" / "vibration.py"
 TESTS = ["tests/test_sampling.py", "tests/test_analysis.py", "tests/test_early_stop.py",
-         "tests/test_state.py", "tests/test_known_answers.py"]
+         "tests/test_state.py", "tests/test_known_answers.py", "tests/test_real_rest_samples.py"]
 
 # (name, what it breaks, file, text, replacement)
 MUTANTS = [
