@@ -80,7 +80,8 @@ def figure(states: pd.DataFrame, flights: dict[str, pd.DataFrame], committed: pd
     ball = np.array(ball_diagram(np.linspace(1.05, 10.5, 190)))
     ax.plot(ball[:, 0], ball[:, 1], ".", ms=1.2, color="0.6", zorder=0)
     ax.plot([], [], ".", color="0.6", label="inelastic ball: each period's peak")
-    for x, text in ((math.sqrt(1 + math.pi ** 2), "ball: flight = T"),
+    for x, text in ((2.5, "f/2 patterns of thin layers, Γ ≈ 2.5 (Umbanhowar et al. 1998)"),
+                    (math.sqrt(1 + math.pi ** 2), "ball: flight = T"),
                     (GAMMA_DOUBLING, "ball: period doubling, (π²+4)^½"),
                     (math.sqrt(1 + 4 * math.pi ** 2), "ball: flight = 2T")):
         for a in (ax, air_ax, splash_ax):

@@ -248,3 +248,60 @@ def test_a_value_that_is_not_finite_is_refused_by_its_key():
     from nutshake.derive.config import ConfigError
     with pytest.raises(ConfigError, match="vibration.gamma"):
         scene_of(**{"vibration.gamma": float("nan")})
+
+
+# --- the flight report, the escapes, the bidisperse crossing ---------------------------------
+
+def test_the_inelastic_flight_bound_is_the_ball_s_largest_gap():
+    """The largest height above the floor of a perfectly inelastic bed (the bound of the
+    flight report) against the inelastic ball's own flight, sampled finely here."""
+    from nutshake.derive.vibration import inelastic_ball, inelastic_flight
+    scene = scene_of(**{"vibration.gamma": 3.0})
+    v = scene["vibration"]
+    ball = inelastic_ball(v, 6)
+    t = np.linspace(ball["takeoff"][2], ball["landing"][2], 20001)
+    assert_allclose(inelastic_flight(v), ball["height"](t).max(), rtol=1e-4)
+
+
+@pytest.mark.parametrize("flight, high", [(1.99, False), (2.01, True)])
+def test_the_bed_flies_high_beyond_twice_the_inelastic_bound(flight, high):
+    from nutshake.derive.vibration import inelastic_flight
+    from nutshake.measure.health import flight_report
+    scene = scene_of(**{"vibration.gamma": 3.0})
+    bound = inelastic_flight(scene["vibration"])
+    series = {"bed_zcm": np.array([10.0, 10.0 + flight * bound]), "wall_z": np.zeros(2),
+              "z_highest": np.array([19.0, 80.0])}
+    report = flight_report(series, scene, {"bed_zcm": 10.0})
+    assert_allclose(report["flight_max"], flight * bound)
+    assert report["flies_high"] is high
+    assert report["highest_above_floor"] == 80.0
+    assert report["reached_rim"] is (not scene["container"].get("lid")
+                                     and 80.0 > scene["container"]["height"])
+
+
+@pytest.mark.parametrize("lost, stops", [(128, False), (129, True)])
+def test_the_escape_stop_fires_beyond_max_escapes(lost, stops):
+    from nutshake.measure.health import escape_stop
+    scene = scene_of(**{"checks.escapes": "remove", "checks.max_escapes": 128})
+    atoms = scene["checks"]["atoms"]
+    series = pd.DataFrame({"time": [1.0, 2.0, 3.0], "n_outside": [0, 0, 0],
+                           "n_atoms": [atoms, atoms - 10, atoms - lost]})
+    verdict = escape_stop(series, scene)
+    assert (verdict is not None) == stops
+    if stops:
+        assert verdict["grains"] == lost
+        assert_allclose(verdict["period"], 3.0 / scene["vibration"]["period"])
+
+
+def test_the_crossing_and_the_final_separation_by_hand():
+    scene = scene_of(**{"scene": "bidisperse", "bed.grain_count": 600, "run.periods": 200})
+    sep = np.array([-3.0, -2.0, -0.5, 0.2, -0.1, 0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6])
+    n = len(sep)
+    table = pd.DataFrame({"time_periods": np.arange(1, n + 1, dtype=float),
+                          "rest_sample": True, "separation": sep,
+                          "separation_rel": sep / 10.0})
+    row = analysis.crossing(table, scene, {"bed_height": 10.0})
+    assert row["crossed"] and row["crossing_time_periods"] == 4.0    # the first above 0
+    assert_allclose(row["crossing_time"], 4.0 * scene["vibration"]["period"])
+    assert_allclose(row["final_separation"], 1.6)                    # the last tenth: 1 sample
+    assert row["inverted"]

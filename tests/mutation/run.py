@@ -34,12 +34,24 @@ CONTACT = Path("nutshake") / "derive" / "contact.py"
 SCENE = Path("nutshake") / "derive" / "scene.py"
 CONFIG = Path("nutshake") / "derive" / "config.py"
 PLAN = Path("nutshake") / "studies" / "plan.py"
+HEALTH = Path("nutshake") / "measure" / "health.py"
 BALL = Path("nutshake") / "derive" / "vibration.py"
 TESTS = ["tests/test_sampling.py", "tests/test_analysis.py", "tests/test_early_stop.py",
          "tests/test_state.py", "tests/test_known_answers.py", "tests/test_real_rest_samples.py"]
 
 # (name, what it breaks, file, text, replacement)
 MUTANTS = [
+    ("flight_bound", "flight: flies high beyond twice the inelastic bed (constant)", HEALTH,
+     "FLIGHT_BOUND_FACTOR = 2.0", "FLIGHT_BOUND_FACTOR = 2.1"),
+    ("escape_limit", "escapes: the stop beyond max_escapes (boundary)", HEALTH,
+     'over = np.flatnonzero(escaped > chk["max_escapes"])',
+     'over = np.flatnonzero(escaped >= chk["max_escapes"])'),
+    ("crossing_first", "crossing: the first rest sample above", ANALYSIS,
+     'tp = float(samples["time_periods"].iloc[above[0]])',
+     'tp = float(samples["time_periods"].iloc[above[-1]])'),
+    ("separation_tail", "final separation: the last tenth", ANALYSIS,
+     "tail = samples.iloc[-max(1, len(samples) // 10):]",
+     "tail = samples.iloc[-max(1, len(samples) // 5):]"),
     ("streak_length", "early stop: the streak's length (off by one)", SAMPLING,
      "        if run >= length:", "        if run > length:"),
     ("stall_margin", "stall: the reach at its boundary (constant)", SAMPLING,
