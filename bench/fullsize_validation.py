@@ -85,9 +85,9 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
     cfg["vibration"]["gamma"] = gamma      # the bed does not depend on it (same amplitude)
     if setting in ("fast", "comoving", "comoving_mesh", "lammps", "yade", *DT_SETTINGS):
         fast = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())
-        # `fast`: thesis-fast's time step of the eighth to tenth sessions, t_c/10, and its
-        # cadence in the study's lab frame, its 64 facets moving (thesis-fast itself until the
-        # tenth session, and still at Gamma 9 and A = 6 d, at t_c/6 since the eleventh). The
+        # `fast`: thesis-fast's former time step, t_c/10, and its cadence in the study's lab
+        # frame, its 64 facets moving (thesis-fast itself before the exact cylinder at t_c/6,
+        # and still at Gamma 9 and A = 6 d; docs/study/levers). The
         # time step is pinned so that every setting here means what its committed runs were.
         cfg["numerics"] = {**fast["numerics"], "mpi_ranks": 1, "timestep_fraction": 0.1,
                            "max_timestep_fraction": 0.1}
@@ -112,8 +112,8 @@ def setting_config(seed: int, setting: str, periods: int, case: str = "tracer4",
     # grain out of the box),
     # and bounds the overlaps as it does (a 4 d grain reaches 0.10 d with either time step).
     fast_checks = yaml.safe_load((ROOT / "config" / "thesis-fast.yaml").read_text())["checks"]
-    # The limit of lost grains the committed runs had (thesis-fast's is 128 since the eleventh
-    # session: two of five Gamma 9 runs reached 64 before their 48th period).
+    # The limit of lost grains the committed runs had (thesis-fast's is now 128: two of five
+    # Gamma 9 runs reached 64 before their 48th period).
     cfg["checks"] = {**cfg.get("checks", {}), **fast_checks, "max_escapes": 64}
     if setting == "yade":           # the YADE scripts stop at a lost grain (they cannot remove one)
         cfg["checks"].update(escapes="stop")

@@ -136,7 +136,7 @@ def main(argv=None) -> int:
     ap.add_argument("--config", type=Path, default=ROOT / "config" / "thesis-fast.yaml")
     ap.add_argument("--frame", choices=["lab", "comoving"], default="lab",
                     help="the runs' frame (the committed facets64 runs: lab, the 64 facets "
-                         "moving; thesis-fast's own since the tenth session is comoving)")
+                         "moving; thesis-fast's own is now comoving)")
     args = ap.parse_args(argv)
     known = scenes(args.config, args.frame)
     rows = [{"folder": folder.name, **reanalyse(run_dir, scene, bed_name)}

@@ -141,8 +141,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "levers")
     ap.add_argument("--config", type=Path, default=ROOT / "config" / "thesis-fast.yaml")
     args = ap.parse_args(argv)
-    # The committed runs it re-reads shook the study's 64 facets in the lab frame (thesis-fast
-    # until the tenth session).
+    # The committed runs it re-reads shook the study's 64 facets in the lab frame (thesis-fast's
+    # former setting).
     known = reanalyse_rest.scenes(args.config, "lab")
     rows = [{"folder": folder.name, **r}
             for folder, run_dir, scene, bed_name in reanalyse_rest.collected_runs(

@@ -9,8 +9,8 @@
 #     +0.14 ± 0.52 d, the 3 d one's by -0.01 ± 0.59 d, the bidisperse crossing by
 #     -0.60 ± 1.13 T and, at Gamma 9, the study's-rule time by -0.25 ± 3.73 T; against the
 #     study's own settings the exact cylinder at t_c/6 is -0.19 ± 0.87 d, -0.14 ± 0.42 d and
-#     -0.38 ± 1.14 T (5, 3 and 3 seeds), but against the facets at t_c/10 (thesis-fast until
-#     the eleventh session) the bidisperse crossing moved -1.23 ± 1.34 T, more than the
+#     -0.38 ± 1.14 T (5, 3 and 3 seeds), but against the facets at t_c/10 (thesis-fast's
+#     former setting) the bidisperse crossing moved -1.23 ± 1.34 T, more than the
 #     study's 3-seed sd of 1.00 T (docs/study/levers, section 8). The engine's restitution at
 #     6 steps a collision: within 0.3 % on the mean, 1.2-1.7 % from one contact to the next
 #     (bench/timestep_restitution.py). A period costs 1.38 times less side by side at Gamma 3

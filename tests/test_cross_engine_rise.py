@@ -16,12 +16,12 @@ C(16, 8) = 12 870 splits of the 16 rises), failing at p <= ALPHA = 0.01.
   probability at most 1 % (0.9 % by Monte Carlo on normal rises), whatever their spread.
 * Power: a bias of 2.0 sigma (sigma the seed-to-seed sd of one engine's rise) is detected with
   probability 0.8 (1.8 sigma: 0.7; Monte Carlo, 3000 draws). With the spread measured on these
-  8 seeds at t_c/10 (0.45 d in LIGGGHTS, 0.35 d in LAMMPS; mean rises 1.38 and 1.30 d, p = 0.70,
-  twelfth session; at t_c/25 in the ninth: 0.32 and 0.25 d, 1.36 and 1.23 d, p = 0.39) that is
+  8 seeds at t_c/10 (0.45 d in LIGGGHTS, 0.35 d in LAMMPS; mean rises 1.38 and 1.30 d, p = 0.70;
+  at t_c/25: 0.32 and 0.25 d, 1.36 and 1.23 d, p = 0.39) that is
   a bias of about 0.8 d, 60 % of the rise: the test catches an engine that rises half as much,
   not a 10 % one (that would take over 100 seeds a side).
 The settled beds: their mean heights within 2 % of each other. Over 8 seeds the difference of
-the means has a standard error of about 0.6 % of the height (seed sd 1 %, ninth session), so
+the means has a standard error of about 0.6 % of the height (seed sd 1 %), so
 two engines that settle alike fail it by chance in a 3.5-sigma event (p about 5e-4), and a
 true difference of 3 % fails it 96 % of the time.
 """

@@ -88,7 +88,7 @@ def test_the_lowest_grain_is_one_within_the_wall_not_one_thrown_over_the_rim(tmp
     """The shake deck's own lines for the lowest grain centre, run by the engine on two grains:
     one in the bed at z = 1, one thrown over the rim that has fallen outside the cylinder to
     z = -3, below the floor's height (a full-size Gamma 9 run was failed as 'a grain fell
-    through the floor' by such a grain, twelfth session). The lowest centre is the bed's."""
+    through the floor' by such a grain). The lowest centre is the bed's."""
     from nutshake.derive.scene import stage_view
     from nutshake.run.render import render_deck
     import subprocess

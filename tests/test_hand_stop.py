@@ -39,9 +39,9 @@ def test_a_stop_that_cannot_be_made_is_refused_with_its_reason(tmp_path):
     proc = stop(tmp_path / "runs" / "base", reason="  ")
     assert proc.returncode == 2 and "reason" in proc.stderr
     assert not (folder / HAND_STOP).exists()
-    proc = stop(tmp_path / "runs" / "base", reason="the session ends")
+    proc = stop(tmp_path / "runs" / "base", reason="out of time")
     assert proc.returncode == 0, proc.stderr
-    assert hand_stop(folder) == "the session ends"
+    assert hand_stop(folder) == "out of time"
     (folder / "series.dat").write_text("")
     proc = stop(folder)
     assert proc.returncode == 2 and "has finished" in proc.stderr

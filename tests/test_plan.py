@@ -24,8 +24,8 @@ def test_schedule_is_a_list_schedule_with_dependencies():
 
 
 def _thesis_fast_lab() -> dict:
-    """thesis-fast with the study's moving 64-facet cylinder everywhere (its frame until the
-    eleventh session; since then at Gamma 9 and A = 6 d only): the cost model's measured rates
+    """thesis-fast with the study's moving 64-facet cylinder everywhere (its former frame;
+    now at Gamma 9 and A = 6 d only): the cost model's measured rates
     are the moving mesh's."""
     cfg = load_yaml(ROOT / "config" / "thesis-fast.yaml")
     cfg["vibration"]["frame"] = "lab"
@@ -106,8 +106,7 @@ def test_the_plan_costs_the_committed_full_size_runs_as_measured():
     docs/study/thesis-fast-seed1-facets, its measured CPU seconds against the plan's for the periods
     it ran. Those runs shared the two cores with other work (the rates count two jobs on two
     cores; batch 2 ran beside test runs at a load of 4-6), so their engines' CPU seconds came
-    out higher than the plan's rates give: planned/measured 0.48-0.95, median 0.61 (ninth
-    session). Each run must be within 0.4-2 and the median within 0.5-1.1, so that a rate, a
+    out higher than the plan's rates give: planned/measured 0.48-0.95, median 0.61. Each run must be within 0.4-2 and the median within 0.5-1.1, so that a rate, a
     size cost or a step cost wrong by a factor of 2 either way fails it."""
     ratios = {}
     for folder in COMMITTED_RUNS:

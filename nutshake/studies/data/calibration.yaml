@@ -13,7 +13,7 @@ rates:
     rest: 7.6e+6
     shaken: 1.4e+7
     shaken_at: 0.04
-    provenance: "the 15 thesis-mini tracer_gamma runs (600 grains, t_c/25): 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1 (third session)"
+    provenance: "the 15 thesis-mini tracer_gamma runs (600 grains, t_c/25): 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1"
   liggghts/analytic/large:
     rest: 1.5e+7
     shaken: 7.9e+6
@@ -23,7 +23,7 @@ rates:
     # rate, 3 times cheaper than the mesh measured it.
     unlifted: 6.1e+6
     unlifted_at: 0.1
-    provenance: "the full-size validation's co-moving runs (6400 grains, t_c/10, Gamma 3, three seeds) over the shake and its settling; at rest the relaxation of a 6400-grain bed at t_c/10 (docs/study/fullsize-validation, fifth session)"
+    provenance: "the full-size validation's co-moving runs (6400 grains, t_c/10, Gamma 3, three seeds) over the shake and its settling; at rest the relaxation of a 6400-grain bed at t_c/10 (docs/study/fullsize-validation)"
   liggghts/mesh/small:
     rest: 5.0e+6
     shaken: 8.0e+6
@@ -35,7 +35,7 @@ rates:
     shaken_at: 0.1
     unlifted: 4.9e+6
     unlifted_at: 0.1
-    provenance: "the validation's runs at t_c/10 (6.3e6; at 1e-4 = t_c/54 8.9e6, which sets step_cost); at rest the relaxation at 1e-4; unlifted (Gamma <= 1, the bed riding the floor): experiment 1's Gamma 1 runs at full size, 1358 and 1391 CPU s (docs/study/fullsize-thesis-fast, sixth session)"
+    provenance: "the validation's runs at t_c/10 (6.3e6; at 1e-4 = t_c/54 8.9e6, which sets step_cost); at rest the relaxation at 1e-4; unlifted (Gamma <= 1, the bed riding the floor): experiment 1's Gamma 1 runs at full size, 1358 and 1391 CPU s (docs/study/fullsize-thesis-fast)"
   lammps/analytic/small:
     rest: 1.1e+7
     shaken: 2.1e+7
@@ -55,7 +55,7 @@ rates:
     rest: 1.15e+6
     shaken: 1.5e+6
     shaken_at: 0.0185
-    provenance: "measured when the project was sized (first session): 6400 grains at rest 180 steps/s; 1500 grains shaken 1020 steps/s at dt 1e-4 = t_c/54"
+    provenance: "measured when the project was sized: 6400 grains at rest 180 steps/s; 1500 grains shaken 1020 steps/s at dt 1e-4 = t_c/54"
 
 large_bed: 2000              # atoms: from here on a bed is "large"
 step_cost: 5.6               # per unit of dt / t_c (the mesh at t_c/10 against t_c/54)
@@ -72,7 +72,7 @@ large_grain_pairs_provenance: "the full-size bidisperse validation (size ratio 4
 size_cost:
   tracer: {2.0: 0.83, 3.0: 0.92, 4.0: 1.05}
   bidisperse: {2.0: 0.99, 3.0: 1.07, 4.0: 1.42}
-size_cost_provenance: "thesis-fast at full size, experiment 1 and the bidisperse beds at Gamma 3 (4 d: 0.94-1.20 over Gamma 2-9; docs/study/fullsize-thesis-fast, sixth session)"
+size_cost_provenance: "thesis-fast at full size, experiment 1 and the bidisperse beds at Gamma 3 (4 d: 0.94-1.20 over Gamma 2-9; docs/study/fullsize-thesis-fast)"
 
 # The answer time model: the periods a run needs before its answer starts to hold, at the
 # reference's shaking and frictions, scaled by ((min(Gamma, gamma_saturation) - critical_gamma)
@@ -86,7 +86,7 @@ answer_model:
     amplitude_exponent: 0.82
     gamma_saturation: 5.0
     critical_gamma: 1.0
-    provenance: "experiment 1 at full size with config/thesis-fast.yaml and the 4 d tracer at A = 0.7 d (nine runs, one seed each, every run within 18 % of the fit; bench/fullsize_runs.py, docs/study/fullsize-thesis-fast/facets64/table.md, sixth session)"
+    provenance: "experiment 1 at full size with config/thesis-fast.yaml and the 4 d tracer at A = 0.7 d (nine runs, one seed each, every run within 18 % of the fit; bench/fullsize_runs.py, docs/study/fullsize-thesis-fast/facets64/table.md)"
   bidisperse:
     times: {4.0: 14.2, 3.0: 26.0, 2.0: 32.0}
     gamma_exponent: 0.0
@@ -95,4 +95,4 @@ answer_model:
 
 # The fraction of periods with a rest sample at full size, interpolated linearly in Gamma.
 rest_fraction: [[3.0, 1.0], [5.0, 0.83], [9.0, 0.42]]
-rest_fraction_provenance: "experiment 1 at full size with the rest test of the sixth session (1.0 up to Gamma 3, 0.77-0.90 at Gamma 5, 0.36-0.47 at Gamma 9)"
+rest_fraction_provenance: "experiment 1 at full size with the former rest test (1.0 up to Gamma 3, 0.77-0.90 at Gamma 5, 0.36-0.47 at Gamma 9)"
