@@ -110,13 +110,20 @@ def test_the_stay_fraction_counts_the_arrival_and_its_boundary(after, stays):
     assert_allclose(row["fraction_at_surface_after"], sum(after) / len(after))
 
 
-def test_the_rise_time_is_in_periods_and_in_time_units():
-    scene = scene_of(**{"run.periods": 200})
-    row = analysis.rise_time(tracer_table([0, 0, 0, 1, 1]), scene)
-    assert row["rise_time_surface_periods"] == 13.0
+def test_the_rise_times_are_in_periods_and_in_time_units():
+    scene = scene_of(**{"run.periods": 200, "analysis.rise_height": 4.0})
+    table = tracer_table([0, 0, 0, 1, 1])
+    table.loc[4:, "above_rise_height"] = True          # the centre at 4 d at rest from 14 T
+    row = analysis.rise_time(table, scene)
     period = 2 * math.pi * math.sqrt(scene["vibration"]["amplitude"]
                                      / scene["vibration"]["gamma"])     # g = 1
+    assert row["rise_time_surface_periods"] == 13.0
     assert_allclose(row["rise_time_surface"], 13.0 * period)
+    assert row["rise_time_fixed_height_periods"] == 14.0
+    assert_allclose(row["rise_time_fixed_height"], 14.0 * period)
+    # The study's rule: the centre (5 d, floor at 0) above 4 d at the first read, 10 T.
+    assert row["rise_time_study_rule_periods"] == 10.0
+    assert_allclose(row["rise_time_study_rule"], 10.0 * period)
 
 
 # --- the floor-touch radius of the rest test ---------------------------------------------------
