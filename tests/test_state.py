@@ -28,11 +28,11 @@ def classes_of(heights, airborne=None, **kw):
 
 def table_of(heights, airborne=None) -> pd.DataFrame:
     h = np.asarray(heights, float)
-    return pd.DataFrame({"period": np.arange(1, len(h) + 1),
-                         "airborne_fraction": np.full(len(h), 0.5) if airborne is None
-                         else airborne,
+    air = np.full(len(h), 0.5) if airborne is None else airborne
+    cyc = state.cycles(h, air, window=12, tolerance=0.3, relative=0.1)
+    return pd.DataFrame({"period": np.arange(1, len(h) + 1), "airborne_fraction": air,
                          "takeoff_phase": 0.8, "landing_phase": 0.6, "peak_height": h,
-                         "splash": 1.0, "state": classes_of(h, airborne)})
+                         "splash": 1.0, "cycle": cyc, "state": classes_of(h, airborne)})
 
 
 def cycle(values, periods, noise=0.0, seed=0):
@@ -50,6 +50,7 @@ def cycle(values, periods, noise=0.0, seed=0):
 def test_a_known_cycle_is_named(values, expected, noise):
     run = state.run_state(table_of(cycle(values, 48, noise, seed=len(values))), 8)
     assert run["state"] == expected
+    assert run["state_cycle"] == len(values)
     assert run["state_switch_count"] == 0
     assert run[f"fraction_{expected.replace('-', '')}"] == 1.0
 

@@ -27,7 +27,8 @@ The class of a period compares the peak heights at lags p = 1 ... ``MAX_CYCLE``:
 window is within ``max(analysis.state_tolerance, analysis.state_relative_tolerance * mean h)``
 or within ``CONTRAST`` (1/4) of its smallest value at the shorter lags, and no smaller p is; a period takes the smallest p of every window that contains it. Classes:
 ``no flight`` (no output of the window off the floor), ``period-1`` (it lands every period, each
-flight alike), ``period-2``, ``period-3``, ``longer`` (p = 4 ... MAX_CYCLE) and ``irregular``.
+flight alike), ``period-2``, ``period-3``, ``longer`` (p = 4 ... MAX_CYCLE, the run's
+``state_cycle``) and ``irregular``.
 
 Per run, after the first ``analysis.state_transient`` periods: the fraction of periods in each
 class, the dominant state (the most frequent class), and every switch between classes that hold
@@ -48,7 +49,8 @@ CONTRAST = 0.25        # a lag whose peaks differ 4 times less than at every sho
 TOUCH_REACH = 2.0      # periods either side in which the bed's lowest grain is sought on the floor
 MIN_SEGMENT = 3        # periods a class must hold for a change to it to count as a switch
 CLASSES = ("no flight", "period-1", "period-2", "period-3", "longer", "irregular")
-STATE_COLUMNS = ("state", "state_periods", "state_switches", "state_switch_count",
+STATE_COLUMNS = ("state", "state_cycle", "state_periods", "state_switches",
+                 "state_switch_count",
                  *(f"fraction_{c.replace(' ', '_').replace('-', '')}" for c in CLASSES),
                  "airborne_fraction_mean", "peak_height_mean", "peak_height_max",
                  "splash_mean", "splash_max", "takeoff_phase_mean")
@@ -117,10 +119,18 @@ def cycle_of(heights: np.ndarray, *, tolerance: float, relative: float,
 
 def classify(heights, airborne, *, window: int, tolerance: float, relative: float,
              max_cycle: int = MAX_CYCLE) -> np.ndarray:
-    """The class of each period (:data:`CLASSES`) from its peak heights and airborne
-    fractions: the smallest cycle of every window of ``window`` periods that contains it
-    (the whole series when it is shorter); ``no flight`` where a window has no time off the
-    floor."""
+    """The class of each period (:data:`CLASSES`); see :func:`cycles`."""
+    return np.array([class_name(int(c)) for c in cycles(
+        heights, airborne, window=window, tolerance=tolerance, relative=relative,
+        max_cycle=max_cycle)], dtype=object)
+
+
+def cycles(heights, airborne, *, window: int, tolerance: float, relative: float,
+           max_cycle: int = MAX_CYCLE) -> np.ndarray:
+    """The cycle of each period (1 ... max_cycle; 0 no flight, -1 none) from its peak heights
+    and airborne fractions: the smallest cycle of every window of ``window`` periods that
+    contains it (the whole series when it is shorter); no flight where a window has no time
+    off the floor."""
     h = np.asarray(heights, float)
     air = np.asarray(airborne, float)
     n = len(h)
@@ -137,7 +147,7 @@ def classify(heights, airborne, *, window: int, tolerance: float, relative: floa
             old = max_cycle + 1 if best[j] < 0 else best[j]
             if key < old:
                 best[j] = cycle
-    return np.array([class_name(int(c)) for c in best], dtype=object)
+    return best
 
 
 def lift(time: np.ndarray, lowest: np.ndarray, period: float) -> np.ndarray:
@@ -212,10 +222,11 @@ def period_table(series: Mapping, scene: Mapping, bed: Mapping) -> pd.DataFrame:
         })
     table = pd.DataFrame(rows, columns=["period", "airborne_fraction", "takeoff_phase",
                                         "landing_phase", "peak_height", "splash"])
-    table["state"] = classify(table["peak_height"], table["airborne_fraction"],
-                              window=int(ana["state_window"]),
-                              tolerance=float(ana["state_tolerance"]),
-                              relative=float(ana["state_relative_tolerance"]))
+    table["cycle"] = cycles(table["peak_height"], table["airborne_fraction"],
+                            window=int(ana["state_window"]),
+                            tolerance=float(ana["state_tolerance"]),
+                            relative=float(ana["state_relative_tolerance"]))
+    table["state"] = [class_name(int(c)) for c in table["cycle"]]
     return table
 
 
@@ -264,7 +275,7 @@ def run_state(table: pd.DataFrame, transient: int) -> dict:
     if after.empty:
         out.update(state="unknown", state_switches="", state_switch_count=0,
                    **{_column(c): math.nan for c in CLASSES},
-                   **{c: math.nan for c in STATE_COLUMNS[4 + len(CLASSES):]})
+                   **{c: math.nan for c in STATE_COLUMNS[5 + len(CLASSES):]}, state_cycle=-1)
         return out
     classes = list(after["state"])
     counts = {c: classes.count(c) for c in CLASSES}
@@ -273,7 +284,10 @@ def run_state(table: pd.DataFrame, transient: int) -> dict:
     periods = list(after["period"])
     switches = [f"{segs[i - 1][1]} -> {segs[i][1]} at period {periods[segs[i][0]]}"
                 for i in range(1, len(segs))]
-    out.update(state=dominant, state_switches="; ".join(switches),
+    # The dominant class's cycle length (4-6 for 'longer'): its most frequent period count.
+    ofdom = after.loc[after["state"] == dominant, "cycle"] if "cycle" in after else []
+    cycle = int(pd.Series(ofdom).mode().iloc[0]) if len(ofdom) else -1
+    out.update(state=dominant, state_cycle=cycle, state_switches="; ".join(switches),
                state_switch_count=len(switches),
                **{_column(c): counts[c] / len(classes) for c in CLASSES},
                airborne_fraction_mean=float(after["airborne_fraction"].mean()),

@@ -119,7 +119,12 @@ def cell_text(row: Mapping, definition: str = "surface") -> str:
     centre at the fixed height in the lab frame, any phase, as the study read it)."""
     text = _answer_text(row, definition)
     state = state_of(row)
-    return f"{text} [{STATE_TAGS.get(state, state)}]" if state else text
+    if not state:
+        return text
+    cycle = row.get("state_cycle") if hasattr(row, "get") else None
+    tag = (f"P{int(cycle)}" if state == "longer" and cycle is not None and np.isfinite(cycle)
+           and cycle > 0 else STATE_TAGS.get(state, state))
+    return f"{text} [{tag}]"
 
 
 def _answer_text(row: Mapping, definition: str) -> str:
