@@ -290,11 +290,14 @@ def test_a_post_only_key_leaves_the_shake_alone_without_the_early_stop(tiny_conf
     """Without an early stop the shake deck reads no rule of the analysis (only the upper-layer
     window of its record): editing one re-runs post, not the shake. With the early stop, the
     rest and surface tests are the deck's own."""
-    def views(early):
+    def views(early, escapes="stop"):
         run = {"early_stop_periods": early, "stall_stop_periods": None}
-        base = scene_mod.derive_scene(tiny_config(run=run))
-        edited = scene_mod.derive_scene(tiny_config(run=run, analysis={key: value}))
+        base = scene_mod.derive_scene(tiny_config(run=run, checks={"escapes": escapes}))
+        edited = scene_mod.derive_scene(tiny_config(run=run, checks={"escapes": escapes},
+                                                    analysis={key: value}))
         return (scene_mod.stage_view(base, "shake") == scene_mod.stage_view(edited, "shake"),
                 scene_mod.stage_view(base, "post") == scene_mod.stage_view(edited, "post"))
     assert views(None) == (True, False)
     assert views(3)[0] is (key not in scene_mod.SHAKE_ANALYSIS_KEYS)
+    # Grains counted out each period (checks.escapes 'remove') run the same check.
+    assert views(None, "remove")[0] is (key not in scene_mod.SHAKE_ANALYSIS_KEYS)

@@ -742,10 +742,12 @@ def stage_view(scene: Mapping, stage: str) -> dict:
     view = {k: scene[k] for k in keys}
     if stage == "shake":
         # The shake reads only the analysis keys of its record (a tracer scene's upper-layer
-        # window) and, when it stops early, of the early stop's test: a change of any other
-        # rule (the fixed height, the stay fraction; the rest test without an early stop)
+        # window) and, when its deck runs the check of every period (an early stop, or grains
+        # to count out with checks.escapes 'remove'), of that check's test: a change of any
+        # other rule (the fixed height, the stay fraction; the rest test where no check runs)
         # re-runs the post-processing, not the simulation.
-        needed = (SHAKE_ANALYSIS_KEYS if scene["shake"]["early_stop"] else
+        checked = scene["shake"]["early_stop"] or scene["checks"]["escapes"] == "remove"
+        needed = (SHAKE_ANALYSIS_KEYS if checked else
                   ("surface_window",) if scene["scene"] == "tracer" else ())
         view["analysis"] = {k: scene["analysis"][k] for k in needed}
     return view
