@@ -28,6 +28,9 @@ from pathlib import Path
 
 import pandas as pd
 
+from nutshake.figures.run import STATE_COLOURS
+from nutshake.figures.style import plt
+
 from nutshake.derive.config import load_yaml
 from nutshake.derive.experiments import expand
 from nutshake.derive.scene import stage_view
@@ -145,6 +148,33 @@ def summarise(work: Path, case: str, engine: str, periods: int) -> dict:
             **run_state}
 
 
+def figure(work: Path, cases, engines, out: Path) -> None:
+    """Each case's bed peak flight period by period, one panel per case, an engine a row of
+    bars coloured by the period's state."""
+    fig, axes = plt.subplots(len(cases), 1, figsize=(7.5, 2.6 * len(cases)), squeeze=False,
+                             constrained_layout=True)
+    for ax, case in zip(axes[:, 0], cases):
+        for k, engine in enumerate(engines):
+            path = work / f"{case}_{engine}_periods.csv"
+            if not path.exists():
+                continue
+            table = pd.read_csv(path)
+            width = 0.8 / len(engines)
+            ax.bar(table["period"] + (k - (len(engines) - 1) / 2) * width, table["peak_height"],
+                   width=width, color=[STATE_COLOURS.get(c, "0.5") for c in table["state"]],
+                   edgecolor="k" if engine == "yade" else "none", lw=0.3,
+                   hatch="//" if engine == "yade" else None)
+        ax.set_title(f"{case}: LIGGGHTS (plain bars) and YADE (hatched), the same settled bed",
+                     fontsize=8)
+        ax.set_ylabel("peak flight (d)", fontsize=8)
+    axes[-1, 0].set_xlabel("period")
+    seen = list(STATE_COLOURS)
+    axes[0, 0].legend([plt.Rectangle((0, 0), 1, 1, color=STATE_COLOURS[c]) for c in seen],
+                      seen, fontsize=6, ncol=3, loc="upper right")
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--work", type=Path, required=True)
@@ -168,6 +198,7 @@ def main() -> None:
                                       float_format="%.5g")
             print(pd.DataFrame(rows).to_string(index=False), flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
+    figure(args.work, args.cases, args.engines, args.out / "state.png")
     for f in [args.work / "state.csv", *args.work.glob("*_periods.csv")]:
         shutil.copy(f, args.out / f.name)
     for case in args.cases:

@@ -4,7 +4,8 @@
 # state"). The scene and the numerics are config/thesis-fast.yaml's (the exact cylinder of the
 # co-moving frame at t_c/6). Target: the experiments' tables, e.g.
 #   snakemake results/state_gamma/segregation.csv -j2 --configfile config/state-map.yaml
-# The measured map: docs/study/state-map.
+# The measured map: docs/study/state-map (the runs of this file, with the committed runs of
+# docs/study/bed-state beside them).
 name: state-map
 
 container:
@@ -66,21 +67,24 @@ checks:
 seed: 1
 
 experiments:
+  # At A = 2 d the committed full-size runs of config/thesis-fast.yaml (docs/study/bed-state:
+  # three seeds, three tracers) give Gamma 1, 2, 3, 5 and 9; this sweep adds the values
+  # between them, so that the map holds 13 values from 1 to 10.
   state_gamma:
-    description: "The bed's state, 3 d tracer, A = 2 d: Gamma 1 to 10"
+    description: "The bed's state, 3 d tracer, A = 2 d: Gamma 3.5 to 10"
     sweep:
-      vibration.gamma: [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.3, 4.7008, 5.0, 5.5, 6.0, 7.0,
-                        8.0, 9.0, 10.0]
+      vibration.gamma: [3.5, 4.0, 4.3, 4.7008, 6.0, 7.0, 8.0, 10.0]
   state_small_amplitude:
     description: "The bed's state, 3 d tracer, A = 0.7 d: Gamma 2, 3, 5, 7"
     set: {vibration: {amplitude: 0.7}}
     sweep:
       vibration.gamma: [2.0, 3.0, 5.0, 7.0]
+  # At A = 6 d and Gamma 3 the committed runs of the amplitude sweep (three tracers) stand.
   state_large_amplitude:
-    description: "The bed's state, 3 d tracer, A = 6 d: Gamma 3, 5"
+    description: "The bed's state, 3 d tracer, A = 6 d: Gamma 5"
     set: {vibration: {amplitude: 6.0}}
     sweep:
-      vibration.gamma: [3.0, 5.0]
+      vibration.gamma: [5.0]
   # Is a run's state decided by its settled bed, or a coin toss? The same settled beds as three
   # committed runs of config/thesis-fast.yaml (same scene and seed: the packing is
   # deterministic), shaken again with the floor's phase moved by 1e-6 and 1e-4 rad (a
