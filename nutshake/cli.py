@@ -469,6 +469,9 @@ def main(argv=None) -> int:
     command("twobody", "measure one collision per pair type in the engine against the derived "
             "restitution and collision time (runs the engine, seconds)", cmd_twobody,
             config=True)
+    if not (sys.argv[1:] if argv is None else argv):
+        parser.print_help()            # `nutshake` alone: the commands, not an error
+        return 0
     args, extra = parser.parse_known_args(argv)
     if extra and args.command != "run":
         parser.error(f"unrecognized arguments: {' '.join(extra)}")

@@ -50,3 +50,11 @@ def test_ctrl_c_ends_a_command_with_a_line_not_a_traceback(monkeypatch, capsys):
     err = capsys.readouterr().err
     assert err.startswith("nutshake: interrupted.") and "Traceback" not in err
     assert "--unlock" in err
+
+
+def test_nutshake_alone_lists_its_commands(capsys):
+    from nutshake import cli
+    assert cli.main([]) == 0
+    out = capsys.readouterr().out
+    for command in ("run", "status", "stop", "tables", "plan", "schema"):
+        assert f"    {command} " in out
