@@ -13,7 +13,8 @@ that bed.json can be set beside the committed one of docs/study/thesis-fast-seed
 * ``yade``: the bed placed in YADE as it lay (``stages.transfer_bed``), settled again there,
   and shaken in the lab frame, the study's 64 facets moving, at t_c/10 (YADE's backend has no
   co-moving frame), PERIODS periods. The settling after the shake is cut to a few checks: the
-  state needs nothing after the last period.
+  state needs nothing after the last period (a bed still moving after them fails the shake's
+  check and leaves its whole series as series.dat.failed, which is read).
 
 The state of each shake (nutshake.measure.state) goes to WORK/state.csv and its per-period
 flights to WORK/<case>_<engine>_periods.csv; the small files are copied to --out.
@@ -131,9 +132,11 @@ def summarise(work: Path, case: str, engine: str, periods: int) -> dict:
     settling after the last period: the state needs nothing after it), with its per-period
     flights written to WORK."""
     scene, bed, out = layout(work, case, engine, periods)
-    series = out / "series.dat"
-    if not series.exists():
-        series = series.with_name(series.name + ".part")
+    # The series as the shake left it: whole, still being written (.part), or kept as .failed
+    # when the bed was still moving at the end of the cut settling (the shake's check after
+    # its last period; every period of the series is whole).
+    series = next(p for p in (out / "series.dat", out / "series.dat.part",
+                              out / "series.dat.failed") if p.exists())
     bed_json = json.loads((bed / "relax" / "bed.json").read_text())
     periods_table, run_state = state.of_run(readers.read_series(series), scene, bed_json)
     periods_table.to_csv(work / f"{case}_{engine}_periods.csv", index=False,
