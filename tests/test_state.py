@@ -155,27 +155,28 @@ def ball_state(gamma, periods=60, transient=20):
     return table, run
 
 
+def first_root(gap, start: float, step: float = 1e-3) -> float:
+    """The first s > start where gap(s) falls through 0: march by ``step``, then bisect."""
+    s = start
+    while gap(s) > 0:
+        s += step
+    lo, hi = s - step, s
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if gap(mid) > 0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
 def flight_time_closed_form(gamma):
     """The period-1 flight of the inelastic ball from its take-off phase, cos(phi0) = 1/Gamma
-    (the floor decelerating at g), in periods: the root of ball height = floor height, by
-    bisection on phi (radians) in (0, 2 pi], in units where A = 1 and omega = 1."""
+    (the floor decelerating at g), in periods: the first root of ball height = floor height
+    (phases in radians, units where A = 1 and omega = 1)."""
     phi0 = 2 * math.pi - math.acos(1 / gamma)
     v0 = -math.sin(phi0)                 # floor velocity at take-off / (A omega)
 
     def gap(s):                          # ball - floor, over A, after phase s of flight
         return math.cos(phi0) + v0 * s - s * s / (2 * gamma) - math.cos(phi0 + s)
-    lo, hi = 1e-6, 2 * math.pi * 1.5
-    while gap(hi) > 0:
-        hi *= 1.1
-    # The first root: march then bisect.
-    s = 1e-3
-    while gap(s) > 0:
-        s += 1e-3
-    lo, hi = s - 1e-3, s
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if gap(mid) > 0 else (lo, mid)
-    return 0.5 * (lo + hi) / (2 * math.pi)
+    return first_root(gap, 1e-3) / (2 * math.pi)
 
 
 @pytest.mark.parametrize("gamma", [1.5, 2.0, 3.0])
@@ -201,19 +202,14 @@ def test_the_flight_spans_n_periods_at_the_closed_form_gamma(n):
 
 def time_above(gamma, level):
     """In periods, how long the period-1 ball stays more than ``level`` (in A) above the
-    floor, and the floor's phase (fraction of a period) where it rises through it: the two
-    roots of gap = level, by bisection."""
+    floor, and the floor's phase (fraction of a period) where it rises through it, on a grid
+    of 20001 phases over the flight."""
     phi0 = 2 * math.pi - math.acos(1 / gamma)
 
     def gap(s):
         return (math.cos(phi0) - math.sin(phi0) * s - s * s / (2 * gamma)
                 - math.cos(phi0 + s) - level)
 
-    def root(lo, hi):
-        for _ in range(80):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if (gap(mid) > 0) == (gap(hi) > 0) is False else (lo, mid)
-        return 0.5 * (lo + hi)
     s = np.linspace(1e-6, 2 * math.pi * flight_time_closed_form(gamma), 20001)
     above = np.flatnonzero(np.array([gap(x) for x in s]) > 0)
     up, down = s[above[0]], s[above[-1]]
@@ -239,17 +235,8 @@ GAMMA_DOUBLING = math.sqrt(math.pi ** 2 + 4)
 def test_the_doubling_gamma_is_where_the_map_slope_is_minus_one():
     def slope(gamma, eps=1e-6):
         def landing(phi):                  # phase of the next landing after a take-off at phi
-            def gap(s):
-                return (math.cos(phi) - math.sin(phi) * s - s * s / (2 * gamma)
-                        - math.cos(phi + s))
-            s = 1.0
-            while gap(s) > 0:
-                s += 1e-3
-            lo, hi = s - 1e-3, s
-            for _ in range(80):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (mid, hi) if gap(mid) > 0 else (lo, mid)
-            return phi + 0.5 * (lo + hi)
+            return phi + first_root(lambda s: (math.cos(phi) - math.sin(phi) * s
+                                               - s * s / (2 * gamma) - math.cos(phi + s)), 1.0)
         star = 2 * math.pi - math.asin(math.pi / gamma)
         return (landing(star + eps) - landing(star - eps)) / (2 * eps)
     assert_allclose(slope(GAMMA_DOUBLING), -1.0, atol=1e-4)
