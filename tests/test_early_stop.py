@@ -60,3 +60,27 @@ def test_stalled_run_stops_after_its_window(tmp_path):
     assert "stalled" in row["result_surface"] and f"not within {stopped:g} periods" in row["result"]
     log = (tmp_path / "shake" / "liggghts.log").read_text()
     assert "stalled 1" in log and "NUTSHAKE shake stopped early" in log
+
+
+def test_a_run_followed_after_its_arrival_stops_at_the_window(tmp_path):
+    """With analysis.after_arrival_periods the early stop ends the shake that many periods
+    after the arrival (the first rest sample at the surface), and the post stage judges the
+    window: the same scene as above, its tracer followed 6 periods past its arrival."""
+    if shutil.which("liggghts") is None:
+        pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
+    from nutshake.measure.after_arrival import VERDICTS, arrival_stop_period
+    cfg = load_config(ROOT / "tests" / "configs" / "early_stop.yaml")
+    cfg["analysis"]["after_arrival_periods"] = 6
+    scene = derive_scene(cfg)
+    assert scene["shake"]["early_stop"]["after_periods"] == 6
+    out = run_scene(scene, tmp_path)
+    row = out["result"]
+    assert row["arrived_surface"]
+    stopped = out["shake"]["stopped_early_at_period"]
+    assert stopped == arrival_stop_period(row["rise_time_surface_periods"], 6)
+    assert out["shake"]["stop_reason"].startswith("followed 6 periods after the arrival")
+    assert row["after_verdict"] in VERDICTS and row["after_window_covered"]
+    # The run ends at the end of a whole period, at or just past the window's end; the
+    # verdict reads the window itself.
+    assert 6 <= stopped - row["rise_time_surface_periods"] < 7
+    assert row["after_periods_followed"] == pytest.approx(6.0)

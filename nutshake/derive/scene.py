@@ -491,13 +491,17 @@ def _check_run_size(cfg: Mapping, steps_per_period: int, outputs_per_period: int
                    f"starts over")
 
 
-def early_stop_rule(run: Mapping) -> dict | None:
+def early_stop_rule(run: Mapping, analysis: Mapping | None = None) -> dict | None:
     """The early stop checked at the end of every period by nutshake.measure.early_stop, on the rest
     samples (nutshake.measure.sampling), the same test as the analysis; the stall test stops a run
     that has not arrived and, at its recent rate, cannot."""
     if run["early_stop_periods"] is None and run["stall_stop_periods"] is None:
         return None
     rule = {"stay_periods": run["early_stop_periods"]}
+    window = (analysis or {}).get("after_arrival_periods")
+    if run["early_stop_periods"] is not None and window is not None:
+        # Followed after the arrival: the run ends `window` periods after it.
+        rule["after_periods"] = window
     if run["stall_stop_periods"] is not None:
         if run["stall_stop_periods"] >= run["periods"]:
             raise ConfigError("run.stall_stop_periods", run["stall_stop_periods"],
@@ -537,7 +541,7 @@ def derive_cadence(cfg: Mapping, contact: Contact, vibration: Vibration,
         raise ConfigError("run.output_interval", per_output,
                           f"an output every {steps_per_output} steps cannot resolve a period of "
                           f"{period:.4g}; use a longer period or a smaller time step")
-    early_stop = early_stop_rule(run)
+    early_stop = early_stop_rule(run, cfg.get("analysis"))
     snapshot_every = None
     if run["snapshot_interval"] is not None:
         snapshot_every = max(1, round(run["snapshot_interval"] * steps_per_period))

@@ -45,7 +45,7 @@ import numpy as np
 import pandas as pd
 
 from nutshake.io import readers
-from nutshake.measure import sampling
+from nutshake.measure import after_arrival, sampling
 from nutshake.derive.grains import cross_section
 from nutshake.io.readers import Frame
 
@@ -324,6 +324,13 @@ def rise_time(table: pd.DataFrame, scene: Mapping) -> dict:
                                    f"{periods_run} periods (the study's rule)")))
     row["result"] = (f"{row['result_surface']}; {row['result_fixed_height']}; "
                      f"{row['result_study_rule']}")
+    ana = scene["analysis"]
+    row.update(after_arrival.tracer_after(
+        samples["time_periods"].to_numpy(float),
+        (samples["surface_height"] - samples["tracer_top"]).to_numpy(float),
+        samples["at_surface"].to_numpy(bool), arrival=tp,
+        window=ana.get("after_arrival_periods"), sink_depth=ana["sink_depth"],
+        last_period=float(periods_run)))
     return row
 
 
@@ -394,4 +401,9 @@ def crossing(table: pd.DataFrame, scene: Mapping, bed: Mapping) -> dict:
                    crossing_time=tp * scene["vibration"]["period"],
                    result=f"crossed in {tp:.0f} periods" + ("" if row["inverted"]
                                                             else " (not inverted at the end)"))
+    ana = scene["analysis"]
+    row.update(after_arrival.plateau(
+        samples["time_periods"].to_numpy(float), samples["separation"].to_numpy(float),
+        crossing=row["crossing_time_periods"], plateau_periods=ana["plateau_periods"],
+        tolerance=ana["plateau_tolerance"]))
     return row

@@ -4,7 +4,8 @@
 far, takes the rest samples and the segregation test from :mod:`nutshake.measure.sampling` (the very
 functions the analysis uses) and writes the verdict as an engine include file:
 ``variable stop equal 1`` once the answer (tracer at the surface, or the families crossed) has
-held at ``stay_periods`` rest samples in a row, once a run that has not arrived has stalled
+held at ``stay_periods`` rest samples in a row (or, with ``after_periods``, that many periods
+after its first rest sample at the answer: the window after the arrival), once a run that has not arrived has stalled
 (:func:`nutshake.measure.sampling.stall`, with ``run.stall_stop_periods``), or once more grains have
 left the container than ``checks.max_escapes`` (with ``checks.escapes: remove``), or once the user
 has asked for a stop by hand (``nutshake stop RUN``: the file :data:`HAND_STOP` in the shake's
@@ -22,9 +23,11 @@ import sys
 import traceback
 from pathlib import Path
 
+import numpy as np
+
 from nutshake.io import markers
 from nutshake.io import readers
-from nutshake.measure import sampling
+from nutshake.measure import after_arrival, sampling
 from nutshake.io.files import atomic_write_text
 
 HAND_STOP = "stop_by_hand"
@@ -61,9 +64,17 @@ def verdict(plan: dict, workdir: Path) -> dict:
     samples = sampling.known_samples(samples)
     flags = sampling.answer_flags(samples, scene)
     early = scene["shake"]["early_stop"]
-    done = (sampling.first_streak(flags, early["stay_periods"])
-            if early and early.get("stay_periods") else None)
     seen = int(samples["periods_seen"][-1]) if len(samples["periods_seen"]) else 0
+    if early and early.get("after_periods"):
+        # Followed after the arrival: the run ends `after_periods` periods after its first
+        # rest sample at the answer, whatever happens then (the post stage judges it).
+        hits = np.flatnonzero(flags)
+        arrival = float(samples["time_periods"][hits[0]]) if len(hits) else None
+        done = (True if arrival is not None and seen >= after_arrival.arrival_stop_period(
+            arrival, early["after_periods"]) else None)
+    else:
+        done = (sampling.first_streak(flags, early["stay_periods"])
+                if early and early.get("stay_periods") else None)
     stall = sampling.stall_of_samples(samples, scene, bed, seen) if early else None
     stalled = bool(stall and stall["stalled"])
     escaped = sampling.escaped_grains(series, scene)

@@ -287,6 +287,9 @@ def _checked_shake(scene: Mapping, workdir: Path, names: list[str], result: dict
                    else f"{lost['grains']} grains had left the container, more than "
                         f"checks.max_escapes ({scene['checks']['max_escapes']})" if lost
                    else f"stopped by hand ({hand})" if hand is not None
+                   else (f"followed {scene['shake']['early_stop']['after_periods']} periods "
+                         "after the arrival (analysis.after_arrival_periods)")
+                   if (scene["shake"]["early_stop"] or {}).get("after_periods")
                    else "the answer held")
             result["stop_reason"] = why
             log.info("early stop at %.3f periods of %d: %s",

@@ -639,12 +639,50 @@ properties:
         minimum: 0
         default: 0.5
       stay_fraction:
-        description: Fraction of the remaining rest samples at the surface for the tracer to count as staying there.
+        description: Fraction of the rest samples from the arrival on (the arrival's own sample counted) at the surface for the tracer to count as staying there (the column stays).
         unit: "-"
         type: number
         minimum: 0
         maximum: 1
         default: 0.8
+      after_arrival_periods:
+        description: >
+          The window after the arrival, in periods: the tracer's depth below the free surface is
+          followed at every rest sample from the arrival's own sample to this many periods after
+          it, and judged stays, sinks and rises again, or leaves (after_verdict; docs/physics.md,
+          "After the arrival"); a bidisperse bed is followed this long after its crossing. With
+          the early stop on (run.early_stop_periods), the shake ends this many periods after
+          the arrival instead of after early_stop_periods rest samples in a row. Null: the
+          verdict reads every sample after the arrival, and the early stop keeps its streak.
+        unit: periods
+        type: [integer, "null"]
+        minimum: 1
+        default: null
+      sink_depth:
+        description: >
+          After the arrival, the tracer has sunk (an excursion) while its top is more than this
+          far below the free surface; it has risen again at the next rest sample at the surface.
+          A hop at the surface shallower than this is not an excursion.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+      plateau_periods:
+        description: >
+          The bidisperse separation's plateau (plateau_time_periods, plateau_separation): the
+          first rest sample after the crossing from which the separation's running mean over
+          this many periods stays within plateau_tolerance for every window start over the
+          next this many periods.
+        unit: periods
+        type: number
+        exclusiveMinimum: 0
+        default: 10
+      plateau_tolerance:
+        description: The largest spread (largest less smallest) of the running mean separation the plateau rule allows.
+        unit: d
+        type: number
+        exclusiveMinimum: 0
+        default: 0.5
       rise_height:
         description: >
           The fixed height of the two fixed-height rules: the first rest sample at which the

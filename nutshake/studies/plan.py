@@ -29,6 +29,8 @@ from typing import Mapping
 
 import numpy as np
 
+from nutshake.measure.after_arrival import arrival_stop_period
+
 CALIBRATION = Path(__file__).resolve().parent / "data" / "calibration.yaml"
 """The project's measured rates, size costs and answer time model, with their provenance."""
 
@@ -237,6 +239,9 @@ def planned_periods(scene: Mapping, expected: bool = True,
     if tau is None:
         return periods, f"all: {why}"
     if tau <= periods:
+        if early.get("after_periods"):
+            end = min(periods, arrival_stop_period(tau, early["after_periods"]))
+            return end, f"answer at {tau:.0f} T, then {early['after_periods']} periods after it"
         end = min(periods, tau + early["stay_periods"] / rest_fraction(
             scene["vibration"]["gamma"]))
         return end, f"answer at {tau:.0f} T, then {early['stay_periods']} at rest"
