@@ -1,0 +1,252 @@
+"""The window after the arrival chosen by measurement: full-size runs shaken well past their
+arrival (config/after-arrival.yaml), their verdict and its cost read at every window length.
+
+    .venv/bin/python bench/after_arrival.py RESULTS [RESULTS ...] [--out docs/study/after-arrival]
+        [--config config/after-arrival.yaml] [--windows 3 4 6 8 12 16 24 32 48 64]
+
+For every finished run of CONFIG's experiments under RESULTS (``runs/<run>/post/trajectory.csv``
+and ``segregation.csv`` written), from its rest samples (those whose answer is known):
+
+* a tracer: the arrival (the first rest sample at the surface), then for each window W the
+  verdict after it (nutshake.measure.after_arrival.tracer_after: stays, sinks and rises again,
+  leaves), its excursions, deepest point and fraction at the surface;
+* a bidisperse bed: the crossing, then for each W the separation's plateau
+  (nutshake.measure.after_arrival.plateau) found in the samples up to crossing + W;
+* the CPU of each window: the run's measured seconds a period (its benchmark.tsv over its
+  periods, one rank) times the periods the early stop would run, ``arrival_stop_period``,
+  against the streak rule it replaces (run.early_stop_periods rest samples at the answer in
+  a row, the committed thesis-fast setting of 3).
+
+The long runs' verdict is the one at the longest window each run covers. OUT gets
+``windows.csv`` (one row per run and window), ``runs.csv`` (per run: arrival, the long
+verdict, its figures, the shortest window from which every longer one agrees), ``samples/``
+(each run's rest samples after the start, gzip), ``after_arrival.png`` and, printed and in
+``choice.md``, the shortest window that gives every run's long verdict, with its CPU against
+the streak's as a ratio.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from nutshake.derive.config import load_yaml, resolve_config
+from nutshake.derive.experiments import expand
+from nutshake.measure import after_arrival as aa
+from nutshake.measure.sampling import first_streak
+
+ROOT = Path(__file__).resolve().parent.parent
+WINDOWS = (3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
+STREAK = 3
+
+
+def rest_samples(trajectory: pd.DataFrame) -> pd.DataFrame:
+    """The rest samples whose answer is known (a tracer in flight above the bed left out)."""
+    rest = trajectory["rest_sample"].astype(bool)
+    if "tracer_in_flight" in trajectory:
+        rest &= ~trajectory["tracer_in_flight"].astype(bool)
+    return trajectory[rest].reset_index(drop=True)
+
+
+def seconds_per_period(run: Path, periods_run: float) -> float:
+    """Wall seconds a period of the run's shake (one rank: its CPU), NaN without a record."""
+    if not (run / "shake" / "benchmark.tsv").exists():
+        return float("nan")
+    bench = pd.read_csv(run / "shake" / "benchmark.tsv", sep="\t")
+    return float(bench["s"].iloc[-1]) / max(periods_run, 1.0)
+
+
+def streak_stop(t, flags) -> float:
+    i = first_streak(np.asarray(flags, bool), STREAK)
+    return float("nan") if i is None else float(math.ceil(t[i] - 1e-9))
+
+
+def tracer_rows(name: str, samples: pd.DataFrame, analysis: dict, last: float,
+                windows) -> tuple[list[dict], float, float]:
+    t = samples["time_periods"].to_numpy(float)
+    depth = (samples["surface_height"] - samples["tracer_top"]).to_numpy(float)
+    at = samples["at_surface"].to_numpy(bool)
+    hits = np.flatnonzero(at)
+    arrival = float(t[hits[0]]) if len(hits) else float("nan")
+    rows = []
+    for w in windows:
+        v = aa.tracer_after(t, depth, at, arrival=arrival, window=w,
+                            sink_depth=analysis["sink_depth"], last_period=last)
+        rows.append({"run": name, "window": w, **v})
+    return rows, arrival, streak_stop(t, at)
+
+
+def family_rows(name: str, samples: pd.DataFrame, analysis: dict, last: float,
+                windows) -> tuple[list[dict], float, float]:
+    t = samples["time_periods"].to_numpy(float)
+    sep = samples["separation"].to_numpy(float)
+    above = np.flatnonzero(sep > 0)
+    crossing = float(t[above[0]]) if len(above) else float("nan")
+    rows = []
+    for w in windows:
+        keep = t <= crossing + w + 1e-9 if np.isfinite(crossing) else np.ones(len(t), bool)
+        p = aa.plateau(t[keep], sep[keep], crossing=crossing,
+                       plateau_periods=analysis["plateau_periods"],
+                       tolerance=analysis["plateau_tolerance"])
+        covered = bool(np.isfinite(crossing) and last >= crossing + w - 1)
+        rows.append({"run": name, "window": w, "after_window_covered": covered,
+                     "separation_at_window_end": float(sep[keep][-1]) if keep.any()
+                     else float("nan"), **p})
+    return rows, crossing, streak_stop(t, sep > 0)
+
+
+def verdict_key(row: dict) -> str:
+    if "after_verdict" in row:
+        return row["after_verdict"]
+    return (f"plateau at {row['plateau_time_periods']:.0f} T" if row["plateau_reached"]
+            else "no plateau")
+
+
+def read_runs(results: list[Path], config: Path, windows) -> tuple[pd.DataFrame, pd.DataFrame,
+                                                                   dict]:
+    raw = load_yaml(config)
+    analysis = dict(resolve_config({k: v for k, v in raw.items() if k != "experiments"})[
+        "analysis"])
+    window_rows, run_rows, samples_of = [], [], {}
+    for exp, experiment in expand(raw).items():
+        for run in experiment.runs:
+            name = run.name
+            folder = next((r / exp / "runs" / name for r in results
+                           if (r / exp / "runs" / name / "post" / "segregation.csv").exists()),
+                          None)
+            if folder is None:
+                continue
+            row = pd.read_csv(folder / "post" / "segregation.csv").iloc[0].to_dict()
+            traj = pd.read_csv(folder / "post" / "trajectory.csv")
+            samples = rest_samples(traj)
+            last = float(row["periods_run"])
+            key = f"{exp}/{name}"
+            make = tracer_rows if "tracer_top" in traj else family_rows
+            rows, arrival, streak = make(key, samples, analysis, last, windows)
+            spp = seconds_per_period(folder, last)
+            for r in rows:
+                stop = (aa.arrival_stop_period(arrival, r["window"])
+                        if np.isfinite(arrival) else float("nan"))
+                r.update(stop_period=stop, cpu_s=stop * spp, streak_stop_period=streak,
+                         streak_cpu_s=streak * spp)
+            covered = [r for r in rows if r["after_window_covered"]]
+            long = covered[-1] if covered else rows[-1]
+            agree_from = None
+            for r in reversed(covered):
+                if verdict_key(r) != verdict_key(long):
+                    break
+                agree_from = r["window"]
+            run_rows.append({"run": key, "experiment": exp, "seed": run.values.get("seed"),
+                             "arrival_periods": arrival, "periods_run": last,
+                             "seconds_per_period": spp, "streak_stop_period": streak,
+                             "long_window": long["window"], "long_verdict": verdict_key(long),
+                             "agrees_from_window": agree_from,
+                             **{k: v for k, v in long.items()
+                                if k not in ("run", "window", "stop_period", "cpu_s",
+                                             "streak_stop_period", "streak_cpu_s")}})
+            window_rows.extend(rows)
+            cols = ([c for c in ("time_periods", "surface_height", "tracer_top", "at_surface")
+                     if c in samples] if make is tracer_rows
+                    else ["time_periods", "small_zcm", "large_zcm", "separation"])
+            samples_of[key] = samples[cols]
+    return pd.DataFrame(window_rows), pd.DataFrame(run_rows), samples_of
+
+
+def choose(windows_table: pd.DataFrame, runs: pd.DataFrame) -> dict:
+    """The shortest window from which every run's verdict is its long verdict, and what it
+    costs against the streak rule (the CPU of the runs followed, as a ratio)."""
+    runs = runs[np.isfinite(runs["arrival_periods"].astype(float))]
+    need = runs["agrees_from_window"].astype(float)
+    chosen = float(need.max()) if len(need) and need.notna().all() else float("nan")
+    if not np.isfinite(chosen):
+        return {"window": None, "undecided": list(runs.loc[need.isna(), "run"])}
+    at = windows_table[windows_table["window"] == chosen]
+    cpu, streak = float(at["cpu_s"].sum()), float(at["streak_cpu_s"].sum())
+    return {"window": int(chosen), "cpu_h": cpu / 3600, "streak_cpu_h": streak / 3600,
+            "ratio": cpu / streak if streak else float("nan"),
+            "by_run": dict(zip(runs["run"], need))}
+
+
+def figure(samples_of: dict, runs: pd.DataFrame, analysis: dict, out: Path) -> None:
+    from nutshake.figures.style import plt
+    cases = sorted({r.rsplit("_seed", 1)[0] for r in samples_of})
+    fig, axes = plt.subplots(len(cases), 1, figsize=(7.5, 1.9 * len(cases)), sharex=True,
+                             squeeze=False)
+    for ax, case in zip(axes[:, 0], cases):
+        for key, s in sorted(samples_of.items()):
+            if key.rsplit("_seed", 1)[0] != case:
+                continue
+            info = runs.set_index("run").loc[key]
+            t0 = info["arrival_periods"]
+            if not np.isfinite(t0):
+                continue
+            x = s["time_periods"] - t0
+            if "tracer_top" in s:
+                y = s["surface_height"] - s["tracer_top"]
+            else:
+                y = s["separation"]
+            ax.plot(x, y, lw=0.9, label=f"seed {info['seed']}: {info['long_verdict']}")
+        if any("tracer_top" in s for k, s in samples_of.items()
+               if k.rsplit("_seed", 1)[0] == case):
+            ax.axhline(analysis["sink_depth"], color="0.4", ls="--", lw=0.8)
+            ax.axhline(0.0, color="0.7", lw=0.6)
+            ax.invert_yaxis()
+            ax.set_ylabel("depth (d)")
+        else:
+            ax.axhline(0.0, color="0.7", lw=0.6)
+            ax.set_ylabel("separation (d)")
+        ax.set_title(case.replace("arrival_", "").replace("/", ": "), fontsize=9, loc="left")
+        ax.legend(fontsize=7, loc="best")
+    axes[-1, 0].set_xlabel("periods after the arrival (tracer) or the crossing (bidisperse)")
+    fig.tight_layout()
+    fig.savefig(out / "after_arrival.png", dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("results", nargs="+", type=Path)
+    p.add_argument("--config", type=Path, default=ROOT / "config" / "after-arrival.yaml")
+    p.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "after-arrival")
+    p.add_argument("--windows", type=int, nargs="+", default=list(WINDOWS))
+    args = p.parse_args(argv)
+    windows_table, runs, samples_of = read_runs(args.results, args.config, args.windows)
+    if runs.empty:
+        raise SystemExit(f"no finished run of {args.config} under {args.results}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "samples").mkdir(exist_ok=True)
+    windows_table.to_csv(args.out / "windows.csv", index=False, float_format="%.4g")
+    runs.to_csv(args.out / "runs.csv", index=False, float_format="%.4g")
+    for key, s in samples_of.items():
+        s.to_csv(args.out / "samples" / (key.replace("/", "__") + ".csv.gz"), index=False,
+                 float_format="%.4g")
+    raw = load_yaml(args.config)
+    analysis = dict(resolve_config({k: v for k, v in raw.items() if k != "experiments"})[
+        "analysis"])
+    figure(samples_of, runs, analysis, args.out)
+    c = choose(windows_table, runs)
+    lines = ["| run | arrival (T) | long verdict (window) | agrees from window | excursions | "
+             "deepest (d) | at the surface |", "|---|---|---|---|---|---|---|"]
+    for r in runs.to_dict("records"):
+        lines.append(f"| {r['run']} | {r['arrival_periods']:.1f} | {r['long_verdict']} "
+                     f"({r['long_window']}) | {r['agrees_from_window']} | "
+                     f"{r.get('after_excursions', '')} | {r.get('after_max_depth', float('nan')):.2f} | "
+                     f"{r.get('after_fraction_at_surface', float('nan')):.2f} |")
+    if c["window"] is None:
+        lines.append(f"\nno window gives the long verdict on: {', '.join(c['undecided'])}")
+    else:
+        lines.append(f"\nthe shortest window giving every run's long verdict: {c['window']} "
+                     f"periods; these runs' CPU to it {c['cpu_h']:.2f} h against "
+                     f"{c['streak_cpu_h']:.2f} h under the streak of {STREAK} "
+                     f"({c['ratio']:.2f} times)")
+    text = "\n".join(lines) + "\n"
+    (args.out / "choice.md").write_text(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
