@@ -111,7 +111,11 @@ def assert_whole_series(scene, shake):
     n = scene["shake"]["periods"] * scene["shake"]["outputs_per_period"]
     expected = np.arange(1, n + 1) * scene["shake"]["steps_per_output"] * scene["shake"]["timestep"]
     assert_allclose(series["time"].to_numpy(), expected, rtol=1e-9)   # no gap, no duplicate
-    assert not list(shake.glob("checkpoint.*.restart"))
+    # The resume kit stays until the next stage (post) releases it.
+    assert list(shake.glob("checkpoint.*.restart"))
+    from nutshake.run.resume import release
+    release(shake)
+    assert not list(shake.glob("checkpoint.*.restart")) and not list(shake.glob("*.part"))
 
 
 def resumed_from(caplog) -> int | None:
@@ -270,3 +274,39 @@ def test_a_full_disk_fails_clearly_keeps_the_bed_and_resumes(settled, small_disk
     filler.unlink()
     shake_in_process(scene, bed, shake)
     assert_whole_series(scene, shake)
+
+
+OUTPUTS = ("series.dat", "final.dump", "shake.restart", "surface.dump.gz", "snapshots.dump.gz")
+
+
+@pytest.mark.parametrize("point", ["compressed", "linked"])
+def test_a_kill_at_the_end_of_a_shake_loses_only_the_periods_after_its_last_checkpoint(
+        settled, tmp_path, caplog, point):
+    """The end of a shake (compress, link the outputs; nutshake.run.resume.finish) killed at
+    each of its points, then what Snakemake does with a job it saw interrupted (it removes the
+    outputs there are), then the shake again: it resumes from its last checkpoint, not from
+    the start, and its outputs are whole."""
+    scene, root = settled
+    shake = tmp_path / "shake"
+    proc = start_shake(scene, root, shake, env={"NUTSHAKE_PAUSE_FINISH": point})
+    deadline = time.time() + 300
+    while not (shake / f"paused.{point}").exists():
+        if proc.poll() is not None or time.time() > deadline:
+            pytest.fail(f"the shake never reached '{point}': {proc.stderr.read()}")
+        time.sleep(0.2)
+    kept = recorded(shake)
+    assert len(kept) >= PERIODS - 1
+    kill(proc)
+    for name in OUTPUTS:
+        (shake / name).unlink(missing_ok=True)          # Snakemake's cleanup of the job
+    caplog.set_level(logging.INFO, logger="nutshake")
+    shake_in_process(scene, root, shake)
+    # The last checkpoint before the run's end (one at the very end resumes nothing).
+    end = scene["shake"]["steps"]
+    before_end = max(int(k) for k in kept if int(k) < end)
+    assert resumed_from(caplog) == before_end
+    assert before_end >= end - scene["shake"]["checkpoint_every"]
+    assert_whole_series(scene, shake)
+    for name in ("series.dat", "final.dump", "shake.restart", "surface.dump.gz"):
+        assert (shake / name).stat().st_size > 0
+

@@ -342,7 +342,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
              report_every: float = 30.0, keep_partial: Iterable[str] = (),
              optional: Iterable[str] = (), launcher: str | None = None,
              on_poll: Callable[[int], None] | None = None,
-             hang_timeout: float | None = None) -> dict:
+             hang_timeout: float | None = None, rename: bool = True) -> dict:
     """Write ``deck_text`` to ``workdir`` and run it; rename each ``<output>.part`` it writes to
     ``<output>`` on success. Returns a summary (wall time, steps, warnings).
 
@@ -352,7 +352,8 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     reported step (the shake records its checkpoints' checksums there). An engine whose
     reported step has not moved for ``hang_timeout`` seconds is stopped with an
     :class:`EngineError` (a hung run does not burn its allocation; it resumes like a killed
-    one)."""
+    one). ``rename=False``: the outputs are left as ``<output>.part`` (checked to be there),
+    for a stage that finishes them itself (the shake: nutshake.run.resume.finish)."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     deck_name = deck_name or (f"{stage}.py" if engine == "yade" else f"in.{stage}")
@@ -402,11 +403,12 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     if failed:
         _drop_partials(workdir, outputs, keep_partial)
         _fail(progress, progress_path, *failed, engine_log)
-    for name in outputs:
-        os.replace(workdir / (name + PART), workdir / name)
-    for name in optional:
-        if (workdir / (name + PART)).exists():
+    if rename:
+        for name in outputs:
             os.replace(workdir / (name + PART), workdir / name)
+        for name in optional:
+            if (workdir / (name + PART)).exists():
+                os.replace(workdir / (name + PART), workdir / name)
     progress.status, progress.step = "done", max(progress.step, 0)
     progress.message = f"finished in {format_duration(wall)}"
     progress.write(progress_path)

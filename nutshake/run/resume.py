@@ -10,18 +10,30 @@ engine failed on it), and the series' last whole row lies after it. Otherwise th
 one is tried, then the start; each checkpoint passed over is logged with the reason. A torn
 last row of the series (a shake killed while writing it) is dropped, not taken for a broken
 series.
+
+The end of a shake (:func:`finish`) never removes what a resume needs before the shake is known
+to be complete: the compressed files are written from the partial ones, which stay; each output
+is a hard link to its partial file; the checkpoints, the partial files and the manifest (the
+*resume kit*) are released only by the next stage (:func:`release`, called by post), which runs
+once Snakemake has recorded the shake as finished. A kill anywhere in that window, and
+Snakemake's removal of the outputs of the job it saw interrupted, leave the kit: the next try
+resumes from the last checkpoint and loses at most the periods after it.
 """
 from __future__ import annotations
 
+import gzip
 import hashlib
 import json
 import logging
+import os
 import re
+import shutil
+import time
 from pathlib import Path
 from typing import Mapping
 
 from nutshake.io import readers
-from nutshake.io.files import atomic_write_json
+from nutshake.io.files import PART, atomic_path, atomic_write_json
 
 log = logging.getLogger("nutshake.run.resume")
 MANIFEST = "checkpoint.json"
@@ -194,3 +206,54 @@ def prepare(scene: Mapping, workdir: Path, restart_in: str | Path, series_part: 
         if part.exists():
             readers.truncate_dump(part, resume)
     return resume
+
+
+PAUSE = "NUTSHAKE_PAUSE_FINISH"
+"""A point of :func:`finish` (``compressed``, ``linked``) at which a test pauses the stage (it
+writes ``paused.<point>`` in the shake's folder and sleeps), to kill it exactly there."""
+
+
+def _pause(workdir: Path, point: str) -> None:
+    if os.environ.get(PAUSE) == point:
+        (workdir / f"paused.{point}").write_text(str(os.getpid()))
+        time.sleep(600)
+
+
+def _link(part: Path, out: Path) -> None:
+    """``out`` as a second name of ``part`` (a copy where the file system has no links)."""
+    out.unlink(missing_ok=True)
+    try:
+        os.link(part, out)
+    except OSError:
+        shutil.copy2(part, out)
+
+
+def finish(workdir: Path, outputs: list[str], compressed: dict[str, Path]) -> None:
+    """The outputs of a finished shake, in an order a kill cannot spoil (module docstring):
+    ``compressed`` maps a partial file's name (without ``.part``) to its gzip output, written
+    first from the partial file, which stays; then each of ``outputs`` is linked to its
+    partial file. Nothing is removed: :func:`release` does that."""
+    for name, out in compressed.items():
+        part = workdir / (name + PART)
+        if part.exists():
+            with atomic_path(out) as tmp, open(part, "rb") as fin, gzip.open(tmp, "wb") as fout:
+                shutil.copyfileobj(fin, fout)
+    _pause(workdir, "compressed")
+    for name in outputs:
+        _link(workdir / (name + PART), workdir / name)
+    _pause(workdir, "linked")
+
+
+def release(workdir: Path) -> list[str]:
+    """Remove a finished shake's resume kit (its checkpoints, partial files and manifest),
+    once its outputs are recorded as whole: the post stage calls this. Returns what went
+    (nothing in a folder without a manifest: not a shake's)."""
+    if not (workdir / MANIFEST).exists():
+        return []
+    gone = [p.name for p in checkpoints(workdir).values()]
+    gone += [p.name for p in workdir.glob("*" + PART) if p.is_file()]
+    clear_checkpoints(workdir)
+    for p in workdir.glob("*" + PART):
+        if p.is_file():
+            p.unlink()
+    return gone

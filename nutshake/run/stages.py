@@ -189,17 +189,6 @@ def surface_plan(scene: Mapping, bed: Mapping | None, record: str) -> dict | Non
     return {"record": record, "window_offset": offset}
 
 
-def _gzip(src: Path, dst: Path) -> None:
-    """Compress ``src`` into ``dst`` atomically and remove ``src`` (nothing when it is absent)."""
-    import gzip
-    import shutil
-    if not src.exists():
-        return
-    with atomic_path(dst) as tmp, open(src, "rb") as fin, gzip.open(tmp, "wb") as fout:
-        shutil.copyfileobj(fin, fout)
-    src.unlink()
-
-
 HANG_TIMEOUT = 3600.0
 """Seconds a shake may go without a new period before it is stopped as hung (the environment's
 NUTSHAKE_HANG_TIMEOUT overrides it; 0 turns the watch off)."""
@@ -268,7 +257,7 @@ def _checked_shake(scene: Mapping, workdir: Path, names: list[str], result: dict
     record) and note in ``result`` why it stopped early; returns the deck's report. A shake
     that fails a check keeps its series and record as ``.failed`` files, not as outputs."""
     tracer = scene["scene"] == "tracer"
-    series_out = workdir / names[0]
+    series_out = workdir / (names[0] + PART)
     try:
         series = readers.read_series(series_out)
         text = (workdir / f"{scene['engine']}.log").read_text(errors="replace")
@@ -294,15 +283,16 @@ def _checked_shake(scene: Mapping, workdir: Path, names: list[str], result: dict
             result["stop_reason"] = why
             log.info("early stop at %.3f periods of %d: %s",
                      end / scene["shake"]["steps_per_period"], scene["shake"]["periods"], why)
-        if tracer and not (workdir / SURFACE_RECORD).exists():
+        if tracer and not (workdir / (SURFACE_RECORD + PART)).exists():
             raise PhysicsError("the engine wrote no upper-layer record (surface.dump)")
     except Exception:
         # Not outputs (snakemake must not take a failed run for a finished one), but kept for
         # a look at what went wrong: the series and the record as <name>.failed.
         for name in names + [SURFACE_RECORD]:
-            if name in (names[0], SURFACE_RECORD) and (workdir / name).exists():
-                (workdir / name).replace(workdir / (name + FAILED))
-            (workdir / name).unlink(missing_ok=True)
+            part = workdir / (name + PART)
+            if name in (names[0], SURFACE_RECORD) and part.exists():
+                part.replace(workdir / (name + FAILED))
+            part.unlink(missing_ok=True)
         raise
     return report
 
@@ -362,7 +352,7 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
             on_poll=lambda step: resuming.record_checkpoints(workdir, max(
                 step, resuming.series_step(series_part, scene["shake"]["timestep"]))),
             poll=0.5,
-            hang_timeout=hang_timeout())
+            hang_timeout=hang_timeout(), rename=False)
     except EngineError:
         if resume is not None and _engine_read_no_restart(workdir, scene["engine"]):
             # The engine died on the checkpoint itself: the next try must not pick it again.
@@ -373,13 +363,14 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         failed_log = workdir / "early_stop.log"
         log.warning("%d early-stop checks failed (the run went on): %s", report["failed_checks"],
                     failed_log.read_text()[-2000:] if failed_log.exists() else "no log")
-    resuming.clear_checkpoints(workdir)
-    # LIGGGHTS 3.8 from Debian has no dump custom/gz: compress here.
-    _gzip(workdir / "snapshots.dump", workdir / "snapshots.dump.gz")
+    # LIGGGHTS 3.8 from Debian has no dump custom/gz: compressed here, from the partial files,
+    # which stay with the checkpoints until post releases them (nutshake.run.resume.finish).
+    compressed = {"snapshots.dump": workdir / "snapshots.dump.gz"}
     if tracer:
-        record = workdir / SURFACE_RECORD
-        result["surface_record_bytes"] = record.stat().st_size
-        _gzip(record, Path(surface_out))
+        compressed[SURFACE_RECORD] = Path(surface_out)
+        result["surface_record_bytes"] = (workdir / (SURFACE_RECORD + PART)).stat().st_size
+    resuming.finish(workdir, names, compressed)
+    if tracer:
         result["surface_record_gz_bytes"] = Path(surface_out).stat().st_size
     result["resumed_from"] = resume
     return result
@@ -395,6 +386,10 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
     with the bed's state (:mod:`nutshake.measure.state`; its per-period flights in
     ``flights_out``)."""
     import pandas as pd
+    # The shake is recorded as finished: its resume kit is no longer needed.
+    gone = resuming.release(Path(series_file).parent)
+    if gone:
+        log.info("released the shake's resume kit: %d files", len(gone))
     series = readers.read_series(series_file)
     bed = json.loads(Path(bed_file).read_text())
     if scene["scene"] == "tracer":
