@@ -10,6 +10,7 @@ from snakemake.exceptions import WorkflowError
 from nutshake.studies.resources import mem_mb, mpi_resource, runtime_minutes
 from nutshake.derive.config import ConfigError
 from nutshake.run.render import template_files
+from nutshake.run.settled import DamagedBed, check_results as check_settled_beds
 from nutshake.derive.scene import stage_view
 from nutshake.derive.experiments import run_files, same_runs, table_rows
 from nutshake.studies.collapse import run_vibration
@@ -42,6 +43,13 @@ TRACER_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind =
 BIDISPERSE_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind != "tracer")
 
 RESULTS = "results"
+
+# A settled bed damaged or edited since its relax wrote it is named here, before Snakemake
+# removes the outputs of the shakes that read it.
+try:
+    check_settled_beds(RESULTS)
+except DamagedBed as exc:
+    raise WorkflowError(f"damaged settled bed: {exc}") from None
 RUNS = {(e.name, r.name): r for e in EXPERIMENTS.values() for r in e.runs}
 BEDS = {(e.name, b): s for e in EXPERIMENTS.values() for b, s in e.beds.items()}
 

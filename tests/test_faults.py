@@ -310,3 +310,20 @@ def test_a_kill_at_the_end_of_a_shake_loses_only_the_periods_after_its_last_chec
     for name in ("series.dat", "final.dump", "shake.restart", "surface.dump.gz"):
         assert (shake / name).stat().st_size > 0
 
+
+def test_a_touched_or_copied_bed_keeps_the_checkpoints(settled, tmp_path, caplog):
+    """The checkpoints belong to the settled bed by its content: after a `touch` of the bed's
+    restart (as `cp -r` or an rsync without -t leave it), an interrupted shake resumes."""
+    scene, root = settled
+    shake = tmp_path / "shake"
+    proc = start_shake(scene, root, shake)
+    kept = wait_for(shake, proc, 3)
+    kill(proc)
+    restart = root / "relax" / "relax.restart"
+    st = restart.stat()
+    os.utime(restart, ns=(st.st_atime_ns, st.st_mtime_ns + 10**10))
+    caplog.set_level(logging.INFO, logger="nutshake")
+    shake_in_process(scene, root, shake)
+    assert resumed_from(caplog) in kept and resumed_from(caplog) > 0
+    assert_whole_series(scene, shake)
+

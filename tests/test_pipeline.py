@@ -242,6 +242,29 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
                     "all"}, proc.stdout[-2000:]
 
 
+@pytest.mark.parametrize("damage", ["truncated bed.json", "edited relax.restart"])
+def test_a_damaged_settled_bed_is_named_before_anything_is_removed(pipeline, tmp_path, damage):
+    """A settled bed damaged on disk or edited after its relax: the workflow names the file and
+    how to rebuild it at its start, and the finished shake on that bed keeps its outputs."""
+    work, res, _ = pipeline
+    copy = tmp_path / "work"
+    shutil.copytree(work, copy, symlinks=True)
+    bed = Layout(copy / "results" / res.root.name)
+    target = bed / ("relax/bed.json" if damage.endswith("bed.json") else "relax/relax.restart")
+    data = target.read_bytes()
+    target.write_bytes(data[: len(data) // 2] if damage.startswith("truncated")
+                       else data[:-8] + b"12345678")
+    series = bed / "shake/series.dat"
+    before = series.read_bytes()
+    for args in (["-n", "all"], ["-j1", "all"]):
+        proc = snakemake(copy, *args)
+        out = proc.stdout + proc.stderr
+        assert proc.returncode != 0
+        assert "damaged settled bed" in out and str(target.relative_to(copy)) in out, out[-2000:]
+        assert "--forcerun relax" in out and "Traceback" not in out
+        assert series.read_bytes() == before
+
+
 def test_snapshots_read_alike_with_both_readers(pipeline):
     """Snapshots (gzip) read with nutshake's reader and with MDAnalysis's LAMMPSDUMP reader give
     the same heights above the floor once MDAnalysis's box shift is undone."""

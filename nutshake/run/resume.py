@@ -42,9 +42,9 @@ CHECKPOINT = "checkpoint.*.restart"
 
 
 def checkpoint_key(scene: Mapping, restart_in: str | Path) -> str:
-    """What a checkpoint belongs to: the shake stage's scene and the restart it started from."""
-    st = Path(restart_in).stat()
-    blob = json.dumps({"scene": scene, "restart_in": [st.st_size, st.st_mtime_ns]},
+    """What a checkpoint belongs to: the shake stage's scene and the restart it started from,
+    by its content (a ``touch``, ``cp -r`` or an rsync without -t leaves it the same bed)."""
+    blob = json.dumps({"scene": scene, "restart_in": _digest(Path(restart_in))},
                       sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()
 

@@ -25,6 +25,7 @@ from nutshake.measure.early_stop import HAND_STOP
 from nutshake.measure.health import (PhysicsError, at_rest, check_series, escape_stop,
                                      flight_report, flight_words, shake_report)
 from nutshake.run import resume as resuming
+from nutshake.run import settled
 from nutshake.run.engine import EngineError, ranks_for_job, run_deck
 from nutshake.run.render import render_deck
 
@@ -157,6 +158,7 @@ def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
                            f"{summary['n_large']} large grains, expected "
                            f"{scene['bed']['grain_count']} and {n_large}")
     atomic_write_json(Path(summary_out), summary)
+    settled.record(Path(summary_out).parent)
     log.info("settled bed: height %.2f d, packing fraction %.3f (bulk %.3f), KE/mass %.2e",
              summary["bed_height"], summary["packing_fraction"],
              summary["packing_fraction_bulk"], summary["ke_per_mass"])
