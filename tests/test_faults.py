@@ -327,3 +327,24 @@ def test_a_touched_or_copied_bed_keeps_the_checkpoints(settled, tmp_path, caplog
     assert resumed_from(caplog) in kept and resumed_from(caplog) > 0
     assert_whole_series(scene, shake)
 
+
+
+def test_a_longer_run_periods_continues_an_interrupted_shake(settled, tmp_path, caplog):
+    """run.periods raised on an interrupted shake: it continues from its checkpoint (the deck
+    runs up to the last step), says so on the terminal, and its series is whole to the new
+    end."""
+    scene, root = settled
+    shake = tmp_path / "shake"
+    proc = start_shake(scene, root, shake)
+    kept = wait_for(shake, proc, 3)
+    kill(proc)
+    cfg = yaml.safe_load((ROOT / "tests" / "configs" / "tiny.yaml").read_text())
+    cfg["run"].update(periods=PERIODS + 2, checkpoint_interval=1, snapshot_interval=None)
+    cfg["run"].pop("mesh_dump_interval")
+    longer = derive_scene(cfg)
+    caplog.set_level(logging.INFO, logger="nutshake")
+    shake_in_process(longer, root, shake)
+    assert resumed_from(caplog) in kept and resumed_from(caplog) > 0
+    said = [r.getMessage() for r in caplog.records if r.name == "nutshake.progress"]
+    assert any("shake resumes from its checkpoint at period" in m for m in said), said
+    assert_whole_series(longer, shake)

@@ -44,8 +44,12 @@ CHECKPOINT = "checkpoint.*.restart"
 def checkpoint_key(scene: Mapping, restart_in: str | Path) -> str:
     """What a checkpoint belongs to: the shake stage's scene and the restart it started from,
     by its content (a ``touch``, ``cp -r`` or an rsync without -t leaves it the same bed)."""
-    blob = json.dumps({"scene": scene, "restart_in": _digest(Path(restart_in))},
-                      sort_keys=True, default=str)
+    # The run's length is not part of it: the deck runs `upto` the last step, so a shake whose
+    # run.periods changed continues from its checkpoints (those before the new end).
+    shake = {k: v for k, v in (scene.get("shake") or {}).items()
+             if k not in ("periods", "steps", "duration")}
+    blob = json.dumps({"scene": {**scene, "shake": shake},
+                       "restart_in": _digest(Path(restart_in))}, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -142,7 +146,7 @@ def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
     if not manifest or not series_part.exists():
         return None
     if manifest.get("key") != checkpoint_key(scene, restart_in):
-        log.info("not resuming: the checkpoints belong to another scene or settled bed")
+        _say(workdir, "starting over: its checkpoints belong to another scene or settled bed")
         return None
     end = whole_rows_end(series_part)
     if end is None:
@@ -152,7 +156,9 @@ def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
     sums, bad = manifest.get("checkpoints", {}), manifest.get("bad", {})
     for step, path in sorted(checkpoints(workdir).items(), reverse=True):
         why = None
-        if step >= last_step:
+        if step >= scene["shake"]["steps"]:
+            why = f"at or past the run's end (step {scene['shake']['steps']}, run.periods)"
+        elif step >= last_step:
             why = f"the series' last whole row (step {last_step}) is not past it"
         elif str(step) in bad:
             why = f"marked bad: {bad[str(step)]}"
@@ -166,8 +172,17 @@ def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
         if why is None:
             return step
         log.warning("checkpoint %s passed over: %s", path.name, why)
-    log.warning("no usable checkpoint: the shake starts over")
+    _say(workdir, "starting over: no usable checkpoint (the reasons are in its rule.log)")
     return None
+
+
+progress_log = logging.getLogger("nutshake.progress")
+
+
+def _say(workdir: Path, text: str) -> None:
+    """A resume decision, in the rule's log and on the terminal (the progress lines)."""
+    log.warning("%s", text)
+    progress_log.info("%s: shake %s", workdir, text)
 
 
 def truncate_series(path: Path, upto_time: float, dt: float) -> None:
@@ -202,6 +217,8 @@ def prepare(scene: Mapping, workdir: Path, restart_in: str | Path, series_part: 
             manifest.get("checkpoints", {}).pop(str(step), None)
     atomic_write_json(workdir / MANIFEST, manifest)
     log.info("resuming from checkpoint.%d.restart", resume)
+    progress_log.info("%s: shake resumes from its checkpoint at period %.2f of %d", workdir,
+                      resume / scene["shake"]["steps_per_period"], scene["shake"]["periods"])
     for part in partial_dumps:
         if part.exists():
             readers.truncate_dump(part, resume)
