@@ -265,6 +265,29 @@ def test_a_damaged_settled_bed_is_named_before_anything_is_removed(pipeline, tmp
         assert series.read_bytes() == before
 
 
+@pytest.mark.parametrize("key,value,stages", [
+    ("analysis.surface_tolerance", 0.6, {"post"}),
+    ("run.relax_ke_threshold", 2.0e-6, {"relax", "shake_tracer", "post"}),
+    ("seed", 2, {"pack", "relax", "shake_tracer", "post"}),
+])
+def test_a_dry_run_plans_the_stages_the_edit_table_gives(pipeline, tmp_path, key, value,
+                                                         stages):
+    """Three rows of docs/outputs.md's edit table against what Snakemake plans."""
+    work, _, _ = pipeline
+    cfg = yaml.safe_load(TINY.read_text())
+    node = cfg
+    *parents, leaf = key.split(".")
+    for p in parents:
+        node = node.setdefault(p, {})
+    node[leaf] = value
+    edited = tmp_path / "edited.yaml"
+    edited.write_text(yaml.safe_dump(cfg))
+    proc = snakemake(work, "all", "-n", "--configfile", str(edited))
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
+    assert jobs & {"pack", "relax", "shake_tracer", "post"} == stages, proc.stdout[-2000:]
+
+
 def test_snapshots_read_alike_with_both_readers(pipeline):
     """Snapshots (gzip) read with nutshake's reader and with MDAnalysis's LAMMPSDUMP reader give
     the same heights above the floor once MDAnalysis's box shift is undone."""

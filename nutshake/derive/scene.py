@@ -755,3 +755,15 @@ def stage_view(scene: Mapping, stage: str) -> dict:
                   ("surface_window",) if scene["scene"] == "tracer" else ())
         view["analysis"] = {k: scene["analysis"][k] for k in needed}
     return view
+
+
+STAGES = ("pack", "relax", "shake", "post")
+"""The stages whose ``params`` carry a view of the scene (:func:`stage_view`), in order."""
+
+
+def stages_reading(before: Mapping, after: Mapping) -> list[str]:
+    """The stages an edit re-runs, from two derived scenes: the first stage whose view of the
+    scene differs (what Snakemake's params trigger compares) and every stage after it, whose
+    inputs that one remakes."""
+    changed = [i for i, s in enumerate(STAGES) if stage_view(before, s) != stage_view(after, s)]
+    return list(STAGES[changed[0]:]) if changed else []
