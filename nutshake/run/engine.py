@@ -336,6 +336,15 @@ def _log_warnings(engine: str, text: str) -> list[str]:
     return warnings
 
 
+def _rename_outputs(workdir: Path, outputs, optional) -> None:
+    """Each ``<output>.part`` to ``<output>`` (an optional one where it was written)."""
+    for name in outputs:
+        os.replace(workdir / (name + PART), workdir / name)
+    for name in optional:
+        if (workdir / (name + PART)).exists():
+            os.replace(workdir / (name + PART), workdir / name)
+
+
 def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, run: str,
              outputs: Iterable[str], total_steps: int, steps_per_period: int | None = None,
              ranks: int = 1, deck_name: str | None = None, poll: float = 2.0,
@@ -404,11 +413,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
         _drop_partials(workdir, outputs, keep_partial)
         _fail(progress, progress_path, *failed, engine_log)
     if rename:
-        for name in outputs:
-            os.replace(workdir / (name + PART), workdir / name)
-        for name in optional:
-            if (workdir / (name + PART)).exists():
-                os.replace(workdir / (name + PART), workdir / name)
+        _rename_outputs(workdir, outputs, optional)
     progress.status, progress.step = "done", max(progress.step, 0)
     progress.message = f"finished in {format_duration(wall)}"
     progress.write(progress_path)
