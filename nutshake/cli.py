@@ -172,10 +172,11 @@ def cmd_stop(args) -> int:
 
 def cmd_tables(args) -> int:
     """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
-    from nutshake.measure.tables import (markdown_table, partial_note, table_keys,
-                                         tables_over_folders)
+    from nutshake.measure.tables import (markdown_table, partial_note, stale_notes,
+                                         table_keys, tables_over_folders)
     found = False
     folders = args.results or [args.results_folder or "results"]
+    current = _scene_hashes(args.config) if args.config else None
     # One table per experiment over every folder (batches of a study, other seeds).
     for name, (table, _) in tables_over_folders(folders).items():
         path = Path(name) / "segregation.csv"
@@ -183,6 +184,8 @@ def cmd_tables(args) -> int:
         # A table built from some of an experiment's runs (a seed run in part) says so.
         partial = [f"{folder}: {note} (its other runs not there; table.log names them)"
                    for folder in folders if (note := partial_note(Path(folder) / name))]
+        if current is not None:
+            partial += stale_notes(table, name, current, args.config)
         if "rise_time_surface_periods" in table:
             rules = (("surface", "tracer's top within the tolerance of the free surface",
                       "arrived_surface"),
@@ -205,6 +208,15 @@ def cmd_tables(args) -> int:
         print(f"no experiment tables under {', '.join(map(str, folders))}", file=sys.stderr)
         return 1
     return 0
+
+
+def _scene_hashes(config: str) -> dict[str, dict[str, str]]:
+    """experiment -> run -> the hash of the scene the config derives for it now."""
+    from nutshake.derive.config import load_yaml
+    from nutshake.derive.experiments import expand
+    from nutshake.derive.scene import scene_hash
+    return {name: {r.name: scene_hash(r.scene) for r in exp.runs}
+            for name, exp in expand(load_yaml(config)).items()}
 
 
 def cmd_figures(args) -> int:
@@ -445,6 +457,9 @@ def main(argv=None) -> int:
     p.add_argument("--results", nargs="+", default=None,
                    help="results folders (default: results); an experiment's tables in "
                         "several folders (batches, seeds) are read as one")
+    p.add_argument("--config", default=None,
+                   help="mark the rows made from a scene other than the one this config "
+                        "derives now (their scene_hash)")
     p = command("figures", "draw every experiment's rise or crossing time against its swept "
                 "value over several results folders (seeds: the mean, the sd and every run)",
                 cmd_figures)

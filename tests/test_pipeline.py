@@ -288,6 +288,29 @@ def test_a_dry_run_plans_the_stages_the_edit_table_gives(pipeline, tmp_path, key
     assert jobs & {"pack", "relax", "shake_tracer", "post"} == stages, proc.stdout[-2000:]
 
 
+def test_every_result_knows_its_scene_and_the_tables_mark_a_stale_one(pipeline, tmp_path):
+    """The result row carries the hash of the scene it came from; `nutshake tables --config`
+    says nothing of a result its config still derives, and names a run whose scene it does
+    not (Gamma edited in the config, the old result still there)."""
+    from nutshake.derive.experiments import expand
+    from nutshake.derive.scene import scene_hash
+    work, res, scene = pipeline
+    row = pd.read_csv(res / "post/segregation.csv").iloc[0]
+    run = expand(yaml.safe_load(TINY.read_text()))[scene["name"]].runs[0]
+    assert row["scene_hash"] == scene_hash(run.scene) and len(row["scene_hash"]) == 12
+    tables = [sys.executable, "-m", "nutshake", "tables", "--results", str(work / "results")]
+    same = subprocess.run(tables + ["--config", str(TINY)], capture_output=True, text=True)
+    assert same.returncode == 0 and "STALE" not in same.stdout, same.stdout + same.stderr
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg["vibration"]["gamma"] = 2.5
+    edited = tmp_path / "edited.yaml"
+    edited.write_text(yaml.safe_dump(cfg))
+    other = subprocess.run(tables + ["--config", str(edited)], capture_output=True, text=True)
+    assert other.returncode == 0
+    assert f"STALE, made from another scene than the config's: base (made from " \
+           f"{row['scene_hash']}" in other.stdout, other.stdout
+
+
 def test_snapshots_read_alike_with_both_readers(pipeline):
     """Snapshots (gzip) read with nutshake's reader and with MDAnalysis's LAMMPSDUMP reader give
     the same heights above the floor once MDAnalysis's box shift is undone."""

@@ -29,6 +29,8 @@ bed), 3 = container wall (the mesh's material).
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import logging
 import math
 import random
@@ -730,7 +732,7 @@ def derive_scene(config: Mapping[str, Any], *, resolved: bool = False,
 SHAKE_ANALYSIS_KEYS = ("surface_tolerance", "rest_dilation", "rest_velocity", "surface_window")
 
 
-def stage_view(scene: Mapping, stage: str) -> dict:
+def stage_view(scene: Mapping, stage: str, with_hash: bool = True) -> dict:
     """The part of the scene a stage uses: what goes into a rule's ``params``, so that a config
     edit re-runs exactly the stages it affects."""
     common = ("name", "scene", "engine", "units", "types", "container", "box", "contact",
@@ -744,6 +746,9 @@ def stage_view(scene: Mapping, stage: str) -> dict:
                  "vibration", "shake", "analysis", "checks"),
     }[stage]
     view = {k: scene[k] for k in keys}
+    if stage == "post" and with_hash:
+        # The result knows the whole scene it came from (every stage's view), by its hash.
+        view["scene_hash"] = scene_hash(scene)
     if stage == "shake":
         # The shake reads only the analysis keys of its record (a tracer scene's upper-layer
         # window) and, when its deck runs the check of every period (an early stop, or grains
@@ -767,3 +772,13 @@ def stages_reading(before: Mapping, after: Mapping) -> list[str]:
     inputs that one remakes."""
     changed = [i for i, s in enumerate(STAGES) if stage_view(before, s) != stage_view(after, s)]
     return list(STAGES[changed[0]:]) if changed else []
+
+
+def scene_hash(scene: Mapping) -> str:
+    """The scene a result came from, as 12 hex digits: the SHA-256 of every stage's view of it
+    (:func:`stage_view`), so that a key no stage reads leaves it unchanged. Post writes it into
+    every result row (``scene_hash``); ``nutshake tables --config`` marks the rows whose scene
+    the config no longer derives."""
+    views = {s: stage_view(scene, s, with_hash=False) for s in STAGES}
+    blob = json.dumps(views, sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:12]

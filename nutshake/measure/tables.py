@@ -240,3 +240,29 @@ def table_keys(table: pd.DataFrame) -> tuple[str | None, str | None]:
     group = next((k for k in swept if k in GROUP_KEYS), None)
     x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)
     return group, x
+
+
+def stale_notes(table: pd.DataFrame, experiment: str,
+                hashes: Mapping[str, Mapping[str, str]], config) -> list[str]:
+    """Lines naming an experiment table's rows whose scene (``scene_hash``) is not the one
+    ``config`` derives now for that run (``hashes``: experiment -> run -> hash; a run shaken as
+    another, ``simulated_as``, is checked against that one), or that carry no hash."""
+    if "scene_hash" not in table:
+        return [f"these results carry no scene hash (made before it was recorded): "
+                f"not checked against {config}"]
+    same = table["simulated_as"] if "simulated_as" in table else [None] * len(table)
+    stale, unknown = [], []
+    for run, h, other in zip(table["run"], table["scene_hash"], same):
+        exp, name = (other.split("/", 1) if isinstance(other, str) and "/" in other
+                     else (experiment, run))
+        want = hashes.get(exp, {}).get(name, "no such run")
+        if not isinstance(h, str):
+            unknown.append(run)
+        elif h != want:
+            stale.append(f"{run} (made from {h}, {config} derives {want})")
+    notes = []
+    if stale:
+        notes.append("STALE, made from another scene than the config's: " + "; ".join(stale))
+    if unknown:
+        notes.append("no scene hash (made before it was recorded): " + ", ".join(unknown))
+    return notes

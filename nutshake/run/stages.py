@@ -423,6 +423,7 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
         result["result"] += (f"; stopped: {lost['grains']} grains left the container, more "
                              f"than checks.max_escapes ({scene['checks']['max_escapes']}), "
                              f"from {lost['period']:.1f} periods on")
+    result["scene_hash"] = scene.get("scene_hash")
     result.update(bed_height_before=bed["bed_height"],
                   packing_fraction_before=bed["packing_fraction"],
                   packing_fraction_bulk_before=bed["packing_fraction_bulk"])
