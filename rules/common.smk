@@ -8,7 +8,7 @@ sys.path.insert(0, workflow.basedir)
 from snakemake.exceptions import WorkflowError
 
 from nutshake.studies.resources import mem_mb, mpi_resource, runtime_minutes
-from nutshake.derive.config import ConfigError
+from nutshake.derive.config import ConfigError, defaults_unlike, load_yaml
 from nutshake.run.render import template_files
 from nutshake.run.settled import DamagedBed, check_results as check_settled_beds
 from nutshake.derive.scene import stage_view
@@ -23,6 +23,21 @@ try:
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None
 MAIN_EXPERIMENTS = _EXPERIMENTS.main
+
+# A config given on the command line is said as it was read: several are merged (a key in a
+# later file replaces the earlier's), and keys it leaves to the schema's defaults where the
+# default scene sets another value are named (a user who copied some sections only).
+_GIVEN = [str(p) for p in (workflow.overwrite_configfiles or [])]
+if len(_GIVEN) > 1:
+    print(f"nutshake: config files merged in this order, a key in a later one replacing the "
+          f"earlier's: {', '.join(_GIVEN)}", file=sys.stderr)
+if _GIVEN and not any(Path(p).resolve() == (Path(workflow.basedir) / "config" / "params.yaml")
+                      .resolve() for p in _GIVEN):
+    _UNLIKE = defaults_unlike(config, load_yaml(Path(workflow.basedir) / "config"
+                                                / "params.yaml"))
+    if _UNLIKE:
+        print(f"nutshake: {', '.join(_GIVEN)} leaves {len(_UNLIKE)} key(s) to the schema's "
+              f"defaults, unlike config/params.yaml: " + "; ".join(_UNLIKE), file=sys.stderr)
 # The experiments whose rise times the target `collapse` puts against A omega and Gamma.
 COLLAPSE = list(config.get("collapse") or [])
 TRADEOFF_EXPERIMENTS = _EXPERIMENTS.tradeoff

@@ -133,3 +133,22 @@ def test_mpi_command_line():
     two = command_line("liggghts", "in.shake", "liggghts.log", 2)
     assert two[1:3] == ["-np", "2"] and two[0].endswith("mpirun")
     assert two[-9:] == one[-9:]
+
+
+def test_a_config_of_a_few_sections_is_told_which_defaults_it_gets(tmp_path):
+    """A config that sets only Gamma gets the schema's 1200 grains, not the default scene's
+    1000: the workflow says so, key by key; two config files are said to be merged, in their
+    order; the default scene itself gets no such note."""
+    few = tmp_path / "few.yaml"
+    few.write_text("name: few\nvibration: {gamma: 2.0, amplitude: 2.0}\n")
+    proc = snakemake(tmp_path, "all", "-n", "--configfile", str(few))
+    assert proc.returncode == 0, proc.stderr
+    assert "leaves 4 key(s) to the schema's defaults, unlike config/params.yaml" in proc.stderr
+    assert "bed.grain_count: 1200 (the schema's default; 1000 in the default scene)" in proc.stderr
+    both = snakemake(tmp_path, "all", "-n", "--configfile", str(few),
+                     str(ROOT / "config" / "thesis-mini.yaml"))
+    assert both.returncode == 0, both.stderr
+    assert (f"config files merged in this order, a key in a later one replacing the "
+            f"earlier's: {few}, {ROOT / 'config' / 'thesis-mini.yaml'}") in both.stderr
+    plain = snakemake(tmp_path, "all", "-n", "--configfile", str(ROOT / "config" / "params.yaml"))
+    assert "nutshake:" not in plain.stderr

@@ -316,3 +316,31 @@ def iter_leaves(schema: Mapping, prefix: str = ""):
             yield from iter_leaves(node, key + ".")
         else:
             yield key, node
+
+
+def _flat(node: Any, prefix: str = "") -> dict:
+    if not isinstance(node, Mapping):
+        return {prefix[:-1]: node}
+    out = {}
+    for k, v in node.items():
+        if k == "experiments":
+            continue
+        out.update(_flat(v, f"{prefix}{k}."))
+    return out
+
+
+def defaults_unlike(raw: Mapping, reference: Mapping) -> list[str]:
+    """The keys a config leaves to the schema's defaults where a reference config (the
+    default scene, config/params.yaml) sets another value: what a user who copied only some
+    sections of the reference would not expect. One line each, "key: default (reference
+    value in the reference)"."""
+    given = _flat(raw)
+    defaults = _flat(_defaults_cached())
+    lines = []
+    for key, value in _flat(reference).items():
+        if key in given or key == "name" or any(g.startswith(key + ".") for g in given):
+            continue
+        if key in defaults and defaults[key] != value:
+            lines.append(f"{key}: {_shown(defaults[key])} (the schema's default; "
+                         f"{_shown(value)} in the default scene)")
+    return lines
