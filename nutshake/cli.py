@@ -172,8 +172,8 @@ def cmd_stop(args) -> int:
 
 def cmd_tables(args) -> int:
     """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
-    from nutshake.measure.tables import (markdown_table, partial_note, stale_notes,
-                                         table_keys, tables_over_folders)
+    from nutshake.measure.tables import (RISE_RULES, markdown_table, partial_note,
+                                         stale_notes, table_keys, tables_over_folders)
     found = False
     folders = args.results or [args.results_folder or "results"]
     current = _scene_hashes(args.config) if args.config else None
@@ -187,12 +187,7 @@ def cmd_tables(args) -> int:
         if current is not None:
             partial += stale_notes(table, name, current, args.config)
         if "rise_time_surface_periods" in table:
-            rules = (("surface", "tracer's top within the tolerance of the free surface",
-                      "arrived_surface"),
-                     ("fixed_height", "tracer's centre at the fixed height at the rest "
-                      "samples", "reached_fixed_height"),
-                     ("study_rule", "centre at the fixed height in the lab frame, any phase "
-                      "(the study's rule; not a time at rest)", "reached_study_rule"))
+            rules = [(r.name, r.words, r.answered) for r in RISE_RULES]
             for definition, words, column in rules:
                 if column not in table:     # a table analysed before the rule existed
                     continue

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from nutshake.figures.style import plt
+from nutshake.measure.tables import CROSSING_RULE, RISE_RULES
 
 
 def _runs_frame(table_file, trajectory_files, experiment):
@@ -49,11 +50,8 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
     gkey, xkey = experiment["group"], experiment["x"]
     lines = []
     tracer = experiment["kind"] == "tracer"
-    measures = ([("rise_time_surface_periods", "arrived_surface", "surface rule"),
-                 ("rise_time_fixed_height_periods", "reached_fixed_height",
-                  "fixed height at rest"),
-                 ("rise_time_study_rule_periods", "reached_study_rule", "study's rule")]
-                if tracer else [("crossing_time_periods", "crossed", None)])
+    measures = ([(r.measure, r.answered, r.short) for r in RISE_RULES]
+                if tracer else [(CROSSING_RULE.measure, CROSSING_RULE.answered, None)])
     fig, axes = plt.subplots(1, len(measures), figsize=(max(6.0, 3.3 * len(measures) + 0.8), 4.4),
                              sharey=True, constrained_layout=True, squeeze=False)
     values = sorted(float(v) for v in table[xkey].unique()) if xkey in table else [0.0]

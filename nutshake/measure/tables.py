@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -9,14 +10,36 @@ import pandas as pd
 
 from nutshake.io.files import atomic_path
 
-# The columns that measure segregation, per scene.
-MEASURES = ["rise_time_surface_periods", "rise_time_fixed_height_periods",
-            "rise_time_study_rule_periods", "crossing_time_periods", "final_separation_rel"]
-# (answered column, measure column) of each definition, per scene.
-DEFINITIONS = {"tracer": [("arrived_surface", "rise_time_surface_periods"),
-                          ("reached_fixed_height", "rise_time_fixed_height_periods"),
-                          ("reached_study_rule", "rise_time_study_rule_periods")],
-               "bidisperse": [("crossed", "crossing_time_periods")]}
+@dataclass(frozen=True)
+class AnswerRule:
+    """One rule of a segregation answer: its name, the column saying whether the run got an
+    answer by it, the column of the answer (periods), and its words (a table's heading, a
+    figure's panel)."""
+    name: str
+    answered: str
+    measure: str
+    words: str
+    short: str
+
+
+RISE_RULES = (
+    AnswerRule("surface", "arrived_surface", "rise_time_surface_periods",
+               "tracer's top within the tolerance of the free surface", "surface rule"),
+    AnswerRule("fixed_height", "reached_fixed_height", "rise_time_fixed_height_periods",
+               "tracer's centre at the fixed height at the rest samples", "fixed height at rest"),
+    AnswerRule("study_rule", "reached_study_rule", "rise_time_study_rule_periods",
+               "centre at the fixed height in the lab frame, any phase (the study's rule; not "
+               "a time at rest)", "study's rule"))
+"""The tracer's three rise-time rules, side by side in every table and figure (docs/physics.md,
+"Rise time, three rules side by side"): defined here once."""
+CROSSING_RULE = AnswerRule("crossing", "crossed", "crossing_time_periods",
+                           "the large family's centre of mass above the small one's",
+                           "crossing")
+"""The bidisperse bed's answer."""
+RULES_BY_NAME = {r.name: r for r in RISE_RULES}
+DEFINITIONS = {"tracer": [(r.answered, r.measure) for r in RISE_RULES],
+               "bidisperse": [(CROSSING_RULE.answered, CROSSING_RULE.measure)]}
+"""(answered column, measure column) of each rule, per scene."""
 
 
 def experiment_table(result_files: Sequence[str], runs: Sequence, swept: Sequence[str],
@@ -149,11 +172,6 @@ def _answer_text(row: Mapping, definition: str) -> str:
     return f"no crossing in {periods} T ({sep:+.2f} h)"
 
 
-_RULE_COLUMNS = {"surface": ("arrived_surface", "rise_time_surface_periods"),
-                 "fixed_height": ("reached_fixed_height", "rise_time_fixed_height_periods"),
-                 "study_rule": ("reached_study_rule", "rise_time_study_rule_periods")}
-
-
 def cell_summary(runs: pd.DataFrame, definition: str = "surface") -> str:
     """The runs of one setting (seeds) in one cell: each run's answer, led, where there are
     several, by the mean ± sd of those that arrived (or crossed) and how many did."""
@@ -162,7 +180,8 @@ def cell_summary(runs: pd.DataFrame, definition: str = "surface") -> str:
     each = "; ".join(cell_text(r, definition) for _, r in runs.iterrows())
     if len(runs) < 2:
         return each
-    done_col, value = (_RULE_COLUMNS[definition] if "rise_time_surface_periods" in runs
+    done_col, value = ((RULES_BY_NAME[definition].answered, RULES_BY_NAME[definition].measure)
+                       if "rise_time_surface_periods" in runs
                        else ("crossed", "crossing_time_periods"))
     parts = []
     for state, group in _by_state(runs):
