@@ -15,10 +15,6 @@ from nutshake.derive.config import ConfigError, iter_leaves, load_config, load_s
 from nutshake.io.files import format_duration
 from nutshake.run.render import STAGES, render_deck
 from nutshake.derive.scene import derive_scene, stage_view
-from nutshake.run.stages import early_stop_plan, surface_plan
-
-STAGE_ORDER = ("pack", "relax", "shake")
-
 
 def _bar(fraction: float, width: int = 24) -> str:
     n = int(round(max(0.0, min(1.0, fraction)) * width))
@@ -122,9 +118,11 @@ def cmd_scene(args) -> int:
 
 
 def cmd_render(args) -> int:
+    from nutshake.run.stages import early_stop_plan, surface_plan
     scene = _scene_of(args)
     files = {"mesh_file": "../container.stl", "restart_in": "in.restart",
-             "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat", "final_dump": "final.dump",
+             "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat",
+             "final_dump": "final.dump",
              "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
              "resume_step": None, "snapshots": "snapshots.dump", "data_file": "cloud.data",
              # The settled bed is not known before relax: the preview prints 0 for the record's

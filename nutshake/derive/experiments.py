@@ -366,13 +366,6 @@ def expand(config: Mapping) -> dict[str, Experiment]:
     return out
 
 
-def simulation_count(experiments: Mapping[str, Experiment]) -> dict:
-    """How many pack, relax and shake jobs the experiments make."""
-    beds = sum(len(e.beds) for e in experiments.values())
-    runs = sum(len(e.runs) for e in experiments.values())
-    return {"pack": beds, "relax": beds, "shake": runs}
-
-
 # Keys of a scene that name it or only describe it: two runs that differ in nothing else are
 # the same simulation. ``friction_wall_material`` is the swept wall material under the study's
 # friction rule (materials_min), whose grain-wall contacts take the smaller of it and the

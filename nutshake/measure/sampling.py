@@ -211,7 +211,7 @@ def _heights(series: Mapping, name: str) -> np.ndarray:
     return np.asarray(series[name], float) - np.asarray(series["wall_z"], float)
 
 
-def floor_velocity(series: Mapping, scene: Mapping) -> np.ndarray:
+def series_floor_velocity(series: Mapping, scene: Mapping) -> np.ndarray:
     """The floor's vertical velocity at each output (the floor law's derivative)."""
     return floor_law_velocity(scene["vibration"], np.asarray(series["time"], float))
 
@@ -223,7 +223,7 @@ def bed_relative_vz(series: Mapping, scene: Mapping) -> tuple[np.ndarray | None,
     outputs T/8 apart read 0.1 A omega for a bed at rest at Gamma 3 (the full-size runs of
     docs/study/fullsize-thesis-fast), too coarse to tell rest from landing."""
     if "bed_vz" in series:
-        return np.asarray(series["bed_vz"], float) - floor_velocity(series, scene), True
+        return np.asarray(series["bed_vz"], float) - series_floor_velocity(series, scene), True
     return None, False
 
 
@@ -273,7 +273,7 @@ def tracer_samples(series: Mapping, surfaces: Mapping[int, float], scene: Mappin
     radius = scene["tracer"]["radius"]
     top = z + radius
     surface = np.array([surfaces.get(int(s), np.nan) for s in steps], float)
-    floor_vz = floor_velocity(series, scene)
+    floor_vz = series_floor_velocity(series, scene)
     rel, measured = bed_relative_vz(series, scene)
     bed_vz = (np.asarray(series["bed_vz"], float) if measured else floor_vz)[idx]
     known = tracer_known(np.asarray(series["vz"], float)[idx], bed_vz, z - radius, surface,

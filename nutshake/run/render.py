@@ -51,10 +51,6 @@ def template_name(engine: str, stage: str) -> str:
     return f"{engine}/{stage}.py.j2" if engine == "yade" else f"{engine}/{stage}.in.j2"
 
 
-def template_path(engine: str, stage: str) -> Path:
-    return TEMPLATE_ROOT / template_name(engine, stage)
-
-
 def template_files(engine: str, stage: str) -> list[Path]:
     """The template of a stage and every template it imports, directly or through another
     (what a rule lists as input, so that editing any of them re-runs the stage)."""
