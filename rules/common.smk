@@ -162,6 +162,8 @@ def all_targets():
             out.append(f"{RESULTS}/{name}/figures/paths.png")
         if exp.figure:
             out.append(f"{RESULTS}/{name}/figures/{exp.figure}.png")
+        # The shake's snapshots as a ParaView time series, where the config asks for them.
+        out += snapshot_series(name, exp)
     if COLLAPSE:
         out.append(f"{RESULTS}/collapse/collapse.png")
     return out
@@ -181,10 +183,14 @@ def vtk_targets():
     for name, exp in MAIN_EXPERIMENTS.items():
         out += [f"{RESULTS}/{name}/beds/{b}/relax/bed.vtk" for b in simulated_beds(name)]
         out += experiment_runs(name, "shake/final.vtk")
-        # The shake's snapshots as a ParaView time series, where the config asks for them.
-        out += [f"{RESULTS}/{name}/runs/{r.name}/shake/snapshots.pvd" for r in exp.runs
-                if r.scene["shake"]["snapshot_every"] and (name, r.name) not in SAME]
+        out += snapshot_series(name, exp)
     return out
+
+
+def snapshot_series(name, exp):
+    """The ParaView series of an experiment's runs that write snapshots (run.snapshot_interval)."""
+    return [f"{RESULTS}/{name}/runs/{r.name}/shake/snapshots.pvd" for r in exp.runs
+            if r.scene["shake"]["snapshot_every"] and (name, r.name) not in SAME]
 
 
 def tradeoff_runs(name):

@@ -9,6 +9,7 @@ import json
 import math
 import re
 import shutil
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -239,7 +240,7 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
     assert jobs == {"shake_tracer", "post", "plot_trajectory", "plot_slice", "run_scene",
                     "experiment_table", "experiment_trajectories", "experiment_paths",
-                    "all"}, proc.stdout[-2000:]
+                    "snapshots_to_pvd", "all"}, proc.stdout[-2000:]
 
 
 @pytest.mark.parametrize("damage", ["truncated bed.json", "edited relax.restart"])
@@ -388,6 +389,43 @@ def test_vtk_target_writes_snapshots(pipeline):
         lowest = (bed.points[:, 2] - bed.point_data["radius"]).min()
         assert lowest > floor - 0.05
         assert np.hypot(bed.points[:, 0], bed.points[:, 1]).max() < scene["container"]["radius"]
+    paraview_reads(res)
+
+
+PV_READ = """
+import sys
+from paraview.simple import LegacyVTKReader, PVDReader, servermanager
+for f in sys.argv[1:]:
+    r = (PVDReader(FileName=f) if f.endswith(".pvd") else LegacyVTKReader(FileNames=[f]))
+    r.UpdatePipeline()
+    d = servermanager.Fetch(r)
+    while d.IsA("vtkMultiBlockDataSet"):      # the series: grains, then the container
+        d = d.GetBlock(0)
+    p = d.GetPointData()
+    print(f, d.GetNumberOfPoints(), sorted(p.GetArrayName(i) for i in range(p.GetNumberOfArrays())))
+"""
+
+
+def paraview_reads(res):
+    """ParaView itself (pvpython, no display needed to read) opens the pipeline's own files
+    with every point array: the legacy VTK beds (their ids as int64: ParaView 5.11 drops every
+    array of a file with meshio's int32) and the snapshot series."""
+    exe = shutil.which("pvpython")
+    if exe is None:
+        if os.environ.get("CI"):
+            pytest.fail("pvpython is not installed: run `bash scripts/setup.sh`")
+        return
+    files = [res.bed / "relax" / "bed.vtk", res.run / "shake" / "final.vtk",
+             res.run / "shake" / "snapshots.pvd"]
+    script = res.root.parent.parent / "pv_read.py"
+    script.write_text(PV_READ)
+    proc = subprocess.run([exe, "--force-offscreen-rendering", str(script), *map(str, files)],
+                          capture_output=True, text=True, timeout=300)
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith(str(res.root))]
+    assert len(lines) == 3, proc.stdout + proc.stderr
+    for line in lines:
+        assert "'id', 'radius', 'type', 'velocity'" in line and " 251 " in line, line
+    assert "Unsupported data type" not in proc.stdout + proc.stderr
 
 
 def test_the_readme_results_tree_names_what_the_run_writes(pipeline):

@@ -30,8 +30,8 @@ def test_default_config_dry_run(tmp_path):
     jobs = jobs_of(proc.stdout)
     assert jobs == {"run_scene": 1, "container_mesh": 1, "pack": 1, "relax": 1, "shake_tracer": 1,
                     "post": 1, "plot_trajectory": 1, "plot_slice": 1, "experiment_table": 1,
-                    "experiment_trajectories": 1, "experiment_paths": 1, "all": 1,
-                    "total": 12}
+                    "experiment_trajectories": 1, "experiment_paths": 1,
+                    "snapshots_to_pvd": 1, "all": 1, "total": 13}
 
 
 def test_thesis_mini_config_dry_run(tmp_path):

@@ -38,7 +38,9 @@ def grains_mesh(frame: Frame, dz: float = 0.0) -> meshio.Mesh:
         data["radius"] = np.asarray(frame["radius"], float)
     for name in ("type", "id"):
         if name in frame.columns:
-            data[name] = np.asarray(frame[name]).astype(np.int32)
+            # int64: ParaView 5.11's legacy reader refuses meshio's vtktypeint32 (it drops every
+            # point array of the file), and reads vtktypeint64.
+            data[name] = np.asarray(frame[name]).astype(np.int64)
     if all(c in frame.columns for c in ("vx", "vy", "vz")):
         data["velocity"] = np.stack([frame["vx"], frame["vy"], frame["vz"]], axis=1).astype(float)
     return meshio.Mesh(pos, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
