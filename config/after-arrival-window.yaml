@@ -74,3 +74,9 @@ experiments:
     sweep:
       tracer.diameter: [2.0, 3.0, 4.0]
       seed: [2, 3]
+  window_bidisperse_gamma3:
+    description: "Bidisperse, size ratio 4 at Gamma 3, A = 2 d, seeds 2 and 3, followed 64 periods past the crossing"
+    set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          vibration: {gamma: 3.0}, analysis: {after_arrival_periods: 64}}
+    sweep:
+      seed: [2, 3]
