@@ -41,6 +41,8 @@ from nutshake.measure.sampling import first_streak
 ROOT = Path(__file__).resolve().parent.parent
 WINDOWS = (3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
 STREAK = 3
+LONG = 60
+"""Periods past the arrival a run must be followed to choose the window."""
 
 
 def rest_samples(trajectory: pd.DataFrame) -> pd.DataFrame:
@@ -75,7 +77,10 @@ def tracer_rows(name: str, samples: pd.DataFrame, analysis: dict, last: float,
     for w in windows:
         v = aa.tracer_after(t, depth, at, arrival=arrival, window=w,
                             sink_depth=analysis["sink_depth"], last_period=last)
-        rows.append({"run": name, "window": w, **v})
+        frac = v["after_fraction_at_surface"]
+        rows.append({"run": name, "window": w, **v,
+                     "stays_by_fraction": bool(np.isfinite(frac)
+                                               and frac >= analysis["stay_fraction"])})
     return rows, arrival, streak_stop(t, at)
 
 
@@ -99,14 +104,25 @@ def family_rows(name: str, samples: pd.DataFrame, analysis: dict, last: float,
 
 
 def verdict_key(row: dict) -> str:
+    """What must not change with the window: a tracer's verdict and the stay fraction's call
+    (at least analysis.stay_fraction of the window's samples at the surface), a bidisperse
+    bed's plateau (its time)."""
     if "after_verdict" in row:
-        return row["after_verdict"]
+        return (f"{row['after_verdict']}"
+                f"{'' if row['stays_by_fraction'] else ' (under the stay fraction)'}")
     return (f"plateau at {row['plateau_time_periods']:.0f} T" if row["plateau_reached"]
             else "no plateau")
 
 
-def read_runs(results: list[Path], config: Path, windows) -> tuple[pd.DataFrame, pd.DataFrame,
-                                                                   dict]:
+def read_runs(results: list[Path], configs: list[Path], windows) -> tuple[pd.DataFrame,
+                                                                        pd.DataFrame, dict]:
+    parts = [_read_config(results, c, windows) for c in configs]
+    return (pd.concat([p[0] for p in parts], ignore_index=True),
+            pd.concat([p[1] for p in parts], ignore_index=True),
+            {k: v for p in parts for k, v in p[2].items()})
+
+
+def _read_config(results: list[Path], config: Path, windows):
     raw = load_yaml(config)
     analysis = dict(resolve_config({k: v for k, v in raw.items() if k != "experiments"})[
         "analysis"])
@@ -140,6 +156,7 @@ def read_runs(results: list[Path], config: Path, windows) -> tuple[pd.DataFrame,
                     break
                 agree_from = r["window"]
             run_rows.append({"run": key, "experiment": exp, "seed": run.values.get("seed"),
+                             "kind": "tracer" if make is tracer_rows else "bidisperse",
                              "arrival_periods": arrival, "periods_run": last,
                              "seconds_per_period": spp, "streak_stop_period": streak,
                              "long_window": long["window"], "long_verdict": verdict_key(long),
@@ -156,28 +173,40 @@ def read_runs(results: list[Path], config: Path, windows) -> tuple[pd.DataFrame,
 
 
 def choose(windows_table: pd.DataFrame, runs: pd.DataFrame) -> dict:
-    """The shortest window from which every run's verdict is its long verdict, and what it
-    costs against the streak rule (the CPU of the runs followed, as a ratio)."""
+    """Per kind of scene (tracer, bidisperse), over the runs followed :data:`LONG` periods or
+    more past their arrival, the shortest window from which every run's verdict is its long
+    verdict, and what it costs against the streak rule (the CPU of those
+    runs, as a ratio)."""
+    out = {}
     runs = runs[np.isfinite(runs["arrival_periods"].astype(float))]
-    need = runs["agrees_from_window"].astype(float)
-    chosen = float(need.max()) if len(need) and need.notna().all() else float("nan")
-    if not np.isfinite(chosen):
-        return {"window": None, "undecided": list(runs.loc[need.isna(), "run"])}
-    at = windows_table[windows_table["window"] == chosen]
-    cpu, streak = float(at["cpu_s"].sum()), float(at["streak_cpu_s"].sum())
-    return {"window": int(chosen), "cpu_h": cpu / 3600, "streak_cpu_h": streak / 3600,
-            "ratio": cpu / streak if streak else float("nan"),
-            "by_run": dict(zip(runs["run"], need))}
+    # Only the long runs choose: followed LONG periods or more past their arrival.
+    runs = runs[runs["periods_run"] - runs["arrival_periods"] >= LONG]
+    for kind, group in runs.groupby("kind"):
+        need = group["agrees_from_window"].astype(float)
+        if need.isna().any():
+            out[kind] = {"window": None, "undecided": list(group.loc[need.isna(), "run"])}
+            continue
+        chosen = float(need.max())
+        at = windows_table[(windows_table["window"] == chosen)
+                           & windows_table["run"].isin(group["run"])]
+        cpu, streak = float(at["cpu_s"].sum()), float(at["streak_cpu_s"].sum())
+        out[kind] = {"window": int(chosen), "cpu_h": cpu / 3600, "streak_cpu_h": streak / 3600,
+                     "ratio": cpu / streak if streak else float("nan"), "runs": len(group)}
+    return out
 
 
 def figure(samples_of: dict, runs: pd.DataFrame, analysis: dict, out: Path) -> None:
     from nutshake.figures.style import plt
-    cases = sorted({r.rsplit("_seed", 1)[0] for r in samples_of})
+    def case_of(key: str) -> str:
+        exp, run = key.split("/", 1)
+        return exp.split("_", 1)[1] + "/" + (run.rsplit("_seed", 1)[0] if "_seed" in run
+                                             else "large4")
+    cases = sorted({case_of(r) for r in samples_of})
     fig, axes = plt.subplots(len(cases), 1, figsize=(7.5, 1.9 * len(cases)), sharex=True,
                              squeeze=False)
     for ax, case in zip(axes[:, 0], cases):
         for key, s in sorted(samples_of.items()):
-            if key.rsplit("_seed", 1)[0] != case:
+            if case_of(key) != case:
                 continue
             info = runs.set_index("run").loc[key]
             t0 = info["arrival_periods"]
@@ -188,9 +217,9 @@ def figure(samples_of: dict, runs: pd.DataFrame, analysis: dict, out: Path) -> N
                 y = s["surface_height"] - s["tracer_top"]
             else:
                 y = s["separation"]
-            ax.plot(x, y, lw=0.9, label=f"seed {info['seed']}: {info['long_verdict']}")
-        if any("tracer_top" in s for k, s in samples_of.items()
-               if k.rsplit("_seed", 1)[0] == case):
+            ax.plot(x, y, lw=0.9, label=f"seed {info['seed']} ({info['periods_run'] - t0:.0f} T "
+                                        f"after): {info['long_verdict']}")
+        if any("tracer_top" in s for k, s in samples_of.items() if case_of(k) == case):
             ax.axhline(analysis["sink_depth"], color="0.4", ls="--", lw=0.8)
             ax.axhline(0.0, color="0.7", lw=0.6)
             ax.invert_yaxis()
@@ -198,7 +227,7 @@ def figure(samples_of: dict, runs: pd.DataFrame, analysis: dict, out: Path) -> N
         else:
             ax.axhline(0.0, color="0.7", lw=0.6)
             ax.set_ylabel("separation (d)")
-        ax.set_title(case.replace("arrival_", "").replace("/", ": "), fontsize=9, loc="left")
+        ax.set_title(case.replace("/", ": "), fontsize=9, loc="left")
         ax.legend(fontsize=7, loc="best")
     axes[-1, 0].set_xlabel("periods after the arrival (tracer) or the crossing (bidisperse)")
     fig.tight_layout()
@@ -209,7 +238,9 @@ def figure(samples_of: dict, runs: pd.DataFrame, analysis: dict, out: Path) -> N
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("results", nargs="+", type=Path)
-    p.add_argument("--config", type=Path, default=ROOT / "config" / "after-arrival.yaml")
+    p.add_argument("--config", type=Path, nargs="+",
+                   default=[ROOT / "config" / "after-arrival.yaml",
+                            ROOT / "config" / "after-arrival-window.yaml"])
     p.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "after-arrival")
     p.add_argument("--windows", type=int, nargs="+", default=list(WINDOWS))
     args = p.parse_args(argv)
@@ -223,7 +254,7 @@ def main(argv: list[str] | None = None) -> int:
     for key, s in samples_of.items():
         s.to_csv(args.out / "samples" / (key.replace("/", "__") + ".csv.gz"), index=False,
                  float_format="%.4g")
-    raw = load_yaml(args.config)
+    raw = load_yaml(args.config[0])
     analysis = dict(resolve_config({k: v for k, v in raw.items() if k != "experiments"})[
         "analysis"])
     figure(samples_of, runs, analysis, args.out)
@@ -235,13 +266,15 @@ def main(argv: list[str] | None = None) -> int:
                      f"({r['long_window']}) | {r['agrees_from_window']} | "
                      f"{r.get('after_excursions', '')} | {r.get('after_max_depth', float('nan')):.2f} | "
                      f"{r.get('after_fraction_at_surface', float('nan')):.2f} |")
-    if c["window"] is None:
-        lines.append(f"\nno window gives the long verdict on: {', '.join(c['undecided'])}")
-    else:
-        lines.append(f"\nthe shortest window giving every run's long verdict: {c['window']} "
-                     f"periods; these runs' CPU to it {c['cpu_h']:.2f} h against "
-                     f"{c['streak_cpu_h']:.2f} h under the streak of {STREAK} "
-                     f"({c['ratio']:.2f} times)")
+    for kind, k in c.items():
+        if k["window"] is None:
+            lines.append(f"\n{kind}: no window gives the long verdict on: "
+                         f"{', '.join(k['undecided'])}")
+        else:
+            lines.append(f"\n{kind} ({k['runs']} runs): the shortest window giving every run's "
+                         f"long verdict is {k['window']} periods; these runs' CPU to it "
+                         f"{k['cpu_h']:.2f} h against {k['streak_cpu_h']:.2f} h under the "
+                         f"streak of {STREAK} ({k['ratio']:.2f} times)")
     text = "\n".join(lines) + "\n"
     (args.out / "choice.md").write_text(text)
     print(text)
