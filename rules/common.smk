@@ -58,6 +58,9 @@ TRACER_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind =
 BIDISPERSE_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind != "tracer")
 
 RESULTS = "results"
+if Path(RESULTS).exists() and not Path(RESULTS).is_dir():
+    raise WorkflowError(f"'{Path(RESULTS).resolve()}' is a file, where the results folder "
+                        f"should be: move it away (nothing was run)")
 
 # A settled bed damaged or edited since its relax wrote it is named here, before Snakemake
 # removes the outputs of the shakes that read it.

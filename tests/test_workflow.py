@@ -152,3 +152,13 @@ def test_a_config_of_a_few_sections_is_told_which_defaults_it_gets(tmp_path):
             f"earlier's: {few}, {ROOT / 'config' / 'thesis-mini.yaml'}") in both.stderr
     plain = snakemake(tmp_path, "all", "-n", "--configfile", str(ROOT / "config" / "params.yaml"))
     assert "nutshake:" not in plain.stderr
+
+
+def test_a_file_where_the_results_folder_should_be_is_named(tmp_path):
+    """A plain file named `results` in the working folder: one line naming it, no traceback."""
+    (tmp_path / "results").write_text("not a folder\n")
+    proc = snakemake(tmp_path, "all", "-n", "--configfile", str(ROOT / "config" / "params.yaml"))
+    assert proc.returncode != 0
+    assert f"'{tmp_path / 'results'}' is a file, where the results folder should be" in \
+        proc.stderr + proc.stdout
+    assert "Traceback" not in proc.stderr
