@@ -42,8 +42,9 @@ def pipeline(tmp_path_factory):
     if shutil.which("liggghts") is None:
         pytest.fail("LIGGGHTS is not installed: run `bash scripts/setup.sh`")
     work = tmp_path_factory.mktemp("pipeline")
-    (work / "config").mkdir()
-    shutil.copy(TINY, work / "config" / "params.yaml")
+    # The catalog's test data (.test/: its config is the tiny scene), run as CI runs it.
+    shutil.copytree(ROOT / ".test", work, dirs_exist_ok=True)
+    assert (work / "config" / "params.yaml").read_text() == TINY.read_text()
     proc = snakemake(work, "-j2", "all")
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     (work / "snakemake.out").write_text(proc.stdout + proc.stderr)

@@ -1,0 +1,1 @@
+../../tests/configs/tiny.yaml
