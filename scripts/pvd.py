@@ -4,5 +4,5 @@ from nutshake.run.workflow import rule_logging
 with rule_logging(snakemake.log[0]) as log:
     times = vtk.dump_to_pvd(snakemake.params.snapshots, snakemake.params.scene,
                             snakemake.output.pvd)
-    log.info("%d snapshots, t = %.4g to %.4g", len(times), times[0] if times else 0,
+    log.info("%d snapshots, t = %.4g to %.4g periods", len(times), times[0] if times else 0,
              times[-1] if times else 0)

@@ -372,7 +372,8 @@ def test_vtk_target_writes_snapshots(pipeline):
     grains = [d for d in sets if d.get("name") == "grains"]
     walls = [d for d in sets if d.get("name") == "container"]
     assert len(grains) == len(walls) == len(frames) > 1
-    times = [float(d.get("timestep")) for d in grains]
+    # The series' times in periods since shaking began.
+    times = [float(d.get("timestep")) * scene["vibration"]["period"] for d in grains]
     assert_allclose(times, [f.step * scene["shake"]["timestep"] for f in frames], rtol=1e-8)
     series = pd.read_csv(res.run / "post" / "trajectory.csv")
     for g, w, f, t in list(zip(grains, walls, frames, times))[-3:]:

@@ -52,14 +52,17 @@ def test_series_follows_the_floor(dump, tmp_path, frame):
     s = scene(frame)
     out = tmp_path / "snapshots.pvd"
     times = vtk.dump_to_pvd(dump, s, out)
-    assert_allclose(times, [1.0, 2.0, 3.0, 4.0])
+    # In periods (the period is 4 time units): ParaView's time readout counts periods.
+    assert_allclose(times, [0.25, 0.5, 0.75, 1.0])
+    assert_allclose([float(d.get("timestep")) for d in ET.parse(out).getroot().findall(
+        "./Collection/DataSet")][::2], times)
     sets = ET.parse(out).getroot().findall("./Collection/DataSet")
     assert [d.get("name") for d in sets] == ["grains", "container"] * 4
     floors = []
     for i, t in enumerate(times):
         grains = meshio.read(tmp_path / sets[2 * i].get("file"))
         wall = meshio.read(tmp_path / sets[2 * i + 1].get("file"))
-        floor = float(wall_height(s["vibration"], t))
+        floor = float(wall_height(s["vibration"], t * s["vibration"]["period"]))
         floors.append(floor)
         assert wall.points[:, 2].min() == pytest.approx(floor, abs=1e-12)
         assert wall.points[:, 2].max() == pytest.approx(floor + 20.0, abs=1e-12)

@@ -85,7 +85,8 @@ def dump_to_vtk(dump: str | Path, out: str | Path, frame: int = -1) -> None:
 def dump_to_pvd(dump: str | Path, scene: Mapping, out: str | Path) -> list[float]:
     """Every frame of a snapshot dump as a ParaView time series in the lab frame: ``out`` (.pvd)
     and, in the folder ``<out without .pvd>/``, ``grains_<step>.vtu`` and ``container_<step>.vtu``
-    a frame (two parts of one time step). Times in sqrt(d/g) since shaking began. Returns them."""
+    a frame (two parts of one time step). Times in periods since shaking began (ParaView's time
+readout then counts periods, the study's unit). Returns them."""
     out = Path(out)
     folder = out.with_suffix("")
     folder.mkdir(parents=True, exist_ok=True)
@@ -101,9 +102,9 @@ def dump_to_pvd(dump: str | Path, scene: Mapping, out: str | Path) -> list[float
                 ("container", container_mesh(scene, floor)))):
             file = f"{name}_{frame.step:010d}.vtu"
             _write(mesh, folder / file, "vtu")
-            entries.append(f'<DataSet timestep="{t:.9g}" group="" part="{part}" '
+            entries.append(f'<DataSet timestep="{t / vib["period"]:.9g}" group="" part="{part}" '
                            f'name={quoteattr(name)} file={quoteattr(folder.name + "/" + file)}/>')
-        times.append(t)
+        times.append(t / vib["period"])
     index = "\n".join(['<?xml version="1.0"?>',
                        '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
                        "<Collection>", *entries, "</Collection>", "</VTKFile>", ""])
