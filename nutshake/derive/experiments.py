@@ -370,7 +370,8 @@ def expand(config: Mapping) -> dict[str, Experiment]:
 # the same simulation. ``friction_wall_material`` is the swept wall material under the study's
 # friction rule (materials_min), whose grain-wall contacts take the smaller of it and the
 # grains' friction: at 0.7 and 0.9 against grains of 0.5 every contact is the 0.5 run's.
-_DESCRIPTIVE = ("name", "friction_wall_material")
+# ``scene_hash`` (post's view) hashes every view with its name, so it names the run too.
+_DESCRIPTIVE = ("name", "friction_wall_material", "scene_hash")
 
 
 def _physics(view: Any) -> Any:

@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from nutshake.io.files import atomic_path
+from nutshake.measure.survival import median_answer
 
 @dataclass(frozen=True)
 class AnswerRule:
@@ -91,6 +92,14 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
                 f"{measure}_min": float(done[measure].min()) if len(done) else np.nan,
                 f"{measure}_max": float(done[measure].max()) if len(done) else np.nan,
             })
+            # Censored runs count as "not before their last period" (Kaplan-Meier).
+            km = median_answer(np.where(g[arrived].astype(bool), g[measure].astype(float),
+                                        g["periods_run"].astype(float)),
+                               g[arrived].astype(bool).to_numpy())
+            row.update({f"{measure}_km_median": km["median"],
+                        f"{measure}_km_low": km["median_low"],
+                        f"{measure}_km_high": km["median_high"],
+                        f"{measure}_censored": km["censored"]})
             n_out = len(g) - len(done)
             words.append(f"{measure.replace('_periods', '')}: {len(done)}/{len(g)} within "
                          f"{row['periods_run']} periods"

@@ -1,0 +1,77 @@
+"""Answers with runs that did not arrive: censoring counted as "not before the run's end".
+
+A run that ended without its answer (stalled, stopped by hand, ended by lost grains, or at its
+last period) tells that the answer, if any, comes after its last period: a right-censored
+time, never a missing value and never an arrival. Over the seeds of one setting, the
+Kaplan-Meier estimate of the probability of no answer by t,
+
+    S(t) = prod over answer times t_i <= t of (1 - d_i / n_i)
+
+(d_i answers at t_i, n_i runs still without one just before it; a run censored at c leaves the
+count after c), gives the median answer time as the first t with S(t) <= 1/2, and its 95 %
+interval as the times at which the log(-log) Greenwood band of S crosses 1/2 (Kalbfleisch and
+Prentice; its upper end infinite where the band's upper curve stays above 1/2 to the last
+answer: "not before" the runs' end). Where half the runs or more are censored before any such t, the median is "not
+before" the largest censoring time: reported as NaN with ``median_reached`` False.
+"""
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+Z95 = 1.959963984540054
+
+
+def kaplan_meier(times: Sequence[float], answered: Sequence[bool]) -> dict:
+    """The Kaplan-Meier curve: the distinct answer times, S just after each, the runs at risk
+    and the Greenwood sum of d / (n (n - d)) up to each."""
+    t = np.asarray(times, float)
+    a = np.asarray(answered, bool)
+    if len(t) != len(a) or not len(t):
+        raise ValueError("times and answered: two sequences of the same, non-zero length")
+    if not np.all(np.isfinite(t)):
+        raise ValueError("every run needs a time: its answer, or its last period if censored")
+    out_t, out_s, out_n, out_g = [], [], [], []
+    s, g = 1.0, 0.0
+    for ti in np.unique(t[a]):
+        n = int(np.sum(t >= ti))          # at risk: no answer, not censored, before ti
+        d = int(np.sum((t == ti) & a))
+        s *= 1.0 - d / n
+        g += d / (n * (n - d)) if n > d else math.inf
+        out_t.append(float(ti)), out_s.append(s), out_n.append(n), out_g.append(g)
+    return {"time": np.array(out_t), "survival": np.array(out_s), "at_risk": np.array(out_n),
+            "greenwood": np.array(out_g)}
+
+
+def _crossing(curve_t, curve_s) -> float:
+    below = np.flatnonzero(np.asarray(curve_s) <= 0.5 + 1e-12)
+    return float(curve_t[below[0]]) if len(below) else float("nan")
+
+
+def median_answer(times: Sequence[float], answered: Sequence[bool]) -> dict:
+    """The Kaplan-Meier median answer time and its 95 % interval (module docstring), with the
+    count of runs that answered and of those censored."""
+    km = kaplan_meier(times, answered)
+    a = np.asarray(answered, bool)
+    median = _crossing(km["time"], km["survival"])
+    lo = hi = float("nan")
+    if len(km["time"]):
+        s = np.clip(km["survival"], 1e-12, 1 - 1e-12)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            se = np.sqrt(km["greenwood"]) / np.abs(np.log(s))
+            loglog = np.log(-np.log(s))
+            upper_s = np.exp(-np.exp(loglog - Z95 * se))     # the band's upper curve of S
+            lower_s = np.exp(-np.exp(loglog + Z95 * se))
+        upper_s = np.where(km["survival"] >= 1 - 1e-12, 1.0, upper_s)
+        lower_s = np.where(km["survival"] <= 1e-12, 0.0, lower_s)
+        lo = _crossing(km["time"], lower_s)
+        hi = _crossing(km["time"], upper_s)
+        if not np.isfinite(hi):
+            hi = math.inf               # the band's upper end lies beyond the runs' last answer
+    return {"median": median, "median_reached": bool(np.isfinite(median)),
+            "median_low": lo, "median_high": hi, "answered": int(a.sum()),
+            "censored": int((~a).sum()),
+            "not_before": float(np.max(np.asarray(times, float)[~a])) if (~a).any()
+            else float("nan")}
