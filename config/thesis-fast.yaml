@@ -1,54 +1,15 @@
 # The reference study at full size, made affordable: the scene and the seven experiments of
-# config/thesis.yaml (20 d x 60 d, 6400 grains, 512 periods at most), with the settings that
-# the speed-accuracy study and the full-size validation found inside the seed-to-seed spread
-# (docs/study/fullsize-validation, docs/tradeoff.md):
-#   - time step t_c/6 of the smallest grain pair in the exact cylinder (the stability limit
-#     raised to it), t_c/10 in the moving facets, instead of the seed's 1e-4 (about t_c/54).
-#     t_c/10 was inside the seed spread on the full-size cases; t_c/6 against t_c/10 in the
-#     exact cylinder, five paired seeds each, moved the 4 d tracer's rise in 24 T by
-#     +0.14 ± 0.52 d, the 3 d one's by -0.01 ± 0.59 d, the bidisperse crossing by
-#     -0.60 ± 1.13 T and, at Gamma 9, the study's-rule time by -0.25 ± 3.73 T; against the
-#     study's own settings the exact cylinder at t_c/6 is -0.19 ± 0.87 d, -0.14 ± 0.42 d and
-#     -0.38 ± 1.14 T (5, 3 and 3 seeds), but against the facets at t_c/10 (thesis-fast's
-#     former setting) the bidisperse crossing moved -1.23 ± 1.34 T, more than the
-#     study's 3-seed sd of 1.00 T (docs/study/levers, section 8). The engine's restitution at
-#     6 steps a collision: within 0.3 % on the mean, 1.2-1.7 % from one contact to the next
-#     (bench/timestep_restitution.py). A period costs 1.38 times less side by side at Gamma 3
-#     (neighbour-list builds, set by the fastest grains, do not follow the step; over whole
-#     Gamma 9 runs the saving vanished, so the facet runs keep t_c/10);
-#   - the exact cylinder of the co-moving frame (1.1-1.6x cheaper a shake than the study's
-#     moving 64 facets, CPU, paired runs, mostly under load; inside the seed spread on five
-#     paired seeds for the 4 d and 3 d tracers and the size-ratio-4 bidisperse bed at Gamma 3,
-#     docs/study/levers sections 7-8), except where the floor's peak speed A omega reaches
-#     sqrt(18 g d) (Gamma 9 at A = 2 d, A = 6 d at Gamma 3: the `overrides` of those sweeps):
-#     there the bed throws grains over the study's 60 d rim (41-57 of 6400 in 35-48 periods at
-#     Gamma 9, five seeds), which the rimless exact cylinder keeps, and its answer came 4 T
-#     later by the study's rule (+4.2 ± 5.9 T, and +4.0 ± 2.8 T, 95 % interval +0.5 to +7.4,
-#     with t_c/6): those 10 runs keep the study's moving facets and t_c/10, thesis-fast's
-#     former settings, each on a bed of its own. With both, `nutshake plan` expects 5.3 CPU h
-#     (49.3 h bound; 2.7 h with -j2 here), against 8.9 (79.4) with the facets and t_c/10
-#     everywhere and 6.9 (62.1) with this container at t_c/10;
-#   - early stop once the answer has held at 3 rest samples in a row, or once a run that has
-#     not arrived has stalled over 32 periods (run.stall_stop_periods): re-read on the 16
-#     committed full-size runs, 3 rest samples give every arrival and stay verdict that 5 gave
-#     (2 or fewer changed two "does not stay" verdicts), and a 32-period window stops the
-#     Gamma 1 runs at period 32 and no other run (docs/study/levers/stop_streak.md);
-#   - a run that is the very simulation of another (under the friction rule the wall sweep's
-#     0.5, 0.7 and 0.9 are the Gamma sweep's Gamma 3 run; in the co-moving frame the box does
-#     not follow the amplitude, so the amplitude sweep's A = 2 is it too) is shaken once: 17 of 78;
-#   - neighbour skin 0.3 d (4 % cheaper than 0.2 at full size; the lists are exact at any skin);
-#   - 16 outputs a period: a rest sample needs the bed moving with the floor, and at Gamma 5
-#     the full-size bed rests in 16 of 39 periods at 16 outputs a period against 12 at 8, for
-#     4.5 % more CPU (at Gamma 9 it rests in none: docs/study/rest-samples);
-#   - grains leaving over the open rim counted and removed (checks.escapes: remove), up to 128
-#     (2 % of the bed, 0.4 d of its height): at Gamma 9 the study's container lost 53-67 grains
-#     in 35-48 periods (five seeds), and two of five runs reached the former limit of 64 before
-#     48 periods;
-#   - one MPI rank per run and two runs at once (snakemake -j2): measured on this bed, two
-#     1-rank runs at once do 1.90x the runs per hour of one alone, one run on 2 ranks 1.34x
-#     (bench/run.py section 7).
-# `python -m nutshake plan config/thesis-fast.yaml` prints each run's steps and CPU hours and the
-# study's total on this machine before anything runs.
+# config/thesis.yaml (20 d x 60 d, 6400 grains, 512 periods at most) with the settings measured
+# inside the seed-to-seed spread. What each setting is and the measurements that chose it:
+# docs/fullsize.md ("thesis-fast") and docs/study/levers; the window after the arrival:
+# docs/study/after-arrival. In short: the exact cylinder of the co-moving frame at t_c/6 (the
+# study's moving 64 facets at t_c/10 where the floor throws grains over its rim: Gamma 9 at
+# A = 2 d, A = 6 d); neighbour skin 0.3 d; 16 outputs a period; grains over the rim counted
+# and removed (up to 128); one MPI rank a run, two runs at once (snakemake -j2); a run that is
+# the very simulation of another shaken once; the early stop: a tracer followed 32 periods after
+# its arrival, a bidisperse bed 64 after its crossing, a run that cannot arrive stopped by the
+# stall test. `python -m nutshake plan config/thesis-fast.yaml` prints each run's steps and CPU
+# hours and the study's total on this machine before anything runs.
 name: thesis-fast
 
 container:
@@ -130,6 +91,12 @@ checks:
 
 seed: 1
 
+# The window after the arrival (docs/physics.md, "After the arrival"): the shortest that gave
+# the long runs' verdict and stay fraction (docs/study/after-arrival); the bidisperse
+# experiments follow the separation to its plateau, 64 periods after the crossing.
+analysis:
+  after_arrival_periods: 32
+
 # The tracer rise times of experiments 1 and 2 against the vibration velocity A omega and
 # against Gamma, in periods and in time units, each tracer size fitted alone as well
 # (target `collapse`, results/collapse/; part of `all`).
@@ -167,7 +134,8 @@ experiments:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_gamma:
     description: "Bidisperse, large 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
-    set: &bidisperse {scene: bidisperse, bed: {grain_count: 3200}}
+    set: &bidisperse {scene: bidisperse, bed: {grain_count: 3200},
+                      analysis: {after_arrival_periods: 64}}
     sweep:
       large.grain_diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
@@ -175,6 +143,7 @@ experiments:
   bidisperse_amplitude:
     description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
     set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          analysis: {after_arrival_periods: 64},
           vibration: {gamma: 3.0}}
     sweep:
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
@@ -182,12 +151,14 @@ experiments:
   bidisperse_wall_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
     set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          analysis: {after_arrival_periods: 64},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_grain_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-grain friction 0.1 to 0.9, wall 0.5"
     set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
+          analysis: {after_arrival_periods: 64},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]
