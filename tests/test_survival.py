@@ -66,3 +66,36 @@ def test_bad_input_is_refused():
         median_answer([1.0, 2.0], [True])
     with pytest.raises(ValueError, match="needs a time"):
         median_answer([1.0, float("nan")], [True, False])
+
+
+def test_logrank_known_answers():
+    from nutshake.measure.survival import logrank
+    # Every A answers before any B: A sooner, small p on 6 against 6.
+    r = logrank([10, 11, 12, 13, 14, 15], [True] * 6, [30, 31, 32, 33, 34, 35], [True] * 6)
+    assert r["sooner"] == "a" and r["p"] < 0.001
+    # The same samples: no difference.
+    same = logrank([10, 20, 30], [True] * 3, [10, 20, 30], [True] * 3)
+    assert same["chi2"] == pytest.approx(0.0) and same["p"] == pytest.approx(1.0)
+    # B never answers within its runs (censored at 100): A sooner, though B has no time.
+    cens = logrank([40, 50, 60, 70], [True] * 4, [100, 100, 100, 100], [False] * 4)
+    assert cens["sooner"] == "a" and cens["p"] < 0.01
+
+
+def test_logrank_p_is_uniform_under_the_null_and_powerful_against_a_shift():
+    """Synthetic answers with a known difference: under no difference p < 0.05 about 5 % of the
+    time; with B twice as slow (exponential means 40 and 80 T, runs of 120 T) the test finds
+    it about a quarter of the time on 10 seeds each and most of the time on 30 (what seeds buy:
+    docs/findings.md's "inconclusive" rows)."""
+    from nutshake.measure.survival import logrank
+    rng = np.random.default_rng(11)
+    cap = 120.0
+
+    def rejects(n, slow):
+        a, b = rng.exponential(40, n), rng.exponential(slow, n)
+        return logrank(np.minimum(a, cap), a <= cap, np.minimum(b, cap), b <= cap)["p"] < 0.05
+    null = sum(rejects(10, 40) for _ in range(400)) / 400
+    ten = sum(rejects(10, 80) for _ in range(400)) / 400
+    thirty = sum(rejects(30, 80) for _ in range(200)) / 200
+    assert 0.02 <= null <= 0.09, null
+    assert 0.15 <= ten <= 0.45, ten
+    assert thirty >= 0.55, thirty

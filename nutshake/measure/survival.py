@@ -75,3 +75,35 @@ def median_answer(times: Sequence[float], answered: Sequence[bool]) -> dict:
             "censored": int((~a).sum()),
             "not_before": float(np.max(np.asarray(times, float)[~a])) if (~a).any()
             else float("nan")}
+
+
+def logrank(times_a: Sequence[float], answered_a: Sequence[bool], times_b: Sequence[float],
+            answered_b: Sequence[bool]) -> dict:
+    """Do two settings' answer times differ? The log-rank test over their seeds, censored runs
+    counted as "not before their last period": at each answer time the answers of setting A
+    against those expected were both equally fast (hypergeometric), summed; chi-square with one
+    degree of freedom. Returns the statistic, its two-sided p-value and which setting answered
+    sooner than expected ("a", "b" or "neither")."""
+    ta, tb = np.asarray(times_a, float), np.asarray(times_b, float)
+    aa, ab = np.asarray(answered_a, bool), np.asarray(answered_b, bool)
+    if not (len(ta) == len(aa) and len(tb) == len(ab)) or not len(ta) or not len(tb):
+        raise ValueError("each setting: its times and answered flags, of the same length")
+    t = np.concatenate([ta, tb])
+    answered = np.concatenate([aa, ab])
+    in_a = np.concatenate([np.ones(len(ta), bool), np.zeros(len(tb), bool)])
+    observed = expected = variance = 0.0
+    for ti in np.unique(t[answered]):
+        at_risk = t >= ti
+        n, n_a = int(at_risk.sum()), int((at_risk & in_a).sum())
+        d = int(((t == ti) & answered).sum())
+        d_a = int(((t == ti) & answered & in_a).sum())
+        observed += d_a
+        expected += d * n_a / n
+        if n > 1:
+            variance += d * (n_a / n) * (1 - n_a / n) * (n - d) / (n - 1)
+    if variance <= 0:
+        return {"chi2": 0.0, "p": 1.0, "sooner": "neither"}
+    chi2 = (observed - expected) ** 2 / variance
+    p = math.erfc(math.sqrt(chi2 / 2.0))          # chi-square, one degree of freedom
+    sooner = "a" if observed > expected else "b" if observed < expected else "neither"
+    return {"chi2": float(chi2), "p": float(p), "sooner": sooner}
