@@ -12,8 +12,8 @@ and ``segregation.csv`` written), from its rest samples (those whose answer is k
   leaves), its excursions, deepest point and fraction at the surface;
 * a bidisperse bed: the crossing, then for each W the separation's plateau
   (nutshake.measure.after_arrival.plateau) found in the samples up to crossing + W;
-* the CPU of each window: the run's measured seconds a period (its benchmark.tsv over its
-  periods, one rank) times the periods the early stop would run, ``arrival_stop_period``,
+* the CPU of each window: the run's measured CPU seconds a period (the engine's CPU time in
+  progress.json over its periods) times the periods the early stop would run, ``arrival_stop_period``,
   against the streak rule it replaces (run.early_stop_periods rest samples at the answer in
   a row, the committed thesis-fast setting of 3).
 
@@ -27,6 +27,7 @@ the streak's as a ratio.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 from pathlib import Path
 
@@ -54,7 +55,14 @@ def rest_samples(trajectory: pd.DataFrame) -> pd.DataFrame:
 
 
 def seconds_per_period(run: Path, periods_run: float) -> float:
-    """Wall seconds a period of the run's shake (one rank: its CPU), NaN without a record."""
+    """CPU seconds a period of the run's shake: the engine's own CPU time (progress.json, its
+    rusage; beside other runs a wall time overstates it), else its benchmark's wall seconds on
+    one rank; NaN without a record."""
+    progress = run / "shake" / "progress.json"
+    if progress.exists():
+        cpu = json.loads(progress.read_text()).get("cpu_time")
+        if cpu:
+            return float(cpu) / max(periods_run, 1.0)
     if not (run / "shake" / "benchmark.tsv").exists():
         return float("nan")
     bench = pd.read_csv(run / "shake" / "benchmark.tsv", sep="\t")
@@ -275,6 +283,31 @@ def main(argv: list[str] | None = None) -> int:
                          f"long verdict is {k['window']} periods; these runs' CPU to it "
                          f"{k['cpu_h']:.2f} h against {k['streak_cpu_h']:.2f} h under the "
                          f"streak of {STREAK} ({k['ratio']:.2f} times)")
+    lines += ["", "The verdict at each window (tracer: the verdict, its fraction of the window at the "
+              "surface, * where it is under the stay fraction; bidisperse: the plateau's time "
+              "and height, or none yet), and the CPU to it over the streak's:", ""]
+    ws = sorted(windows_table["window"].unique())
+    lines.append("| run | " + " | ".join(f"W = {w}" for w in ws) + " |")
+    lines.append("|---|" + "---|" * len(ws))
+    for run, g in windows_table.groupby("run", sort=False):
+        cells = []
+        for w in ws:
+            r = g[g["window"] == w].iloc[0]
+            if not r["after_window_covered"]:
+                cells.append("–")
+            elif "after_verdict" in r and isinstance(r.get("after_verdict"), str):
+                cells.append(f"{r['after_verdict']} {r['after_fraction_at_surface']:.2f}"
+                             f"{'' if r['stays_by_fraction'] else '*'}")
+            else:
+                cells.append(f"{r['plateau_time_periods']:.0f} T, {r['plateau_separation']:.1f} d"
+                             if r["plateau_reached"] else "none")
+        lines.append(f"| {run} | " + " | ".join(cells) + " |")
+    cost = ["| CPU / streak's |"]
+    for w in ws:
+        at = windows_table[(windows_table["window"] == w) & windows_table["after_window_covered"]]
+        cost.append(f" {at['cpu_s'].sum() / at['streak_cpu_s'].sum():.2f} |"
+                    if len(at) and at["streak_cpu_s"].sum() else " – |")
+    lines.append("".join(cost))
     text = "\n".join(lines) + "\n"
     (args.out / "choice.md").write_text(text)
     print(text)
