@@ -343,9 +343,9 @@ def cmd_plan(args) -> int:
     modelled = sum(1 for r in shakes if not r["basis"].startswith(("all", "stall test")))
     stalls = sum(1 for r in shakes if r["basis"].startswith("stall test"))
     print(f"\ntotal CPU, as expected: {hours(result['cpu_h'])} (shakes "
-          f"{hours(result['shake_cpu_h'])}: {modelled} ended by the early stop or the stall "
-          f"test when the answer time model expects, {stalls} at Gamma <= 1 at the stall "
-          f"test's window, {len(shakes) - modelled - stalls} to their last period)")
+          f"{hours(result['shake_cpu_h'])}: {modelled} stopped early, at the rise or crossing "
+          f"time expected from the runs measured so far, {stalls} at Gamma <= 1 where the "
+          f"bed cannot lift, {len(shakes) - modelled - stalls} to their last period)")
     if modelled:
         slow = planning.plan(experiments, table, args.results, planning.scaled_model(1.5, model))
         print(f"if every modelled answer came 1.5 times later: {hours(slow['cpu_h'])} CPU, "
