@@ -98,12 +98,64 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+GLANCE = (("tracer_gamma", "tracer.diameter", "vibration.gamma", TRACER, "tracer (d)", "Gamma"),
+          ("tracer_amplitude", "tracer.diameter", "vibration.amplitude", TRACER, "tracer (d)",
+           "A (d)"),
+          ("bidisperse_gamma", "large.grain_diameter", "vibration.gamma", CROSSING,
+           "size ratio", "Gamma"),
+          ("tracer_wall_friction", "tracer.diameter", "contact.friction_grain_wall", TRACER,
+           "tracer (d)", "wall friction"),
+          ("bidisperse_grain_friction", None, "contact.friction_grain_grain", CROSSING,
+           "size ratio 4", "grain friction"))
+
+
+def glance(folders) -> str:
+    """Compact tables of the answers over the seeds: a cell per setting, mean ± sd (T) of the
+    runs that answered, how many did of how many ran (the Kaplan-Meier median where some did
+    not)."""
+    out = []
+    for exp, rows_key, cols_key, answer, rows_name, cols_name in GLANCE:
+        table = seeds_table(folders, exp)
+        if table.empty:
+            continue
+        answered, measure = answer
+        cols = sorted(table[cols_key].unique())
+        rows = sorted(table[rows_key].unique()) if rows_key else [None]
+        out += [f"**{exp}** ({measure.replace('_periods', '').replace('_', ' ')}, T)", "",
+                f"| {rows_name} \\ {cols_name} | " + " | ".join(f"{c:g}" for c in cols) + " |",
+                "|---|" + "---|" * len(cols)]
+        for r in rows:
+            cells = []
+            for c in cols:
+                g = table[np.isclose(table[cols_key], c)
+                          & (np.isclose(table[rows_key], r) if rows_key else True)]
+                done = g[answered].astype(bool)
+                t = g.loc[done, measure].astype(float)
+                if not len(g):
+                    cells.append("")
+                    continue
+                text = (f"{t.mean():.1f}" + (f" ± {t.std(ddof=1):.1f}" if len(t) > 1 else "")
+                        if len(t) else "–")
+                if done.sum() < len(g):
+                    km = median_answer(np.where(done, g[measure].astype(float),
+                                                g["periods_run"].astype(float)), done.to_numpy())
+                    text += (f" (median {km['median']:.0f})" if km["median_reached"]
+                             else f" (not before {km['not_before']:.0f})")
+                cells.append(f"{text}, {int(done.sum())}/{len(g)}")
+            label = f"{r:g}" if r is not None else rows_name.rsplit(" ", 1)[-1]
+            out.append(f"| {label} | " + " | ".join(cells) + " |")
+        out.append("")
+    return "\n".join(out)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--folders", nargs="+", type=Path, default=FOLDERS)
     p.add_argument("--out", type=Path, default=None)
+    p.add_argument("--glance", action="store_true",
+                   help="print the compact tables of the answers instead")
     args = p.parse_args(argv)
-    text = markdown(compare(args.folders))
+    text = glance(args.folders) if args.glance else markdown(compare(args.folders))
     print(text)
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
