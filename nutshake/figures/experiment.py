@@ -89,7 +89,11 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
             name = ", ".join(x for x in (group, rule) if x)
             lines.append({"label": name, "panel": rule, "x": xs, "mean": means, "sd": stds,
                           "points": points, "censored": censored})
-        ax.axhline(table["periods_run"].max(), color="0.6", ls=":", lw=0.8)
+        longest = float(table["periods_run"].max())
+        ax.axhline(longest, color="0.6", ls=":", lw=0.8)
+        ax.annotate(f"longest run: {longest:g} T", (1.0, longest), xycoords=("axes fraction",
+                    "data"), xytext=(-2, 2), textcoords="offset points", ha="right",
+                    va="bottom", fontsize=6.5, color="0.45")
         ax.set_xlabel(_name(xkey))
         if rule:
             ax.set_title(rule, fontsize=9)
@@ -152,8 +156,14 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
         _segregation_time_figure(table, experiment, groups, out)
         return None
 
-    fig, axes = plt.subplots(1, len(groups), figsize=(3.4 * len(groups) + 0.6, 3.8),
-                             constrained_layout=True, squeeze=False)
+    size = (3.4 * len(groups) + 0.6, 3.8)
+    if kind == "paths" and experiment.get("radius"):
+        # A panel as wide as the container is for its height (equal axes): no blank canvas.
+        top = max(float(t["z"].max()) for t in traj.values()) + 1.0
+        aspect = (2 * float(experiment["radius"]) + 1.0) / (top + 0.5)
+        size = (max(2.4, 4.2 * aspect + 1.0) * len(groups) + 0.3, 4.8)
+    fig, axes = plt.subplots(1, len(groups), figsize=size, constrained_layout=True,
+                             squeeze=False)
     if xkey is None and "variant" in table:
         xkey = "variant"      # variants only (a cylinder against a periodic box): one colour each
     xvals = sorted(table[xkey].unique()) if xkey else [None]

@@ -2,7 +2,6 @@
 surface and the three rules, or the two families' centres of mass."""
 from __future__ import annotations
 
-import textwrap
 
 from pathlib import Path
 from typing import Mapping
@@ -50,6 +49,21 @@ def state_strip(ax, flights: pd.DataFrame, transient: int) -> None:
                   f"(shaded: the first {transient} periods, not counted)", fontsize=7)
 
 
+def _rise_words(rise: Mapping) -> str:
+    """One line: each rule's time, or that it did not answer within the run."""
+    parts = []
+    for key, name in (("rise_time_surface_periods", "surface"),
+                      ("rise_time_fixed_height_periods", "fixed height"),
+                      ("rise_time_study_rule_periods", "study's rule")):
+        value = rise.get(key, np.nan)
+        ok = value is not None and np.isfinite(value)
+        parts.append(f"{name} {value:.1f} T" if ok else f"{name} –")
+    stays = rise.get("stays")
+    return ", ".join(parts) + ("" if stays is None or not np.isfinite(
+        rise.get("rise_time_surface_periods", np.nan)) else
+        " (stays)" if bool(stays) else " (does not stay)")
+
+
 def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str | Path,
                   flights: pd.DataFrame | None = None) -> None:
     """z(t) of the tracer's centre and top, with the free surface the rise test uses (at the
@@ -57,9 +71,9 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
     beneath, the bed's state period by period (``flights``)."""
     fig, ax, strip = _axes(flights)
     t = table["time_periods"]
-    # Four legend entries; the every-output line, the tolerance band and the rules' times are
-    # told by their look and their labels on the plot (the band in the figure's caption).
-    ax.plot(t, table["z"], lw=0.5, color="tab:orange", alpha=0.35)
+    # The rules' times are told by their labels on the plot; the rest in the legend.
+    ax.plot(t, table["z"], lw=0.5, color="tab:orange", alpha=0.35,
+            label="tracer centre, every output (in flight too)")
     s = table[table["rest_sample"].astype(bool)]
     tol = scene["analysis"]["surface_tolerance"]
     ax.fill_between(s["time_periods"], s["surface_height"] - tol, s["surface_height"],
@@ -72,7 +86,9 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
             label="tracer top at the rest samples")
     h = scene["analysis"].get("rise_height")
     if h is not None:
-        ax.axhline(h, color="0.45", ls=(0, (6, 2, 1, 2)), lw=0.9, label=f"fixed height {h:g} d")
+        # Drawn over the surface it often lies on: thick, dashed, its own colour.
+        ax.axhline(h, color="tab:purple", ls=(0, (5, 3)), lw=1.6, zorder=5,
+                   label=f"fixed height {h:g} d (the fixed-height rules)")
     for key, style, name in (("rise_time_surface_periods", "--", "surface rule"),
                              ("rise_time_fixed_height_periods", ":", "fixed height at rest"),
                              ("rise_time_study_rule_periods", "-.", "study's rule")):
@@ -83,9 +99,8 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
                         xytext=(2, -2), textcoords="offset points", va="top", ha="left",
                         fontsize=6.5, rotation=90)
     v = scene["vibration"]
-    ax.set_title(f"{scene['name']}: tracer {scene['tracer']['diameter']:g} d, "
-                 f"Γ {v['gamma']:.3g}, A {v['amplitude']:.3g} d\n"
-                 + "\n".join(textwrap.wrap(str(rise['result']), 110)), fontsize=8)
+    ax.set_title(f"Tracer {scene['tracer']['diameter']:g} d, Γ {v['gamma']:.3g}, "
+                 f"A {v['amplitude']:.3g} d: {_rise_words(rise)}", fontsize=8.5)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("height above the floor (d)")
     # To the end of the run (an early stop ends it before run.periods).
@@ -93,7 +108,7 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
     top = np.nanmax([np.nanmax(s["surface_height"]) if len(s) else np.nan,
                      float(table["tracer_top"].max()), h or 0.0])
     ax.set_ylim(0, 1.45 * top if np.isfinite(top) else None)
-    ax.legend(fontsize=6.5, loc="upper left", ncol=2, framealpha=0.9)   # 4 entries at most
+    ax.legend(fontsize=6.5, loc="upper left", ncol=2, framealpha=0.9)
     if strip is not None:
         ax.set_xlabel("")
         state_strip(strip, flights, int(scene["analysis"]["state_transient"]))
@@ -117,9 +132,8 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
         ax.axvline(result["crossing_time_periods"], color="k", ls="--", lw=0.8,
                    label=f"crossing {result['crossing_time_periods']:.1f} T")
     v = scene["vibration"]
-    ax.set_title("\n".join(textwrap.wrap(
-        f"{scene['name']}: size ratio {scene['large']['size_ratio']:.3g}, Γ "
-        f"{v['gamma']:.3g}, A {v['amplitude']:.3g} d — {result['result']}", 100)), fontsize=9)
+    ax.set_title(f"Size ratio {scene['large']['size_ratio']:.3g}, Γ {v['gamma']:.3g}, "
+                 f"A {v['amplitude']:.3g} d: {result['result']}", fontsize=8.5)
     ax.set_xlabel("time (periods)")
     ax.set_ylabel("centre of mass above the floor (d)")
     # To the end of the run (an early stop ends it before run.periods).
