@@ -244,6 +244,14 @@ def cmd_run(args, extra: list[str]) -> int:
           f"{len(experiments)} experiment{'s' if len(experiments) != 1 else ''}; starting "
           f"snakemake -j{args.jobs}", file=sys.stderr)
     root = Path(__file__).resolve().parent.parent
+    if not (root / "Snakefile").exists():
+        # An installed package carries no workflow: the checkout's, where it is run from.
+        root = Path.cwd()
+        if not (root / "Snakefile").exists():
+            print("nutshake run: no Snakefile here nor beside the installed package: run it "
+                  "from a clone of the nutshake repository (its Snakefile, rules/, templates/ "
+                  "and config/), or call snakemake there", file=sys.stderr)
+            return 2
     cmd = [sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-j",
            str(args.jobs), "--configfile", str(Path(args.config).resolve()), *extra]
     return subprocess.call(cmd)

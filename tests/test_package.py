@@ -69,3 +69,16 @@ def test_installed_package_renders_the_checkouts_decks(installed, tmp_path):
     version = subprocess.run([str(target.parent.parent.parent / "bin" / "nutshake"),
                               "--version"], cwd=away, capture_output=True, text=True)
     assert version.returncode == 0 and version.stdout.startswith("nutshake ")
+
+
+def test_an_installed_nutshake_run_away_from_a_checkout_says_what_it_needs(installed, tmp_path):
+    """`nutshake run` from an installed package in a folder with no workflow: one line saying
+    it needs a clone of the repository, no Snakemake traceback."""
+    _, python, target = installed
+    away = tmp_path / "elsewhere"
+    away.mkdir()
+    proc = subprocess.run([str(python), "-m", "nutshake", "run", str(TINY)], cwd=away,
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "no Snakefile here nor beside the installed package" in proc.stderr
+    assert "Traceback" not in proc.stderr
