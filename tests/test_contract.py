@@ -301,3 +301,11 @@ def test_a_post_only_key_leaves_the_shake_alone_without_the_early_stop(tiny_conf
     assert views(3)[0] is (key not in scene_mod.SHAKE_ANALYSIS_KEYS)
     # Grains counted out each period (checks.escapes 'remove') run the same check.
     assert views(None, "remove")[0] is (key not in scene_mod.SHAKE_ANALYSIS_KEYS)
+
+
+def test_progress_line_of_a_shake_that_may_stop_early_gives_a_bound():
+    from nutshake.run.engine import Progress
+    p = Progress(stage="shake", run="r", total_steps=1000, steps_per_period=100,
+                 may_stop_early=True)
+    p.step, p.updated, p.started = 500, 110.0, 100.0
+    assert "time left at most 10s (the early stop may end it sooner)" in p.line()

@@ -169,6 +169,7 @@ class Progress:
     pid: int | None = None
     message: str = ""
     cpu_time: float | None = None     # CPU seconds of the engine, once it has ended
+    may_stop_early: bool = False       # an early stop may end it before its last step
 
     @property
     def elapsed(self) -> float:
@@ -192,7 +193,11 @@ class Progress:
         if self.steps_per_period:
             text += (f", {self.step / self.steps_per_period:.2f}/"
                      f"{self.total_steps / self.steps_per_period:.0f} periods")
-        text += f", elapsed {format_duration(self.elapsed)}, time left {format_duration(self.eta)}"
+        text += f", elapsed {format_duration(self.elapsed)}, time left "
+        if self.may_stop_early and self.eta is not None:
+            text += f"at most {format_duration(self.eta)} (the early stop may end it sooner)"
+        else:
+            text += format_duration(self.eta)
         return text
 
     def to_dict(self) -> dict:
@@ -351,7 +356,8 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
              report_every: float = 30.0, keep_partial: Iterable[str] = (),
              optional: Iterable[str] = (), launcher: str | None = None,
              on_poll: Callable[[int], None] | None = None,
-             hang_timeout: float | None = None, rename: bool = True) -> dict:
+             hang_timeout: float | None = None, rename: bool = True,
+             may_stop_early: bool = False) -> dict:
     """Write ``deck_text`` to ``workdir`` and run it; rename each ``<output>.part`` it writes to
     ``<output>`` on success. Returns a summary (wall time, steps, warnings).
 
@@ -379,7 +385,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
                       f", {total_steps / steps_per_period:.0f} periods" if steps_per_period
                       else "")
     progress = Progress(stage=stage, run=run, total_steps=total_steps,
-                        steps_per_period=steps_per_period)
+                        steps_per_period=steps_per_period, may_stop_early=may_stop_early)
     start = time.time()
     proc = _launch(cmd, workdir, engine)
     previous = _raise_on_sigterm()

@@ -354,7 +354,8 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
             on_poll=lambda step: resuming.record_checkpoints(workdir, max(
                 step, resuming.series_step(series_part, scene["shake"]["timestep"]))),
             poll=0.5,
-            hang_timeout=hang_timeout(), rename=False)
+            hang_timeout=hang_timeout(), rename=False,
+            may_stop_early=bool(scene["shake"]["early_stop"]))
     except EngineError:
         if resume is not None and _engine_read_no_restart(workdir, scene["engine"]):
             # The engine died on the checkpoint itself: the next try must not pick it again.
