@@ -14,7 +14,8 @@ from nutshake.run.settled import DamagedBed, check_results as check_settled_beds
 from nutshake.derive.scene import stage_view
 from nutshake.derive.experiments import run_files, same_runs, table_rows
 from nutshake.studies.collapse import run_vibration
-from nutshake.run.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
+from nutshake.run.workflow import (load_experiments, replaced_results,
+                                   tradeoff_runs as _tradeoff_runs)
 
 try:
     # The trade-off study has a config of its own (target `tradeoff`, not part of `all`).
@@ -61,6 +62,14 @@ RESULTS = "results"
 if Path(RESULTS).exists() and not Path(RESULTS).is_dir():
     raise WorkflowError(f"'{Path(RESULTS).resolve()}' is a file, where the results folder "
                         f"should be: move it away (nothing was run)")
+
+# Finished results made from another scene than the config's now (an edit under the same
+# name) are named before anything replaces them.
+_REPLACED = replaced_results(MAIN_EXPERIMENTS, RESULTS, SAME)
+if _REPLACED:
+    print(f"nutshake: {len(_REPLACED)} finished result(s) were made from another scene and "
+          f"would be replaced by a run of this config (copy them away first to keep them, or "
+          f"give the config another name): " + "; ".join(_REPLACED), file=sys.stderr)
 
 # A settled bed damaged or edited since its relax wrote it is named here, before Snakemake
 # removes the outputs of the shakes that read it.

@@ -238,6 +238,9 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
     edited.write_text(yaml.safe_dump(cfg))
     proc = snakemake(work, "all", "-n", "--configfile", str(edited))
     assert proc.returncode == 0, proc.stderr
+    # The finished result the edit would replace is named first (its scene's hash).
+    assert "1 finished result(s) were made from another scene and would be replaced" in \
+        proc.stderr and "tiny/base (made from scene " in proc.stderr, proc.stderr[-2000:]
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
     assert jobs == {"shake_tracer", "post", "plot_trajectory", "plot_slice", "run_scene",
                     "experiment_table", "experiment_trajectories", "experiment_paths",
