@@ -2,7 +2,7 @@
 arrival (config/after-arrival.yaml), their verdict and its cost read at every window length.
 
     .venv/bin/python bench/after_arrival.py RESULTS [RESULTS ...] [--out docs/study/after-arrival]
-        [--config config/after-arrival.yaml] [--windows 3 4 6 8 12 16 24 32 48 64]
+        [--config config/after-arrival.yaml] [--windows 3 4 6 8 12 16 24 32 48 56 60 64]
 
 For every finished run of CONFIG's experiments under RESULTS (``runs/<run>/post/trajectory.csv``
 and ``segregation.csv`` written), from its rest samples (those whose answer is known):
@@ -40,7 +40,7 @@ from nutshake.measure import after_arrival as aa
 from nutshake.measure.sampling import first_streak
 
 ROOT = Path(__file__).resolve().parent.parent
-WINDOWS = (3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
+WINDOWS = (3, 4, 6, 8, 12, 16, 24, 32, 48, 56, 60, 64)
 STREAK = 3
 LONG = 60
 """Periods past the arrival a run must be followed to choose the window."""
