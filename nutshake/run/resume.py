@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Mapping
 
 from nutshake.io import readers
-from nutshake.io.files import PART, atomic_path, atomic_write_json
+from nutshake.io.files import PART, atomic_path, atomic_write_json, file_sha256
 
 log = logging.getLogger("nutshake.run.resume")
 MANIFEST = "checkpoint.json"
@@ -49,7 +49,7 @@ def checkpoint_key(scene: Mapping, restart_in: str | Path) -> str:
     shake = {k: v for k, v in (scene.get("shake") or {}).items()
              if k not in ("periods", "steps", "duration")}
     blob = json.dumps({"scene": {**scene, "shake": shake},
-                       "restart_in": _digest(Path(restart_in))}, sort_keys=True, default=str)
+                       "restart_in": file_sha256(Path(restart_in))}, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -74,13 +74,6 @@ def _manifest(workdir: Path) -> dict:
     except (OSError, json.JSONDecodeError):
         return {}
 
-
-def _digest(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def series_step(series_part: Path, dt: float) -> int:
@@ -114,7 +107,7 @@ def record_checkpoints(workdir: Path, engine_step: int) -> list[int]:
     new = []
     for step, path in sorted(checkpoints(workdir).items()):
         if step < engine_step and str(step) not in sums:
-            sums[str(step)] = {"bytes": path.stat().st_size, "sha256": _digest(path)}
+            sums[str(step)] = {"bytes": path.stat().st_size, "sha256": file_sha256(path)}
             new.append(step)
     if new:
         atomic_write_json(workdir / MANIFEST, manifest)
@@ -167,7 +160,7 @@ def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
         elif path.stat().st_size != sums[str(step)]["bytes"]:
             why = (f"its size changed ({path.stat().st_size} bytes, recorded "
                    f"{sums[str(step)]['bytes']}): truncated")
-        elif _digest(path) != sums[str(step)]["sha256"]:
+        elif file_sha256(path) != sums[str(step)]["sha256"]:
             why = "its checksum changed: corrupted"
         if why is None:
             return step

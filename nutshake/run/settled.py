@@ -12,11 +12,10 @@ names the file that differs and how to rebuild it.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 
-from nutshake.io.files import atomic_write_json
+from nutshake.io.files import atomic_write_json, file_sha256
 
 RECORD = "settled.json"
 FILES = ("relax.restart", "bed.dump", "bed.json")
@@ -26,19 +25,12 @@ class DamagedBed(ValueError):
     """A settled bed whose files differ from what its relax recorded."""
 
 
-def _digest(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
 
 def record(relax_dir: str | Path) -> dict:
     """Write the bed's record (its files' sizes and checksums) and return it."""
     relax_dir = Path(relax_dir)
     files = {name: {"bytes": (relax_dir / name).stat().st_size,
-                    "sha256": _digest(relax_dir / name)}
+                    "sha256": file_sha256(relax_dir / name)}
              for name in FILES if (relax_dir / name).exists()}
     atomic_write_json(relax_dir / RECORD, {"files": files})
     return files
@@ -62,7 +54,7 @@ def check(relax_dir: str | Path) -> None:
         elif path.stat().st_size != want["bytes"]:
             why = (f"{path.stat().st_size} bytes, its relax wrote {want['bytes']} "
                    f"(truncated or replaced)")
-        elif _digest(path) != want["sha256"]:
+        elif file_sha256(path) != want["sha256"]:
             why = "its checksum differs from what its relax wrote (damaged or edited)"
         else:
             continue
