@@ -15,6 +15,7 @@ report: "report/workflow.rst"
 
 
 include: "rules/common.smk"
+include: "rules/views.smk"
 include: "rules/pack.smk"
 include: "rules/relax.smk"
 include: "rules/shake.smk"
@@ -27,6 +28,8 @@ include: "rules/tradeoff.smk"
 # (pack, relax, shake) go to the scheduler.
 localrules:
     all,
+    bed_view,
+    run_view,
     vtk,
     tradeoff,
     tradeoff_report,

@@ -1,5 +1,5 @@
 # Shared helpers: config validation, the experiments' runs and beds, input/param functions.
-import os
+import functools
 import sys
 from pathlib import Path
 
@@ -9,13 +9,14 @@ from snakemake.exceptions import WorkflowError
 
 from nutshake.studies.resources import mem_mb, mpi_resource, runtime_minutes
 from nutshake.derive.config import ConfigError, defaults_unlike, load_yaml
+from nutshake.io.files import file_sha256
 from nutshake.run.render import template_files
 from nutshake.run.settled import DamagedBed, check_results as check_settled_beds
 from nutshake.derive.scene import stage_view
 from nutshake.derive.experiments import run_files, same_runs, table_rows
 from nutshake.studies.collapse import run_vibration
-from nutshake.run.workflow import (load_experiments, replaced_results,
-                                   tradeoff_runs as _tradeoff_runs)
+from nutshake.run import replaced
+from nutshake.run.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
 
 try:
     # The trade-off study has a config of its own (target `tradeoff`, not part of `all`).
@@ -64,12 +65,27 @@ if Path(RESULTS).exists() and not Path(RESULTS).is_dir():
                         f"should be: move it away (nothing was run)")
 
 # Finished results made from another scene than the config's now (an edit under the same
-# name) are named before anything replaces them.
-_REPLACED = replaced_results(MAIN_EXPERIMENTS, RESULTS, SAME)
+# name), read from the results folder itself: named at the start (a dry run too) and moved
+# under <experiment>/earlier/ when a run that remakes them starts, before any job removes an
+# output. (The stages re-run through their view records: `stage_view_record` below.)
+_REPLACED = (replaced.find_replaced(MAIN_EXPERIMENTS, RESULTS, SAME)
+             if workflow.is_main_process else [])
 if _REPLACED:
-    print(f"nutshake: {len(_REPLACED)} finished result(s) were made from another scene and "
-          f"would be replaced by a run of this config (copy them away first to keep them, or "
-          f"give the config another name): " + "; ".join(_REPLACED), file=sys.stderr)
+    print(f"nutshake: {len(_REPLACED)} finished result(s) were made from another scene than "
+          f"the config's; a run that remakes them keeps them under "
+          f"<experiment>/{replaced.EARLIER}/ first: " + "; ".join(r.line() for r in _REPLACED),
+          file=sys.stderr)
+
+
+onstart:
+    if not workflow.touch:
+        _jobs = list(workflow.dag.needrun_jobs())
+        _read = [str(f) for j in _jobs for f in j.input]
+        _remade = [str(f) for j in _jobs for f in j.output]
+        for line in replaced.keep(replaced.planned(_REPLACED, _remade), _read, _remade):
+            print(f"nutshake: kept {line}", file=sys.stderr)
+        replaced.drop_other_views(_read)
+
 
 # A settled bed damaged or edited since its relax wrote it is named here, before Snakemake
 # removes the outputs of the shakes that read it.
@@ -130,15 +146,68 @@ def run_mesh(wildcards):
     return f"{bed_of(wildcards)}/container.stl"
 
 
+@functools.lru_cache(maxsize=None)
+def _digest_of(engine, stage):
+    return tuple((p.name, file_sha256(p)[:16]) for p in template_files(engine, stage))
+
+
+def _template_digest(scene, stage):
+    """The templates of a stage's deck by content (none for post, which renders no deck)."""
+    return {} if stage == "post" else dict(_digest_of(scene["engine"], stage))
+
+
+def _stage_scene(wildcards, stage):
+    if stage in ("pack", "relax"):
+        return (BEDS[(wildcards.exp, wildcards.bed)],
+                f"{RESULTS}/{wildcards.exp}/beds/{wildcards.bed}")
+    return (RUNS[(wildcards.exp, wildcards.run)].scene,
+            f"{RESULTS}/{wildcards.exp}/runs/{wildcards.run}")
+
+
 def templates(stage):
-    """The deck template of a stage and the macros it imports, so a template edit re-runs it.
-    The paths are relative to the working directory, so that a copied or moved checkout keeps
-    its results (Snakemake records every input path; an absolute one changes with the move)."""
-    def inputs(wildcards):
-        key = (wildcards.exp, wildcards.run) if hasattr(wildcards, "run") else None
-        scene = RUNS[key].scene if key else BEDS[(wildcards.exp, wildcards.bed)]
-        return [os.path.relpath(p) for p in template_files(scene["engine"], stage)]
-    return inputs
+    """params: the deck template of a stage and the macros it imports, by content (SHA-256), so
+    that a template edit re-runs the stage (Snakemake's params trigger, and the view record's
+    key). They are not inputs: a fresh clone's template files are newer than a results folder
+    restored into it, and their modification time says nothing about what the decks print."""
+    def digest(wildcards):
+        return _template_digest(_stage_scene(wildcards, stage)[0], stage)
+    return digest
+
+
+def view_record(stage):
+    """input: the record of the stage's view of the scene, named by its key
+    (nutshake.run.replaced): a changed view names a file that is not there, so the stage runs
+    again, judged from the results folder alone (no Snakemake record needed)."""
+    def path(wildcards):
+        scene, folder = _stage_scene(wildcards, stage)
+        key = replaced.view_key(stage_view(scene, stage), _template_digest(scene, stage))
+        return replaced.view_file(folder, stage, key)
+    return path
+
+
+# The stages' outputs already on disk whose view the config now changes get the record of the
+# new view here, newer than them (nutshake.run.replaced.ensure_view): Snakemake plans them by
+# modification time, with or without its own record of the earlier run.
+if workflow.is_main_process and Path(RESULTS).is_dir():
+    _stage_folders = [(s, BEDS[k], f"{RESULTS}/{k[0]}/beds/{k[1]}") for k in BEDS
+                      for s in ("pack", "relax")]
+    _stage_folders += [(s, RUNS[k].scene, f"{RESULTS}/{k[0]}/runs/{k[1]}") for k in RUNS
+                       if k not in SAME for s in ("shake", "post")]
+    _renew = {(r.start_folder.as_posix(), r.first_stage) for r in _REPLACED}
+    for _stage, _scene, _folder in _stage_folders:
+        if Path(_folder).is_dir():
+            _view, _digest = stage_view(_scene, _stage), _template_digest(_scene, _stage)
+            replaced.ensure_view(
+                replaced.view_file(_folder, _stage, replaced.view_key(_view, _digest)),
+                _view, _digest, f"{_folder}/{replaced.FIRST_OUTPUT[_stage]}",
+                renew=(Path(_folder).as_posix(), _stage) in _renew)
+
+
+def view_params(wildcards):
+    """params of a view record: the view and the templates' digest its key is made of."""
+    scene, _ = _stage_scene(wildcards, wildcards.stage)
+    return {"view": stage_view(scene, wildcards.stage),
+            "templates": _template_digest(scene, wildcards.stage)}
 
 
 def bed_ranks(wildcards):

@@ -16,12 +16,13 @@ rule container_mesh:
 rule pack:
     """Grains poured into the container (and the tracer on the floor, or the large family) until the bed's count is in."""
     input:
+        view=view_record("pack"),
         mesh=bed_mesh,
-        templates=templates("pack"),
     output:
         restart=f"{BED_DIR}/pack/pack.restart",
     params:
         scene=bed_params("pack"),
+        templates=templates("pack"),
     threads: bed_ranks
     resources:
         tasks=bed_ranks,
@@ -38,6 +39,9 @@ rule pack:
 
 rule run_scene:
     """The run's derived scene (every value the decks print), as scene.json beside its outputs."""
+    input:
+        # The post's view carries the whole scene's hash: any edit re-writes scene.json.
+        view=view_record("post"),
     output:
         scene=f"{RUN_DIR}/scene.json",
     params:

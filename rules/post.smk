@@ -5,6 +5,7 @@
 rule post:
     """The trajectory table (heights from the floor, rest samples), the run's rise or crossing time and its bed state, and the bed's flight period by period."""
     input:
+        view=view_record("post"),
         series=f"{RUN_DIR}/shake/series.dat",
         final_dump=f"{RUN_DIR}/shake/final.dump",
         bed=settled_file("bed.json"),

@@ -4,15 +4,16 @@
 rule relax:
     """The poured bed settles until its kinetic energy per unit mass is below the threshold; its snapshot and summary."""
     input:
+        view=view_record("relax"),
         mesh=bed_mesh,
         restart=f"{BED_DIR}/pack/pack.restart",
-        templates=templates("relax"),
     output:
         restart=f"{BED_DIR}/relax/relax.restart",
         bed_dump=f"{BED_DIR}/relax/bed.dump",
         bed=f"{BED_DIR}/relax/bed.json",
     params:
         scene=bed_params("relax"),
+        templates=templates("relax"),
     threads: bed_ranks
     resources:
         tasks=bed_ranks,

@@ -5,16 +5,17 @@
 rule shake:
     """The container shaken by the floor law; the series at the output cadence, early stop and checkpoints."""
     input:
+        view=view_record("shake"),
         mesh=run_mesh,
         restart=settled_file("relax.restart"),
         bed=settled_file("bed.json"),
-        templates=templates("shake"),
     output:
         series=f"{RUN_DIR}/shake/series.dat",
         final_dump=f"{RUN_DIR}/shake/final.dump",
         restart=f"{RUN_DIR}/shake/shake.restart",
     params:
         scene=run_params("shake"),
+        templates=templates("shake"),
     wildcard_constraints:
         exp=BIDISPERSE_EXPERIMENTS,
     threads: run_ranks

@@ -238,9 +238,11 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
     edited.write_text(yaml.safe_dump(cfg))
     proc = snakemake(work, "all", "-n", "--configfile", str(edited))
     assert proc.returncode == 0, proc.stderr
-    # The finished result the edit would replace is named first (its scene's hash).
-    assert "1 finished result(s) were made from another scene and would be replaced" in \
+    # The finished result the edit would replace is named first (its scene's hash), and where
+    # a run keeps it.
+    assert "1 finished result(s) were made from another scene than the config's" in \
         proc.stderr and "tiny/base (made from scene " in proc.stderr, proc.stderr[-2000:]
+    assert "from shake on; kept in results/tiny/earlier/runs/base." in proc.stderr
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
     assert jobs == {"shake_tracer", "post", "plot_trajectory", "plot_slice", "run_scene",
                     "experiment_table", "experiment_trajectories", "experiment_paths",
@@ -475,3 +477,116 @@ def test_a_copied_checkout_keeps_its_results(tmp_path, raw_config):
         assert proc.returncode == 0, proc.stderr[-2000:]
         assert "Nothing to be done" in proc.stdout + proc.stderr, \
             (proc.stdout + proc.stderr)[-3000:]
+
+
+def _fresh_clone(dest, config_text):
+    """The workflow's files copied as a clone makes them: new modification times, no
+    .snakemake/ record."""
+    dest.mkdir()
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc")
+    for item in ("Snakefile", "rules", "scripts", "templates", "nutshake", "profiles", "report"):
+        src = ROOT / item
+        if src.is_dir():
+            shutil.copytree(src, dest / item, copy_function=shutil.copy, ignore=ignore)
+        else:
+            shutil.copy(src, dest / item)
+    (dest / "config").mkdir()
+    (dest / "config" / "params.yaml").write_text(config_text)
+    return dest
+
+
+def _clone_snakemake(clone, *args):
+    env = {**os.environ, "PYTHONPATH": str(clone)}
+    return subprocess.run([sys.executable, "-m", "snakemake", "-s", str(clone / "Snakefile"),
+                           "-d", str(clone), *args], capture_output=True, text=True, env=env)
+
+
+def test_a_results_folder_restored_into_a_fresh_clone_is_its_own_record(pipeline, tmp_path):
+    """The tiny scene's results copied with their times (cp -a) into a fresh clone, which has
+    no Snakemake record and newer templates and scripts: nothing is planned while the config
+    derives the scene the results came from; an edited vibration re-plans the shake and what
+    follows it (not the bed); running it keeps the earlier result, readable, under earlier/."""
+    work, res, _ = pipeline
+    clone = _fresh_clone(tmp_path / "clone", TINY.read_text())
+    shutil.copytree(work / "results", clone / "results", symlinks=True)   # copy2: times kept
+    assert not (clone / ".snakemake").exists()
+    proc = _clone_snakemake(clone, "-n", "all")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "Nothing to be done" in proc.stdout + proc.stderr, (proc.stdout + proc.stderr)[-3000:]
+
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg["vibration"]["gamma"] = 2.5
+    (clone / "config" / "params.yaml").write_text(yaml.safe_dump(cfg))
+    proc = _clone_snakemake(clone, "-n", "all")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
+    assert {"shake_tracer", "post", "run_scene", "experiment_table"} <= jobs, proc.stdout[-3000:]
+    assert not jobs & {"pack", "relax", "container_mesh"}, jobs
+    assert "1 finished result(s) were made from another scene" in proc.stderr
+
+    old_row = (res / "post/segregation.csv").read_bytes()
+    old_hash = pd.read_csv(res / "post/segregation.csv")["scene_hash"].iloc[0]
+    proc = _clone_snakemake(clone, "-j2", "all")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    kept = clone / "results" / "tiny" / "earlier" / "runs" / f"base.{old_hash}"
+    assert f"nutshake: kept tiny/base -> results/tiny/earlier/runs/base.{old_hash}" in \
+        proc.stderr, proc.stderr[-3000:]
+    assert (kept / "post" / "segregation.csv").read_bytes() == old_row
+    assert (kept / "shake" / "series.dat").stat().st_size > 0
+    new = pd.read_csv(clone / "results/tiny/runs/base/post/segregation.csv")
+    assert new["scene_hash"].iloc[0] != old_hash
+    assert json.loads((clone / "results/tiny/runs/base/scene.json").read_text())[
+        "vibration"]["gamma"] == pytest.approx(2.5)
+    # Only the new run's records of each stage's view are left beside it.
+    views = sorted(p.name.split(".")[0] for p in
+                   (clone / "results/tiny/runs/base/views").glob("*.json"))
+    assert views == ["post", "shake"], views
+    proc = _clone_snakemake(clone, "-n", "all")
+    assert "Nothing to be done" in proc.stdout + proc.stderr, (proc.stdout + proc.stderr)[-3000:]
+    # Edited back: the earlier scene's records are gone, so the shake is planned again.
+    (clone / "config" / "params.yaml").write_text(TINY.read_text())
+    proc = _clone_snakemake(clone, "-n", "all")
+    assert "rule shake_tracer:" in proc.stdout, proc.stdout[-3000:]
+
+
+def test_a_post_only_edit_keeps_the_earlier_tables_and_the_shake(pipeline, tmp_path):
+    """A post-processing threshold edited: the run keeps the earlier post-processing and
+    figures under earlier/ and re-reads the very shake (its series untouched)."""
+    work, res, _ = pipeline
+    copy = tmp_path / "work"
+    shutil.copytree(work, copy, symlinks=True)
+    series = copy / "results/tiny/runs/base/shake/series.dat"
+    before = (series.stat().st_mtime_ns, series.read_bytes())
+    old_hash = pd.read_csv(copy / "results/tiny/runs/base/post/segregation.csv")[
+        "scene_hash"].iloc[0]
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg.setdefault("analysis", {})["surface_tolerance"] = 0.6
+    (copy / "config" / "params.yaml").unlink()
+    (copy / "config" / "params.yaml").write_text(yaml.safe_dump(cfg))
+    proc = snakemake(copy, "-j2", "all")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "from post on" in proc.stderr, proc.stderr[-3000:]
+    kept = copy / "results/tiny/earlier/runs" / f"base.{old_hash}"
+    assert sorted(p.name for p in kept.iterdir()) == ["plots", "post", "scene.json", "views"]
+    assert (kept / "plots" / "trajectory.png").stat().st_size > 0
+    assert (series.stat().st_mtime_ns, series.read_bytes()) == before
+    assert "rule shake_tracer" not in proc.stdout
+
+
+def test_every_table_and_figure_names_the_scene_it_came_from(pipeline):
+    """The run's hash (post's view: every stage's view of the scene) in each CSV's column and in
+    each PNG's text chunk "Scene", the per-run figures' and the experiment's."""
+    from PIL import Image
+
+    _, res, _ = pipeline
+    # The row's hash is the one the config derives (test_every_result_knows_its_scene_...).
+    want = pd.read_csv(res / "post/segregation.csv")["scene_hash"].iloc[0]
+    assert re.fullmatch(r"[0-9a-f]{12}", want)
+    for f in ("post/segregation.csv", "post/trajectory.csv", "post/flights.csv"):
+        hashes = set(pd.read_csv(res / f)["scene_hash"])
+        assert hashes == {want}, (f, hashes)
+    assert set(pd.read_csv(res.root / "segregation.csv")["scene_hash"]) == {want}
+    for png in ("plots/trajectory.png", "plots/slice.png"):
+        assert Image.open(res / png).text["Scene"] == want, png
+    for png in ("trajectories.png", "paths.png"):
+        assert Image.open(res.root / "figures" / png).text["Scene"] == f"base {want}", png

@@ -31,7 +31,10 @@ def test_default_config_dry_run(tmp_path):
     assert jobs == {"run_scene": 1, "container_mesh": 1, "pack": 1, "relax": 1, "shake_tracer": 1,
                     "post": 1, "plot_trajectory": 1, "plot_slice": 1, "experiment_table": 1,
                     "experiment_trajectories": 1, "experiment_paths": 1,
-                    "snapshots_to_pvd": 1, "all": 1, "total": 13}
+                    "snapshots_to_pvd": 1, "all": 1,
+                    # the records of each stage's view (nutshake.run.replaced): pack, relax;
+                    # shake, post
+                    "bed_view": 2, "run_view": 2, "total": 17}
 
 
 def test_thesis_mini_config_dry_run(tmp_path):

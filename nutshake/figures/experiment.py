@@ -9,7 +9,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from nutshake.figures.style import plt
+from nutshake.figures.style import plt, scene_metadata
 from nutshake.measure.tables import CROSSING_RULE, RISE_RULES
 
 
@@ -23,6 +23,13 @@ def _runs_frame(table_file, trajectory_files, experiment):
 NAMES = {"vibration.gamma": "Γ", "vibration.amplitude": "A", "vibration.frequency": "f",
          "tracer.diameter": "tracer", "large.grain_diameter": "large d",
          "contact.friction_grain_wall": "μ wall", "contact.friction_grain_grain": "μ grains"}
+
+
+def _scenes(table: pd.DataFrame) -> dict:
+    """The figure's record of the scene of each run it draws (PNG text chunk "Scene")."""
+    if "scene_hash" not in table or "run" not in table:
+        return scene_metadata(None)
+    return scene_metadata(zip(table["run"], table["scene_hash"]))
 
 
 def _name(key: str | None) -> str:
@@ -106,7 +113,7 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
                  "run" + ("; " if len(measures) > 1 else "\n")
                  if seeds > 1 else "") + "open triangles: a run that did not arrive (at the "
                  "period it ended)", fontsize=8)
-    fig.savefig(out, dpi=130)
+    fig.savefig(out, dpi=130, metadata=_scenes(table))
     plt.close(fig)
     return lines
 
@@ -185,7 +192,7 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
     fig.suptitle(f"{experiment['name']}: " + {"trajectories": "trajectories at the rest samples",
                                               "paths": "tracer paths (central channel)"}[kind],
                  fontsize=9)
-    fig.savefig(out, dpi=130)
+    fig.savefig(out, dpi=130, metadata=_scenes(table))
     panels = [{"xlim": ax.get_xlim(), "ylim": ax.get_ylim(),
                "labels": [t.get_text() for t in (ax.get_legend().get_texts()
                                                  if ax.get_legend() else [])]}

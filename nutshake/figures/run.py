@@ -9,7 +9,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from nutshake.figures.style import plt
+from nutshake.figures.style import plt, scene_metadata
 from nutshake.io.files import atomic_path
 
 
@@ -112,7 +112,7 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
     if strip is not None:
         ax.set_xlabel("")
         state_strip(strip, flights, int(scene["analysis"]["state_transient"]))
-    fig.savefig(out, dpi=130)
+    fig.savefig(out, dpi=130, metadata=scene_metadata(rise.get("scene_hash")))
     plt.close(fig)
 
 
@@ -142,7 +142,7 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
     if strip is not None:
         ax.set_xlabel("")
         state_strip(strip, flights, int(scene["analysis"]["state_transient"]))
-    fig.savefig(out, dpi=130)
+    fig.savefig(out, dpi=130, metadata=scene_metadata(result.get("scene_hash")))
     plt.close(fig)
 
 

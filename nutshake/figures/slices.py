@@ -8,7 +8,7 @@ import matplotlib
 import numpy as np
 
 from nutshake.derive.vibration import floor_in_run_frame
-from nutshake.figures.style import plt
+from nutshake.figures.style import plt, scene_metadata
 
 
 def _slice_plane(scene: Mapping, frame) -> float:
@@ -75,6 +75,6 @@ def bed_slices(scene: Mapping, before: str | Path, after: str | Path,
     what = ("through the tracer (red); bed by radius" if scene["scene"] == "tracer"
             else "through the axis; large family in red, small by radius")
     fig.suptitle(f"{scene['name']}: vertical slices {what}", fontsize=9)
-    fig.savefig(out, dpi=150)
+    fig.savefig(out, dpi=150, metadata=scene_metadata(scene.get("scene_hash")))
     plt.close(fig)
     return panels

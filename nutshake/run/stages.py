@@ -433,9 +433,11 @@ def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
         result.update(bed_height_after=after["bed_height"],
                       packing_fraction_after=after["packing_fraction"],
                       packing_fraction_bulk_after=after["packing_fraction_bulk"])
+    # Every table knows the scene it came from: the hash in a column of each.
+    table = table.assign(scene_hash=result["scene_hash"])
     outputs = [(table, table_out), (pd.DataFrame([result]), result_out)]
     if flights_out is not None:
-        outputs.append((flights, flights_out))
+        outputs.append((flights.assign(scene_hash=result["scene_hash"]), flights_out))
     for df, out in outputs:
         with atomic_path(out) as tmp:
             df.to_csv(tmp, index=False, float_format="%.6g")

@@ -115,29 +115,3 @@ def rule_logging(log_file: str, terminal=None):
         progress.removeHandler(live)
         root.removeHandler(handler)
         handler.close()
-
-
-def replaced_results(experiments: Mapping[str, Experiment], results: str | Path,
-                     same: Mapping[tuple[str, str], tuple[str, str]]) -> list[str]:
-    """The finished results this config would replace: runs whose ``post/segregation.csv``
-    carries the hash of another scene than the one the config derives now (their physics was
-    edited under the same name). One line each, said at the workflow's start, before any job."""
-    import csv
-
-    from nutshake.derive.scene import scene_hash
-    lines = []
-    for exp in experiments.values():
-        for run in exp.runs:
-            if (exp.name, run.name) in same:
-                continue            # read from the run it is the simulation of
-            row_file = Path(results) / exp.name / "runs" / run.name / "post" / "segregation.csv"
-            try:
-                with open(row_file, newline="") as fh:
-                    made = next(csv.DictReader(fh), {}).get("scene_hash")
-            except (OSError, csv.Error, UnicodeDecodeError):
-                continue
-            now = scene_hash(run.scene)
-            if made and made != now:
-                lines.append(f"{exp.name}/{run.name} (made from scene {made}, the config "
-                             f"derives {now})")
-    return lines

@@ -9,3 +9,10 @@
 keep-going: true
 rerun-incomplete: true
 printshellcmds: true
+# A stage re-runs when its inputs are newer than its outputs (mtime), when its params changed
+# (every value its deck or its post-processing reads, and its templates by content), or when
+# its input files changed: not when a script under scripts/ is newer than its outputs (the
+# `code` trigger), since those are two-line calls into the package, and a fresh clone's scripts
+# are newer than a results folder restored into it (docs/reliability.md, "A results folder is
+# its own record").
+rerun-triggers: [mtime, params, input, software-env]

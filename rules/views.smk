@@ -1,0 +1,28 @@
+# Each stage's view of the scene, recorded beside its outputs under a name keyed by its hash:
+# an input of the stage, so that a changed view (a config or template edit) re-runs exactly
+# that stage and those after it, from the results folder alone (nutshake.run.replaced).
+
+
+rule bed_view:
+    """The pack's or the relax's view of the bed's scene (and its templates' digest), keyed by its hash."""
+    output:
+        record=replaced.view_file(BED_DIR, "{stage}", "{key}"),
+    params:
+        record=view_params,
+    wildcard_constraints:
+        stage="pack|relax",
+        key="[0-9a-f]{12}",
+    log:
+        f"{BED_DIR}/{replaced.VIEWS}/{{stage}}.{{key}}.log",
+    script:
+        "../scripts/view.py"
+
+
+use rule bed_view as run_view with:
+    output:
+        record=replaced.view_file(RUN_DIR, "{stage}", "{key}"),
+    wildcard_constraints:
+        stage="shake|post",
+        key="[0-9a-f]{12}",
+    log:
+        f"{RUN_DIR}/{replaced.VIEWS}/{{stage}}.{{key}}.log",
