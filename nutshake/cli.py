@@ -215,7 +215,17 @@ def _scene_hashes(config: str) -> dict[str, dict[str, str]]:
 def cmd_figures(args) -> int:
     """Every experiment's segregation-time figure over one or more results folders."""
     from nutshake.figures.experiment import segregation_time_over_folders
-    written = segregation_time_over_folders(args.results, args.out)
+    stale = None
+    if args.config:
+        from nutshake.measure.tables import stale_notes
+        current = _scene_hashes(args.config)
+
+        def stale(table, name):
+            notes = stale_notes(table, name, current, args.config)
+            for note in notes:
+                print(f"{name}: {note}", file=sys.stderr)
+            return notes
+    written = segregation_time_over_folders(args.results, args.out, stale)
     if not written:
         print(f"no experiment tables with a swept value under {', '.join(args.results)}",
               file=sys.stderr)
@@ -467,6 +477,9 @@ def main(argv=None) -> int:
     p.add_argument("--results", nargs="+", required=True,
                    help="results folders; an experiment's tables in several are read as one")
     p.add_argument("--out", required=True, help="folder of the figures (written if missing)")
+    p.add_argument("--config", default=None,
+                   help="mark, in a figure's title, the runs made from a scene other than the "
+                        "one this config derives now (their scene_hash)")
     p = command("plan", "print the steps, CPU time and wall time of a config's runs, before "
                 "anything runs", cmd_plan, config=True)
     p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")

@@ -83,3 +83,27 @@ def test_figure_marks_every_censored_seed_at_the_period_its_run_ended(tmp_path):
     # The mean is over the run that arrived; each censored seed keeps its own triangle.
     assert surface["mean"] == [50.0] and surface["points"] == [(3.0, 50.0)]
     assert sorted(surface["censored"]) == [(3.0, 60.0), (3.0, 80.0)]
+
+
+def test_figures_with_a_config_mark_runs_of_another_scene(tmp_path):
+    """`nutshake figures --config`: a run whose scene the config does not derive (here: a
+    table written before the hash was recorded) is named on stderr, in the figure's title and
+    in its PNG text chunk "Stale"; without --config nothing is marked."""
+    from PIL import Image
+
+    from conftest import ROOT
+    write(tmp_path / "seed1", 1, 50.0)
+    cmd = [sys.executable, "-m", "nutshake", "figures", "--results", str(tmp_path / "seed1")]
+    plain = subprocess.run(cmd + ["--out", str(tmp_path / "plain")], capture_output=True,
+                           text=True)
+    assert plain.returncode == 0 and "scene hash" not in plain.stderr
+    png = tmp_path / "plain" / "tracer_gamma_segregation_time.png"
+    assert "Stale" not in Image.open(png).text
+    marked = subprocess.run(cmd + ["--out", str(tmp_path / "marked"), "--config",
+                                   str(ROOT / "tests" / "configs" / "tiny.yaml")],
+                            capture_output=True, text=True)
+    assert marked.returncode == 0, marked.stderr
+    assert "tracer_gamma: these results carry no scene hash" in marked.stderr
+    text = Image.open(tmp_path / "marked" / "tracer_gamma_segregation_time.png").text
+    assert "carry no scene hash" in text["Stale"]
+    assert text["Scene"] == "unknown"

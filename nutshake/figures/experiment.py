@@ -109,11 +109,14 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
     if gkey:
         axes[0][0].legend(fontsize=7)
     seeds = int(table.groupby([c for c in (gkey, xkey) if c]).size().max()) if xkey else 1
-    fig.suptitle(f"{experiment['name']}\n" + ("mean ± sd over the seeds; small circles: each "
+    marked = experiment.get("stale") or []
+    fig.suptitle(("STALE: " + "; ".join(marked)[:160] + "\n" if marked else "")
+                 + f"{experiment['name']}\n" + ("mean ± sd over the seeds; small circles: each "
                  "run" + ("; " if len(measures) > 1 else "\n")
                  if seeds > 1 else "") + "open triangles: a run that did not arrive (at the "
                  "period it ended)", fontsize=8)
-    fig.savefig(out, dpi=130, metadata=_scenes(table))
+    fig.savefig(out, dpi=130, metadata={**_scenes(table),
+                                        **({"Stale": "; ".join(marked)} if marked else {})})
     plt.close(fig)
     return lines
 
@@ -201,11 +204,14 @@ def experiment_figure(kind: str, experiment: Mapping, table_file, trajectory_fil
     return panels
 
 
-def segregation_time_over_folders(folders, out_dir: str | Path) -> dict[Path, list[dict]]:
+def segregation_time_over_folders(folders, out_dir: str | Path,
+                                  stale=None) -> dict[Path, list[dict]]:
     """The segregation-time figure of every experiment whose table (``segregation.csv``) is
     in one or more of ``folders`` (batches of a study, other seeds), their runs read as one
-    table: the mean and sd over the seeds and every seed's run. Returns the figures written,
-    ``out_dir/<experiment>_segregation_time.png``, each with its lines."""
+    table: the mean and sd over the seeds and every seed's run. ``stale(table, name)``: lines
+    naming the runs made from another scene than a config's (``measure.tables.stale_notes``),
+    printed in the figure's title and its PNG text chunk "Stale". Returns the figures
+    written, ``out_dir/<experiment>_segregation_time.png``, each with its lines."""
     from nutshake.measure.tables import table_keys, tables_over_folders
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -216,7 +222,8 @@ def segregation_time_over_folders(folders, out_dir: str | Path) -> dict[Path, li
             continue
         experiment = {"name": f"{name} ({n_folders} folder{'s' if n_folders != 1 else ''})",
                       "group": group, "x": x,
-                      "kind": "tracer" if "rise_time_surface_periods" in table else "bidisperse"}
+                      "kind": "tracer" if "rise_time_surface_periods" in table else "bidisperse",
+                      "stale": stale(table, name) if stale else []}
         groups = sorted(table[group].unique()) if group else [None]
         out = out_dir / f"{name}_segregation_time.png"
         written[out] = _segregation_time_figure(table, experiment, groups, out)
