@@ -20,7 +20,7 @@ V = {"vibration": {"gamma": 3.0, "amplitude": 2.0}}
 
 
 def sweep(**values):
-    return {**V, "experiments": {"e": {"sweep": values}}}
+    return {**V, "analysis": {"rise_height": 15.0}, "experiments": {"e": {"sweep": values}}}
 
 
 # (raw config, the key the message must name, words the reason must contain)

@@ -14,7 +14,7 @@ def config(overrides=None):
     if overrides is not None:
         spec["overrides"] = overrides
     return {"vibration": {"frame": "comoving", "gamma": 3.0, "amplitude": 2.0},
-            "bed": {"grain_count": 300},
+            "bed": {"grain_count": 300}, "analysis": {"rise_height": 5.0},
             "experiments": {"sweep": spec}}
 
 

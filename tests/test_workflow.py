@@ -143,10 +143,19 @@ def test_a_config_of_a_few_sections_is_told_which_defaults_it_gets(tmp_path):
     1000: the workflow says so, key by key; two config files are said to be merged, in their
     order; the default scene itself gets no such note."""
     few = tmp_path / "few.yaml"
+    # The schema's rise height (the full-size study's 20 d) above the schema's 1200 grains'
+    # bed of about 14.9 d: refused before anything runs, naming the key and the height to set.
     few.write_text("name: few\nvibration: {gamma: 2.0, amplitude: 2.0}\n")
     proc = snakemake(tmp_path, "all", "-n", "--configfile", str(few))
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "Traceback" not in out
+    assert "invalid config: config key 'analysis.rise_height' = 20.0: run few/base: its " \
+           "settled bed is about 14.9 d deep" in out and "set at most 17.4 d" in out, out
+    few.write_text("name: few\nvibration: {gamma: 2.0, amplitude: 2.0}\n"
+                   "analysis: {rise_height: 15.0}\n")
+    proc = snakemake(tmp_path, "all", "-n", "--configfile", str(few))
     assert proc.returncode == 0, proc.stderr
-    assert "leaves 4 key(s) to the schema's defaults, unlike config/params.yaml" in proc.stderr
+    assert "leaves 3 key(s) to the schema's defaults, unlike config/params.yaml" in proc.stderr
     assert "bed.grain_count: 1200 (the schema's default; 1000 in the default scene)" in proc.stderr
     both = snakemake(tmp_path, "all", "-n", "--configfile", str(few),
                      str(ROOT / "config" / "thesis-mini.yaml"))

@@ -320,6 +320,25 @@ def _add_runs_on_beds(exp: Experiment, resolved, keys, envelope) -> None:
                                 values=scenes[m][0], scene=scenes[m][1]))
 
 
+def _check_rise_height(name: str, exp: Experiment) -> None:
+    """The fixed-height rules can fire on every run: at rest the tracer's centre is at most
+    about its radius above the settled surface (one grain diameter allowed for the estimate of
+    the settled height, from the assumed packing)."""
+    for run in exp.runs:
+        s = run.scene
+        rise = s["analysis"].get("rise_height") if s["scene"] == "tracer" else None
+        if rise is None:
+            continue
+        height, radius = s["bed"]["height_estimate"], s["tracer"]["radius"]
+        top = height + radius + s["bed"]["mean_diameter"]
+        if rise > top:
+            raise ConfigError("analysis.rise_height", rise,
+                              f"run {name}/{run.name}: its settled bed is about {height:.1f} d "
+                              f"deep, so a tracer resting at the surface has its centre near "
+                              f"{height + radius:.1f} d and the fixed-height rules could never "
+                              f"fire; set at most {top:.1f} d, or null to report neither")
+
+
 def _check_targets(base: Mapping, out: Mapping[str, Experiment]) -> None:
     """The collapse and the derived figures name tracer experiments that can feed them."""
     for i, name in enumerate(base.get("collapse") or []):
@@ -331,6 +350,7 @@ def _check_targets(base: Mapping, out: Mapping[str, Experiment]) -> None:
                               "name tracer experiments of this config that sweep "
                               "vibration.gamma, amplitude or frequency")
     for name, exp in out.items():
+        _check_rise_height(name, exp)
         if exp.figure and exp.scene_kind != "tracer":
             raise ConfigError(f"experiments.{name}.figure", exp.figure,
                               "the figure is of a tracer's rise: a tracer experiment only")

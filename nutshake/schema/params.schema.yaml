@@ -689,7 +689,9 @@ properties:
           tracer's centre is at least this high above the floor (rise_time_fixed_height), and
           the study's rule, the first output at a multiple of T/8 at which the centre is this
           high in the lab frame, any phase (rise_time_study_rule; the study: 20 d, at the
-          surface of its 19.5 d bed). Null: neither is reported.
+          surface of its 19.5 d bed). Null: neither is reported. Refused above the settled
+          bed's estimated height plus the tracer's radius plus one grain diameter (a height no
+          tracer at rest reaches).
         unit: d
         type: [number, "null"]
         exclusiveMinimum: 0

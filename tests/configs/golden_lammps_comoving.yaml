@@ -8,3 +8,6 @@ tracer: {diameter: 3.0}
 vibration: {gamma: 3.0, amplitude: 2.0, frame: comoving}
 run: {periods: 40}
 seed: 2
+# The fixed-height rules at a height a tracer at rest can reach in this bed (the schema's 20 d
+# is the full-size study's, above a bed this small: refused).
+analysis: {rise_height: 10.0}

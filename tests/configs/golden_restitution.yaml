@@ -10,3 +10,6 @@ vibration: {gamma: 2.0, frequency: 0.25, amplitude: null, law: sine}
 numerics: {timestep_fraction: 0.05}
 run: {periods: 20, output_interval: 0.25, mesh_dump_interval: 1.0}
 seed: 42
+# The fixed-height rules at a height a tracer at rest can reach in this bed (the schema's 20 d
+# is the full-size study's, above a bed this small: refused).
+analysis: {rise_height: 12.0}

@@ -11,3 +11,6 @@ vibration: {gamma: 3.0, amplitude: 2.0, phase: 0.3}
 numerics: {timestep_fraction: 0.04}
 run: {periods: 40, early_stop_periods: 5, snapshot_interval: 2.0, checkpoint_interval: 5}
 seed: 7
+# The fixed-height rules at a height a tracer at rest can reach in this bed (the schema's 20 d
+# is the full-size study's, above a bed this small: refused).
+analysis: {rise_height: 10.0}

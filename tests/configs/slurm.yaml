@@ -10,3 +10,6 @@ vibration: {gamma: 3.0, amplitude: 1.0}
 numerics: {mpi_ranks: 2}
 run: {periods: 32, output_interval: 0.125, relax_max_time: 100.0, checkpoint_interval: 1}
 seed: 3
+# The fixed-height rules at a height a tracer at rest can reach in this bed (the schema's 20 d
+# is the full-size study's, above a bed this small: refused).
+analysis: {rise_height: 10.0}

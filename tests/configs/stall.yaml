@@ -9,3 +9,6 @@ numerics: {timestep_fraction: 0.1}
 run: {periods: 60, relax_max_time: 100.0, early_stop_periods: 5, stall_stop_periods: 8,
       checkpoint_interval: 20}
 seed: 4
+# The fixed-height rules at a height a tracer at rest can reach in this bed (the schema's 20 d
+# is the full-size study's, above a bed this small: refused).
+analysis: {rise_height: 8.0}

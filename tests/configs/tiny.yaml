@@ -11,3 +11,6 @@ numerics: {timestep_fraction: 0.1}
 run: {periods: 3, output_interval: 0.125, relax_max_time: 100.0, mesh_dump_interval: 0.0625,
       checkpoint_interval: 1, snapshot_interval: 1.0}
 seed: 3
+# The fixed-height rules at a height a tracer at rest can reach in this bed (the schema's 20 d
+# is the full-size study's, above a bed this small: refused).
+analysis: {rise_height: 10.0}
