@@ -306,3 +306,18 @@ def test_a_run_of_another_frame_or_walls_is_not_counted_as_measured(tmp_path):
         assert planning.measured(shake, changed) is None, key
     assert planning.measured(shake, {**scene, "engine": "lammps"}) is None
     assert planning.recorded_scene(shake)["name"] == scene["name"]
+
+
+def test_the_calibration_scene_is_thesis_minis_in_the_package():
+    """`plan --calibrate` reads its scene from the package (no checkout needed): the base
+    scene of config/thesis-mini.yaml, shaken 3 periods without an early stop."""
+    import yaml
+
+    from nutshake.studies.plan import CALIBRATION_SCENE
+    root = Path(__file__).resolve().parent.parent
+    mini = yaml.safe_load((root / "config" / "thesis-mini.yaml").read_text())
+    cal = yaml.safe_load(CALIBRATION_SCENE.read_text())
+    mini.pop("experiments")
+    mini["run"].update(periods=3, early_stop_periods=None, checkpoint_interval=3)
+    assert {**mini, "name": "calibration"} == cal
+    assert "nutshake/studies/data" in CALIBRATION_SCENE.as_posix()

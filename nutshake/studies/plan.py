@@ -32,6 +32,8 @@ import numpy as np
 from nutshake.measure.after_arrival import arrival_stop_period
 
 CALIBRATION = Path(__file__).resolve().parent / "data" / "calibration.yaml"
+CALIBRATION_SCENE = CALIBRATION.with_name("calibration_scene.yaml")
+"""The scene the machine's throughput is measured on (thesis-mini's, in the package)."""
 """The project's measured rates, size costs and answer time model, with their provenance."""
 
 
@@ -458,11 +460,7 @@ def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
     from nutshake.derive.config import resolve_config
     from nutshake.derive.scene import derive_scene
     from nutshake.run.local import run_scene
-    root = Path(__file__).resolve().parent.parent.parent
-    cfg = yaml.safe_load((root / "config" / "thesis-mini.yaml").read_text())
-    cfg.pop("experiments", None)
-    cfg.update(name="calibration")
-    cfg["run"].update(periods=3, early_stop_periods=None, checkpoint_interval=3)
+    cfg = yaml.safe_load(CALIBRATION_SCENE.read_text())
     scene = derive_scene(resolve_config(cfg), resolved=True)
     run_scene(scene, work)
     work = Path(work)
