@@ -243,6 +243,55 @@ def figure(samples_of: dict, runs: pd.DataFrame, analysis: dict, out: Path) -> N
     plt.close(fig)
 
 
+def case_of(row: dict) -> str:
+    """A run's case over its seeds: the experiment's setting without the run set that ran it
+    (``arrival_`` long runs, ``window_`` runs) and the run without its seed."""
+    import re
+    exp = re.sub(r"^(arrival|window)_", "", row["experiment"])
+    return f"{exp}/{re.sub(r'_seed[0-9]+$', '', row['run'].split('/')[-1])}"
+
+
+def over_seeds(runs: pd.DataFrame) -> str:
+    """Each case over its seeds (markdown): the tracers' verdicts after the arrival and the
+    windows they were read over; the bidisperse beds' plateaus, and between the size ratios the
+    exact one-sided permutation test of "the larger ratio separates further" on the plateau's
+    height (``nutshake.measure.survival.permutation_p``)."""
+    from nutshake.measure.survival import permutation_p
+    rows = runs.to_dict("records")
+    cases: dict[str, list[dict]] = {}
+    for r in rows:
+        cases.setdefault(case_of(r), []).append(r)
+    out = ["| case | seeds | verdict, seed by seed (periods followed; at the surface) |",
+           "|---|---|---|"]
+    plateaus = {}
+    for case, rs in sorted(cases.items()):
+        rs = sorted(rs, key=lambda r: int(r["seed"]))
+        if rs[0]["kind"] == "tracer":
+            cells = [f"{int(r['seed'])}: {r['long_verdict']} ({r['long_window']}; "
+                     f"{r['after_fraction_at_surface']:.2f})" for r in rs]
+        else:
+            cells = [f"{int(r['seed'])}: " + (f"plateau {r['plateau_separation']:.1f} d at "
+                     f"{r['plateau_time_periods']:.0f} T" if r["plateau_reached"] is True or
+                     r["plateau_reached"] == "True" else "no plateau") for r in rs]
+            heights = [float(r["plateau_separation"]) for r in rs
+                       if str(r["plateau_reached"]) == "True"]
+            if heights:
+                plateaus[case] = heights
+                cells.append(f"mean {np.mean(heights):.2f} ± "
+                             f"{np.std(heights, ddof=1) if len(heights) > 1 else float('nan'):.2f} d")
+        out.append(f"| {case} | {len(rs)} | " + "; ".join(cells) + " |")
+    pairs = [(a, b) for a in plateaus for b in plateaus if a != b and a.split("/")[0] ==
+             b.split("/")[0] and a.split("/")[1] > b.split("/")[1]]
+    if pairs:
+        out += ["", "| larger ratio | smaller ratio | plateau difference (d) | p (one-sided, "
+                "exact permutation) | splits |", "|---|---|---|---|---|"]
+        for a, b in sorted(pairs, reverse=True):
+            t = permutation_p(plateaus[a], plateaus[b])
+            out.append(f"| {a} ({len(plateaus[a])}) | {b} ({len(plateaus[b])}) | "
+                       f"{t['difference']:+.2f} | {t['p']:.3f} | {t['splits']} |")
+    return "\n".join(out) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("results", nargs="+", type=Path)
@@ -310,7 +359,10 @@ def main(argv: list[str] | None = None) -> int:
     lines.append("".join(cost))
     text = "\n".join(lines) + "\n"
     (args.out / "choice.md").write_text(text)
+    seeds = over_seeds(runs)
+    (args.out / "seeds.md").write_text(seeds)
     print(text)
+    print(seeds)
     return 0
 
 

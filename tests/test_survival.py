@@ -99,3 +99,19 @@ def test_logrank_p_is_uniform_under_the_null_and_powerful_against_a_shift():
     assert 0.02 <= null <= 0.09, null
     assert 0.15 <= ten <= 0.45, ten
     assert thirty >= 0.55, thirty
+
+
+def test_the_permutation_test_counts_the_splits_as_far_apart():
+    """Three against three: 20 splits; fully apart, the observed one is the only one as far
+    (p = 1/20); interleaved, half of them or so; the sign matters (one-sided)."""
+    from nutshake.measure.survival import permutation_p
+    apart = permutation_p([6.4, 5.6, 5.9], [3.6, 3.7, 3.8])
+    assert apart["splits"] == 20 and apart["p"] == pytest.approx(1 / 20)
+    assert apart["difference"] == pytest.approx(5.9667 - 3.7, abs=1e-3)
+    assert permutation_p([3.6, 3.7, 3.8], [6.4, 5.6, 5.9])["p"] == pytest.approx(1.0)
+    mixed = permutation_p([1.0, 4.0, 5.0], [2.0, 3.0, 6.0])
+    assert 0.3 < mixed["p"] < 0.8
+    # Two against one by hand: splits {a0,a1} vs rest; observed (3+2)/2 - 1 = 1.5 is the largest.
+    assert permutation_p([3.0, 2.0], [1.0])["p"] == pytest.approx(1 / 3)
+    with pytest.raises(ValueError):
+        permutation_p([], [1.0])

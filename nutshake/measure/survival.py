@@ -107,3 +107,26 @@ def logrank(times_a: Sequence[float], answered_a: Sequence[bool], times_b: Seque
     p = math.erfc(math.sqrt(chi2 / 2.0))          # chi-square, one degree of freedom
     sooner = "a" if observed > expected else "b" if observed < expected else "neither"
     return {"chi2": float(chi2), "p": float(p), "sooner": sooner}
+
+
+def permutation_p(a: Sequence[float], b: Sequence[float]) -> dict:
+    """Is ``a`` larger than ``b`` (for answers every run gave, such as a plateau's height)? The
+    exact one-sided permutation test of the difference of means: the fraction of the ways of
+    splitting the pooled values into groups of their sizes whose difference is at least the one
+    observed. With three values a side its smallest p is 1/20 = 0.05. Returns the difference,
+    p, and the number of splits."""
+    from itertools import combinations
+
+    x, y = np.asarray(a, float), np.asarray(b, float)
+    if not len(x) or not len(y) or not (np.isfinite(x).all() and np.isfinite(y).all()):
+        raise ValueError("each side: at least one finite value")
+    pooled = np.concatenate([x, y])
+    observed = x.mean() - y.mean()
+    total = pooled.sum()
+    splits = list(combinations(range(len(pooled)), len(x)))
+    at_least = 0
+    for idx in splits:
+        s = pooled[list(idx)].sum()
+        diff = s / len(x) - (total - s) / len(y)
+        at_least += diff >= observed - 1e-12
+    return {"difference": float(observed), "p": at_least / len(splits), "splits": len(splits)}
