@@ -88,9 +88,11 @@ onstart:
 
 
 # A settled bed damaged or edited since its relax wrote it is named here, before Snakemake
-# removes the outputs of the shakes that read it.
+# removes the outputs of the shakes that read it: once, where the workflow starts (a job that
+# parses the workflow again on a cluster node does not hash every bed again).
 try:
-    check_settled_beds(RESULTS)
+    if workflow.is_main_process:
+        check_settled_beds(RESULTS)
 except DamagedBed as exc:
     raise WorkflowError(f"damaged settled bed: {exc}") from None
 RUNS = {(e.name, r.name): r for e in EXPERIMENTS.values() for r in e.runs}
@@ -164,20 +166,13 @@ def _stage_scene(wildcards, stage):
             f"{RESULTS}/{wildcards.exp}/runs/{wildcards.run}")
 
 
-def templates(stage):
-    """params: the deck template of a stage and the macros it imports, by content (SHA-256), so
-    that a template edit re-runs the stage (Snakemake's params trigger, and the view record's
-    key). They are not inputs: a fresh clone's template files are newer than a results folder
-    restored into it, and their modification time says nothing about what the decks print."""
-    def digest(wildcards):
-        return _template_digest(_stage_scene(wildcards, stage)[0], stage)
-    return digest
-
-
 def view_record(stage):
-    """input: the record of the stage's view of the scene, named by its key
-    (nutshake.run.replaced): a changed view names a file that is not there, so the stage runs
-    again, judged from the results folder alone (no Snakemake record needed)."""
+    """input: the record of the stage's view of the scene and of its deck templates' content,
+    named by their key (nutshake.run.replaced): a config or template edit names another record,
+    written at the workflow's start newer than the stage's outputs, so the stage runs again,
+    judged from the results folder alone (no Snakemake record needed). The templates are not
+    inputs: a fresh clone's template files are newer than a results folder restored into it,
+    and their modification time says nothing about what the decks print."""
     def path(wildcards):
         scene, folder = _stage_scene(wildcards, stage)
         key = replaced.view_key(stage_view(scene, stage), _template_digest(scene, stage))

@@ -22,7 +22,6 @@ rule pack:
         restart=f"{BED_DIR}/pack/pack.restart",
     params:
         scene=bed_params("pack"),
-        templates=templates("pack"),
     threads: bed_ranks
     resources:
         tasks=bed_ranks,

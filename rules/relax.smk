@@ -13,7 +13,6 @@ rule relax:
         bed=f"{BED_DIR}/relax/bed.json",
     params:
         scene=bed_params("relax"),
-        templates=templates("relax"),
     threads: bed_ranks
     resources:
         tasks=bed_ranks,

@@ -15,7 +15,6 @@ rule shake:
         restart=f"{RUN_DIR}/shake/shake.restart",
     params:
         scene=run_params("shake"),
-        templates=templates("shake"),
     wildcard_constraints:
         exp=BIDISPERSE_EXPERIMENTS,
     threads: run_ranks

@@ -163,12 +163,19 @@ def test_a_record_is_written_newer_than_an_output_made_from_another_view(tmp_pat
     made.parent.mkdir()
     made.write_text("0 1\n")
     os.utime(made, (1.0e9, 1.0e9))
+    # No record of the stage at all (made before the records existed): trusted, as old as it.
     assert replaced.ensure_view(rec, view, {}, made)
-    assert os.path.getmtime(rec) > os.path.getmtime(made)
+    assert os.path.getmtime(rec) < os.path.getmtime(made)
     first = open(rec).read()
     assert not replaced.ensure_view(rec, view, {}, made)          # there: left as it is
     assert replaced.ensure_view(rec, view, {}, made, renew=True)  # a known stale result
     assert open(rec).read() != first                              # new bytes, new checksum
+    assert os.path.getmtime(rec) > os.path.getmtime(made)
+    # Another view, beside the record of the one the output was made from: newer than it.
+    edited = stage_view(_edited(scene, "vibration", "gamma", 2.5), "shake")
+    other = replaced.view_file(tmp_path, "shake", replaced.view_key(edited, {}))
+    assert replaced.ensure_view(other, edited, {}, made)
+    assert os.path.getmtime(other) > os.path.getmtime(made)
 
 
 def test_a_run_drops_the_records_of_other_views(tmp_path):

@@ -71,15 +71,24 @@ def write_view(view: Mapping, templates: Mapping[str, str] | None, out: str | Pa
 
 def ensure_view(record: str | Path, view: Mapping, templates: Mapping[str, str] | None,
                 made: str | Path, renew: bool = False) -> bool:
-    """At the workflow's start: where the stage's output ``made`` is on disk but the record of
-    the view the config derives now is not (an edit, or a config edited back), write that
-    record now, newer than the output, so that Snakemake plans the stage again by modification
-    time (a missing intermediate file alone does not make it). ``renew``: write it even if it
-    is there (a finished result known to come from another scene). Returns whether it wrote."""
-    record = Path(record)
-    if not Path(made).exists() or (record.exists() and not renew):
+    """At the workflow's start, where the stage's output ``made`` is on disk but the record of
+    the view the config derives now is not: write it. Newer than the output where the stage
+    has a record of another view (an edit, or a config edited back), so that Snakemake plans
+    the stage again by modification time (a missing intermediate file alone does not make
+    it); as old as the output where it has none (made before the records existed: trusted, as
+    Snakemake trusts an output it has no record of). ``renew``: write it newer even if it is
+    there (a finished result known to come from another scene). Returns whether it wrote."""
+    import os
+
+    record, made = Path(record), Path(made)
+    if not made.exists() or (record.exists() and not renew):
         return False
+    stage = record.name.split(".")[0]
+    first = not renew and not any(record.parent.glob(f"{stage}.*.json"))
     write_view(view, templates, record)
+    if first:
+        older = made.stat().st_mtime - 1.0
+        os.utime(record, (older, older))
     return True
 
 

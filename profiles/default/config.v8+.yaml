@@ -9,10 +9,12 @@
 keep-going: true
 rerun-incomplete: true
 printshellcmds: true
-# A stage re-runs when its inputs are newer than its outputs (mtime), when its params changed
-# (every value its deck or its post-processing reads, and its templates by content), or when
-# its input files changed: not when a script under scripts/ is newer than its outputs (the
-# `code` trigger), since those are two-line calls into the package, and a fresh clone's scripts
-# are newer than a results folder restored into it (docs/reliability.md, "A results folder is
-# its own record").
-rerun-triggers: [mtime, params, input, software-env]
+# A stage re-runs when its inputs are newer than its outputs (mtime), among them the record of
+# its view of the scene and of its templates' content (views/, docs/outputs.md), or when its
+# params changed (every value its deck or its post-processing reads). Not on Snakemake's `code`
+# trigger (a script under scripts/ newer than the outputs: those are two-line calls into the
+# package, and a fresh clone's scripts are newer than a results folder restored into it) nor its
+# `input` trigger (the set of input files changed: every input path here follows from the
+# scene, which the params carry), so that results made before the view records existed, or
+# restored into a clone, are not re-run for a record's sake (docs/reliability.md).
+rerun-triggers: [mtime, params, software-env]
