@@ -7,7 +7,7 @@
 # A = 2 d, A = 6 d); neighbour skin 0.3 d; 16 outputs a period; grains over the rim counted
 # and removed (up to 128); one MPI rank a run, two runs at once (snakemake -j2); a run that is
 # the very simulation of another shaken once; the early stop: a tracer followed 56 periods after
-# its arrival, a bidisperse bed 60 after its crossing, a run that cannot arrive stopped by the
+# its arrival, a bidisperse bed 64 after its crossing, a run that cannot arrive stopped by the
 # stall test. `python -m nutshake plan config/thesis-fast.yaml` prints each run's steps and CPU
 # hours and the study's total on this machine before anything runs.
 name: thesis-fast
@@ -93,7 +93,7 @@ seed: 1
 
 # The window after the arrival (docs/physics.md, "After the arrival"): the shortest that gave
 # the long runs' verdict and stay fraction (docs/study/after-arrival); the bidisperse
-# experiments follow the separation to its plateau, 60 periods after the crossing.
+# experiments follow the separation to its plateau, 64 periods after the crossing.
 analysis:
   after_arrival_periods: 56
 
@@ -135,7 +135,7 @@ experiments:
   bidisperse_gamma:
     description: "Bidisperse, large 2, 3, 4 d; Gamma 1, 2, 3, 5, 9 at A = 2 d"
     set: &bidisperse {scene: bidisperse, bed: {grain_count: 3200},
-                      analysis: {after_arrival_periods: 60}}
+                      analysis: {after_arrival_periods: 64}}
     sweep:
       large.grain_diameter: [2.0, 3.0, 4.0]
       vibration.gamma: [1.0, 2.0, 3.0, 5.0, 9.0]
@@ -143,7 +143,7 @@ experiments:
   bidisperse_amplitude:
     description: "Bidisperse, size ratio 4; Gamma 3 at A = 0.7, 1.2, 2.0, 2.7, 6.0 d"
     set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
-          analysis: {after_arrival_periods: 60},
+          analysis: {after_arrival_periods: 64},
           vibration: {gamma: 3.0}}
     sweep:
       vibration.amplitude: [0.7, 1.2, 2.0, 2.7, 6.0]
@@ -151,14 +151,14 @@ experiments:
   bidisperse_wall_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-wall friction 0.1 to 0.9"
     set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
-          analysis: {after_arrival_periods: 60},
+          analysis: {after_arrival_periods: 64},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_wall: [0.1, 0.3, 0.5, 0.7, 0.9]
   bidisperse_grain_friction:
     description: "Bidisperse, size ratio 4; A = 2 d, Gamma 3; grain-grain friction 0.1 to 0.9, wall 0.5"
     set: {scene: bidisperse, bed: {grain_count: 3200}, large: {grain_diameter: 4.0},
-          analysis: {after_arrival_periods: 60},
+          analysis: {after_arrival_periods: 64},
           vibration: {gamma: 3.0}}
     sweep:
       contact.friction_grain_grain: [0.1, 0.3, 0.5, 0.7, 0.9]
