@@ -309,8 +309,9 @@ def main(argv: list[str] | None = None) -> int:
     windows_table.to_csv(args.out / "windows.csv", index=False, float_format="%.4g")
     runs.to_csv(args.out / "runs.csv", index=False, float_format="%.4g")
     for key, s in samples_of.items():
+        # gzip without its header's time: a sample read again is the same file for git.
         s.to_csv(args.out / "samples" / (key.replace("/", "__") + ".csv.gz"), index=False,
-                 float_format="%.4g")
+                 float_format="%.4g", compression={"method": "gzip", "mtime": 0})
     raw = load_yaml(args.config[0])
     analysis = dict(resolve_config({k: v for k, v in raw.items() if k != "experiments"})[
         "analysis"])
