@@ -23,7 +23,9 @@ shaken again on its bed as it stands.
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
+import os
 import shutil
 import time
 from dataclasses import dataclass
@@ -31,9 +33,6 @@ from pathlib import Path
 from typing import Iterable, Mapping
 
 from nutshake.derive.scene import STAGES, scene_hash, stage_view
-
-import hashlib
-
 from nutshake.io.files import atomic_write_json
 
 EARLIER = "earlier"
@@ -78,8 +77,6 @@ def ensure_view(record: str | Path, view: Mapping, templates: Mapping[str, str] 
     it); as old as the output where it has none (made before the records existed: trusted, as
     Snakemake trusts an output it has no record of). ``renew``: write it newer even if it is
     there (a finished result known to come from another scene). Returns whether it wrote."""
-    import os
-
     record, made = Path(record), Path(made)
     if not made.exists() or (record.exists() and not renew):
         return False
