@@ -1,10 +1,6 @@
-# The window after the arrival as config/thesis-fast.yaml now runs it, on the seeds the long
-# runs of config/after-arrival.yaml do not follow: the same scene and numerics, the early stop
-# on, and the shake ended analysis.after_arrival_periods after the tracer's arrival (the
-# window chosen on the long runs, docs/study/after-arrival). Its seeds 2 and 3 are the
-# committed seeds 2 and 3 of config/thesis-fast.yaml (the packing is deterministic: the same
-# beds, the same shakes up to the committed runs' end, then followed further).
-# Target, e.g.:
+# The window after the arrival as config/thesis-fast.yaml runs it (the early stop on, the shake
+# ended analysis.after_arrival_periods after the arrival), on the seeds the long runs of
+# config/after-arrival.yaml do not follow (docs/study/after-arrival). Target, e.g.:
 #   snakemake results/window_tracer_gamma3/segregation.csv -j2 --configfile config/after-arrival-window.yaml
 container:
   diameter: 20.0

@@ -1,12 +1,7 @@
-# After the arrival: the study's full-size scene (config/thesis-fast.yaml's scene and numerics:
-# 20 d x 60 d, 6400 grains, the exact cylinder of the co-moving frame at t_c/6) shaken well past
-# the tracer's arrival or the two families' crossing, without early stop, so that the tracer's
-# height about the free surface and the bidisperse separation can be followed after the answer
-# (docs/physics.md, "After the arrival"). Each run's length is the latest arrival of the
-# committed seeds 1-3 of config/thesis-fast.yaml plus about 65 periods.
-# Target, e.g.:
+# After the arrival: config/thesis-fast.yaml's full-size scene shaken about 65 periods past the
+# tracer's arrival or the families' crossing, without early stop (docs/physics.md, "After the
+# arrival"; the measured windows: docs/study/after-arrival). Target, e.g.:
 #   snakemake results/arrival_tracer_gamma3/segregation.csv -j2 --configfile config/after-arrival.yaml
-# The measured windows: docs/study/after-arrival.
 container:
   diameter: 20.0
   height: 60.0

@@ -1,20 +1,7 @@
-# Beyond the reference study (docs/beyond.md): the next steps its conclusion proposes, at the
-# scale of thesis-mini (600-grain beds about 8 d deep, the co-moving frame, 1/25 of the
-# collision time, a lid), with seeds:
-#   walls         the 10 d cylinder against a periodic box of the same cross-section (8.86 d
-#                 side, no side wall: no wall-driven convection rolls);
-#   aspect_ratio  the cylinder's diameter at a fixed bed depth (fill height 8 d);
-#   density       the tracer's density from 1/4 to 4 times the bed's, from the floor (its rise)
-#                 and dropped onto the surface (does it sink? the reverse Brazil-nut effect);
-#   collapse_gamma, collapse_amplitude
-#                 the Gamma and amplitude sweeps of the study (experiments 1 and 2) for the 4 d
-#                 tracer, whose rise times target `collapse` puts against A omega and Gamma;
-#   wall_friction_pair, grain_friction_pair
-#                 the study's friction sweeps with each friction as configured (friction_rule
-#                 pair): config/thesis.yaml runs them under the study's own rule
-#                 (materials_min), under which a wall of 0.7 or 0.9 against grains of 0.5 is 0.5.
-# `snakemake -j2 --configfile config/beyond.yaml all` runs them (about an hour on 2 cores:
-# `python -m nutshake plan config/beyond.yaml`).
+# Beyond the reference study (docs/beyond.md: what each experiment asks and its results): walls,
+# aspect ratio, tracer density (from the floor and dropped on top), the collapse's Gamma and
+# amplitude sweeps, and the friction sweeps under the pair rule, at thesis-mini's scale with seeds.
+# `snakemake -j2 --configfile config/beyond.yaml all` runs them (about an hour on 2 cores).
 name: beyond
 
 container: {height: 50.0, lid: true}

@@ -1,11 +1,7 @@
-# The bed's state against Gamma: the study's full-size bed (20 d x 60 d, 6400 grains, a 3 d
-# tracer) shaken for a fixed 32 periods, without early stop, so that every run is long enough to
-# classify its flights (period-1, period-2, period-3, irregular; docs/physics.md, "The bed's
-# state"). The scene and the numerics are config/thesis-fast.yaml's (the exact cylinder of the
-# co-moving frame at t_c/6). Target: the experiments' tables, e.g.
+# The bed's state against Gamma: config/thesis-fast.yaml's full-size bed with a 3 d tracer shaken
+# a fixed 32 periods, without early stop, to classify its flights (docs/physics.md, "The bed's
+# state"; the measured map: docs/study/state-map). Target, e.g.:
 #   snakemake results/state_gamma/segregation.csv -j2 --configfile config/state-map.yaml
-# The measured map: docs/study/state-map (the runs of this file, with the committed runs of
-# docs/study/bed-state beside them).
 name: state-map
 
 container:

@@ -1,15 +1,7 @@
-# The reference study at full size, made affordable: the scene and the seven experiments of
-# config/thesis.yaml (20 d x 60 d, 6400 grains, 512 periods at most) with the settings measured
-# inside the seed-to-seed spread. What each setting is and the measurements that chose it:
-# docs/fullsize.md ("thesis-fast") and docs/study/levers; the window after the arrival:
-# docs/study/after-arrival. In short: the exact cylinder of the co-moving frame at t_c/6 (the
-# study's moving 64 facets at t_c/10 where the floor throws grains over its rim: Gamma 9 at
-# A = 2 d, A = 6 d); neighbour skin 0.3 d; 16 outputs a period; grains over the rim counted
-# and removed (up to 128); one MPI rank a run, two runs at once (snakemake -j2); a run that is
-# the very simulation of another shaken once; the early stop: a tracer followed 56 periods after
-# its arrival, a bidisperse bed 64 after its crossing, a run that cannot arrive stopped by the
-# stall test. `python -m nutshake plan config/thesis-fast.yaml` prints each run's steps and CPU
-# hours and the study's total on this machine before anything runs.
+# The reference study at full size, made affordable: config/thesis.yaml's scene and seven
+# experiments with the settings measured inside the seed-to-seed spread (each setting and its
+# evidence: docs/fullsize.md, "thesis-fast"; the window after the arrival: docs/study/after-arrival).
+# `python -m nutshake plan config/thesis-fast.yaml` prints its cost before anything runs.
 name: thesis-fast
 
 container:
@@ -66,24 +58,13 @@ run:
   periods: 512
   output_interval: 0.0625
   early_stop_periods: 3
-  # A run that has not arrived and, at 4 times its rate of the last 32 periods, could not
-  # arrive in the periods left is stopped "stalled" (at Gamma 1 the bed never leaves the floor;
-  # at grain-wall friction 0.1 thesis-mini's tracers rose 0.02-0.05 d in 60 periods). On the
-  # committed full-size runs a 16-period window also stops the wall-friction-0.1 run, 24 and
-  # 32 only the Gamma 1 runs.
+  # A run that has not arrived and, at 4 times its rate of the last 32 periods, could not arrive in
+  # the periods left is stopped "stalled" (the window's choice: docs/fullsize.md).
   stall_stop_periods: 32
 
-# A grain thrown over the open rim (seen at ordinary Gamma once a heavy tracer rides the
-# surface) is counted and removed instead of ending hours of work. At Gamma 9 the full-size bed
-# loses grains from the tenth period on, about 1.3 a period (41-57 over the rim and 6-17 through
-# the box's top in 35-48 periods, five seeds of the 4 d tracer): up to 128 (2 % of the bed,
-# 0.4 d of bed height) may leave before the run stops.
-# The study's stiffness lets a 4 d grain (64 times a small grain's mass) overlap the floor or
-# another grain by up to 0.10 d (2.5 % of its radius) when the floor strikes it, with the
-# study's time step as with t_c/10 (full-size bidisperse validation): the overlap bound is
-# 0.2 d instead of the default 0.1 d, which the size-ratio-4 beds would trip. On these settings
-# that bed's largest overlap is 0.125-0.136 d at Gamma 3 and 0.16-0.21 d at Gamma 9 (seeds
-# 1-3): at Gamma 9 the bound stopped seed 3's run (docs/study/thesis-fast-seed3).
+# A grain thrown over the open rim is counted and removed, up to 128 (2 % of the bed), instead
+# of ending the run; the overlap bound is 0.2 d (a 4 d grain struck by the floor overlaps up to
+# 0.10-0.21 d). The measurements: docs/fullsize.md ("overlap bound", "escapes").
 checks:
   escapes: remove
   max_escapes: 128

@@ -1,17 +1,7 @@
-# The reference study's seven experiments, reduced for 2 cores, in the co-moving frame
-# (vibration.frame: comoving: the container at rest as analytic walls, gravity modulated by its
-# acceleration; the same physics as moving walls, about twice as fast, see docs/tradeoff.md).
-# Tracer scene: a 10 d x 50 d cylinder with 600 grains (a bed about 8 d deep), 60 periods at
-# most. Bidisperse scene: a 12 d x 60 d cylinder with 1300 small grains and as much volume of
-# large ones (each layer about 11 d: nearly three 4 d grains deep, so that size ratio 4 is a
-# bed and not a single layer of large grains), 30 periods at most. A run ends once its answer
-# has held for 5 periods; the time step is 1/25 of the smallest collision time. The same sweeps
-# as config/thesis.yaml.
-# Both cylinders are closed by a lid: at Gamma 9 (A = 2) and at A = 6 grains leave the bed at
-# up to 2 A omega = 8.5 sqrt(g d), and large grains landing on small ones throw them higher;
-# in an open cylinder of this height they fly out and the run stops.
-# The bidisperse runs allow overlaps of 0.2 d: 4 d grains hitting the floor at Gamma 9 overlap
-# it by 0.12 d (3 % of their diameter).
+# The reference study's seven experiments reduced for 2 cores, in the co-moving frame: a
+# 10 d x 50 d cylinder of 600 grains (tracer) and a 12 d x 60 d one of 1300 small grains and as
+# much volume of large ones (bidisperse), both with a lid, at most 60 and 30 periods, a run ending
+# once its answer held 5 periods (each choice and its reason: docs/thesis-mini.md).
 name: thesis-mini
 
 container: {diameter: 10.0, height: 50.0, mesh_segments: 32, lid: true}

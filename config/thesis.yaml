@@ -1,13 +1,7 @@
-# The reference study at full size: the base scene below is its tracer scene (docs/reference.md; the thesis annex script
-# "oscillat_tracer_4D_G5_A2"): a 20 d x 60 d cylinder with 64 wall facets, 6400 grains of radii
-# uniform in [0.4, 0.6], a 4 d tracer on the bottom, Gamma 5 at A = 2, 512 periods, dt = 1e-4,
-# the tracer saved every T/8.
-#
-# Contact: the seed's YADE ViscElMat materials (kn 2e5, ks 1e5, cn 33.5, cs 16.75 for grains and
-# walls alike) are combined in series by YADE, so every real contact has kn 1e5, ks 5e4,
-# cn 16.75, cs 8.375, with absolute damping (force = c v). These are the values below; they give
-# two unit grains a collision time of 7.0e-3 and a restitution of 0.89.
-# Cost: about 30 hours of one core per run with LIGGGHTS (see docs/fullsize.md).
+# The reference study at full size (docs/reference.md; the thesis annex script
+# "oscillat_tracer_4D_G5_A2"): a 20 d x 60 d cylinder of 64 facets, 6400 grains, a 4 d tracer,
+# Gamma 5 at A = 2 d, 512 periods, dt = 1e-4. Its contact and cost: docs/fullsize.md; the
+# faster setting of the same study: config/thesis-fast.yaml.
 name: thesis
 
 container:

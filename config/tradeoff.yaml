@@ -1,9 +1,6 @@
-# The speed-accuracy trade-off study (`snakemake -j2 tradeoff`; results/tradeoff/).
-# Reference scene: the thesis-mini bidisperse bed (12 d cylinder with a lid, 600 small grains
-# and as much volume of 3 d grains at the bottom), Gamma 3, A = 2 d, 25 periods, no early stop
-# (so the shaking costs the same in every run); its settings are the thesis-mini ones.
-# Every variant changes one knob; every variant runs with three seeds. The answer compared is
-# the crossing time of the two centres of mass (and the settled bed's bulk packing fraction).
+# The speed-accuracy trade-off study (`snakemake -j2 tradeoff`; results/tradeoff/): thesis-mini's
+# bidisperse bed at Gamma 3, A = 2 d, 25 periods without early stop; each variant changes one knob
+# and runs three seeds; the answer compared is the crossing time (docs/tradeoff.md).
 name: tradeoff
 
 scene: bidisperse
@@ -27,12 +24,9 @@ experiments:
       dt_1_100: {numerics: {timestep_fraction: 0.01}}
       dt_1_50: {numerics: {timestep_fraction: 0.02}}
       dt_1_10: {numerics: {timestep_fraction: 0.1}}
-      # Softer contacts at the same restitution: kn and kt by s, the (absolute) dashpots by
-      # sqrt(s) keep the damping ratio; the time step follows the longer collision time.
-      # Overlaps grow as 1/sqrt(s) (a 3 d grain landing at A omega on kn/16 overlaps ~0.16 d):
-      # the overlap check is relaxed for 1/16 so that its error is measured, not refused.
-      # kn/64 was tried and fails: a grain goes through the container wall (Lost atoms) within
-      # 5 periods (overlaps of ~0.3 d for a 3 d grain), so it is not a setting one can use.
+      # Softer contacts at the same restitution: kn, kt by s, the dashpots by sqrt(s); the overlap
+      # check is relaxed for 1/16 so that its error is measured (kn/64 loses a grain through the wall:
+      # docs/config.md, "The study configs").
       stiffness_1_4: {contact: {kn: 2.5e+4, kt: 1.25e+4, gamma_n: 8.375, gamma_t: 4.1875}}
       stiffness_1_16: {contact: {kn: 6250.0, kt: 3125.0, gamma_n: 4.1875, gamma_t: 2.09375},
                        checks: {max_overlap: 0.5}}

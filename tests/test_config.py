@@ -146,3 +146,26 @@ def test_non_mapping_file_is_refused(tmp_path):
 def test_schema_file_is_draft_2020_12():
     schema = yaml.safe_load((ROOT / "nutshake" / "schema" / "params.schema.yaml").read_text())
     assert schema["$schema"].endswith("2020-12/schema")
+
+
+def comment_blocks(text: str) -> list[tuple[int, int]]:
+    """(first line, length) of each run of comment lines."""
+    out, start, run = [], 0, 0
+    for i, line in enumerate(text.splitlines() + [""], 1):
+        if line.strip().startswith("#"):
+            start, run = (i, 1) if run == 0 else (start, run + 1)
+        else:
+            if run:
+                out.append((start, run))
+            run = 0
+    return out
+
+
+def test_config_comments_say_what_a_key_is_in_under_five_lines():
+    """A config says what each key is and points to the docs for the evidence: no comment over
+    four lines (docs/config.md, "The study configs", holds what the settings rest on)."""
+    root = Path(__file__).resolve().parent.parent / "config"
+    long = [f"{p.name}:{line} ({n} lines)" for p in sorted(root.glob("*.yaml"))
+            for line, n in comment_blocks(p.read_text()) if n > 4]
+    assert not long, long
+    assert comment_blocks("a: 1\n# one\n# two\nb: 2\n#\n") == [(2, 2), (5, 1)]
