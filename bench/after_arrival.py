@@ -36,6 +36,7 @@ import pandas as pd
 
 from nutshake.derive.config import load_yaml, resolve_config
 from nutshake.derive.experiments import expand
+from nutshake.io import layout
 from nutshake.measure import after_arrival as aa
 from nutshake.measure.sampling import first_streak
 
@@ -58,14 +59,14 @@ def seconds_per_period(run: Path, periods_run: float) -> float:
     """CPU seconds a period of the run's shake: the engine's own CPU time (progress.json, its
     rusage; beside other runs a wall time overstates it), else its benchmark's wall seconds on
     one rank; NaN without a record."""
-    progress = run / "shake" / "progress.json"
+    progress = run / layout.SHAKE / layout.PROGRESS
     if progress.exists():
         cpu = json.loads(progress.read_text()).get("cpu_time")
         if cpu:
             return float(cpu) / max(periods_run, 1.0)
-    if not (run / "shake" / "benchmark.tsv").exists():
+    if not (run / layout.SHAKE / layout.BENCHMARK).exists():
         return float("nan")
-    bench = pd.read_csv(run / "shake" / "benchmark.tsv", sep="\t")
+    bench = pd.read_csv(run / layout.SHAKE / layout.BENCHMARK, sep="\t")
     return float(bench["s"].iloc[-1]) / max(periods_run, 1.0)
 
 
@@ -138,13 +139,13 @@ def _read_config(results: list[Path], config: Path, windows):
     for exp, experiment in expand(raw).items():
         for run in experiment.runs:
             name = run.name
-            folder = next((r / exp / "runs" / name for r in results
-                           if (r / exp / "runs" / name / "post" / "segregation.csv").exists()),
+            folder = next((r / exp / layout.RUNS / name for r in results
+                           if (r / exp / layout.RUNS / name / layout.SEGREGATION).exists()),
                           None)
             if folder is None:
                 continue
-            row = pd.read_csv(folder / "post" / "segregation.csv").iloc[0].to_dict()
-            traj = pd.read_csv(folder / "post" / "trajectory.csv")
+            row = pd.read_csv(folder / layout.SEGREGATION).iloc[0].to_dict()
+            traj = pd.read_csv(folder / layout.TRAJECTORY)
             samples = rest_samples(traj)
             last = float(row["periods_run"])
             key = f"{exp}/{name}"

@@ -19,13 +19,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from nutshake.io import layout  # noqa: E402
 
 
 def channel(trajectory: pd.DataFrame, rise_periods: float, reach: float) -> dict:
@@ -54,7 +53,7 @@ def config_scenes(config: Path | None) -> dict:
 
 def runs(results: Path, experiments=None, scenes=None):
     """(experiment, run, segregation row, trajectory, scene) of every arrived tracer run."""
-    for table in sorted(results.glob("*/runs/*/post/segregation.csv")):
+    for table in sorted(results.glob(f"*/{layout.RUNS}/*/{layout.SEGREGATION}")):
         run_dir = table.parent.parent
         exp = run_dir.parent.parent.name
         if experiments and exp not in experiments:
@@ -62,8 +61,8 @@ def runs(results: Path, experiments=None, scenes=None):
         row = pd.read_csv(table).iloc[0]
         if "rise_time_surface_periods" not in row or not bool(row.get("arrived_surface")):
             continue
-        scene_file = run_dir / "scene.json"
-        traj = run_dir / "post" / "trajectory.csv"
+        scene_file = run_dir / layout.SCENE
+        traj = run_dir / layout.TRAJECTORY
         scene = (json.loads(scene_file.read_text()) if scene_file.exists()
                  else (scenes or {}).get((exp, run_dir.name)))
         if scene is None or not traj.exists():
@@ -94,7 +93,7 @@ def main(argv=None) -> int:
                   f"{c['median_r']:.2f} | {c['p90_r']:.2f} | {c['median_fraction']:.2f} | "
                   f"{c['central_third']:.2f} |")
     if missing:
-        print(f"\n(left out, without a scene (scene.json or --config) or trajectory.csv: "
+        print(f"\n(left out, without a scene ({layout.SCENE} or --config) or {layout.TRAJECTORY}: "
               f"{', '.join(missing)})")
     return 0
 

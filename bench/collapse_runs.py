@@ -14,7 +14,6 @@ the fits.
 from __future__ import annotations
 
 import argparse
-import sys
 import tempfile
 from pathlib import Path
 
@@ -22,10 +21,10 @@ import pandas as pd
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
 from nutshake.derive.experiments import run_files, same_runs  # noqa: E402
 from nutshake.run.workflow import load_experiments  # noqa: E402
+from nutshake.io import layout  # noqa: E402
 from nutshake.studies import collapse  # noqa: E402
 
 
@@ -46,7 +45,7 @@ def main(argv=None) -> int:
         for name in names:
             rows = []
             for run, path in zip(ex[name].runs,
-                                 run_files(args.results, ex[name], same, "post/segregation.csv")):
+                                 run_files(args.results, ex[name], same, layout.SEGREGATION)):
                 if Path(path).exists():
                     rows.append(pd.read_csv(path).assign(run=run.name))
             if not rows:
@@ -57,8 +56,8 @@ def main(argv=None) -> int:
             print(f"{name}: {len(rows)} of {len(ex[name].runs)} runs finished")
         if not tables:
             raise SystemExit("no finished run of " + ", ".join(names))
-        fits = collapse.write_collapse(tables, vibrations, args.out / "collapse.csv",
-                                       args.out / "collapse_fits.csv", args.out / "collapse.png")
+        fits = collapse.write_collapse(tables, vibrations, *(args.out / layout.COLLAPSE_FILES[k]
+                                         for k in ("table", "fits", "figure")))
     print(fits.to_string(index=False))
     return 0
 

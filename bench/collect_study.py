@@ -29,11 +29,13 @@ import argparse
 import shutil
 import sys
 from pathlib import Path
+from nutshake.io import layout
 
-SMALL = ("segregation.csv", "summary.csv", "trajectory.csv", "series.dat", "progress.json",
-         "benchmark.tsv", "scene.json", "bed.json", "result.json", "rule.log", "table.log",
-         "early_stop.plan.json",
-         "stop_by_hand")        # a stop asked by hand and its reason (nutshake stop)
+SMALL = tuple(layout.name(f) for f in (
+    layout.SEGREGATION, layout.EXPERIMENT_SUMMARY, layout.TRAJECTORY, layout.SERIES,
+    layout.PROGRESS, layout.BENCHMARK, layout.SCENE, layout.BED_SUMMARY, "result.json",
+    layout.RULE_LOG, "table.log", layout.EARLY_STOP_PLAN,
+    layout.HAND_STOP))        # a stop asked by hand and its reason (nutshake stop)
 FIGURES = (".png",)
 LARGEST = 5 * 1024 * 1024
 
@@ -67,7 +69,7 @@ def collect(results: Path, out: Path, experiments=None) -> list[str]:
     sweep's 0.5-0.9), with the beds settled in that experiment's folder."""
     import pandas as pd
     done = []
-    for table in sorted(results.glob("*/segregation.csv")):
+    for table in sorted(layout.experiment_tables(results)):
         exp = table.parent
         if experiments and exp.name not in experiments:
             continue
@@ -76,7 +78,7 @@ def collect(results: Path, out: Path, experiments=None) -> list[str]:
             if not isinstance(other, str) or "/" not in other:
                 continue
             name, run = other.split("/", 1)
-            run_dir = results / name / "runs" / run
+            run_dir = results / name / layout.RUNS / run
             _copy_tree(results, run_dir, out)
             if (results / name / "beds").exists():     # the beds settled there (small files)
                 _copy_tree(results, results / name / "beds", out)
@@ -90,15 +92,15 @@ def collect_partial(results: Path, out: Path, experiments=None) -> list[str]:
     committed run by run. Returns them as ``experiment/run``."""
     done = []
     for exp in sorted(p for p in results.iterdir() if (p / "runs").is_dir()):
-        if (exp / "segregation.csv").exists() or (experiments and exp.name not in experiments):
+        if (exp / layout.EXPERIMENT_TABLE).exists() or (experiments and exp.name not in experiments):
             continue
         for run in sorted((exp / "runs").iterdir()):
-            if (run / "post" / "segregation.csv").exists():
+            if (run / layout.SEGREGATION).exists():
                 _copy_tree(results, run, out)
                 done.append(f"{exp.name}/{run.name}")
         if done and (exp / "beds").exists():
             for bed in sorted((exp / "beds").iterdir()):
-                if (bed / "relax" / "bed.json").exists():
+                if (bed / layout.BED_SUMMARY).exists():
                     _copy_tree(results, bed, out)
     return done
 
@@ -114,13 +116,13 @@ def write_scenes(out: Path, config: Path) -> list[str]:
     written = []
     for exp in expand(load_yaml(config)).values():
         for run in exp.runs:
-            run_dir = out / exp.name / "runs" / run.name
-            if not (run_dir / "shake" / "progress.json").exists():
+            run_dir = out / exp.name / layout.RUNS / run.name
+            if not (run_dir / layout.SHAKE / layout.PROGRESS).exists():
                 continue
-            if (run_dir / "shake" / "early_stop.plan.json").exists() or \
-                    (run_dir / "scene.json").exists():
+            if (run_dir / layout.SHAKE / layout.EARLY_STOP_PLAN).exists() or \
+                    (run_dir / layout.SCENE).exists():
                 continue
-            (run_dir / "scene.json").write_text(json.dumps(run.scene, indent=1, default=str))
+            (run_dir / layout.SCENE).write_text(json.dumps(run.scene, indent=1, default=str))
             written.append(f"{exp.name}/{run.name}")
     return written
 
@@ -141,9 +143,9 @@ def write_tables(out: Path, config: Path, partial: bool = False
     written, missing = [], {}
     for name, exp in experiments.items():
         folder = out / name
-        if (folder / "segregation.csv").exists() and partial_note(folder) is None:
+        if (folder / layout.EXPERIMENT_TABLE).exists() and partial_note(folder) is None:
             continue
-        files = run_files(out, exp, same, "post/segregation.csv")
+        files = run_files(out, exp, same, layout.SEGREGATION)
         runs = table_rows(exp, same)
         have = [Path(f).exists() for f in files]
         lacking = [run.name for run, h in zip(exp.runs, have) if not h]
@@ -154,10 +156,10 @@ def write_tables(out: Path, config: Path, partial: bool = False
                 continue
             files = [f for f, h in zip(files, have) if h]
             runs = [r for r, h in zip(runs, have) if h]
-        experiment_table(files, runs, exp.swept, folder / "segregation.csv",
-                         folder / "summary.csv")
+        experiment_table(files, runs, exp.swept, folder / layout.EXPERIMENT_TABLE,
+                         folder / layout.EXPERIMENT_SUMMARY)
         built = (f"built by bench/collect_study.py --tables {config} from the collected runs' "
-                 f"post/segregation.csv ({len(runs)} runs; "
+                 f"{layout.SEGREGATION} ({len(runs)} runs; "
                  f"nutshake.measure.tables.experiment_table)\n")
         head = (f"{PARTIAL} {len(runs)} of {len(exp.runs)} runs collected; missing: "
                 f"{', '.join(lacking)}\n" if lacking else "")
@@ -177,7 +179,7 @@ def main(argv=None) -> int:
                          "--tables, a table of the runs collected for such an experiment "
                          "(its table.log says it is partial and which runs are missing)")
     ap.add_argument("--scenes", type=Path, default=None, metavar="CONFIG",
-                    help="also write scene.json, derived from CONFIG, for collected runs "
+                    help=f"also write {layout.SCENE}, derived from CONFIG, for collected runs "
                          "that recorded none (OUT's runs made with CONFIG)")
     ap.add_argument("--tables", type=Path, default=None, metavar="CONFIG",
                     help="build the tables of CONFIG's experiments whose runs are all in the "
@@ -195,7 +197,7 @@ def main(argv=None) -> int:
         ap.error("OUT is required")
     if args.scenes:
         written = write_scenes(args.out, args.scenes)
-        print(f"scene.json written for {len(written)} runs: " + ", ".join(written))
+        print(f"{layout.SCENE} written for {len(written)} runs: " + ", ".join(written))
         return 0
     done = collect(args.results, args.out, args.experiments)
     if args.partial:

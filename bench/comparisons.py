@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from nutshake.io import layout
 from nutshake.measure.survival import logrank, median_answer
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -41,7 +42,7 @@ COMPARISONS = (
 def seeds_table(folders, experiment: str) -> pd.DataFrame:
     parts = []
     for folder in folders:
-        path = Path(folder) / experiment / "segregation.csv"
+        path = layout.experiment_table(experiment, Path(folder))
         if path.exists():
             t = pd.read_csv(path)
             t["folder"] = Path(folder).name

@@ -31,11 +31,11 @@ import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
 from nutshake.derive.config import load_yaml  # noqa: E402
 from nutshake.derive.experiments import expand  # noqa: E402
 from nutshake.derive.vibration import floor_velocity, inelastic_flight, wall_height  # noqa: E402
+from nutshake.io import layout
 from nutshake.io.readers import DumpReader, read_series  # noqa: E402
 
 
@@ -69,8 +69,9 @@ def flight_row(run_dir: Path, scene, bed: dict) -> dict | None:
     shake = run_dir / "shake"
     # A failed shake's series, or the partial series of one stopped while its bed settled
     # after the shaking (YADE's settling is slow): the flight is in it all the same.
-    series_file = next((p for p in (shake / "series.dat", shake / "series.dat.failed",
-                                    shake / "series.dat.part") if p.exists()), None)
+    series_file = next((p for p in (shake / layout.name(layout.SERIES),
+                                    shake / (layout.name(layout.SERIES) + ".failed"),
+                                    shake / (layout.name(layout.SERIES) + ".part")) if p.exists()), None)
     if series_file is None:
         return None
     s = read_series(series_file)
@@ -98,9 +99,9 @@ def flight_row(run_dir: Path, scene, bed: dict) -> dict | None:
         row["lost"] = int(scene["checks"]["atoms"] - s["n_atoms"].min())
     if "n_outside" in s:
         row["outside_max"] = int(s["n_outside"].max())
-    snaps = shake / "snapshots.dump.gz"
+    snaps = shake / layout.name(layout.SNAPSHOTS)
     if not snaps.exists():
-        snaps = shake / "snapshots.dump.part"
+        snaps = shake / (layout.SNAPSHOT_RECORD + ".part")
     if snaps.exists():
         lost = lost_grains(snaps, scene)
         row.update(lost_seen=len(lost), lost_above_rim=sum(g["above_rim"] for g in lost),
@@ -120,8 +121,8 @@ def main(argv=None) -> int:
     rows = []
     for exp in expand(load_yaml(args.config)).values():
         for run in exp.runs:
-            run_dir = args.results / "results" / exp.name / "runs" / run.name
-            bed_file = args.results / "results" / exp.name / "beds" / run.bed / "relax" / "bed.json"
+            run_dir = args.results / "results" / exp.name / layout.RUNS / run.name
+            bed_file = args.results / "results" / exp.name / layout.BEDS / run.bed / layout.BED_SUMMARY
             if not bed_file.exists():
                 continue
             row = flight_row(run_dir, run.scene, json.loads(bed_file.read_text()))

@@ -17,7 +17,6 @@ the CPU seconds for the periods the run did shake, which checks the throughput a
 from __future__ import annotations
 
 import argparse
-import json
 import shutil
 import sys
 from pathlib import Path
@@ -25,16 +24,15 @@ from pathlib import Path
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
+from nutshake.io import layout
 from nutshake.studies import plan as planning
-from nutshake.figures import run as run_figure  # noqa: E402
+from nutshake.figures import trajectory as run_figure  # noqa: E402
 from nutshake.derive.config import load_yaml  # noqa: E402
 from nutshake.derive.experiments import expand  # noqa: E402
 from nutshake.derive.scene import stage_view  # noqa: E402
 
-SMALL = ("post/segregation.csv", "post/trajectory.csv", "shake/series.dat",
-         "plots/trajectory.png")
+SMALL = (layout.SEGREGATION, layout.TRAJECTORY, layout.SERIES, layout.TRAJECTORY_FIGURE)
 
 
 def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
@@ -43,8 +41,8 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
     for folder in results:
         for exp in experiments.values():
             for run in exp.runs:
-                run_dir = folder / exp.name / "runs" / run.name
-                seg = run_dir / "post" / "segregation.csv"
+                run_dir = folder / exp.name / layout.RUNS / run.name
+                seg = run_dir / layout.SEGREGATION
                 m = planning.measured(run_dir / "shake", run.scene)
                 if not seg.exists() or m is None:
                     continue
@@ -53,15 +51,17 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
                 for rel in SMALL:
                     if (run_dir / rel).exists():
                         shutil.copy2(run_dir / rel, dest / Path(rel).name)
-                shutil.copy2(run_dir / "shake" / "progress.json", dest / "shake_progress.json")
-                if not (dest / "trajectory.png").exists():
+                shutil.copy2(run_dir / layout.SHAKE / layout.PROGRESS,
+                             dest / f"{layout.SHAKE}_{layout.PROGRESS}")
+                if not (dest / layout.name(layout.TRAJECTORY_FIGURE)).exists():
                     # Runs made for their result alone: the pipeline's figure, drawn here.
-                    run_figure.figure(stage_view(run.scene, "post"), dest / "trajectory.csv",
-                                      dest / "segregation.csv", dest / "trajectory.png")
-                bed = folder / exp.name / "beds" / run.bed / "relax" / "bed.json"
+                    run_figure.figure(stage_view(run.scene, "post"), dest / layout.name(layout.TRAJECTORY),
+                                      dest / layout.name(layout.SEGREGATION),
+                                      dest / layout.name(layout.TRAJECTORY_FIGURE))
+                bed = folder / exp.name / layout.BEDS / run.bed / layout.BED_SUMMARY
                 if bed.exists():
-                    (out / "beds" / run.bed).mkdir(parents=True, exist_ok=True)
-                    shutil.copy2(bed, out / "beds" / run.bed / "bed.json")
+                    (out / layout.BEDS / run.bed).mkdir(parents=True, exist_ok=True)
+                    shutil.copy2(bed, out / layout.BEDS / run.bed / layout.name(layout.BED_SUMMARY))
                 row = pd.read_csv(seg).iloc[0].to_dict()
                 periods, basis = planning.planned_periods(run.scene)
                 rows.append({

@@ -25,8 +25,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import shutil
-import sys
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -34,10 +32,11 @@ import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
+from nutshake.io import layout  # noqa: E402
 from nutshake.io import readers  # noqa: E402
 from nutshake.measure import sampling  # noqa: E402
+from nutshake.measure.post import post  # noqa: E402
 from nutshake.run import stages  # noqa: E402
 from nutshake.derive.config import resolve_config  # noqa: E402
 from nutshake.derive.scene import derive_scene, stage_view  # noqa: E402
@@ -142,24 +141,24 @@ def make_bed(work: Path, seed: int, case: str = "tracer4", setting: str | None =
         cfg = setting_config(seed, setting, 1, case)
     scene = derive_scene(resolve_config(cfg), resolved=True)
     root = _bed_dir(work, seed, case, setting)
-    if (root / "relax" / "bed.json").exists():
+    if (root / layout.BED_SUMMARY).exists():
         return
     for sub in ("pack", "relax"):
         (root / sub).mkdir(parents=True, exist_ok=True)
     mesh = None
     if stages.needs_mesh(scene):
-        mesh = root / "container.stl"
+        mesh = root / layout.CONTAINER_MESH
         stages.write_mesh(scene, mesh)
     if setting == "yade":      # the seed's LIGGGHTS bed, placed as it lay and settled in YADE
         make_bed(work, seed, case)
         stages.transfer_bed(stage_view(scene, "pack"), mesh,
-                            _bed_dir(work, seed, case) / "relax" / "bed.dump",
-                            root / "pack" / "pack.restart")
+                            _bed_dir(work, seed, case) / layout.BED_DUMP,
+                            root / layout.PACK_RESTART)
     else:
-        stages.pack(stage_view(scene, "pack"), mesh, root / "pack" / "pack.restart")
-    stages.relax(stage_view(scene, "relax"), mesh, root / "pack" / "pack.restart",
-                 root / "relax" / "relax.restart", root / "relax" / "bed.dump",
-                 root / "relax" / "bed.json")
+        stages.pack(stage_view(scene, "pack"), mesh, root / layout.PACK_RESTART)
+    stages.relax(stage_view(scene, "relax"), mesh, root / layout.PACK_RESTART,
+                 root / layout.RELAX_RESTART, root / layout.BED_DUMP,
+                 root / layout.BED_SUMMARY)
 
 
 def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer4",
@@ -170,25 +169,25 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
     if setting in OWN_BED:
         make_bed(work, seed, case, setting)
     out = work / f"{setting}_{_shake_tag(case, seed, gamma)}"
-    done = out / "post" / "segregation.csv"
+    done = out / layout.SEGREGATION
     if not done.exists():
         (out / "shake").mkdir(parents=True, exist_ok=True)
         (out / "post").mkdir(parents=True, exist_ok=True)
         mesh = None
         if stages.needs_mesh(scene):
-            mesh = out / "container.stl"
+            mesh = out / layout.CONTAINER_MESH
             stages.write_mesh(scene, mesh)
-        res = stages.shake(stage_view(scene, "shake"), mesh, bed / "relax" / "relax.restart",
-                           out / "shake" / "series.dat", out / "shake" / "final.dump",
-                           out / "shake" / "shake.restart", bed_file=bed / "relax" / "bed.json")
+        res = stages.shake(stage_view(scene, "shake"), mesh, bed / layout.RELAX_RESTART,
+                           out / layout.SERIES, out / layout.FINAL_DUMP,
+                           out / layout.SHAKE_RESTART, bed_file=bed / layout.BED_SUMMARY)
         (out / "shake" / "result.json").write_text(json.dumps(res, default=str))
-        stages.post(stage_view(scene, "post"), out / "shake" / "series.dat",
-                    bed / "relax" / "bed.json", out / "post" / "trajectory.csv", done,
-                    out / "shake" / "final.dump", out / "shake" / "surface.dump.gz")
+        post(stage_view(scene, "post"), out / layout.SERIES,
+                    bed / layout.BED_SUMMARY, out / layout.TRAJECTORY, done,
+                    out / layout.FINAL_DUMP, out / layout.SURFACE)
     import pandas as pd
     row = pd.read_csv(done).iloc[0].to_dict()
-    progress = json.loads((out / "shake" / "progress.json").read_text())
-    table = pd.read_csv(out / "post" / "trajectory.csv")
+    progress = json.loads((out / layout.SHAKE / layout.PROGRESS).read_text())
+    table = pd.read_csv(out / layout.TRAJECTORY)
     rest = table[table["rest_sample"]]
     # The plan's estimate for the periods this run shook (nutshake.studies.plan, the same model as
     # `nutshake plan`), to set beside the measured CPU seconds.
@@ -207,7 +206,7 @@ def shake(work: Path, seed: int, setting: str, periods: int, case: str = "tracer
               "rest_samples": int(len(rest)), "bed_height": row["bed_height_before"],
               "escaped_grains": row.get("escaped_grains", 0),
               **{f"lost_{k}": v for k, v in sampling.escape_routes(
-                  readers.read_series(out / "shake" / "series.dat")).items() if k != "lost"},
+                  readers.read_series(out / layout.SERIES)).items() if k != "lost"},
               "rise_time_study_rule_periods": row.get("rise_time_study_rule_periods",
                                                       float("nan"))}
     if scene["scene"] == "bidisperse":     # the answer: the separation gained, the crossing

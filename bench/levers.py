@@ -34,8 +34,7 @@ import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
+from nutshake.io import layout  # noqa: E402
 
 import fullsize_validation as fv  # noqa: E402
 
@@ -76,7 +75,7 @@ def gather(work: Path, seeds, periods: int, case: str, gamma: float,
     for setting in SETTINGS:
         for seed in seeds:
             out = work / f"{setting}_{fv._shake_tag(case, seed, gamma)}"
-            if (out / "post" / "segregation.csv").exists():
+            if (out / layout.SEGREGATION).exists():
                 row = fv.shake(work, seed, setting, periods, case, early_stop, gamma)
                 rows.append({**row, "source": "this run"})
             elif len(old):

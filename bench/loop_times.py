@@ -13,7 +13,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from engine_log import period_loops  # noqa: E402  (bench/engine_log.py)
 
 

@@ -20,14 +20,12 @@ writes ``OUT/plan_check.md``. The rise times are those of the rest test as it no
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
 from nutshake.studies import answers  # noqa: E402
 from nutshake.studies import plan as planning  # noqa: E402

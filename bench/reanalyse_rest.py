@@ -26,8 +26,8 @@ import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
+from nutshake.io import layout
 from nutshake.measure import analysis
 from nutshake.io import readers
 from nutshake.measure import sampling  # noqa: E402
@@ -56,7 +56,7 @@ def collected_runs(folders, known: dict, config):
     """(folder, run folder, scene, bed name) of every collected run (a folder with a series)
     that the config knows; the others are named on stderr and left out."""
     for folder in folders:
-        for run_dir in sorted(p for p in folder.iterdir() if (p / "series.dat").exists()):
+        for run_dir in sorted(p for p in folder.iterdir() if (p / layout.name(layout.SERIES)).exists()):
             if run_dir.name not in known:
                 print(f"{run_dir.name}: no such run in {config}", file=sys.stderr)
                 continue
@@ -68,12 +68,12 @@ def _t(value) -> str:
 
 
 def reanalyse(run_dir: Path, scene, bed_name: str) -> dict:
-    series = readers.read_series(run_dir / "series.dat")
-    bed = json.loads((run_dir.parent / "beds" / bed_name / "bed.json").read_text())
-    before = pd.read_csv(run_dir / "segregation.csv").iloc[0].to_dict()
+    series = readers.read_series(run_dir / layout.name(layout.SERIES))
+    bed = json.loads((run_dir.parent / layout.BEDS / bed_name / layout.name(layout.BED_SUMMARY)).read_text())
+    before = pd.read_csv(run_dir / layout.name(layout.SEGREGATION)).iloc[0].to_dict()
     r_max = scene["bed"]["max_diameter"] / 2.0
     if scene["scene"] == "tracer":
-        traj = pd.read_csv(run_dir / "trajectory.csv")
+        traj = pd.read_csv(run_dir / layout.name(layout.TRAJECTORY))
         table = analysis.tracer_table(series, scene, bed, surfaces_of(traj, series, scene))
         after = analysis.rise_time(table, scene)
     else:

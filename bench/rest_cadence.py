@@ -16,15 +16,14 @@ import argparse
 import collections
 import json
 import shutil
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
+from nutshake.io import layout
 from nutshake.io.readers import read_series  # noqa: E402
 from nutshake.measure import analysis, sampling  # noqa: E402
 
@@ -56,13 +55,13 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "study" / "rest-samples")
     ap.add_argument("--config", type=Path,
                     default=ROOT / "docs" / "study" / "rest-samples" / "config16.yaml",
-                    help="the runs' config, for runs without scene.json")
+                    help=f"the runs' config, for runs without {layout.SCENE}")
     args = ap.parse_args(argv)
     rows = []
     for run in args.runs:
-        plan = json.loads((run / "shake" / "early_stop.plan.json").read_text())
-        if (run / "scene.json").exists():
-            scene = json.loads((run / "scene.json").read_text())
+        plan = json.loads((run / layout.SHAKE / layout.EARLY_STOP_PLAN).read_text())
+        if (run / layout.SCENE).exists():
+            scene = json.loads((run / layout.SCENE).read_text())
         else:       # a run made for its result alone: its scene from the config
             from nutshake.derive.config import load_yaml
             from nutshake.derive.experiments import expand
@@ -70,8 +69,8 @@ def main(argv=None) -> int:
                          for r in e.runs if e.name == run.parent.parent.name
                          and r.name == run.name)
         bed = plan["bed"]
-        series = read_series(run / "shake" / "series.dat")
-        record = run / "shake" / "surface.dump.gz"
+        series = read_series(run / layout.SERIES)
+        record = run / layout.SURFACE
         own = scene["shake"]["outputs_per_period"]
         for outputs, part in ((own, series), (own // 2, series.iloc[1::2].reset_index(drop=True))):
             rows.append({"run": f"{run.parent.parent.name}/{run.name}",
@@ -80,7 +79,7 @@ def main(argv=None) -> int:
                          **analyse(part, scene, bed, record)})
         dest = args.out / f"{run.parent.parent.name}-{run.name}"
         dest.mkdir(parents=True, exist_ok=True)
-        for rel in ("shake/series.dat", "post/trajectory.csv", "post/segregation.csv"):
+        for rel in (layout.SERIES, layout.TRAJECTORY, layout.SEGREGATION):
             if (run / rel).exists():
                 shutil.copy2(run / rel, dest / Path(rel).name)
     table = pd.DataFrame(rows)

@@ -44,10 +44,8 @@ Section 1 also shakes the same bed in the co-moving frame (analytic walls, gravi
 from __future__ import annotations
 
 import argparse
-import copy
 import gzip
 import shutil
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -55,16 +53,22 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from nutshake.io import layout
 from nutshake.run import stages
 from nutshake.run.local import settle_bed
 from nutshake.derive.config import resolve_config
 from nutshake.io.readers import DumpReader
 from nutshake.derive.scene import derive_scene, stage_view
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from engine_log import particle_steps  # noqa: E402  (bench/engine_log.py)
 
 ROOT = Path(__file__).resolve().parent.parent
+# The file names a shake deck rendered here (not through nutshake.run.stages) writes to.
+DECK_PARTS = {"series_out": layout.name(layout.SERIES) + ".part",
+              "final_dump": layout.name(layout.FINAL_DUMP) + ".part",
+              "restart_out": layout.name(layout.SHAKE_RESTART) + ".part",
+              "checkpoint": layout.CHECKPOINT_GLOB,
+              "snapshots": layout.SNAPSHOT_RECORD + ".part"}
 
 
 def reference_scene(grains: int, shake_steps: int, ranks: int, settle: bool = True,
@@ -92,9 +96,10 @@ def measured_shake(scene, mesh, root: Path, out: Path, ranks: int) -> None:
     engine's log, which the rate is read from, is there either way."""
     from nutshake.measure.health import PhysicsError
     try:
-        stages.shake(stage_view(scene, "shake"), mesh, root / "relax" / "relax.restart",
-                     out / "series.dat", out / "final.dump", out / "shake.restart",
-                     ranks=ranks, bed_file=root / "relax" / "bed.json")
+        stages.shake(stage_view(scene, "shake"), mesh, root / layout.RELAX_RESTART,
+                     out / layout.name(layout.SERIES), out / layout.name(layout.FINAL_DUMP),
+                     out / layout.name(layout.SHAKE_RESTART),
+                     ranks=ranks, bed_file=root / layout.BED_SUMMARY)
     except PhysicsError as exc:
         if "not at rest after the shake" not in str(exc):
             raise
@@ -121,10 +126,8 @@ def dry_run(args) -> None:
     print("| section | scene | grains | shake steps | deck lines |\n|---|---|---|---|---|")
     for name, sc in scenes.items():
         deck = render_deck(sc["engine"], "shake", stage_view(sc, "shake"), mesh_file=None,
-                           restart_in="relax.restart", series_out="series.dat.part",
-                           final_dump="final.dump.part", restart_out="shake.restart.part",
-                           checkpoint="checkpoint.*.restart", resume_step=None,
-                           snapshots="snapshots.dump.part", es=None, sr=None)
+                           restart_in=layout.name(layout.RELAX_RESTART), **DECK_PARTS,
+                           resume_step=None, es=None, sr=None)
         print(f"| {name} | {sc['name']} | {sc['bed']['grain_count']} | {sc['shake']['steps']} "
               f"| {len(deck.splitlines())} |")
 
@@ -145,14 +148,15 @@ def main() -> int:
 
 def settle(scene, root: Path) -> None:
     """Pack and settle a scene's bed in ``root`` (its mesh too), unless it is there already."""
-    if (root / "relax" / "relax.restart").exists():
+    if (root / layout.RELAX_RESTART).exists():
         return
     root.mkdir(parents=True, exist_ok=True)
-    stages.write_mesh(scene, root / "container.stl")
-    settle_bed(scene, root, root / "container.stl")
+    stages.write_mesh(scene, root / layout.CONTAINER_MESH)
+    settle_bed(scene, root, root / layout.CONTAINER_MESH)
 
 
-def benchmark() -> None:
+def parser() -> argparse.ArgumentParser:
+    """The benchmark's options: the scene's size and which sections run."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--grains", type=int, default=6400)
     ap.add_argument("--steps", type=int, default=10000, help="shake steps per measurement")
@@ -182,6 +186,97 @@ def benchmark() -> None:
                     help="the engines of section 9")
     ap.add_argument("--pypi-lammps", type=Path, default=None,
                     help="section 9 also shakes with this lmp (the PyPI lammps package's)")
+    return ap
+
+
+def engine_speed(args, work: Path) -> Path:
+    """Section 1: LIGGGHTS's particle-steps per second, settling and shaking, on 1 and 2 ranks
+    and in the co-moving frame; returns the settled bed's folder."""
+    scene = reference_scene(args.grains, args.steps, 1)
+    root = work / "bed"
+    settle(scene, root)
+    rates = {}
+    for stage in ("pack", "relax"):
+        ps, t = particle_steps(root / stage / "liggghts.log")
+        rates[f"{stage}, 1 rank"] = ps / t
+    for ranks in (1, 2):
+        s = reference_scene(args.grains, args.steps, ranks, settle=False)
+        out = work / f"shake{ranks}"
+        shutil.rmtree(out, ignore_errors=True)
+        measured_shake(s, root / layout.CONTAINER_MESH, root, out, ranks)
+        ps, t = particle_steps(out / "liggghts.log", shake_only=True)
+        rates[f"shake, {ranks} ranks"] = ps / t
+    # The co-moving frame on the same settled bed: analytic walls at rest, gravity modulated.
+    s = reference_scene(args.grains, args.steps, 1, settle=False, frame="comoving")
+    out = work / "shake_comoving"
+    shutil.rmtree(out, ignore_errors=True)
+    measured_shake(s, None, root, out, 1)
+    ps, t = particle_steps(out / "liggghts.log", shake_only=True)
+    rates["shake, co-moving frame, 1 rank"] = ps / t
+    print("\n## 1. Engine speed (LIGGGHTS, particle-steps per second)")
+    print("| stage | particle-steps/s | ratio to the shake on 1 rank |\n|---|---|---|")
+    ref = rates["shake, 1 ranks"]
+    for k, v in rates.items():
+        print(f"| {k.replace('1 ranks', '1 rank')} | {v:.3g} | {v / ref:.2f} |")
+
+    return root
+
+
+def dump_reading(work: Path, root: Path) -> str:
+    """Section 2: MB/s of the project's dump reader (plain and gzip) against MDAnalysis's;
+    returns the settled bed's frame."""
+    # A dump of the settled bed repeated into 20 frames.
+    frame_text = (root / layout.BED_DUMP).read_text()
+    dump = work / "many.dump"
+    dump.write_text(frame_text * 20)
+    with open(dump, "rb") as src, gzip.open(str(dump) + ".gz", "wb") as dst:
+        shutil.copyfileobj(src, dst)
+    size_mb = dump.stat().st_size / 1e6
+    speeds = {}
+    t = time.perf_counter()
+    n = sum(f.n_atoms for f in DumpReader(dump))
+    speeds["nutshake DumpReader, plain"] = size_mb / (time.perf_counter() - t)
+    t = time.perf_counter()
+    sum(f.n_atoms for f in DumpReader(str(dump) + ".gz"))
+    speeds["nutshake DumpReader, gzip"] = size_mb / (time.perf_counter() - t)
+    try:
+        import MDAnalysis as mda
+        t = time.perf_counter()
+        u = mda.Universe(str(dump), format="LAMMPSDUMP", additional_columns=["radius"])
+        for ts in u.trajectory:
+            ts.positions.sum()
+        speeds["MDAnalysis LAMMPSDUMP, plain"] = size_mb / (time.perf_counter() - t)
+    except Exception as exc:  # noqa: BLE001 - report, do not fail the benchmark
+        print(f"(MDAnalysis not measured: {exc})")
+    print(f"\n## 2. Dump reading ({size_mb:.1f} MB, 20 frames of {n // 20} grains)")
+    print("| reader | MB/s | ratio to nutshake plain |\n|---|---|---|")
+    base = speeds["nutshake DumpReader, plain"]
+    for k, v in speeds.items():
+        print(f"| {k} | {v:.1f} | {v / base:.2f} |")
+
+    return frame_text
+
+
+def output_volume(args, work: Path, frame_text: str) -> None:
+    """Section 3: bytes a period of the series against a full dump at the same cadence."""
+    s1 = reference_scene(args.grains, args.steps, 1, settle=False)
+    series = work / "shake1" / layout.name(layout.SERIES)
+    if not series.exists():         # kept as .failed: the shortened settling (measured_shake)
+        series = work / "shake1" / (layout.name(layout.SERIES) + ".failed")
+    periods = s1["shake"]["periods"]
+    series_bytes = series.stat().st_size / periods
+    frame_bytes = len(frame_text.encode())
+    dump_bytes = frame_bytes * s1["shake"]["outputs_per_period"]
+    print("\n## 3. Output per period at the output cadence")
+    print("| what | bytes per period | ratio |\n|---|---|---|")
+    print(f"| series (tracer, centre of mass, health) | {series_bytes:.0f} | 1 |")
+    print(f"| full dump of the bed at the same cadence | {dump_bytes:.0f} | "
+          f"{dump_bytes / series_bytes:.0f} |")
+
+
+
+def benchmark() -> None:
+    ap = parser()
     args = ap.parse_args()
     if args.quick:
         args.grains, args.steps = QUICK_GRAINS, 5000
@@ -211,76 +306,9 @@ def benchmark() -> None:
                              args.pypi_lammps)
         return
 
-    scene = reference_scene(args.grains, args.steps, 1)
-    root = work / "bed"
-    settle(scene, root)
-    rates = {}
-    for stage in ("pack", "relax"):
-        ps, t = particle_steps(root / stage / "liggghts.log")
-        rates[f"{stage}, 1 rank"] = ps / t
-    for ranks in (1, 2):
-        s = reference_scene(args.grains, args.steps, ranks, settle=False)
-        out = work / f"shake{ranks}"
-        shutil.rmtree(out, ignore_errors=True)
-        measured_shake(s, root / "container.stl", root, out, ranks)
-        ps, t = particle_steps(out / "liggghts.log", shake_only=True)
-        rates[f"shake, {ranks} ranks"] = ps / t
-    # The co-moving frame on the same settled bed: analytic walls at rest, gravity modulated.
-    s = reference_scene(args.grains, args.steps, 1, settle=False, frame="comoving")
-    out = work / "shake_comoving"
-    shutil.rmtree(out, ignore_errors=True)
-    measured_shake(s, None, root, out, 1)
-    ps, t = particle_steps(out / "liggghts.log", shake_only=True)
-    rates["shake, co-moving frame, 1 rank"] = ps / t
-    print("\n## 1. Engine speed (LIGGGHTS, particle-steps per second)")
-    print("| stage | particle-steps/s | ratio to the shake on 1 rank |\n|---|---|---|")
-    ref = rates["shake, 1 ranks"]
-    for k, v in rates.items():
-        print(f"| {k.replace('1 ranks', '1 rank')} | {v:.3g} | {v / ref:.2f} |")
-
-    # 2. Dump reading: a dump of the settled bed repeated into 20 frames.
-    frame_text = (root / "relax" / "bed.dump").read_text()
-    dump = work / "many.dump"
-    dump.write_text(frame_text * 20)
-    with open(dump, "rb") as src, gzip.open(str(dump) + ".gz", "wb") as dst:
-        shutil.copyfileobj(src, dst)
-    size_mb = dump.stat().st_size / 1e6
-    speeds = {}
-    t = time.perf_counter()
-    n = sum(f.n_atoms for f in DumpReader(dump))
-    speeds["nutshake DumpReader, plain"] = size_mb / (time.perf_counter() - t)
-    t = time.perf_counter()
-    sum(f.n_atoms for f in DumpReader(str(dump) + ".gz"))
-    speeds["nutshake DumpReader, gzip"] = size_mb / (time.perf_counter() - t)
-    try:
-        import MDAnalysis as mda
-        t = time.perf_counter()
-        u = mda.Universe(str(dump), format="LAMMPSDUMP", additional_columns=["radius"])
-        for ts in u.trajectory:
-            ts.positions.sum()
-        speeds["MDAnalysis LAMMPSDUMP, plain"] = size_mb / (time.perf_counter() - t)
-    except Exception as exc:  # noqa: BLE001 - report, do not fail the benchmark
-        print(f"(MDAnalysis not measured: {exc})")
-    print(f"\n## 2. Dump reading ({size_mb:.1f} MB, 20 frames of {n // 20} grains)")
-    print("| reader | MB/s | ratio to nutshake plain |\n|---|---|---|")
-    base = speeds["nutshake DumpReader, plain"]
-    for k, v in speeds.items():
-        print(f"| {k} | {v:.1f} | {v / base:.2f} |")
-
-    # 3. Output volume per period.
-    s1 = reference_scene(args.grains, args.steps, 1, settle=False)
-    series = work / "shake1" / "series.dat"
-    if not series.exists():         # kept as .failed: the shortened settling (measured_shake)
-        series = work / "shake1" / "series.dat.failed"
-    periods = s1["shake"]["periods"]
-    series_bytes = series.stat().st_size / periods
-    frame_bytes = len(frame_text.encode())
-    dump_bytes = frame_bytes * s1["shake"]["outputs_per_period"]
-    print("\n## 3. Output per period at the output cadence")
-    print("| what | bytes per period | ratio |\n|---|---|---|")
-    print(f"| series (tracer, centre of mass, health) | {series_bytes:.0f} | 1 |")
-    print(f"| full dump of the bed at the same cadence | {dump_bytes:.0f} | "
-          f"{dump_bytes / series_bytes:.0f} |")
+    root = engine_speed(args, work)
+    frame_text = dump_reading(work, root)
+    output_volume(args, work, frame_text)
 
     # 4. Pipeline overhead: the default pipeline, shortened, run by Snakemake; the time spent
     # outside the simulator (Snakemake, Python start-up, rendering, post-processing, figures)
@@ -300,8 +328,8 @@ def benchmark() -> None:
 
 FULLSIZE_SHAKE = """
 import sys, json
-sys.path.insert(0, {bench!r}); sys.path.insert(0, {root!r})
-import fullsize_validation as fv
+import fullsize_validation as fv   # run in bench/ (its folder first on the path)
+from nutshake.io import layout
 from nutshake.run import stages
 from nutshake.derive.config import resolve_config
 from nutshake.derive.scene import derive_scene, stage_view
@@ -313,11 +341,12 @@ s = derive_scene(resolve_config(cfg), resolved=True)
 bed = Path({bed!r})
 mesh = None
 if stages.needs_mesh(s):
-    mesh = out / "container.stl"
+    mesh = out / layout.CONTAINER_MESH
     stages.write_mesh(s, mesh)
-res = stages.shake(stage_view(s, "shake"), mesh, bed / "relax" / "relax.restart",
-                   out / "series.dat", out / "final.dump", out / "shake.restart", ranks=ranks,
-                   bed_file=bed / "relax" / "bed.json")
+res = stages.shake(stage_view(s, "shake"), mesh, bed / layout.RELAX_RESTART,
+                   out / layout.name(layout.SERIES), out / layout.name(layout.FINAL_DUMP),
+                     out / layout.name(layout.SHAKE_RESTART), ranks=ranks,
+                   bed_file=bed / layout.BED_SUMMARY)
 import engine_log
 # The shake's periods (a `run` each), from LIGGGHTS's loop summaries.
 shake = engine_log.shake_loops(out / "liggghts.log")
@@ -325,7 +354,7 @@ print(json.dumps({{"wall": res["wall_time"], "cpu": res["cpu_time"],
                   "shake_loop_s": sum(x["wall"] for x in shake),
                   "shake_steps": sum(x["steps"] for x in shake),
                   "builds": sum(x["builds"] for x in shake),
-                  "tracer_z": float(open(out / "series.dat").read().split("\\n")[-2].split()[3])}}))
+                  "tracer_z": float(open(out / layout.name(layout.SERIES)).read().split("\\n")[-2].split()[3])}}))
 """
 
 
@@ -339,10 +368,10 @@ def fullsize_shake(work: Path, bed: Path, name: str, periods: int, ranks: int = 
     out = work / "fullsize" / name
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True)
-    code = FULLSIZE_SHAKE.format(bench=str(ROOT / "bench"), root=str(ROOT), periods=periods,
-                                 bed=str(bed))
-    return subprocess.Popen([sys.executable, "-c", code, str(ranks), str(out),
-                             json.dumps(numerics or {})], stdout=subprocess.PIPE, text=True)
+    code = FULLSIZE_SHAKE.format(periods=periods, bed=str(Path(bed).resolve()))
+    return subprocess.Popen([sys.executable, "-c", code, str(ranks), str(out.resolve()),
+                             json.dumps(numerics or {})], stdout=subprocess.PIPE, text=True,
+                            cwd=ROOT / "bench")
 
 
 def finish(procs) -> list[dict]:
@@ -438,28 +467,28 @@ def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400,
         tag = engine + ("_pypi" if binary else "")
         bed_scene = thesis_fast_scene(engine, "lab", "auto", periods, grains)
         root = work / "engines" / f"bed_{tag}"
-        mesh = root / "container.stl" if stages.needs_mesh(bed_scene) else None
-        if not (root / "relax" / "bed.json").exists():
+        mesh = root / layout.CONTAINER_MESH if stages.needs_mesh(bed_scene) else None
+        if not (root / layout.BED_SUMMARY).exists():
             for sub in ("pack", "relax"):
                 (root / sub).mkdir(parents=True, exist_ok=True)
             if mesh:
                 stages.write_mesh(bed_scene, mesh)
-            stages.pack(stage_view(bed_scene, "pack"), mesh, root / "pack" / "pack.restart")
-            stages.relax(stage_view(bed_scene, "relax"), mesh, root / "pack" / "pack.restart",
-                         root / "relax" / "relax.restart", root / "relax" / "bed.dump",
-                         root / "relax" / "bed.json")
+            stages.pack(stage_view(bed_scene, "pack"), mesh, root / layout.PACK_RESTART)
+            stages.relax(stage_view(bed_scene, "relax"), mesh, root / layout.PACK_RESTART,
+                         root / layout.RELAX_RESTART, root / layout.BED_DUMP,
+                         root / layout.BED_SUMMARY)
         scene = thesis_fast_scene(engine, frame, walls, periods, grains, settle=False)
         out = work / "engines" / f"{tag}_{frame}_{walls}"
         shutil.rmtree(out, ignore_errors=True)
         out.mkdir(parents=True)
         shake_mesh = None
         if stages.needs_mesh(scene):
-            shake_mesh = out / "container.stl"
+            shake_mesh = out / layout.CONTAINER_MESH
             stages.write_mesh(scene, shake_mesh)
         measured_shake(scene, shake_mesh, root, out, 1)
         log = out / f"{engine}.log"
         if engine == "yade":        # no Loop time line: the shake's own steps and CPU seconds
-            progress = json.loads((out / "progress.json").read_text())
+            progress = json.loads((out / layout.PROGRESS).read_text())
             ps, t = scene["shake"]["steps"] * scene["checks"]["atoms"], progress["cpu_time"]
         else:
             ps, t = particle_steps(log, shake_only=True)
@@ -518,14 +547,14 @@ def record_overhead(work: Path, periods: int) -> None:
     cfg["run"].update(periods=periods, checkpoint_interval=periods + 1, early_stop_periods=None)
     scene = derive_scene(resolve_config(cfg), resolved=True)
     root = work / "mini_bed"
-    if not (root / "relax" / "relax.restart").exists():
+    if not (root / layout.RELAX_RESTART).exists():
         for sub in ("pack", "relax"):
             (root / sub).mkdir(parents=True, exist_ok=True)
-        stages.pack(stage_view(scene, "pack"), None, root / "pack" / "pack.restart")
-        stages.relax(stage_view(scene, "relax"), None, root / "pack" / "pack.restart",
-                     root / "relax" / "relax.restart", root / "relax" / "bed.dump",
-                     root / "relax" / "bed.json")
-    bed = json.loads((root / "relax" / "bed.json").read_text())
+        stages.pack(stage_view(scene, "pack"), None, root / layout.PACK_RESTART)
+        stages.relax(stage_view(scene, "relax"), None, root / layout.PACK_RESTART,
+                     root / layout.RELAX_RESTART, root / layout.BED_DUMP,
+                     root / layout.BED_SUMMARY)
+    bed = json.loads((root / layout.BED_SUMMARY).read_text())
     rows = {}
     # (a) the shake deck without the record: rendered with no record, run as it is.
     out = work / "record_none"
@@ -533,12 +562,10 @@ def record_overhead(work: Path, periods: int) -> None:
     out.mkdir(parents=True)
     view = stage_view(scene, "shake")
     deck = render_deck("liggghts", "shake", view, mesh_file=None,
-                       restart_in=str((root / "relax" / "relax.restart").resolve()),
-                       series_out="series.dat.part", final_dump="final.dump.part",
-                       restart_out="shake.restart.part", checkpoint="checkpoint.*.restart",
-                       resume_step=None, snapshots="snapshots.dump.part", es=None, sr=None)
+                       restart_in=str((root / layout.RELAX_RESTART).resolve()),
+                       **DECK_PARTS, resume_step=None, es=None, sr=None)
     res = run_deck(deck, out, engine="liggghts", stage="shake", run="record_none",
-                   outputs=["series.dat", "final.dump", "shake.restart"],
+                   outputs=[layout.name(layout.SERIES), layout.name(layout.FINAL_DUMP), layout.name(layout.SHAKE_RESTART)],
                    total_steps=scene["shake"]["steps"])
     rows["no record"] = (res["cpu_time"], 0, 0)
     # (b) with the record; (c) with the record and the early-stop check every period.
@@ -547,9 +574,10 @@ def record_overhead(work: Path, periods: int) -> None:
         s = derive_scene(resolve_config(cfg), resolved=True)
         out = work / ("record_" + ("check" if stay else "only"))
         shutil.rmtree(out, ignore_errors=True)
-        res = stages.shake(stage_view(s, "shake"), None, root / "relax" / "relax.restart",
-                           out / "series.dat", out / "final.dump", out / "shake.restart",
-                           bed_file=root / "relax" / "bed.json")
+        res = stages.shake(stage_view(s, "shake"), None, root / layout.RELAX_RESTART,
+                           out / layout.name(layout.SERIES), out / layout.name(layout.FINAL_DUMP),
+                     out / layout.name(layout.SHAKE_RESTART),
+                           bed_file=root / layout.BED_SUMMARY)
         rows[name] = (res["cpu_time"], res["surface_record_bytes"] / periods,
                       res["surface_record_gz_bytes"] / periods)
     base = rows["no record"][0]
@@ -566,8 +594,6 @@ def snapshot_cost(work: Path, periods: int) -> None:
     """Section 10: what the default config's snapshots (run.snapshot_interval) cost: the
     default scene shaken from one settled bed with the config's snapshot cadence and without
     snapshots, side by side (the order alternated over two rounds)."""
-    import json
-
     cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
     every = cfg["run"].get("snapshot_interval")
     cfg["name"] = "snapshot_bench"
@@ -589,12 +615,12 @@ def snapshot_cost(work: Path, periods: int) -> None:
                              resolved=True)
             out = work / f"snapshots_{'on' if interval else 'off'}"
             shutil.rmtree(out, ignore_errors=True)
-            res = stages.shake(stage_view(s, "shake"), root / "container.stl",
-                               root / "relax" / "relax.restart", out / "series.dat",
-                               out / "final.dump", out / "shake.restart",
-                               bed_file=root / "relax" / "bed.json")
+            res = stages.shake(stage_view(s, "shake"), root / layout.CONTAINER_MESH,
+                               root / layout.RELAX_RESTART, out / layout.name(layout.SERIES),
+                               out / layout.name(layout.FINAL_DUMP), out / layout.name(layout.SHAKE_RESTART),
+                               bed_file=root / layout.BED_SUMMARY)
             cpu[name].append(res["cpu_time"])
-            snap = out / "snapshots.dump.gz"
+            snap = out / layout.name(layout.SNAPSHOTS)
             if interval and snap.exists():
                 size = snap.stat().st_size
     ref = np.mean(cpu["no snapshots"])
@@ -628,7 +654,7 @@ def pipeline_overhead(work: Path, periods: int) -> None:
         print(f"\n(pipeline not measured: snakemake failed)\n{proc.stderr[-2000:]}")
         return
     engine = {}
-    for p in (pdir / "results").rglob("progress.json"):
+    for p in (pdir / layout.RESULTS).rglob(layout.PROGRESS):
         stage = p.parent.name
         engine[stage] = engine.get(stage, 0.0) + json.loads(p.read_text())["elapsed"]
     inside = sum(engine.values())

@@ -11,18 +11,16 @@ would stop the run is printed beside the run's first crossing."""
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
 from nutshake.derive.config import load_yaml  # noqa: E402
 from nutshake.derive.experiments import expand  # noqa: E402
-sys.path.insert(0, str(ROOT / "bench"))
+from nutshake.io import layout  # noqa: E402
 from stop_streak import stall_period  # noqa: E402
 
 
@@ -36,7 +34,7 @@ def main(argv=None) -> int:
     print("| folder | experiment | run | first crossing (T) | the stall test stops it at (T) |")
     print("|---|---|---|---|---|")
     for folder in args.folders:
-        for table in sorted(folder.glob("*/runs/*/post/trajectory.csv")):
+        for table in sorted(folder.glob(f"*/{layout.RUNS}/*/{layout.TRAJECTORY}")):
             exp, run = table.parts[-5], table.parts[-3]
             if (exp, run) not in scenes:
                 continue

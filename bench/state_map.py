@@ -26,8 +26,9 @@ import pandas as pd
 from nutshake.derive.config import load_yaml
 from nutshake.derive.experiments import expand
 from nutshake.derive.vibration import derive_vibration, inelastic_ball
-from nutshake.figures.run import STATE_COLOURS
+from nutshake.figures.trajectory import STATE_COLOURS
 from nutshake.figures.style import plt
+from nutshake.io import layout
 from nutshake.io.readers import read_series
 from nutshake.measure import state
 
@@ -40,15 +41,15 @@ def read_map(results: Path, config: dict) -> tuple[pd.DataFrame, dict[str, pd.Da
     rows, flights = [], {}
     for name, exp in expand(config).items():
         for run in exp.runs:
-            series_file = results / "results" / name / "runs" / run.name / "shake" / "series.dat"
-            bed_file = results / "results" / name / "beds" / run.bed / "relax" / "bed.json"
+            series_file = results / "results" / name / layout.RUNS / run.name / layout.SERIES
+            bed_file = results / "results" / name / layout.BEDS / run.bed / layout.BED_SUMMARY
             if not series_file.exists():
                 continue
             table, run_state = state.of_run(read_series(series_file), run.scene,
                                             json.loads(bed_file.read_text()))
             v = run.scene["vibration"]
             flights[f"{name}_{run.name}"] = table
-            progress = json.loads((series_file.parent / "progress.json").read_text())
+            progress = json.loads((series_file.parent / layout.PROGRESS).read_text())
             rows.append({"experiment": name, "run": run.name, "gamma": v["gamma"],
                          "amplitude": v["amplitude"], "phase": v["phase"],
                          "seed": run.scene["seeds"]["run"],

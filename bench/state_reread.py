@@ -28,6 +28,7 @@ import pandas as pd
 
 from nutshake.derive.config import load_yaml
 from nutshake.derive.experiments import expand, same_runs
+from nutshake.io import layout
 from nutshake.io.readers import read_series
 from nutshake.measure import state, tables
 
@@ -65,19 +66,19 @@ def reread_folder(folder: Path, config: dict) -> list[dict]:
     rows = []
     for name, exp in experiments.items():
         for run in exp.runs:
-            run_dir = folder / name / "runs" / run.name
-            bed_file = folder / name / "beds" / run.bed / "relax" / "bed.json"
-            if not (run_dir / "shake" / "series.dat").exists() or not bed_file.exists():
+            run_dir = folder / name / layout.RUNS / run.name
+            bed_file = folder / name / layout.BEDS / run.bed / layout.BED_SUMMARY
+            if not (run_dir / layout.SERIES).exists() or not bed_file.exists():
                 continue
-            flights, run_state = state.of_run(read_series(run_dir / "shake" / "series.dat"),
+            flights, run_state = state.of_run(read_series(run_dir / layout.SERIES),
                                               run.scene, json.loads(bed_file.read_text()))
-            flights.to_csv(run_dir / "post" / "flights.csv.gz", index=False,
+            flights.to_csv(run_dir / (layout.FLIGHTS + ".gz"), index=False,
                            float_format="%.5g")
             states[(name, run.name)] = run_state
             row = {}
-            result = _with_state(run_dir / "post" / "segregation.csv", {run.name: run_state})
+            result = _with_state(run_dir / layout.SEGREGATION, {run.name: run_state})
             if result is not None:
-                result.to_csv(run_dir / "post" / "segregation.csv", index=False,
+                result.to_csv(run_dir / layout.SEGREGATION, index=False,
                               float_format="%.6g")
                 row = result.iloc[0].to_dict()
             rows.append({"seed": seed, "experiment": name, "run": run.name, **run.values,
@@ -86,11 +87,11 @@ def reread_folder(folder: Path, config: dict) -> list[dict]:
         # A run that is the very simulation of another has that one's state.
         of_exp = {run.name: states.get((name, run.name)) or states.get(same.get((name, run.name)))
                   for run in exp.runs}
-        table = _with_state(folder / name / "segregation.csv",
+        table = _with_state(layout.experiment_table(name, folder),
                             {k: v for k, v in of_exp.items() if v})
         if table is not None:
-            table.to_csv(folder / name / "segregation.csv", index=False, float_format="%.6g")
-            tables.summarise(table, exp.swept).to_csv(folder / name / "summary.csv",
+            table.to_csv(layout.experiment_table(name, folder), index=False, float_format="%.6g")
+            tables.summarise(table, exp.swept).to_csv(layout.experiment_summary(name, folder),
                                                        index=False, float_format="%.6g")
     return rows
 

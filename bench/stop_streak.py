@@ -26,10 +26,9 @@ import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
 
 import reanalyse_rest  # noqa: E402
+from nutshake.io import layout
 from nutshake.io import readers  # noqa: E402
 from nutshake.measure import analysis, sampling  # noqa: E402
 
@@ -53,10 +52,10 @@ def stall_period(rest: pd.DataFrame, scene, bed, window: int, last: float) -> fl
 
 def streak_rows(run_dir: Path, scene, bed_name: str) -> list[dict]:
     """One row per streak length for one run."""
-    series = readers.read_series(run_dir / "series.dat")
-    bed = json.loads((run_dir.parent / "beds" / bed_name / "bed.json").read_text())
+    series = readers.read_series(run_dir / layout.name(layout.SERIES))
+    bed = json.loads((run_dir.parent / layout.BEDS / bed_name / layout.name(layout.BED_SUMMARY)).read_text())
     if scene["scene"] == "tracer":
-        traj = pd.read_csv(run_dir / "trajectory.csv")
+        traj = pd.read_csv(run_dir / layout.name(layout.TRAJECTORY))
         table = analysis.tracer_table(series, scene, bed,
                                       reanalyse_rest.surfaces_of(traj, series, scene))
         rest = table[table["rest_sample"] & ~table["tracer_in_flight"]]

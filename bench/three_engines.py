@@ -27,9 +27,9 @@ import pandas as pd
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
 from nutshake.derive.scene import derive_scene  # noqa: E402
+from nutshake.io import layout
 from nutshake.run.local import run_scene  # noqa: E402
 
 ENGINES = ("liggghts", "lammps", "yade")
@@ -66,7 +66,7 @@ def one(args) -> dict:
         out = run_scene(scene, root)
     except Exception as exc:      # one failed run is a row that says so, not a lost table
         return {"engine": engine, "seed": seed, "failed": f"{type(exc).__name__}: {exc}"[:300]}
-    progress = {s: json.loads((root / s / "progress.json").read_text())
+    progress = {s: json.loads((root / s / layout.PROGRESS).read_text())
                 for s in ("pack", "relax", "shake")}
     r, bed = out["result"], out["bed"]
     steps = scene["shake"]["steps"]

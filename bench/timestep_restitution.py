@@ -11,14 +11,12 @@ larger ones by more)."""
 from __future__ import annotations
 
 import argparse
-import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
 from nutshake.derive.config import load_config  # noqa: E402
 from nutshake.derive.scene import derive_scene  # noqa: E402

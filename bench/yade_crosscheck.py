@@ -16,39 +16,38 @@ from __future__ import annotations
 
 import argparse
 import shutil
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
 
 import fullsize_validation as fv  # noqa: E402
 from nutshake.derive.config import resolve_config  # noqa: E402
 from nutshake.derive.scene import derive_scene, stage_view  # noqa: E402
-from nutshake.run import stages  # noqa: E402
+from nutshake.io import layout  # noqa: E402
+from nutshake.measure.post import post  # noqa: E402
 
 
 def yade_post(work: Path, seed: int, out: Path) -> pd.DataFrame:
     run = work / f"yade_seed{seed}"
-    if (run / "post" / "trajectory.csv").exists():
-        shutil.copy(run / "post" / "trajectory.csv", out / "yade_trajectory.csv")
-        shutil.copy(run / "post" / "segregation.csv", out / "yade_segregation.csv")
+    if (run / layout.TRAJECTORY).exists():
+        shutil.copy(run / layout.TRAJECTORY, out / "yade_trajectory.csv")
+        shutil.copy(run / layout.SEGREGATION, out / "yade_segregation.csv")
     else:
-        shake = run / "shake"
-        series = next(p for p in (shake / "series.dat", shake / "series.dat.part") if p.exists())
-        surface = next(p for p in (shake / "surface.dump.gz", shake / "surface.dump.part")
+        shake = run / layout.SHAKE
+        series = next(p for p in (run / layout.SERIES, shake / (layout.name(layout.SERIES) + ".part"))
+                      if p.exists())
+        surface = next(p for p in (run / layout.SURFACE, shake / (layout.SURFACE_RECORD + ".part"))
                        if p.exists())
         scene = derive_scene(resolve_config(fv.setting_config(seed, "yade", 24)), resolved=True)
         shutil.copy(series, out / "yade_series.dat")
-        stages.post(stage_view(scene, "post"), out / "yade_series.dat",
-                    work / f"bed_seed{seed}_yade" / "relax" / "bed.json",
+        post(stage_view(scene, "post"), out / "yade_series.dat",
+                    work / f"bed_seed{seed}_yade" / layout.BED_SUMMARY,
                     out / "yade_trajectory.csv", out / "yade_segregation.csv", None, surface)
-    shutil.copy(work / f"bed_seed{seed}_yade" / "relax" / "bed.json", out / f"yade_bed_seed{seed}.json")
-    shutil.copy(work / f"bed_seed{seed}" / "relax" / "bed.json", out / f"liggghts_bed_seed{seed}.json")
+    shutil.copy(work / f"bed_seed{seed}_yade" / layout.BED_SUMMARY, out / f"yade_bed_seed{seed}.json")
+    shutil.copy(work / f"bed_seed{seed}" / layout.BED_SUMMARY, out / f"liggghts_bed_seed{seed}.json")
     return pd.read_csv(out / "yade_trajectory.csv")
 
 
@@ -67,11 +66,11 @@ def main(argv=None) -> int:
     yade = yade_post(args.work, args.seed, args.out)
     lig = {}
     for seed in range(1, 6):
-        p = args.work / f"fast_seed{seed}" / "post" / "trajectory.csv"
+        p = args.work / f"fast_seed{seed}" / layout.TRAJECTORY
         if p.exists():
             lig[seed] = pd.read_csv(p)
     if args.seed in lig:
-        shutil.copy(args.work / f"fast_seed{args.seed}" / "post" / "trajectory.csv",
+        shutil.copy(args.work / f"fast_seed{args.seed}" / layout.TRAJECTORY,
                     args.out / f"liggghts_fast_seed{args.seed}_trajectory.csv")
     import matplotlib
     matplotlib.use("Agg")

@@ -29,12 +29,13 @@ from pathlib import Path
 
 import pandas as pd
 
-from nutshake.figures.run import STATE_COLOURS
+from nutshake.figures.trajectory import STATE_COLOURS
 from nutshake.figures.style import plt
 
 from nutshake.derive.config import load_yaml
 from nutshake.derive.experiments import expand
 from nutshake.derive.scene import stage_view
+from nutshake.io import layout
 from nutshake.io import readers
 from nutshake.measure import state
 from nutshake.run import stages
@@ -69,14 +70,14 @@ def case_run(case: str, periods: int, engine: str):
 def liggghts_bed(work: Path, case: str) -> Path:
     exp, run = case_run(case, 1, "liggghts")
     root = work / case / "bed_liggghts"
-    if not (root / "relax" / "bed.json").exists():
+    if not (root / layout.BED_SUMMARY).exists():
         bed = exp.beds[run.bed]
         for sub in ("pack", "relax"):
             (root / sub).mkdir(parents=True, exist_ok=True)
-        stages.pack(stage_view(bed, "pack"), None, root / "pack" / "pack.restart")
-        stages.relax(stage_view(bed, "relax"), None, root / "pack" / "pack.restart",
-                     root / "relax" / "relax.restart", root / "relax" / "bed.dump",
-                     root / "relax" / "bed.json")
+        stages.pack(stage_view(bed, "pack"), None, root / layout.PACK_RESTART)
+        stages.relax(stage_view(bed, "relax"), None, root / layout.PACK_RESTART,
+                     root / layout.RELAX_RESTART, root / layout.BED_DUMP,
+                     root / layout.BED_SUMMARY)
     return root
 
 
@@ -84,21 +85,21 @@ def yade_bed(work: Path, case: str, periods: int) -> tuple[Path, Path]:
     exp, run = case_run(case, periods, "yade")
     source = liggghts_bed(work, case)
     root = work / case / "bed_yade"
-    mesh = root / "container.stl"
-    if not (root / "relax" / "bed.json").exists():
+    mesh = root / layout.CONTAINER_MESH
+    if not (root / layout.BED_SUMMARY).exists():
         bed = exp.beds[run.bed]
         for sub in ("pack", "relax"):
             (root / sub).mkdir(parents=True, exist_ok=True)
         stages.write_mesh(bed, mesh)
-        stages.transfer_bed(stage_view(bed, "pack"), mesh, source / "relax" / "bed.dump",
-                            root / "pack" / "pack.restart")
-        stages.relax(stage_view(bed, "relax"), mesh, root / "pack" / "pack.restart",
-                     root / "relax" / "relax.restart", root / "relax" / "bed.dump",
-                     root / "relax" / "bed.json")
+        stages.transfer_bed(stage_view(bed, "pack"), mesh, source / layout.BED_DUMP,
+                            root / layout.PACK_RESTART)
+        stages.relax(stage_view(bed, "relax"), mesh, root / layout.PACK_RESTART,
+                     root / layout.RELAX_RESTART, root / layout.BED_DUMP,
+                     root / layout.BED_SUMMARY)
     return root, mesh
 
 
-def layout(work: Path, case: str, engine: str, periods: int) -> tuple[dict, Path, Path]:
+def shake_folders(work: Path, case: str, engine: str, periods: int) -> tuple[dict, Path, Path]:
     """A shake's scene (YADE's settling after the shake cut to SETTLE_CHECKS), its settled
     bed's folder and its own folder, as :func:`shake` uses them; nothing runs."""
     scene = copy.deepcopy(case_run(case, periods, engine)[1].scene)
@@ -110,38 +111,38 @@ def layout(work: Path, case: str, engine: str, periods: int) -> tuple[dict, Path
 
 def shake(work: Path, case: str, engine: str, periods: int) -> None:
     """Shake a case's bed with an engine (once: a finished series is kept)."""
-    scene, bed, out = layout(work, case, engine, periods)
+    scene, bed, out = shake_folders(work, case, engine, periods)
     if engine == "yade":
         yade_bed(work, case, periods)
-        mesh = out / "container.stl"
+        mesh = out / layout.CONTAINER_MESH
         out.mkdir(parents=True, exist_ok=True)
         stages.write_mesh(scene, mesh)
     else:
         liggghts_bed(work, case)
         mesh = None
-    series = out / "series.dat"
+    series = out / layout.name(layout.SERIES)
     if not series.exists():
         out.mkdir(parents=True, exist_ok=True)
-        stages.shake(stage_view(scene, "shake"), mesh, bed / "relax" / "relax.restart", series,
-                     out / "final.dump", out / "shake.restart",
-                     bed_file=bed / "relax" / "bed.json")
+        stages.shake(stage_view(scene, "shake"), mesh, bed / layout.RELAX_RESTART, series,
+                     out / layout.name(layout.FINAL_DUMP), out / layout.name(layout.SHAKE_RESTART),
+                     bed_file=bed / layout.BED_SUMMARY)
 
 
 def summarise(work: Path, case: str, engine: str, periods: int) -> dict:
     """The state of a shake from its series (the partial one of a shake stopped in its
     settling after the last period: the state needs nothing after it), with its per-period
     flights written to WORK."""
-    scene, bed, out = layout(work, case, engine, periods)
+    scene, bed, out = shake_folders(work, case, engine, periods)
     # The series as the shake left it: whole, still being written (.part), or kept as .failed
     # when the bed was still moving at the end of the cut settling (the shake's check after
     # its last period; every period of the series is whole).
-    series = next(p for p in (out / "series.dat", out / "series.dat.part",
-                              out / "series.dat.failed") if p.exists())
-    bed_json = json.loads((bed / "relax" / "bed.json").read_text())
+    series = next(p for p in (out / layout.name(layout.SERIES), out / (layout.name(layout.SERIES) + ".part"),
+                              out / (layout.name(layout.SERIES) + ".failed")) if p.exists())
+    bed_json = json.loads((bed / layout.BED_SUMMARY).read_text())
     periods_table, run_state = state.of_run(readers.read_series(series), scene, bed_json)
     periods_table.to_csv(work / f"{case}_{engine}_periods.csv", index=False,
                          float_format="%.5g")
-    progress = json.loads((out / "progress.json").read_text())
+    progress = json.loads((out / layout.PROGRESS).read_text())
     exp, run = case_run(case, periods, engine)
     return {"case": case, "engine": engine, "experiment": exp.name, "run": run.name,
             "frame": scene["vibration"]["frame"], "timestep": scene["shake"]["timestep"],
@@ -206,7 +207,7 @@ def main() -> None:
         shutil.copy(f, args.out / f.name)
     for case in args.cases:
         for kind in ("liggghts", "yade"):
-            src = args.work / case / f"bed_{kind}" / "relax" / "bed.json"
+            src = args.work / case / f"bed_{kind}" / layout.BED_SUMMARY
             if src.exists():
                 shutil.copy(src, args.out / f"{case}_bed_{kind}.json")
 

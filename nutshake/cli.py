@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 
 from nutshake.derive.config import ConfigError, iter_leaves, load_config, load_schema
+from nutshake.io import layout
 from nutshake.io.files import format_duration
 from nutshake.run.render import STAGES, render_deck
 from nutshake.derive.scene import derive_scene, stage_view
@@ -35,7 +36,7 @@ def simulation_status(results: str | Path = "results") -> list[dict]:
     """One row per simulation stage found under ``results`` (its ``progress.json``)."""
     rows = []
     here = socket.gethostname()
-    for progress in sorted(Path(results).glob("**/progress.json")):
+    for progress in sorted(Path(results).glob(f"**/{layout.PROGRESS}")):
         try:
             p = json.loads(progress.read_text())
             if not isinstance(p, dict):
@@ -45,7 +46,7 @@ def simulation_status(results: str | Path = "results") -> list[dict]:
             rows.append({"path": str(progress.parent), "stage": None, "status": "unreadable",
                          "fraction": 0.0, "periods": "-", "elapsed": None, "eta": None,
                          "message": f"{progress.name} unreadable ({exc}): the stage's own "
-                                    f"rule.log says what it did"})
+                                    f"{layout.RULE_LOG} says what it did"})
             continue
         status = p.get("status", "?")
         host = p.get("host")
@@ -120,15 +121,15 @@ def cmd_scene(args) -> int:
 def cmd_render(args) -> int:
     from nutshake.run.stages import early_stop_plan, surface_plan
     scene = _scene_of(args)
-    files = {"mesh_file": "../container.stl", "restart_in": "in.restart",
-             "restart_out": "out.restart", "bed_dump": "bed.dump", "series_out": "series.dat",
-             "final_dump": "final.dump",
-             "mesh_dump": "mesh/container_*.stl", "checkpoint": "checkpoint.*.restart",
-             "resume_step": None, "snapshots": "snapshots.dump", "data_file": "cloud.data",
+    files = {"mesh_file": f"../{layout.CONTAINER_MESH}", "restart_in": "in.restart",
+             "restart_out": "out.restart", "bed_dump": Path(layout.BED_DUMP).name,
+             "series_out": Path(layout.SERIES).name, "final_dump": Path(layout.FINAL_DUMP).name,
+             "mesh_dump": "mesh/container_*.stl", "checkpoint": layout.CHECKPOINT_GLOB,
+             "resume_step": None, "snapshots": layout.SNAPSHOT_RECORD, "data_file": "cloud.data",
              # The settled bed is not known before relax: the preview prints 0 for the record's
              # window offset.
              "es": early_stop_plan(scene, None),
-             "sr": surface_plan(scene, None, "surface.dump")}
+             "sr": surface_plan(scene, None, layout.SURFACE_RECORD)}
     sys.stdout.write(render_deck(scene["engine"], args.stage, stage_view(scene, args.stage),
                                  **files))
     return 0
@@ -170,25 +171,26 @@ def cmd_stop(args) -> int:
 
 def cmd_tables(args) -> int:
     """Every experiment's runs under ``results`` as markdown tables (rise or crossing times)."""
-    from nutshake.measure.tables import (RISE_RULES, markdown_table, partial_note,
-                                         stale_notes, table_keys, tables_over_folders)
+    from nutshake.measure.rules import RISE_RULES, is_tracer
+    from nutshake.measure.tables import (markdown_table, partial_note, stale_notes, table_keys,
+                                         tables_over_folders)
     found = False
     folders = args.results or [args.results_folder or "results"]
     current = _scene_hashes(args.config) if args.config else None
     # One table per experiment over every folder (batches of a study, other seeds).
     for name, (table, _) in tables_over_folders(folders).items():
-        path = Path(name) / "segregation.csv"
+        path = layout.experiment_table(name, Path())
         group, x = table_keys(table)
         # A table built from some of an experiment's runs (a seed run in part) says so.
         partial = [f"{folder}: {note} (its other runs not there; table.log names them)"
                    for folder in folders if (note := partial_note(Path(folder) / name))]
         if current is not None:
             partial += stale_notes(table, name, current, args.config)
-        if "rise_time_surface_periods" in table:
-            rules = [(r.name, r.words, r.answered) for r in RISE_RULES]
-            for definition, words, column in rules:
-                if column not in table:     # a table analysed before the rule existed
+        if is_tracer(table):
+            for rule in RISE_RULES:
+                if rule.answered not in table:     # a table analysed before the rule existed
                     continue
+                definition, words = rule.name, rule.words
                 print(f"\n### {path.parent.name}: rise time, {words}\n")
                 print("".join(f"{line}\n\n" for line in partial), end="")
                 print(markdown_table(table, x, group, definition))
@@ -350,7 +352,8 @@ def cmd_plan(args) -> int:
           + (f" ({n_runs - n_same} simulations: {n_same} are the same simulation as another "
              f"run, shaken once)" if n_same else "")
           + f" on {n_beds} bed{'s' if n_beds != 1 else ''}; throughput "
-          f"{'calibrated on this machine (' + str(args.calibration) + ')' if calibration else 'as measured on this project machine (nutshake/studies/data/calibration.yaml)'}"
+          + (f"calibrated on this machine ({args.calibration})" if calibration else
+             "as measured on this project machine (nutshake/studies/data/calibration.yaml)")
           + ("; answer times refitted (" + str(args.calibration) + ")" if model else "")
           + (f"; finished simulations as measured in {args.results}" if args.results else ""))
     if not args.quiet:
@@ -485,8 +488,8 @@ def main(argv=None) -> int:
     p.add_argument("-j", "--cores", type=int, default=2, help="cores of snakemake -j here")
     p.add_argument("--calibrate", action="store_true",
                    help="measure this machine's throughput first (runs LIGGGHTS, about a minute)")
-    p.add_argument("--calibration", default=str(Path("results") / "calibration.json"),
-                   help="this machine's measured throughput (default: results/calibration.json)")
+    p.add_argument("--calibration", default=layout.CALIBRATION,
+                   help="this machine's measured throughput (default: %(default)s)")
     p.add_argument("--calibrate-answers", nargs="+", default=None, metavar="TABLE",
                    help="refit the answer time model on measured runs first (CSV tables with "
                         "a role column, 'fit' or 'check': nutshake.studies.answers) and store "

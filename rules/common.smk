@@ -9,6 +9,7 @@ from snakemake.exceptions import WorkflowError
 
 from nutshake.studies.resources import mem_mb, mpi_resource, runtime_minutes
 from nutshake.derive.config import ConfigError, defaults_unlike, load_yaml
+from nutshake.io import layout
 from nutshake.io.files import file_sha256
 from nutshake.run.render import template_files
 from nutshake.run.settled import DamagedBed, check_results as check_settled_beds
@@ -59,7 +60,7 @@ def _one_of(names):
 TRACER_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind == "tracer")
 BIDISPERSE_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind != "tracer")
 
-RESULTS = "results"
+RESULTS = layout.RESULTS
 if Path(RESULTS).exists() and not Path(RESULTS).is_dir():
     raise WorkflowError(f"'{Path(RESULTS).resolve()}' is a file, where the results folder "
                         f"should be: move it away (nothing was run)")
@@ -73,7 +74,7 @@ _REPLACED = (replaced.find_replaced(MAIN_EXPERIMENTS, RESULTS, SAME)
 if _REPLACED:
     print(f"nutshake: {len(_REPLACED)} finished result(s) were made from another scene than "
           f"the config's; a run that remakes them keeps them under "
-          f"<experiment>/{replaced.EARLIER}/ first: " + "; ".join(r.line() for r in _REPLACED),
+          f"<experiment>/{layout.EARLIER}/ first: " + "; ".join(r.line() for r in _REPLACED),
           file=sys.stderr)
 
 
@@ -103,8 +104,18 @@ wildcard_constraints:
     bed="[A-Za-z0-9][A-Za-z0-9_.-]*",
     run="[A-Za-z0-9][A-Za-z0-9_.-]*",
 
-BED_DIR = f"{RESULTS}/{{exp}}/beds/{{bed}}"
-RUN_DIR = f"{RESULTS}/{{exp}}/runs/{{run}}"
+BED_DIR = layout.bed_dir("{exp}", "{bed}", RESULTS)
+RUN_DIR = layout.run_dir("{exp}", "{run}", RESULTS)
+
+
+def bed_path(name):
+    """A file of the bed folder (a pattern with the exp and bed wildcards)."""
+    return layout.join(BED_DIR, name)
+
+
+def run_path(name):
+    """A file of the run folder (a pattern with the exp and run wildcards)."""
+    return layout.join(RUN_DIR, name)
 
 
 def bed_scene(wildcards):
@@ -132,20 +143,20 @@ def run_params(stage):
 def bed_of(wildcards):
     """The settled bed a run shakes."""
     bed = RUNS[(wildcards.exp, wildcards.run)].bed
-    return f"{RESULTS}/{wildcards.exp}/beds/{bed}"
+    return layout.bed_dir(wildcards.exp, bed, RESULTS)
 
 
 def bed_mesh(wildcards):
     """The container mesh of a bed, if its walls are a mesh (none for analytic walls)."""
     if BEDS[(wildcards.exp, wildcards.bed)]["container"]["walls"] != "mesh":
         return []
-    return f"{RESULTS}/{wildcards.exp}/beds/{wildcards.bed}/container.stl"
+    return layout.join(layout.bed_dir(wildcards.exp, wildcards.bed, RESULTS), layout.CONTAINER_MESH)
 
 
 def run_mesh(wildcards):
     if RUNS[(wildcards.exp, wildcards.run)].scene["container"]["walls"] != "mesh":
         return []
-    return f"{bed_of(wildcards)}/container.stl"
+    return layout.join(bed_of(wildcards), layout.CONTAINER_MESH)
 
 
 @functools.lru_cache(maxsize=None)
@@ -161,9 +172,9 @@ def _template_digest(scene, stage):
 def _stage_scene(wildcards, stage):
     if stage in ("pack", "relax"):
         return (BEDS[(wildcards.exp, wildcards.bed)],
-                f"{RESULTS}/{wildcards.exp}/beds/{wildcards.bed}")
+                layout.bed_dir(wildcards.exp, wildcards.bed, RESULTS))
     return (RUNS[(wildcards.exp, wildcards.run)].scene,
-            f"{RESULTS}/{wildcards.exp}/runs/{wildcards.run}")
+            layout.run_dir(wildcards.exp, wildcards.run, RESULTS))
 
 
 def view_record(stage):
@@ -176,7 +187,7 @@ def view_record(stage):
     def path(wildcards):
         scene, folder = _stage_scene(wildcards, stage)
         key = replaced.view_key(stage_view(scene, stage), _template_digest(scene, stage))
-        return replaced.view_file(folder, stage, key)
+        return layout.view_file(folder, stage, key)
     return path
 
 
@@ -184,17 +195,17 @@ def view_record(stage):
 # new view here, newer than them (nutshake.run.replaced.ensure_view): Snakemake plans them by
 # modification time, with or without its own record of the earlier run.
 if workflow.is_main_process and Path(RESULTS).is_dir():
-    _stage_folders = [(s, BEDS[k], f"{RESULTS}/{k[0]}/beds/{k[1]}") for k in BEDS
+    _stage_folders = [(s, BEDS[k], layout.bed_dir(*k, RESULTS)) for k in BEDS
                       for s in ("pack", "relax")]
-    _stage_folders += [(s, RUNS[k].scene, f"{RESULTS}/{k[0]}/runs/{k[1]}") for k in RUNS
+    _stage_folders += [(s, RUNS[k].scene, layout.run_dir(*k, RESULTS)) for k in RUNS
                        if k not in SAME for s in ("shake", "post")]
     _renew = {(r.start_folder.as_posix(), r.first_stage) for r in _REPLACED}
     for _stage, _scene, _folder in _stage_folders:
         if Path(_folder).is_dir():
             _view, _digest = stage_view(_scene, _stage), _template_digest(_scene, _stage)
             replaced.ensure_view(
-                replaced.view_file(_folder, _stage, replaced.view_key(_view, _digest)),
-                _view, _digest, f"{_folder}/{replaced.FIRST_OUTPUT[_stage]}",
+                layout.view_file(_folder, _stage, replaced.view_key(_view, _digest)),
+                _view, _digest, layout.join(_folder, layout.FIRST_OUTPUT[_stage]),
                 renew=(Path(_folder).as_posix(), _stage) in _renew)
 
 
@@ -227,21 +238,21 @@ def simulated_beds(name):
 def all_targets():
     out = []
     for name, exp in MAIN_EXPERIMENTS.items():
-        out += experiment_runs(name, "plots/trajectory.png")
-        out += experiment_runs(name, "plots/slice.png")
-        out += experiment_runs(name, "scene.json")
-        out += [f"{RESULTS}/{name}/segregation.csv", f"{RESULTS}/{name}/summary.csv",
-                f"{RESULTS}/{name}/figures/trajectories.png"]
+        out += experiment_runs(name, layout.TRAJECTORY_FIGURE)
+        out += experiment_runs(name, layout.SLICE_FIGURE)
+        out += experiment_runs(name, layout.SCENE)
+        out += [layout.experiment_table(name, RESULTS), layout.experiment_summary(name, RESULTS),
+                layout.experiment_figure(name, "trajectories", RESULTS)]
         if exp.x_key:
-            out.append(f"{RESULTS}/{name}/figures/segregation_time.png")
+            out.append(layout.experiment_figure(name, "segregation_time", RESULTS))
         if exp.scene_kind == "tracer":
-            out.append(f"{RESULTS}/{name}/figures/paths.png")
+            out.append(layout.experiment_figure(name, "paths", RESULTS))
         if exp.figure:
-            out.append(f"{RESULTS}/{name}/figures/{exp.figure}.png")
+            out.append(layout.experiment_figure(name, exp.figure, RESULTS))
         # The shake's snapshots as a ParaView time series, where the config asks for them.
         out += snapshot_series(name, exp)
     if COLLAPSE:
-        out.append(f"{RESULTS}/collapse/collapse.png")
+        out.append(layout.collapse_file("figure", RESULTS))
     return out
 
 
@@ -257,15 +268,17 @@ def derived_info(name):
 def vtk_targets():
     out = []
     for name, exp in MAIN_EXPERIMENTS.items():
-        out += [f"{RESULTS}/{name}/beds/{b}/relax/bed.vtk" for b in simulated_beds(name)]
-        out += experiment_runs(name, "shake/final.vtk")
+        out += [layout.vtk_of(layout.join(layout.bed_dir(name, b, RESULTS), layout.BED_DUMP))
+                for b in simulated_beds(name)]
+        out += experiment_runs(name, layout.vtk_of(layout.FINAL_DUMP))
         out += snapshot_series(name, exp)
     return out
 
 
 def snapshot_series(name, exp):
     """The ParaView series of an experiment's runs that write snapshots (run.snapshot_interval)."""
-    return [f"{RESULTS}/{name}/runs/{r.name}/shake/snapshots.pvd" for r in exp.runs
+    return [layout.join(layout.run_dir(name, r.name, RESULTS), layout.SNAPSHOT_SERIES)
+            for r in exp.runs
             if r.scene["shake"]["snapshot_every"] and (name, r.name) not in SAME]
 
 
@@ -307,9 +320,10 @@ def runtime_of(stage):
 
 
 def settled_file(name):
-    """A file of the settled bed a run shakes (relax/NAME)."""
+    """A file of the settled bed a run shakes (``name``: a bed folder's file in nutshake.io.layout).
+    """
     def path(wildcards):
-        return f"{bed_of(wildcards)}/relax/{name}"
+        return layout.join(bed_of(wildcards), name)
     return path
 
 
@@ -324,11 +338,11 @@ def run_surface_record(wildcards):
     """The upper-layer record of a tracer run (none for a bidisperse one)."""
     if run_scene(wildcards)["scene"] != "tracer":
         return []
-    return [f"{RESULTS}/{wildcards.exp}/runs/{wildcards.run}/shake/surface.dump.gz"]
+    return [layout.join(layout.run_dir(wildcards.exp, wildcards.run, RESULTS), layout.SURFACE)]
 
 
 def run_snapshots(wildcards):
-    return f"{RESULTS}/{wildcards.exp}/runs/{wildcards.run}/shake/snapshots.dump.gz"
+    return layout.join(layout.run_dir(wildcards.exp, wildcards.run, RESULTS), layout.SNAPSHOTS)
 
 
 def experiment_info(wildcards):

@@ -2,24 +2,26 @@
 
 
 rule container_mesh:
-    """The container's wall as an ASCII STL mesh (a moving mesh's walls only: LIGGGHTS in the lab frame)."""
+    """The container's wall as an ASCII STL mesh (a moving mesh's walls only: LIGGGHTS in the lab
+    frame)."""
     output:
-        mesh=f"{BED_DIR}/container.stl",
+        mesh=bed_path(layout.CONTAINER_MESH),
     params:
         scene=bed_container,
     log:
-        f"{BED_DIR}/container.log",
+        bed_path("container.log"),
     script:
         "../scripts/mesh.py"
 
 
 rule pack:
-    """Grains poured into the container (and the tracer on the floor, or the large family) until the bed's count is in."""
+    """Grains poured into the container (and the tracer on the floor, or the large family) until the
+    bed's count is in."""
     input:
         view=view_record("pack"),
         mesh=bed_mesh,
     output:
-        restart=f"{BED_DIR}/pack/pack.restart",
+        restart=bed_path(layout.PACK_RESTART),
     params:
         scene=bed_params("pack"),
     threads: bed_ranks
@@ -29,23 +31,24 @@ rule pack:
         runtime=runtime_of("pack"),
         mem_mb=bed_mem_mb,
     log:
-        f"{BED_DIR}/pack/rule.log",
+        layout.stage_log(BED_DIR, "pack"),
     benchmark:
-        f"{BED_DIR}/pack/benchmark.tsv"
+        layout.stage_benchmark(BED_DIR, "pack")
     script:
         "../scripts/pack.py"
 
 
 rule run_scene:
-    """The run's derived scene (every value the decks print), as scene.json beside its outputs."""
+    """The run's derived scene (every value the decks print), as its scene file beside its outputs.
+    """
     input:
-        # The post's view carries the whole scene's hash: any edit re-writes scene.json.
+        # The post's view carries the whole scene's hash: any edit re-writes the scene file.
         view=view_record("post"),
     output:
-        scene=f"{RUN_DIR}/scene.json",
+        scene=run_path(layout.SCENE),
     params:
         scene=run_scene,
     log:
-        f"{RUN_DIR}/scene.log",
+        run_path("scene.log"),
     script:
         "../scripts/scene.py"

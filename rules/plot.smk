@@ -2,18 +2,19 @@
 
 
 rule plot_trajectory:
-    """The run's figure: the tracer's height with the free surface and the three rules, or the families, over a strip of the bed's state."""
+    """The run's figure: the tracer's height with the free surface and the three rules, or the
+    families, over a strip of the bed's state."""
     input:
-        table=f"{RUN_DIR}/post/trajectory.csv",
-        result=f"{RUN_DIR}/post/segregation.csv",
-        flights=f"{RUN_DIR}/post/flights.csv",
+        table=rules.post.output.table,
+        result=rules.post.output.result,
+        flights=rules.post.output.flights,
     output:
-        figure=report(f"{RUN_DIR}/plots/trajectory.png", caption="../report/trajectory.rst",
+        figure=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
                       category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
     params:
         scene=run_params("post"),
     log:
-        f"{RUN_DIR}/plots/trajectory.log",
+        run_path("plots/trajectory.log"),
     script:
         "../scripts/plot.py"
 
@@ -21,15 +22,15 @@ rule plot_trajectory:
 rule plot_slice:
     """The bed cut through the container's axis, before and after shaking."""
     input:
-        before=settled_file("bed.dump"),
-        after=f"{RUN_DIR}/shake/final.dump",
+        before=settled_file(layout.BED_DUMP),
+        after=rules.shake.output.final_dump,
     output:
-        figure=report(f"{RUN_DIR}/plots/slice.png", caption="../report/slice.rst",
+        figure=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
                       category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
     params:
         scene=run_params("post"),
     log:
-        f"{RUN_DIR}/plots/slice.log",
+        run_path("plots/slice.log"),
     script:
         "../scripts/slice.py"
 
@@ -37,16 +38,17 @@ rule plot_slice:
 rule experiment_trajectories:
     """Every run's trajectory of an experiment, a panel per group."""
     input:
-        table=f"{RESULTS}/{{exp}}/segregation.csv",
-        trajectories=of_every_run("post/trajectory.csv"),
+        table=rules.experiment_table.output.table,
+        trajectories=of_every_run(layout.TRAJECTORY),
     output:
-        figure=report(f"{RESULTS}/{{exp}}/figures/trajectories.png", category="Experiments",
+        figure=report(layout.experiment_figure("{exp}", "trajectories", RESULTS),
+                      category="Experiments",
                       subcategory="{exp}", caption="../report/trajectories.rst"),
     params:
         experiment=experiment_info,
         figure="trajectories",
     log:
-        f"{RESULTS}/{{exp}}/figures/trajectories.log",
+        layout.experiment_file("{exp}", "figures/trajectories.log", RESULTS),
     script:
         "../scripts/experiment_figure.py"
 
@@ -54,16 +56,17 @@ rule experiment_trajectories:
 rule experiment_segregation_time:
     """The rise or crossing time against the experiment's swept value."""
     input:
-        table=f"{RESULTS}/{{exp}}/segregation.csv",
-        trajectories=of_every_run("post/trajectory.csv"),
+        table=rules.experiment_table.output.table,
+        trajectories=of_every_run(layout.TRAJECTORY),
     output:
-        figure=report(f"{RESULTS}/{{exp}}/figures/segregation_time.png", category="Experiments",
+        figure=report(layout.experiment_figure("{exp}", "segregation_time", RESULTS),
+                      category="Experiments",
                       subcategory="{exp}", caption="../report/segregation_time.rst"),
     params:
         experiment=experiment_info,
         figure="segregation_time",
     log:
-        f"{RESULTS}/{{exp}}/figures/segregation_time.log",
+        layout.experiment_file("{exp}", "figures/segregation_time.log", RESULTS),
     script:
         "../scripts/experiment_figure.py"
 
@@ -71,16 +74,16 @@ rule experiment_segregation_time:
 rule experiment_paths:
     """The tracer's paths in the (r, z) plane, every run of an experiment."""
     input:
-        table=f"{RESULTS}/{{exp}}/segregation.csv",
-        trajectories=of_every_run("post/trajectory.csv"),
+        table=rules.experiment_table.output.table,
+        trajectories=of_every_run(layout.TRAJECTORY),
     output:
-        figure=report(f"{RESULTS}/{{exp}}/figures/paths.png", category="Experiments",
+        figure=report(layout.experiment_figure("{exp}", "paths", RESULTS), category="Experiments",
                       subcategory="{exp}", caption="../report/paths.rst"),
     params:
         experiment=experiment_info,
         figure="paths",
     log:
-        f"{RESULTS}/{{exp}}/figures/paths.log",
+        layout.experiment_file("{exp}", "figures/paths.log", RESULTS),
     script:
         "../scripts/experiment_figure.py"
 
@@ -100,15 +103,15 @@ rule dump_to_vtk:
 rule snapshots_to_pvd:
     """The shake's snapshots (run.snapshot_interval) as a ParaView time series."""
     input:
-        series=f"{RUN_DIR}/shake/series.dat",
+        series=rules.shake.output.series,
     output:
-        pvd=f"{RUN_DIR}/shake/snapshots.pvd",
-        frames=directory(f"{RUN_DIR}/shake/snapshots"),
+        pvd=run_path(layout.SNAPSHOT_SERIES),
+        frames=directory(run_path(layout.SNAPSHOT_FRAMES)),
     params:
         snapshots=run_snapshots,
         scene=run_params("post"),
     log:
-        f"{RUN_DIR}/shake/snapshots.pvd.log",
+        run_path(layout.SNAPSHOT_SERIES + ".log"),
     script:
         "../scripts/pvd.py"
 
@@ -117,18 +120,19 @@ rule experiment_derived_figure:
     """Rise times against a derived quantity (the experiment's `figure`: aspect_ratio or
     density_ratio), with the rows drawn as a table beside the figure."""
     input:
-        table=f"{RESULTS}/{{exp}}/segregation.csv",
+        table=rules.experiment_table.output.table,
     output:
-        figure=report(f"{RESULTS}/{{exp}}/figures/{{figure}}.png", category="Experiments",
+        figure=report(layout.experiment_figure("{exp}", "{figure}", RESULTS),
+                      category="Experiments",
                       subcategory="{exp}", caption="../report/derived.rst"),
-        table=f"{RESULTS}/{{exp}}/{{figure}}.csv",
+        table=layout.experiment_file("{exp}", "{figure}.csv", RESULTS),
     wildcard_constraints:
         figure="aspect_ratio|density_ratio",
     params:
         runs=derived_runs,
         title=experiment_title,
     log:
-        f"{RESULTS}/{{exp}}/figures/{{figure}}.log",
+        layout.experiment_file("{exp}", "figures/{figure}.log", RESULTS),
     script:
         "../scripts/derived_figure.py"
 
@@ -137,17 +141,17 @@ rule collapse:
     """The tracer rise times of the experiments named by the config's `collapse` against the
     vibration velocity A omega and against Gamma, with a power law fitted to each."""
     input:
-        tables=[f"{RESULTS}/{name}/segregation.csv" for name in COLLAPSE],
+        tables=[layout.experiment_table(name, RESULTS) for name in COLLAPSE],
     output:
-        table=f"{RESULTS}/collapse/collapse.csv",
-        fits=report(f"{RESULTS}/collapse/collapse_fits.csv", category="Results tables"),
-        figure=report(f"{RESULTS}/collapse/collapse.png", category="Experiments",
+        table=layout.collapse_file("table", RESULTS),
+        fits=report(layout.collapse_file("fits", RESULTS), category="Results tables"),
+        figure=report(layout.collapse_file("figure", RESULTS), category="Experiments",
                       subcategory="collapse", caption="../report/collapse.rst"),
     params:
         experiments=COLLAPSE,
         vibrations={name: {r.name: run_vibration(r.scene) for r in EXPERIMENTS[name].runs}
                     for name in COLLAPSE},
     log:
-        f"{RESULTS}/collapse/collapse.log",
+        layout.join(RESULTS, "collapse/collapse.log"),
     script:
         "../scripts/collapse.py"

@@ -3,21 +3,22 @@
 
 
 rule post:
-    """The trajectory table (heights from the floor, rest samples), the run's rise or crossing time and its bed state, and the bed's flight period by period."""
+    """The trajectory table (heights from the floor, rest samples), the run's rise or crossing time
+    and its bed state, and the bed's flight period by period."""
     input:
         view=view_record("post"),
-        series=f"{RUN_DIR}/shake/series.dat",
-        final_dump=f"{RUN_DIR}/shake/final.dump",
-        bed=settled_file("bed.json"),
+        series=rules.shake.output.series,
+        final_dump=rules.shake.output.final_dump,
+        bed=settled_file(layout.BED_SUMMARY),
         surface=run_surface_record,
     output:
-        table=f"{RUN_DIR}/post/trajectory.csv",
-        result=f"{RUN_DIR}/post/segregation.csv",
-        flights=f"{RUN_DIR}/post/flights.csv",
+        table=run_path(layout.TRAJECTORY),
+        result=run_path(layout.SEGREGATION),
+        flights=run_path(layout.FLIGHTS),
     params:
         scene=run_params("post"),
     log:
-        f"{RUN_DIR}/post/rule.log",
+        layout.stage_log(RUN_DIR, "post"),
     script:
         "../scripts/post.py"
 
@@ -25,18 +26,18 @@ rule post:
 rule experiment_table:
     """One row per run of an experiment, and the summary over seeds."""
     input:
-        results=of_every_run("post/segregation.csv"),
+        results=of_every_run(layout.SEGREGATION),
     output:
-        table=report(f"{RESULTS}/{{exp}}/segregation.csv", category="Results tables",
+        table=report(layout.experiment_table("{exp}", RESULTS), category="Results tables",
                      subcategory="{exp}", caption="../report/segregation.rst",
                      labels={"table": "a row per run"}),
-        summary=report(f"{RESULTS}/{{exp}}/summary.csv", category="Results tables",
+        summary=report(layout.experiment_summary("{exp}", RESULTS), category="Results tables",
                        subcategory="{exp}", caption="../report/summary.rst",
                        labels={"table": "over the seeds"}),
     params:
         swept=experiment_swept,
         runs=experiment_run_values,
     log:
-        f"{RESULTS}/{{exp}}/table.log",
+        layout.experiment_file("{exp}", "table.log", RESULTS),
     script:
         "../scripts/table.py"

@@ -2,15 +2,16 @@
 
 
 rule relax:
-    """The poured bed settles until its kinetic energy per unit mass is below the threshold; its snapshot and summary."""
+    """The poured bed settles until its kinetic energy per unit mass is below the threshold; its
+    snapshot and summary."""
     input:
         view=view_record("relax"),
         mesh=bed_mesh,
-        restart=f"{BED_DIR}/pack/pack.restart",
+        restart=rules.pack.output.restart,
     output:
-        restart=f"{BED_DIR}/relax/relax.restart",
-        bed_dump=f"{BED_DIR}/relax/bed.dump",
-        bed=f"{BED_DIR}/relax/bed.json",
+        restart=bed_path(layout.RELAX_RESTART),
+        bed_dump=bed_path(layout.BED_DUMP),
+        bed=bed_path(layout.BED_SUMMARY),
     params:
         scene=bed_params("relax"),
     threads: bed_ranks
@@ -20,8 +21,8 @@ rule relax:
         runtime=runtime_of("relax"),
         mem_mb=bed_mem_mb,
     log:
-        f"{BED_DIR}/relax/rule.log",
+        layout.stage_log(BED_DIR, "relax"),
     benchmark:
-        f"{BED_DIR}/relax/benchmark.tsv"
+        layout.stage_benchmark(BED_DIR, "relax")
     script:
         "../scripts/relax.py"

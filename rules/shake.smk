@@ -3,16 +3,17 @@
 
 
 rule shake:
-    """The container shaken by the floor law; the series at the output cadence, early stop and checkpoints."""
+    """The container shaken by the floor law; the series at the output cadence, early stop and
+    checkpoints."""
     input:
         view=view_record("shake"),
         mesh=run_mesh,
-        restart=settled_file("relax.restart"),
-        bed=settled_file("bed.json"),
+        restart=settled_file(layout.RELAX_RESTART),
+        bed=settled_file(layout.BED_SUMMARY),
     output:
-        series=f"{RUN_DIR}/shake/series.dat",
-        final_dump=f"{RUN_DIR}/shake/final.dump",
-        restart=f"{RUN_DIR}/shake/shake.restart",
+        series=run_path(layout.SERIES),
+        final_dump=run_path(layout.FINAL_DUMP),
+        restart=run_path(layout.SHAKE_RESTART),
     params:
         scene=run_params("shake"),
     wildcard_constraints:
@@ -24,18 +25,18 @@ rule shake:
         runtime=runtime_of("shake"),
         mem_mb=run_mem_mb,
     log:
-        f"{RUN_DIR}/shake/rule.log",
+        layout.stage_log(RUN_DIR, "shake"),
     benchmark:
-        f"{RUN_DIR}/shake/benchmark.tsv"
+        layout.stage_benchmark(RUN_DIR, "shake")
     script:
         "../scripts/shake.py"
 
 
 use rule shake as shake_tracer with:
     output:
-        series=f"{RUN_DIR}/shake/series.dat",
-        final_dump=f"{RUN_DIR}/shake/final.dump",
-        restart=f"{RUN_DIR}/shake/shake.restart",
-        surface=f"{RUN_DIR}/shake/surface.dump.gz",
+        series=run_path(layout.SERIES),
+        final_dump=run_path(layout.FINAL_DUMP),
+        restart=run_path(layout.SHAKE_RESTART),
+        surface=run_path(layout.SURFACE),
     wildcard_constraints:
         exp=TRACER_EXPERIMENTS,

@@ -3,24 +3,25 @@
 
 
 rule tradeoff_report:
-    """The speed-accuracy trade of a trade-off experiment: tables, Pareto figure, recommended setting."""
+    """The speed-accuracy trade of a trade-off experiment: tables, Pareto figure, recommended
+    setting."""
     input:
         results=tradeoff_results,
         beds=tradeoff_beds,
         # The shakes' outputs stand for their benchmark files (written when a job ends).
-        shakes=of_every_run("shake/series.dat"),
+        shakes=of_every_run(layout.SERIES),
     output:
-        runs=f"{RESULTS}/{{exp}}/tradeoff_runs.csv",
-        table=report(f"{RESULTS}/{{exp}}/tradeoff.csv", category="Trade-off",
+        runs=layout.tradeoff_file("{exp}", "runs", RESULTS),
+        table=report(layout.tradeoff_file("{exp}", "table", RESULTS), category="Trade-off",
                      caption="../report/tradeoff.rst"),
-        figure=report(f"{RESULTS}/{{exp}}/pareto.png", category="Trade-off",
+        figure=report(layout.tradeoff_file("{exp}", "figure", RESULTS), category="Trade-off",
                       caption="../report/pareto.rst"),
-        summary=f"{RESULTS}/{{exp}}/recommended.txt",
+        summary=layout.tradeoff_file("{exp}", "summary", RESULTS),
     params:
         runs=tradeoff_params,
         reference=tradeoff_reference,
     log:
-        f"{RESULTS}/{{exp}}/tradeoff.log",
+        layout.experiment_file("{exp}", "tradeoff.log", RESULTS),
     script:
         "../scripts/tradeoff.py"
 
@@ -28,5 +29,5 @@ rule tradeoff_report:
 rule tradeoff:
     """Every trade-off experiment's report (config/tradeoff.yaml)."""
     input:
-        [f"{RESULTS}/{name}/{f}" for name, e in TRADEOFF_EXPERIMENTS.items()
-         if e.reference for f in ("tradeoff.csv", "pareto.png", "recommended.txt")],
+        [layout.tradeoff_file(name, f, RESULTS) for name, e in TRADEOFF_EXPERIMENTS.items()
+         if e.reference for f in ("table", "figure", "summary")],

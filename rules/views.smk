@@ -4,25 +4,26 @@
 
 
 rule bed_view:
-    """The pack's or the relax's view of the bed's scene (and its templates' digest), keyed by its hash."""
+    """The pack's or the relax's view of the bed's scene (and its templates' digest), keyed by its
+    hash."""
     output:
-        record=replaced.view_file(BED_DIR, "{stage}", "{key}"),
+        record=layout.view_file(BED_DIR, "{stage}", "{key}"),
     params:
         record=view_params,
     wildcard_constraints:
         stage="pack|relax",
         key="[0-9a-f]{12}",
     log:
-        f"{BED_DIR}/{replaced.VIEWS}/{{stage}}.{{key}}.log",
+        layout.view_log(BED_DIR, "{stage}", "{key}"),
     script:
         "../scripts/view.py"
 
 
 use rule bed_view as run_view with:
     output:
-        record=replaced.view_file(RUN_DIR, "{stage}", "{key}"),
+        record=layout.view_file(RUN_DIR, "{stage}", "{key}"),
     wildcard_constraints:
         stage="shake|post",
         key="[0-9a-f]{12}",
     log:
-        f"{RUN_DIR}/{replaced.VIEWS}/{{stage}}.{{key}}.log",
+        layout.view_log(RUN_DIR, "{stage}", "{key}"),

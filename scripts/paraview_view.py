@@ -9,9 +9,9 @@ installs it), to a picture:
         --png view.png [--time T | --frame N] [--size 900 1200]
 
 Debian's ParaView renders through X: where there is no display, start a virtual one first
-(`Xvfb :99 -nolisten tcp -noreset &` then `DISPLAY=:99 pvpython ...`). Or in the ParaView GUI: View >
-Python Shell > Run Script, after setting SERIES below, which gives the same view to play with
-the animation controls. The series is what `snakemake vtk` writes for a run with
+(`Xvfb :99 -nolisten tcp -noreset &` then `DISPLAY=:99 pvpython ...`). Or in the ParaView GUI:
+View > Python Shell > Run Script, after setting SERIES below, which gives the same view to play
+with the animation controls. The series is what `snakemake vtk` writes for a run with
 run.snapshot_interval set (the default config writes one a period): a `.pvd` collection of
 `grains_<step>.vtu` (points with radius, type, id, velocity) and `container_<step>.vtu`
 (triangles at the floor's height), two parts of each time step, in the lab frame.

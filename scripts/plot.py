@@ -1,4 +1,4 @@
-from nutshake.figures import run as run_figure
+from nutshake.figures import trajectory as run_figure
 from nutshake.run.workflow import rule_logging
 
 with rule_logging(snakemake.log[0]):

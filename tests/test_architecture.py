@@ -135,10 +135,66 @@ def long_functions(root=PACKAGE, longest=LONGEST):
     return out
 
 
+BENCH = PACKAGE.parent / "bench"
+
+
 def test_no_function_is_over_80_lines(tmp_path):
     assert not long_functions(), f"functions over {LONGEST} lines: {long_functions()}"
+    assert not long_functions(BENCH), f"bench/ functions over {LONGEST} lines"
     (tmp_path / "m.py").write_text("def f():\n" + "    x = 1\n" * LONGEST)
     assert long_functions(tmp_path) == [("m.py", "f", LONGEST + 1)]
+
+
+def test_no_benchmark_patches_the_import_path():
+    """The benchmarks import the installed package, and each other from their own folder (a
+    script's folder is first on its path; pytest adds bench/ through pyproject's pythonpath)."""
+    found = [f"{p.name}:{n}" for p in sorted(BENCH.glob("*.py"))
+             for n, line in enumerate(p.read_text().splitlines(), 1) if "sys.path" in line]
+    tests = [p.name for p in sorted((PACKAGE.parent / "tests").glob("*.py"))
+             if p.name != Path(__file__).name and "sys.path.insert" in p.read_text()]
+    assert not found and not tests, (found, tests)
+
+
+# Imports inside a function, each with its reason; any other belongs at the module's top (none
+# avoids a cycle: the wings import only earlier ones). The CLI imports each command's modules
+# when the command runs, so that `nutshake status` starts without pandas or matplotlib.
+LATE_IMPORTS = {("nutshake/io/readers.py", "pandas"): "the CLI's start skips pandas",
+                ("nutshake/run/engine.py", "ctypes"): "Linux only, where a job dies with its parent"}
+
+
+def late_imports(root=PACKAGE) -> list[tuple[str, str]]:
+    out = []
+    for path in sorted(root.rglob("*.py")):
+        rel = path.relative_to(root.parent).as_posix()
+        if rel == "nutshake/cli.py":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                for sub in ast.walk(node):
+                    if isinstance(sub, (ast.Import, ast.ImportFrom)):
+                        mod = sub.module if isinstance(sub, ast.ImportFrom) else sub.names[0].name
+                        if (rel, mod) not in LATE_IMPORTS:
+                            out.append((rel, mod))
+    return out
+
+
+def test_no_import_inside_a_function_without_its_reason():
+    assert not late_imports(), late_imports()
+
+
+LINE_LIMIT = 100
+
+
+def long_lines(paths) -> list[str]:
+    return [f"{p.relative_to(PACKAGE.parent)}:{n}" for p in paths
+            for n, line in enumerate(p.read_text().splitlines(), 1) if len(line) > LINE_LIMIT]
+
+
+def test_no_line_is_over_100_columns():
+    root = PACKAGE.parent
+    paths = (sorted(PACKAGE.rglob("*.py")) + sorted((root / "rules").glob("*.smk"))
+             + sorted((root / "scripts").glob("*.py")) + [root / "Snakefile"])
+    assert not long_lines(paths), long_lines(paths)
 
 
 # What runs an engine in a test: the engine runner, the stages, a whole scene or study, or the

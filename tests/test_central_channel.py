@@ -1,14 +1,11 @@
 """bench/central_channel.py on hand-made trajectories: a tracer rising up the axis, one
 wandering over the section (uniform over the disc: 1/9 of its rise in the central third)."""
-import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
 import central_channel  # noqa: E402
 
 

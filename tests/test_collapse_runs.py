@@ -1,13 +1,11 @@
 """bench/collapse_runs.py: the collapse of an unfinished experiment's finished runs, on hand-made
 rise times in a results folder laid out as the pipeline's, with config/thesis-fast.yaml's runs."""
-import sys
 from pathlib import Path
 
 import pandas as pd
 from numpy.testing import assert_allclose
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "bench"))
 import collapse_runs  # noqa: E402
 
 

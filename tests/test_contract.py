@@ -12,6 +12,7 @@ from numpy.testing import assert_allclose
 
 from nutshake.io import markers
 from nutshake.derive import scene as scene_mod
+from nutshake.derive import contact as contact_mod
 from nutshake.derive.config import ConfigError, deep_merge, resolve_config
 from nutshake.io.files import atomic_path, atomic_write_json, format_duration
 from nutshake.run.render import TEMPLATE_ROOT, render_deck, template_files
@@ -86,8 +87,8 @@ def test_box_envelope_widens_the_box_only_in_the_lab(tiny_config):
 
 def test_pair_friction_rules():
     con = {"friction_grain_grain": 0.5, "friction_grain_wall": 0.9, "friction_rule": "pair"}
-    assert scene_mod.pair_friction(con) == (0.5, 0.9)
-    assert scene_mod.pair_friction({**con, "friction_rule": "materials_min"}) == (0.5, 0.5)
+    assert contact_mod.pair_friction(con) == (0.5, 0.9)
+    assert contact_mod.pair_friction({**con, "friction_rule": "materials_min"}) == (0.5, 0.5)
 
 
 def test_contact_coefficients_from_restitution():
@@ -95,7 +96,7 @@ def test_contact_coefficients_from_restitution():
            "limit_force": False, "damping": "absolute", "kt_over_kn": 0.5,
            "gammat_over_gamman": 0.5}
     m = 0.25
-    kn, kt, gn, gt = scene_mod.contact_coefficients(con, m)
+    kn, kt, gn, gt = contact_mod.contact_coefficients(con, m)
     # Closed form of the plain law: t_c = pi / sqrt(k/m - (c/2m)^2), e = exp(-c t_c / 2m).
     c = -2 * m * math.log(0.9) / 0.01
     assert gn == pytest.approx(c, rel=1e-9)

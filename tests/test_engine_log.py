@@ -1,13 +1,10 @@
 """bench/engine_log.py, the one reader of the engines' loop summaries that the bench scripts
 share, on excerpts of a LIGGGHTS shake's log (a summary per period, then a settling check) and
 of a LAMMPS log (no pair or neighbour lines in LIGGGHTS's form)."""
-import sys
-from pathlib import Path
 
 import pytest
 from numpy.testing import assert_allclose
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
 import engine_log  # noqa: E402
 
 LIGGGHTS = """\

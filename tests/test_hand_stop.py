@@ -17,7 +17,8 @@ from nutshake.derive.scene import derive_scene, stage_view
 from nutshake.io.readers import read_series
 from nutshake.measure.early_stop import HAND_STOP
 from nutshake.run.local import run_scene
-from nutshake.run.stages import EARLY_STOP_PLAN, hand_stop, needs_mesh, shake
+from nutshake.measure.early_stop import hand_stop
+from nutshake.run.stages import EARLY_STOP_PLAN, needs_mesh, shake
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -3,15 +3,12 @@ deviation, the Student 95 % interval and the verdict against the seed spread, co
 hand (no engine)."""
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
 import levers  # noqa: E402
 
 STUDY = [5.0, 6.0, 4.0, 5.5, 4.5]          # seed sd 0.7906 (by hand: sqrt(2.5 / 4))

@@ -10,6 +10,7 @@ import pytest
 from nutshake.derive.config import load_config
 from nutshake.derive.experiments import Experiment, Run
 from nutshake.derive.scene import derive_scene, scene_hash, stage_view
+from nutshake.io import layout
 from nutshake.run import replaced
 
 from conftest import ROOT
@@ -147,7 +148,7 @@ def test_a_view_record_is_keyed_by_the_view_and_the_templates(tmp_path, scene):
     assert key != replaced.view_key(view, {"shake.j2": "1" * 16})
     assert key != replaced.view_key(stage_view(_edited(scene, "vibration", "gamma", 2.5),
                                                "shake"), {"shake.j2": "0" * 16})
-    rec = replaced.view_file(tmp_path, "shake", key)
+    rec = layout.view_file(tmp_path, "shake", key)
     with pytest.raises(ValueError, match="the view's key is"):
         replaced.write_view(view, {}, rec)
     replaced.write_view(view, {"shake.j2": "0" * 16}, rec)
@@ -158,7 +159,7 @@ def test_a_view_record_is_keyed_by_the_view_and_the_templates(tmp_path, scene):
 def test_a_record_is_written_newer_than_an_output_made_from_another_view(tmp_path, scene):
     made = tmp_path / "shake" / "series.dat"
     view = stage_view(scene, "shake")
-    rec = replaced.view_file(tmp_path, "shake", replaced.view_key(view, {}))
+    rec = layout.view_file(tmp_path, "shake", replaced.view_key(view, {}))
     assert not replaced.ensure_view(rec, view, {}, made)          # nothing made: nothing to do
     made.parent.mkdir()
     made.write_text("0 1\n")
@@ -173,7 +174,7 @@ def test_a_record_is_written_newer_than_an_output_made_from_another_view(tmp_pat
     assert os.path.getmtime(rec) > os.path.getmtime(made)
     # Another view, beside the record of the one the output was made from: newer than it.
     edited = stage_view(_edited(scene, "vibration", "gamma", 2.5), "shake")
-    other = replaced.view_file(tmp_path, "shake", replaced.view_key(edited, {}))
+    other = layout.view_file(tmp_path, "shake", replaced.view_key(edited, {}))
     assert replaced.ensure_view(other, edited, {}, made)
     assert os.path.getmtime(other) > os.path.getmtime(made)
 

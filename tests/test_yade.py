@@ -12,6 +12,7 @@ from nutshake.derive.config import ConfigError
 from nutshake.io.readers import DumpReader, read_series
 from nutshake.derive.scene import derive_scene
 from nutshake.run import stages
+from nutshake.measure.post import post
 from nutshake.derive.scene import stage_view
 from nutshake.studies.twobody import measure
 from nutshake.derive.vibration import wall_height
@@ -131,7 +132,7 @@ def test_yade_tiny_scene_runs_clean_and_resumes(tmp_path, tiny_scene):
              if len(line.split()) == 3 and line.split()[0].isdigit()]
     assert steps and steps[0] == s["shake"]["steps"] + s["relax"]["check_steps"]
     assert np.all(np.diff(steps) == s["relax"]["check_steps"])
-    rise = stages.post(stage_view(s, "post"), root / "shake" / "series.dat",
+    rise = post(stage_view(s, "post"), root / "shake" / "series.dat",
                        root / "relax" / "bed.json", root / "post" / "trajectory.csv",
                        root / "post" / "segregation.csv", root / "shake" / "final.dump",
                        root / "shake" / "surface.dump.gz")

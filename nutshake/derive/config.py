@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import functools
+import json
 import logging
 import math
 import re
@@ -191,13 +192,11 @@ def _defaults(schema: Mapping) -> Any:
 
 @functools.lru_cache(maxsize=1)
 def _defaults_frozen() -> str:
-    import json
     return json.dumps(_defaults(_schema_cached()))
 
 
 def _defaults_cached() -> dict:
     """The schema's default config (built once; each call gets its own copy)."""
-    import json
     return json.loads(_defaults_frozen())
 
 

@@ -16,6 +16,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Mapping, TypedDict
+
+from nutshake.derive.config import ConfigError
+from nutshake.derive.grains import BED, LARGE, N_TYPES, WALL, Grains, big_family, sphere_mass
 
 
 @dataclass(frozen=True)
@@ -89,3 +93,133 @@ def stiffness_from_restitution(restitution: float, collision_time: float, m_eff:
     kn = m_eff * omega0 * omega0
     c = 2.0 * zeta * math.sqrt(kn * m_eff)
     return kn, c
+
+
+class Contact(TypedDict):
+    model: str
+    damping: str                  # 'absolute' | 'mass'
+    absolute_damping: bool
+    limit_force: bool
+    kn: float
+    kt: float
+    gamma_n: float
+    gamma_t: float
+    gamma_t_over_gamma_n: float   # LAMMPS's tangential damping, a ratio to the normal one
+    friction_grain_grain: float
+    friction_grain_wall: float    # the grain-wall contacts' value (after the friction rule)
+    friction_rule: str
+    friction_wall_material: float
+    matrix: dict                  # N_TYPES x N_TYPES per-type-pair values (LIGGGHTS)
+    pairs: list                   # per pair type: m_eff, zeta, collision time, restitution
+    min_collision_time: float
+
+
+def _pair(name: str, types: tuple[int, int], m1: float, m2: float | None, kn: float,
+          gamma_n: float, absolute: bool, limit: bool) -> dict:
+    m_eff = reduced_mass(m1, m2)
+    try:
+        c = collision(kn, gamma_n, m_eff, absolute=absolute, limit_force=limit)
+    except ValueError as exc:
+        raise ConfigError("contact.gamma_n", gamma_n, f"the {name} contact is {exc}") from None
+    return {"name": name, "types": list(types), "m_eff": m_eff, "zeta": c.zeta,
+            "damping_abs": c.damping_abs, "collision_time": c.collision_time,
+            "restitution": c.restitution}
+
+
+def _matrix(value_of: Mapping[tuple[int, int], float]) -> list[float]:
+    """Row-major N_TYPES x N_TYPES values for ``fix property/global ... peratomtypepair``."""
+    return [value_of[(min(i, j), max(i, j))] for i in range(1, N_TYPES + 1)
+            for j in range(1, N_TYPES + 1)]
+
+
+def contact_coefficients(con: Mapping, m_ref: float) -> tuple[float, float, float, float]:
+    """(kn, kt, gamma_n, gamma_t) of the config's contact: given, or from the restitution and
+    collision time of two mean grains (reduced mass ``m_ref``)."""
+    if con["specify"] != "restitution":
+        return con["kn"], con["kt"], con["gamma_n"], con["gamma_t"]
+    limit = bool(con["limit_force"])
+    try:
+        kn, c_abs = stiffness_from_restitution(con["restitution"], con["collision_time"], m_ref,
+                                               limit_force=limit)
+    except ValueError as exc:
+        raise ConfigError("contact.restitution", con["restitution"], str(exc)) from None
+    gamma_n = c_abs if con["damping"] == "absolute" else c_abs / m_ref
+    return kn, kn * con["kt_over_kn"], gamma_n, gamma_n * con["gammat_over_gamman"]
+
+
+def pair_friction(con: Mapping) -> tuple[float, float]:
+    """(grain-grain, grain-wall) friction of the contacts. Under ``materials_min`` (YADE's
+    rule) the two values are the materials' frictions, and a grain-wall contact takes the
+    smaller (tan is monotonic: tan(min phi) = min tan phi)."""
+    mu_gg, mu_gw = con["friction_grain_grain"], con["friction_grain_wall"]
+    if con["friction_rule"] == "materials_min":
+        mu_gw = min(mu_gg, mu_gw)
+    return mu_gg, mu_gw
+
+
+def derive_contact(cfg: Mapping, grains: Grains) -> Contact:
+    """The contact law of every pair type present, and the collision times that bound the
+    time step."""
+    con, kind, bed = cfg["contact"], cfg["scene"], grains["bed"]
+    absolute = con["damping"] == "absolute"
+    limit = bool(con["limit_force"])
+    m_mean = bed["grain_mass"]
+    m_min = sphere_mass(bed["min_diameter"], bed["density"])
+    m_big = grains["tracer"]["mass"] if kind == "tracer" else grains["large"]["grain_mass"]
+    kn, kt, gamma_n, gamma_t = contact_coefficients(con, reduced_mass(m_mean, m_mean))
+    # LAMMPS's granular pair style takes the tangential damping as a ratio to the normal one:
+    # a tangential dashpot without a normal one cannot be written there.
+    if gamma_n == 0 and gamma_t != 0 and cfg["engine"] == "lammps":
+        raise ConfigError("contact.gamma_t", gamma_t,
+                          "LAMMPS (pair_style granular) sets the tangential damping as a ratio "
+                          "to gamma_n, which is 0 here: give gamma_n > 0 or gamma_t = 0, or use "
+                          "engine: liggghts")
+    if cfg["engine"] == "yade" and not con["limit_force"]:
+        raise ConfigError("contact.limit_force", con["limit_force"],
+                          "YADE's Law2_ScGeom_ViscElPhys_Basic never pulls two bodies together "
+                          "(measured: its restitution is the clamped law's, tests/test_twobody.py)"
+                          ": use limit_force true")
+    if cfg["engine"] == "yade" and con["damping"] != "absolute":
+        raise ConfigError("contact.damping", con["damping"],
+                          "YADE's ViscElMat dashpot is absolute (cn, cs): use damping "
+                          "'absolute'")
+    big = big_family(kind)
+    pair = lambda name, types, m1, m2: _pair(name, types, m1, m2, kn, gamma_n,  # noqa: E731
+                                             absolute, limit)
+    pairs = [
+        pair("grain-grain", (BED, BED), m_mean, m_mean),
+        pair("grain-wall", (BED, WALL), m_mean, None),
+        pair(f"{big}-grain", (BED, LARGE), m_big, m_mean),
+        pair(f"{big}-wall", (LARGE, WALL), m_big, None),
+        *([pair("large-large", (LARGE, LARGE), m_big, m_big)] if kind == "bidisperse" else []),
+        # The stiffest case, which bounds the time step: two grains of the smallest class.
+        pair("smallest grain-grain", (BED, BED), m_min, m_min),
+    ]
+    mu_gg, mu_gw = pair_friction(con)
+    yade = None
+    if cfg["engine"] == "yade":
+        # ViscElMat combines the two materials of a contact in series (k = k1 k2 / (k1 + k2)):
+        # materials of twice the contact's values give every contact exactly kn, kt, gamma_n,
+        # gamma_t. Friction: the pair values through a frictAngle MatchMaker ('pair'), or the
+        # materials' angles and YADE's own rule, the smaller of the two ('materials_min').
+        yade = {"material_kn": 2.0 * kn, "material_ks": 2.0 * kt,
+                "material_cn": 2.0 * gamma_n, "material_cs": 2.0 * gamma_t,
+                "friction_angle_grains": math.atan(mu_gg),
+                "friction_angle_walls": math.atan(mu_gw),
+                "friction_angle_wall_material": math.atan(con["friction_grain_wall"]),
+                "match_maker": con["friction_rule"] == "pair"}
+    friction = {(1, 1): mu_gg, (1, 2): mu_gg, (2, 2): mu_gg,
+                (1, 3): mu_gw, (2, 3): mu_gw, (3, 3): mu_gw}
+    same = lambda v: {k: v for k in friction}  # noqa: E731  (one spring for every pair type)
+    return Contact(
+        model="hooke/stiffness", damping=con["damping"], absolute_damping=absolute,
+        limit_force=limit, kn=kn, kt=kt, gamma_n=gamma_n, gamma_t=gamma_t,
+        gamma_t_over_gamma_n=gamma_t / gamma_n if gamma_n else 0.0,
+        friction_grain_grain=mu_gg, friction_grain_wall=mu_gw,
+        friction_rule=con["friction_rule"],
+        friction_wall_material=con["friction_grain_wall"],
+        matrix={"kn": _matrix(same(kn)), "kt": _matrix(same(kt)),
+                "gamman": _matrix(same(gamma_n)), "gammat": _matrix(same(gamma_t)),
+                "friction": _matrix(friction)},
+        pairs=pairs, min_collision_time=min(p["collision_time"] for p in pairs),
+        **({"yade": yade} if yade else {}))

@@ -28,6 +28,7 @@ from typing import Any, Mapping
 from nutshake.derive.config import ConfigError, check_finite, deep_merge, resolve_config
 from nutshake.derive.scene import derive_scene, stage_view
 from nutshake.derive.vibration import derive_vibration, displacement_range
+from nutshake.io import layout
 
 SHORT = {
     "vibration.gamma": "gamma", "vibration.amplitude": "A", "vibration.frequency": "f",
@@ -443,7 +444,7 @@ def run_files(root: Any, exp: Experiment, same: Mapping[tuple[str, str], tuple[s
     (``<root>/<experiment>/runs/<run>/<pattern>``): a run that is the same simulation as an
     earlier one (``same``) is read from that one's directory. The pipeline's input functions,
     ``bench/collect_study.py`` and ``bench/collapse_runs.py`` all find runs through it."""
-    return [f"{root}/{e}/runs/{r}/{pattern}"
+    return [layout.join(layout.run_dir(e, r, root), pattern)
             for e, r in (simulated_as(exp, run.name, same) for run in exp.runs)]
 
 

@@ -42,7 +42,8 @@ def random_cloud(diameters: np.ndarray, radius: float, zlo: float, zhi: float, s
                 for dy in (-1, 0, 1):
                     for dz in (-1, 0, 1):
                         for j in grid.get((key[0] + dx, key[1] + dy, key[2] + dz), ()):
-                            if np.sum((centres[j] - p) ** 2) < (0.5 * (d + diameters[j]) + gap) ** 2:
+                            reach = 0.5 * (d + diameters[j]) + gap
+                            if np.sum((centres[j] - p) ** 2) < reach ** 2:
                                 ok = False
                                 break
                         if not ok:
@@ -133,7 +134,8 @@ def settled_grains(frame, scene: Mapping) -> list[tuple]:
 
 def _write_data(scene: Mapping, path: str | Path, atoms: list[tuple]) -> int:
     box = scene["box"]
-    lines = [f"nutshake {scene['name']}: {len(atoms)} grains placed by nutshake.derive.placement", "",
+    lines = [f"nutshake {scene['name']}: {len(atoms)} grains placed by "
+             "nutshake.derive.placement", "",
              f"{len(atoms)} atoms", f"{scene['types']['count']} atom types", "",
              f"{box['xlo']:.10g} {box['xhi']:.10g} xlo xhi",
              f"{box['ylo']:.10g} {box['yhi']:.10g} ylo yhi",

@@ -11,9 +11,10 @@ import pandas as pd
 
 from nutshake.figures.style import plt
 from nutshake.io.files import atomic_path
+from nutshake.measure.rules import RISE_RULES
 
-RISE = "rise_time_surface_periods"
-ARRIVED = "arrived_surface"
+# The collapse puts the surface rule's rise times against the vibration.
+RISE, ARRIVED = RISE_RULES[0].measure, RISE_RULES[0].answered
 
 
 def collapse_figure(table: pd.DataFrame, fits: pd.DataFrame, out: str | Path) -> None:

@@ -2,15 +2,14 @@
 segregation time against the swept value."""
 from __future__ import annotations
 
-import textwrap
 from pathlib import Path
 from typing import Mapping
 
-import numpy as np
 import pandas as pd
 
 from nutshake.figures.style import plt, scene_metadata
-from nutshake.measure.tables import CROSSING_RULE, RISE_RULES
+from nutshake.measure.rules import CROSSING_RULE, RISE_RULES, is_tracer
+from nutshake.measure.tables import table_keys, tables_over_folders
 
 
 def _runs_frame(table_file, trajectory_files, experiment):
@@ -212,7 +211,6 @@ def segregation_time_over_folders(folders, out_dir: str | Path,
     naming the runs made from another scene than a config's (``measure.tables.stale_notes``),
     printed in the figure's title and its PNG text chunk "Stale". Returns the figures
     written, ``out_dir/<experiment>_segregation_time.png``, each with its lines."""
-    from nutshake.measure.tables import table_keys, tables_over_folders
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = {}
@@ -222,7 +220,7 @@ def segregation_time_over_folders(folders, out_dir: str | Path,
             continue
         experiment = {"name": f"{name} ({n_folders} folder{'s' if n_folders != 1 else ''})",
                       "group": group, "x": x,
-                      "kind": "tracer" if "rise_time_surface_periods" in table else "bidisperse",
+                      "kind": "tracer" if is_tracer(table) else "bidisperse",
                       "stale": stale(table, name) if stale else []}
         groups = sorted(table[group].unique()) if group else [None]
         out = out_dir / f"{name}_segregation_time.png"

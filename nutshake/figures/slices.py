@@ -6,9 +6,12 @@ from typing import Mapping
 
 import matplotlib
 import numpy as np
+from matplotlib.collections import PatchCollection
+from matplotlib.patches import Circle
 
 from nutshake.derive.vibration import floor_in_run_frame
 from nutshake.figures.style import plt, scene_metadata
+from nutshake.io.readers import DumpReader
 
 
 def _slice_plane(scene: Mapping, frame) -> float:
@@ -27,10 +30,7 @@ def bed_slices(scene: Mapping, before: str | Path, after: str | Path,
     tracer's centre in its frame (through the axis for a bidisperse bed): every grain the plane
     cuts, drawn as its cut circle to scale, the bed coloured by radius (with its colorbar), the
     tracer or the large family in red. Returns, per panel, the plane and the grains it cuts."""
-    from matplotlib.collections import PatchCollection
-    from matplotlib.patches import Circle
 
-    from nutshake.io.readers import DumpReader
     frames = [("before shaking", DumpReader(before)[-1], 0.0),
               ("after shaking", DumpReader(after)[-1],
                float(floor_in_run_frame(scene["vibration"],

@@ -11,6 +11,7 @@ import pandas as pd
 
 from nutshake.figures.style import plt, scene_metadata
 from nutshake.io.files import atomic_path
+from nutshake.measure.rules import CROSSING_RULE, RISE_RULES
 
 
 STATE_COLOURS = {"no flight": "0.85", "period-1": "tab:green", "period-2": "tab:blue",
@@ -52,15 +53,13 @@ def state_strip(ax, flights: pd.DataFrame, transient: int) -> None:
 def _rise_words(rise: Mapping) -> str:
     """One line: each rule's time, or that it did not answer within the run."""
     parts = []
-    for key, name in (("rise_time_surface_periods", "surface"),
-                      ("rise_time_fixed_height_periods", "fixed height"),
-                      ("rise_time_study_rule_periods", "study's rule")):
-        value = rise.get(key, np.nan)
+    for rule in RISE_RULES:
+        value, name = rise.get(rule.measure, np.nan), rule.label
         ok = value is not None and np.isfinite(value)
         parts.append(f"{name} {value:.1f} T" if ok else f"{name} –")
     stays = rise.get("stays")
     return ", ".join(parts) + ("" if stays is None or not np.isfinite(
-        rise.get("rise_time_surface_periods", np.nan)) else
+        rise.get(RISE_RULES[0].measure, np.nan)) else
         " (stays)" if bool(stays) else " (does not stay)")
 
 
@@ -89,10 +88,8 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
         # Drawn over the surface it often lies on: thick, dashed, its own colour.
         ax.axhline(h, color="tab:purple", ls=(0, (5, 3)), lw=1.6, zorder=5,
                    label=f"fixed height {h:g} d (the fixed-height rules)")
-    for key, style, name in (("rise_time_surface_periods", "--", "surface rule"),
-                             ("rise_time_fixed_height_periods", ":", "fixed height at rest"),
-                             ("rise_time_study_rule_periods", "-.", "study's rule")):
-        value = rise.get(key, np.nan)
+    for rule in RISE_RULES:
+        value, style, name = rise.get(rule.measure, np.nan), rule.style, rule.short
         if value is not None and np.isfinite(value):
             ax.axvline(value, color="k", ls=style, lw=0.8)
             ax.annotate(f"{name}\n{value:.1f} T", (value, 0.84), xycoords=("data", "axes fraction"),
@@ -128,9 +125,10 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
             label=f"small family (d = {scene['bed']['mean_diameter']:g}), rest samples")
     ax.plot(s["time_periods"], s["large_zcm"], "-", lw=1.4, color="tab:red",
             label=f"large family (d = {scene['large']['mean_diameter']:g})")
-    if bool(result.get("crossed")) and np.isfinite(result.get("crossing_time_periods", np.nan)):
-        ax.axvline(result["crossing_time_periods"], color="k", ls="--", lw=0.8,
-                   label=f"crossing {result['crossing_time_periods']:.1f} T")
+    crossing = result.get(CROSSING_RULE.measure, np.nan)
+    if bool(result.get(CROSSING_RULE.answered)) and np.isfinite(crossing):
+        ax.axvline(crossing, color="k", ls=CROSSING_RULE.style, lw=0.8,
+                   label=f"{CROSSING_RULE.label} {crossing:.1f} T")
     v = scene["vibration"]
     ax.set_title(f"Size ratio {scene['large']['size_ratio']:.3g}, Γ {v['gamma']:.3g}, "
                  f"A {v['amplitude']:.3g} d: {result['result']}", fontsize=8.5)

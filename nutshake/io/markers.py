@@ -12,6 +12,8 @@ import re
 import string
 from dataclasses import dataclass
 
+from nutshake.io import layout
+
 
 @dataclass(frozen=True)
 class Marker:
@@ -72,7 +74,8 @@ EARLY_STOP_CHECK = Marker(
     "early_stop_check",
     "NUTSHAKE early_stop period {periods} rest_samples {samples} streak {streak} "
     "stalled {stalled} escaped {escaped} stop {stop}", "stages.shake")
-EARLY_STOP_FAILED = Marker("early_stop_failed", "NUTSHAKE early_stop failed (see early_stop.log)",
+EARLY_STOP_FAILED = Marker("early_stop_failed",
+                           f"NUTSHAKE early_stop failed (see {layout.EARLY_STOP_LOG})",
                            "stages.shake")
 SHAKE_STOPPED = Marker("shake_stopped", "NUTSHAKE shake stopped early at step {step}",
                        "stages.shake")

@@ -146,7 +146,8 @@ class DumpReader:
         data = np.loadtxt(io.BytesIO(body), ndmin=2) if n_atoms else np.empty((0, len(header)))
         if data.shape != (n_atoms, len(header)):
             raise ValueError(f"{where}: expected {n_atoms} rows of {len(header)} columns, "
-                             f"got {data.shape[0]} rows of {data.shape[1] if data.ndim == 2 else 0}")
+                             f"got {data.shape[0]} rows of "
+                             f"{data.shape[1] if data.ndim == 2 else 0}")
         columns = {name: data[:, i] for i, name in enumerate(header)}
         if "id" in columns:
             order = np.argsort(columns["id"], kind="stable")
@@ -214,7 +215,7 @@ def whole_series_lines(text: str) -> tuple[list[str] | None, list[str]]:
 def read_series(path: str | Path):
     """A series written by ``fix print``: one row per output, as a pandas DataFrame (see
     :func:`read_series_arrays`)."""
-    import pandas as pd
+    import pandas as pd     # here: the CLI imports the readers, and its start skips pandas
     return pd.DataFrame(read_series_arrays(path))
 
 

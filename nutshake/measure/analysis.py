@@ -252,7 +252,8 @@ def _run_row(table: pd.DataFrame, scene: Mapping, size: dict) -> tuple[dict, pd.
 
 def _stalled(samples: pd.DataFrame, scene: Mapping, periods_run: float) -> str | None:
     """Why a run that stopped before its last period without arriving was stopped: the stall
-    test of the early stop (nutshake.measure.sampling.stall), recomputed on the same rest samples."""
+    test of the early stop (nutshake.measure.sampling.stall), recomputed on the same rest samples.
+    """
     if periods_run >= scene["shake"]["periods"] - 1e-6 or not len(samples):
         return None
     verdict = sampling.stall_of_samples(samples, scene, {"surface_height": float("nan")},

@@ -1,16 +1,16 @@
 """The early-stop check, run by the shake deck once a period (LIGGGHTS/LAMMPS ``shell``).
 
-``python -m nutshake.measure.early_stop PLAN`` reads the series and the upper-layer record written so
-far, takes the rest samples and the segregation test from :mod:`nutshake.measure.sampling` (the very
-functions the analysis uses) and writes the verdict as an engine include file:
-``variable stop equal 1`` once the answer (tracer at the surface, or the families crossed) has
-held at ``stay_periods`` rest samples in a row (or, with ``after_periods``, that many periods
-after its first rest sample at the answer: the window after the arrival), once a run that has not arrived has stalled
-(:func:`nutshake.measure.sampling.stall`, with ``run.stall_stop_periods``), or once more grains have
-left the container than ``checks.max_escapes`` (with ``checks.escapes: remove``), or once the user
-has asked for a stop by hand (``nutshake stop RUN``: the file :data:`HAND_STOP` in the shake's
-folder), else 0. The surfaces already computed are kept in a state file with the record's byte
-offset, so each check reads only the new frames.
+``python -m nutshake.measure.early_stop PLAN`` reads the series and the upper-layer record written
+so far, takes the rest samples and the segregation test from :mod:`nutshake.measure.sampling` (the
+very functions the analysis uses) and writes the verdict as an engine include file: ``variable stop
+equal 1`` once the answer (tracer at the surface, or the families crossed) has held at
+``stay_periods`` rest samples in a row (or, with ``after_periods``, that many periods after its
+first rest sample at the answer: the window after the arrival), once a run that has not arrived has
+stalled (:func:`nutshake.measure.sampling.stall`, with ``run.stall_stop_periods``), or once more
+grains have left the container than ``checks.max_escapes`` (with ``checks.escapes: remove``), or
+once the user has asked for a stop by hand (``nutshake stop RUN``: the file :data:`HAND_STOP` in the
+shake's folder), else 0. The surfaces already computed are kept in a state file with the record's
+byte offset, so each check reads only the new frames.
 
 PLAN is a JSON file the shake stage writes beside the deck: the shake stage's scene, the settled
 bed's figures and the file names (relative to the deck's folder). A check that fails writes
@@ -25,15 +25,25 @@ from pathlib import Path
 
 import numpy as np
 
+from nutshake.io import layout
 from nutshake.io import markers
 from nutshake.io import readers
 from nutshake.measure import after_arrival, sampling
 from nutshake.io.files import atomic_write_text
 
-HAND_STOP = "stop_by_hand"
+HAND_STOP = layout.HAND_STOP
 """A file in a shake's folder that asks its next check to stop the run (``nutshake stop``): the
 engine ends the shake as at an early stop (whole periods, the settle, every output written),
 and the post stage's result says the run was stopped by hand, censored where it had no answer."""
+
+
+def hand_stop(shake_dir: str | Path) -> str | None:
+    """The reason given for a stop asked by hand in a shake's folder (``nutshake stop``), or
+    None when none was asked."""
+    path = Path(shake_dir) / HAND_STOP
+    if not path.exists():
+        return None
+    return path.read_text().strip() or "no reason given"
 
 
 def verdict(plan: dict, workdir: Path) -> dict:

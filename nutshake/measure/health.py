@@ -8,6 +8,7 @@ from typing import Mapping
 
 import numpy as np
 
+from nutshake.derive.vibration import inelastic_flight
 from nutshake.io import markers
 from nutshake.measure import sampling
 
@@ -114,7 +115,6 @@ def flight_report(series, scene: Mapping, bed: Mapping) -> dict:
     like a weakly inelastic ball (``flies_high``). ``highest_above_floor``: the
     highest grain centre (series column z_highest, where the series has it), and
     ``reached_rim``: whether any grain's centre rose above the container's rim."""
-    from nutshake.derive.vibration import inelastic_flight
     cm = np.asarray(series["bed_zcm"], float) - np.asarray(series["wall_z"], float)
     flight = float(cm.max() - bed["bed_zcm"]) if len(cm) else float("nan")
     inelastic = inelastic_flight(scene["vibration"])

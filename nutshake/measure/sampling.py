@@ -2,8 +2,9 @@
 
 This module is the one home of the segregation test. The analysis of a finished run
 (:mod:`nutshake.measure.analysis`) and the early-stop check that the shake deck runs once a period
-(:mod:`nutshake.measure.early_stop`) both call :func:`tracer_samples` / :func:`family_samples`; there is
-no second version in the decks. It needs numpy only (it runs inside the engine, once a period).
+(:mod:`nutshake.measure.early_stop`) both call :func:`tracer_samples` / :func:`family_samples`;
+there is no second version in the decks. It needs numpy only (it runs inside the engine, once a
+period).
 
 Rest samples
     A shaken bed is compared with its settled self only when it rests on the floor. An output
@@ -330,12 +331,12 @@ def stall(time_periods, progress, target: float, arrived: bool, periods_seen: fl
     """The stall test of the early stop (``run.stall_stop_periods``): has a run that has not
     arrived stopped getting anywhere?
 
-    ``progress`` is what must reach ``target`` at the rest samples (the tracer's top, against
-    the free surface less the tolerance; the large family's centre of mass, against the small
-    one's of the last samples), at ``time_periods``. Over the last ``stall_periods`` periods its rate is
-    the least-squares slope; the run is stalled when, even at ``stall_margin`` times that rate
-    for every period left, it would not reach the target. A run that ever arrived (a tracer
-    riding the convection rolls back down) is never stalled. None when the test does not
+    ``progress`` is what must reach ``target`` at the rest samples (the tracer's top, against the
+    free surface less the tolerance; the large family's centre of mass, against the small one's of
+    the last samples), at ``time_periods``. Over the last ``stall_periods`` periods its rate is the
+    least-squares slope; the run is stalled when, even at ``stall_margin`` times that rate for every
+    period left, it would not reach the target. A run that ever arrived (a tracer riding the
+    convection rolls back down) is never stalled. None when the test does not
     apply (not configured, or too few periods or samples yet)."""
     early = scene["shake"].get("early_stop") or {}
     window = early.get("stall_periods")

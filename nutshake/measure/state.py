@@ -23,12 +23,12 @@ Per period k (the outputs with time in ((k-1) T, k T], as the rest samples), fro
   the bed it left.
 
 The class of a period compares the peak heights at lags p = 1 ... ``MAX_CYCLE``: a window of
-``analysis.state_window`` periods is *period-p* when the mean of ``|h_j - h_(j+p)|`` over the
-window is within ``max(analysis.state_tolerance, analysis.state_relative_tolerance * mean h)``
-or within ``CONTRAST`` (1/4) of its smallest value at the shorter lags, and no smaller p is; a period takes the smallest p of every window that contains it. Classes:
-``no flight`` (no output of the window off the floor), ``period-1`` (it lands every period, each
-flight alike), ``period-2``, ``period-3``, ``longer`` (p = 4 ... MAX_CYCLE, the run's
-``state_cycle``) and ``irregular``.
+``analysis.state_window`` periods is *period-p* when the mean of ``|h_j - h_(j+p)|`` over the window
+is within ``max(analysis.state_tolerance, analysis.state_relative_tolerance * mean h)`` or within
+``CONTRAST`` (1/4) of its smallest value at the shorter lags, and no smaller p is; a period takes
+the smallest p of every window that contains it. Classes: ``no flight`` (no output of the window off
+the floor), ``period-1`` (it lands every period, each flight alike), ``period-2``, ``period-3``,
+``longer`` (p = 4 ... MAX_CYCLE, the run's ``state_cycle``) and ``irregular``.
 
 Per run, after the first ``analysis.state_transient`` periods: the fraction of periods in each
 class, the dominant state (the most frequent class), and every switch between classes that hold

@@ -7,16 +7,17 @@ Kaplan-Meier estimate of the probability of no answer by t,
 
     S(t) = prod over answer times t_i <= t of (1 - d_i / n_i)
 
-(d_i answers at t_i, n_i runs still without one just before it; a run censored at c leaves the
-count after c), gives the median answer time as the first t with S(t) <= 1/2, and its 95 %
-interval as the times at which the log(-log) Greenwood band of S crosses 1/2 (Kalbfleisch and
-Prentice; its upper end infinite where the band's upper curve stays above 1/2 to the last
-answer: "not before" the runs' end). Where half the runs or more are censored before any such t, the median is "not
-before" the largest censoring time: reported as NaN with ``median_reached`` False.
+(d_i answers at t_i, n_i runs still without one just before it; a run censored at c leaves the count
+after c), gives the median answer time as the first t with S(t) <= 1/2, and its 95 % interval as the
+times at which the log(-log) Greenwood band of S crosses 1/2 (Kalbfleisch and Prentice; its upper
+end infinite where the band's upper curve stays above 1/2 to the last answer: "not before" the runs'
+end). Where half the runs or more are censored before any such t, the median is "not before" the
+largest censoring time: reported as NaN with ``median_reached`` False.
 """
 from __future__ import annotations
 
 import math
+from itertools import combinations
 from typing import Sequence
 
 import numpy as np
@@ -115,7 +116,6 @@ def permutation_p(a: Sequence[float], b: Sequence[float]) -> dict:
     splitting the pooled values into groups of their sizes whose difference is at least the one
     observed. With three values a side its smallest p is 1/20 = 0.05. Returns the difference,
     p, and the number of splits."""
-    from itertools import combinations
 
     x, y = np.asarray(a, float), np.asarray(b, float)
     if not len(x) or not len(y) or not (np.isfinite(x).all() and np.isfinite(y).all()):

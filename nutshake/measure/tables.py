@@ -2,45 +2,16 @@
 from __future__ import annotations
 
 from pathlib import Path
-from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
+from nutshake.derive.experiments import GROUP_KEYS
+from nutshake.io import layout
 from nutshake.io.files import atomic_path
+from nutshake.measure.rules import CROSSING_RULE, DEFINITIONS, RULES_BY_NAME, is_tracer
 from nutshake.measure.survival import median_answer
-
-@dataclass(frozen=True)
-class AnswerRule:
-    """One rule of a segregation answer: its name, the column saying whether the run got an
-    answer by it, the column of the answer (periods), and its words (a table's heading, a
-    figure's panel)."""
-    name: str
-    answered: str
-    measure: str
-    words: str
-    short: str
-
-
-RISE_RULES = (
-    AnswerRule("surface", "arrived_surface", "rise_time_surface_periods",
-               "tracer's top within the tolerance of the free surface", "surface rule"),
-    AnswerRule("fixed_height", "reached_fixed_height", "rise_time_fixed_height_periods",
-               "tracer's centre at the fixed height at the rest samples", "fixed height at rest"),
-    AnswerRule("study_rule", "reached_study_rule", "rise_time_study_rule_periods",
-               "centre at the fixed height in the lab frame, any phase (the study's rule; not "
-               "a time at rest)", "study's rule"))
-"""The tracer's three rise-time rules, side by side in every table and figure (docs/physics.md,
-"Rise time, three rules side by side"): defined here once."""
-CROSSING_RULE = AnswerRule("crossing", "crossed", "crossing_time_periods",
-                           "the large family's centre of mass above the small one's",
-                           "crossing")
-"""The bidisperse bed's answer."""
-RULES_BY_NAME = {r.name: r for r in RISE_RULES}
-DEFINITIONS = {"tracer": [(r.answered, r.measure) for r in RISE_RULES],
-               "bidisperse": [(CROSSING_RULE.answered, CROSSING_RULE.measure)]}
-"""(answered column, measure column) of each rule, per scene."""
 
 
 def experiment_table(result_files: Sequence[str], runs: Sequence, swept: Sequence[str],
@@ -72,7 +43,7 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
     """Mean and spread over the seeds of each setting; censored runs (no arrival or crossing
     within the run) are counted, not averaged as numbers."""
     keys = [k for k in swept if k != "seed"]
-    defs = DEFINITIONS["tracer" if "arrived_surface" in table else "bidisperse"]
+    defs = DEFINITIONS["tracer" if is_tracer(table) else "bidisperse"]
     groups = table.groupby(keys, sort=False) if keys else [((), table)]
     rows = []
     for key, g in groups:
@@ -161,23 +132,20 @@ def cell_text(row: Mapping, definition: str = "surface") -> str:
 
 def _answer_text(row: Mapping, definition: str) -> str:
     periods = int(row["periods_run"])
-    if "rise_time_surface_periods" in row:
-        gain = float(row["final_height"]) - float(row["start_height"])
-        if definition == "surface":
-            if bool(row["arrived_surface"]):
-                return (f"{float(row['rise_time_surface_periods']):.1f} T"
-                        f"{'' if bool(row['stays']) else ' (does not stay)'}")
+    if is_tracer(row):
+        rule = RULES_BY_NAME[definition]
+        if bool(row[rule.answered]):
+            stays = "" if rule.name != "surface" or bool(row["stays"]) else " (does not stay)"
+            return f"{float(row[rule.measure]):.1f} T{stays}"
+        if rule.name == "surface":
+            gain = float(row["final_height"]) - float(row["start_height"])
             return f"not within {periods} T (rose {gain:.2f} d)"
-        if definition == "study_rule":
-            if bool(row["reached_study_rule"]):
-                return f"{float(row['rise_time_study_rule_periods']):.1f} T"
+        if rule.name == "study_rule":
             return f"not within {periods} T"
-        if bool(row["reached_fixed_height"]):
-            return f"{float(row['rise_time_fixed_height_periods']):.1f} T"
         return f"not within {periods} T (centre at {float(row['final_height']):.2f} d)"
     sep = float(row["final_separation_rel"])
-    if bool(row["crossed"]):
-        return f"{float(row['crossing_time_periods']):.1f} T ({sep:+.2f} h)"
+    if bool(row[CROSSING_RULE.answered]):
+        return f"{float(row[CROSSING_RULE.measure]):.1f} T ({sep:+.2f} h)"
     return f"no crossing in {periods} T ({sep:+.2f} h)"
 
 
@@ -190,8 +158,8 @@ def cell_summary(runs: pd.DataFrame, definition: str = "surface") -> str:
     if len(runs) < 2:
         return each
     done_col, value = ((RULES_BY_NAME[definition].answered, RULES_BY_NAME[definition].measure)
-                       if "rise_time_surface_periods" in runs
-                       else ("crossed", "crossing_time_periods"))
+                       if is_tracer(runs)
+                       else (CROSSING_RULE.answered, CROSSING_RULE.measure))
     parts = []
     for state, group in _by_state(runs):
         done = group[group[done_col].astype(bool)][value].astype(float)
@@ -254,7 +222,7 @@ def tables_over_folders(folders: Sequence[str | Path]) -> dict[str, tuple[pd.Dat
     folders held a table of it)."""
     tables: dict[str, list] = {}
     for folder in folders:
-        for path in sorted(Path(folder).glob("*/segregation.csv")):
+        for path in layout.experiment_tables(folder):
             tables.setdefault(path.parent.name, []).append(pd.read_csv(path))
     return {name: (pd.concat(parts, ignore_index=True), len(parts))
             for name, parts in sorted(tables.items())}
@@ -263,7 +231,6 @@ def tables_over_folders(folders: Sequence[str | Path]) -> dict[str, tuple[pd.Dat
 def table_keys(table: pd.DataFrame) -> tuple[str | None, str | None]:
     """(group key, x key) of an experiment's table: the tracer or large diameter it is grouped
     by, and the other swept value (the seed is neither)."""
-    from nutshake.derive.experiments import GROUP_KEYS
     swept = [c for c in table.columns[2:] if "." in c or c == "seed"]
     group = next((k for k in swept if k in GROUP_KEYS), None)
     x = next((k for k in swept if k not in GROUP_KEYS and k != "seed"), None)

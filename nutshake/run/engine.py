@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable
 
+from nutshake.io import layout
 from nutshake.io.files import PART, atomic_write_json, format_duration
 
 log = logging.getLogger("nutshake.run.engine")
@@ -374,7 +375,7 @@ def run_deck(deck_text: str, workdir: str | Path, *, engine: str, stage: str, ru
     deck_name = deck_name or (f"{stage}.py" if engine == "yade" else f"in.{stage}")
     (workdir / deck_name).write_text(deck_text)
     engine_log = workdir / f"{engine}.log"
-    progress_path = workdir / "progress.json"
+    progress_path = workdir / layout.PROGRESS
     outputs, keep_partial = list(outputs), set(keep_partial)
     _drop_partials(workdir, outputs, keep_partial)   # stale ones of an interrupted run
 

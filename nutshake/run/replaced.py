@@ -33,14 +33,12 @@ from pathlib import Path
 from typing import Iterable, Mapping
 
 from nutshake.derive.scene import STAGES, scene_hash, stage_view
+from nutshake.io import layout
 from nutshake.io.files import atomic_write_json
+from nutshake.io.layout import EARLIER, FIRST_OUTPUT, VIEWS
 
-EARLIER = "earlier"
-VIEWS = "views"
-# The first output of each stage (under the bed's folder for pack and relax, the run's for
-# shake and post): on disk, it is what a record of a changed view is made newer than.
-FIRST_OUTPUT = {"pack": "pack/pack.restart", "relax": "relax/relax.restart",
-                "shake": "shake/series.dat", "post": "post/segregation.csv"}
+# The first output of each stage (FIRST_OUTPUT: under the bed's folder for pack and relax, the
+# run's for shake and post): on disk, it is what a record of a changed view is made newer than.
 
 
 def view_key(view: Mapping, templates: Mapping[str, str] | None = None) -> str:
@@ -48,11 +46,6 @@ def view_key(view: Mapping, templates: Mapping[str, str] | None = None) -> str:
     blob = json.dumps({"view": view, "templates": dict(templates or {})}, sort_keys=True,
                       default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
-
-
-def view_file(folder: str | Path, stage: str, key: str) -> str:
-    """The record of a stage's view under a bed's or a run's folder."""
-    return f"{folder}/{VIEWS}/{stage}.{key}.json"
 
 
 def write_view(view: Mapping, templates: Mapping[str, str] | None, out: str | Path) -> None:
@@ -123,7 +116,7 @@ class Replaced:
     @property
     def kept_in(self) -> Path:
         """Where the finished result goes before the new run starts."""
-        return self.run_dir.parent.parent / EARLIER / "runs" / f"{self.run}.{self.made}"
+        return self.run_dir.parent.parent / EARLIER / layout.RUNS / f"{self.run}.{self.made}"
 
     def line(self) -> str:
         return (f"{self.experiment}/{self.run} (made from scene {self.made}, the config derives "
@@ -160,14 +153,14 @@ def find_replaced(experiments: Mapping, results: str | Path,
         for run in exp.runs:
             if (exp.name, run.name) in same:
                 continue
-            run_dir = Path(results) / exp.name / "runs" / run.name
-            made = _row_hash(run_dir / "post" / "segregation.csv")
+            run_dir = layout.run_dir(exp.name, run.name, Path(results))
+            made = _row_hash(run_dir / layout.SEGREGATION)
             now = scene_hash(run.scene)
             if made is None or made == now:
                 continue
             found.append(Replaced(exp.name, run.name, made, now,
-                                  _first_stage(run_dir / "scene.json", made, run.scene),
-                                  run_dir, Path(results) / exp.name / "beds" / run.bed))
+                                  _first_stage(run_dir / layout.SCENE, made, run.scene),
+                                  run_dir, layout.bed_dir(exp.name, run.bed, Path(results))))
     return found
 
 
@@ -222,11 +215,11 @@ def keep(replaced: Iterable[Replaced], read: Iterable[str] = (),
         dest.parent.mkdir(parents=True, exist_ok=True)
         if r.first_stage == "post":
             dest.mkdir()
-            for part in ("post", "plots"):
+            for part in (layout.POST, layout.PLOTS):
                 if (r.run_dir / part).exists():
                     (r.run_dir / part).rename(dest / part)
-            if (r.run_dir / "scene.json").exists():
-                shutil.copy2(r.run_dir / "scene.json", dest / "scene.json")
+            if (r.run_dir / layout.SCENE).exists():
+                shutil.copy2(r.run_dir / layout.SCENE, dest / layout.SCENE)
             if (r.run_dir / VIEWS).is_dir():
                 shutil.copytree(r.run_dir / VIEWS, dest / VIEWS)
         else:
@@ -234,7 +227,7 @@ def keep(replaced: Iterable[Replaced], read: Iterable[str] = (),
         lines.append(f"{r.experiment}/{r.run} -> {dest}")
         if r.first_stage in ("pack", "relax") and r.bed_dir not in moved_beds \
                 and r.bed_dir.is_dir():
-            bed_dest = _free(r.bed_dir.parent.parent / EARLIER / "beds"
+            bed_dest = _free(r.bed_dir.parent.parent / EARLIER / layout.BEDS
                              / f"{r.bed_dir.name}.{r.made}")
             bed_dest.parent.mkdir(parents=True, exist_ok=True)
             _move(r.bed_dir, bed_dest, read, remade)

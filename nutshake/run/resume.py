@@ -32,13 +32,14 @@ import time
 from pathlib import Path
 from typing import Mapping
 
+from nutshake.io import layout
 from nutshake.io import readers
 from nutshake.io.files import PART, atomic_path, atomic_write_json, file_sha256
 
 log = logging.getLogger("nutshake.run.resume")
-MANIFEST = "checkpoint.json"
+MANIFEST = layout.CHECKPOINT_MANIFEST
 
-CHECKPOINT = "checkpoint.*.restart"
+CHECKPOINT = layout.CHECKPOINT_GLOB
 
 
 def checkpoint_key(scene: Mapping, restart_in: str | Path) -> str:
@@ -56,7 +57,7 @@ def checkpoint_key(scene: Mapping, restart_in: str | Path) -> str:
 def checkpoints(workdir: Path) -> dict[int, Path]:
     found = {}
     for p in workdir.glob(CHECKPOINT):
-        m = re.fullmatch(r"checkpoint\.(\d+)\.restart", p.name)
+        m = re.fullmatch(layout.CHECKPOINT_PATTERN, p.name)
         if m:
             found[int(m.group(1))] = p
     return found
@@ -65,7 +66,7 @@ def checkpoints(workdir: Path) -> dict[int, Path]:
 def clear_checkpoints(workdir: Path) -> None:
     for p in checkpoints(workdir).values():
         p.unlink(missing_ok=True)
-    (workdir / "checkpoint.json").unlink(missing_ok=True)
+    (workdir / MANIFEST).unlink(missing_ok=True)
 
 
 def _manifest(workdir: Path) -> dict:
@@ -165,7 +166,7 @@ def resume_point(scene: Mapping, workdir: Path, restart_in: str | Path,
         if why is None:
             return step
         log.warning("checkpoint %s passed over: %s", path.name, why)
-    _say(workdir, "starting over: no usable checkpoint (the reasons are in its rule.log)")
+    _say(workdir, f"starting over: no usable checkpoint (the reasons are in its {layout.RULE_LOG})")
     return None
 
 
@@ -209,7 +210,7 @@ def prepare(scene: Mapping, workdir: Path, restart_in: str | Path, series_part: 
             p.unlink()
             manifest.get("checkpoints", {}).pop(str(step), None)
     atomic_write_json(workdir / MANIFEST, manifest)
-    log.info("resuming from checkpoint.%d.restart", resume)
+    log.info("resuming from %s", layout.checkpoint_name(resume))
     progress_log.info("%s: shake resumes from its checkpoint at period %.2f of %d", workdir,
                       resume / scene["shake"]["steps_per_period"], scene["shake"]["periods"])
     for part in partial_dumps:

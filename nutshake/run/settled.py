@@ -15,10 +15,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from nutshake.io import layout
 from nutshake.io.files import atomic_write_json, file_sha256
 
-RECORD = "settled.json"
-FILES = ("relax.restart", "bed.dump", "bed.json")
+RECORD = Path(layout.SETTLED_RECORD).name
+FILES = layout.SETTLED_FILES
 
 
 class DamagedBed(ValueError):
@@ -64,13 +65,14 @@ def check(relax_dir: str | Path) -> None:
 
 def _rebuild(relax_dir: Path) -> str:
     return (f"restore the bed's files, or settle the bed again with "
-            f"`snakemake {relax_dir}/bed.json --forcerun relax` (its shakes then run again)")
+            f"`snakemake {relax_dir.parent / layout.BED_SUMMARY} --forcerun relax` (its shakes "
+            f"then run again)")
 
 
 def check_results(results: str | Path) -> int:
     """Check every recorded settled bed under ``results``; returns how many were checked."""
     n = 0
-    for rec in sorted(Path(results).glob(f"**/relax/{RECORD}")):
+    for rec in sorted(Path(results).glob(f"**/{layout.SETTLED_RECORD}")):
         check(rec.parent)
         n += 1
     return n

@@ -1,9 +1,9 @@
 """The pipeline's simulation and post-processing stages as plain functions.
 
-The Snakemake scripts of pack, relax, shake, post and the run figure call these (the other
-scripts call the package's table, plot, mesh, vtk and trade-off functions the same way). Every
-stage takes the stage's view of the scene (``nutshake.derive.scene.stage_view``) and explicit paths, so
-pytest can run it without Snakemake; it reads what the deck reports through
+The Snakemake scripts of pack, relax, shake, post and the run figure call these (the other scripts
+call the package's table, plot, mesh, vtk and trade-off functions the same way). Every stage takes
+the stage's view of the scene (``nutshake.derive.scene.stage_view``) and explicit paths, so pytest
+can run it without Snakemake; it reads what the deck reports through
 :mod:`nutshake.io.markers`. Outputs are written atomically: a failed or interrupted stage leaves
 nothing that looks finished.
 """
@@ -15,22 +15,20 @@ import os
 from pathlib import Path
 from typing import Mapping
 
-import pandas as pd
-
 from nutshake.derive import mesh
-from nutshake.io import markers, readers
+from nutshake.derive.placement import settled_grains, write_lammps_data
+from nutshake.io import layout, markers, readers
 from nutshake.io.files import FAILED, PART, atomic_path, atomic_write_json, atomic_write_text
-from nutshake.measure import analysis, sampling, state
-from nutshake.measure.early_stop import HAND_STOP
-from nutshake.measure.health import (PhysicsError, at_rest, check_series, escape_stop,
-                                     flight_report, flight_words, shake_report)
+from nutshake.measure import analysis, sampling
+from nutshake.measure.early_stop import HAND_STOP, hand_stop
+from nutshake.measure.health import PhysicsError, at_rest, check_series, escape_stop, shake_report
 from nutshake.run import resume as resuming
 from nutshake.run import settled
 from nutshake.run.engine import EngineError, ranks_for_job, run_deck
 from nutshake.run.render import render_deck
 
 __all__ = ["EngineError", "PhysicsError", "needs_mesh", "write_mesh", "write_scene", "pack",
-           "relax", "shake", "post"]
+           "relax", "shake", "release_shake_kit"]
 
 log = logging.getLogger("nutshake.run.stages")
 
@@ -74,7 +72,6 @@ def pack(scene: Mapping, mesh_file: str | Path | None, restart_out: str | Path,
     name = Path(restart_out).name
     files = {}
     if scene["engine"] in ("lammps", "yade"):
-        from nutshake.derive.placement import write_lammps_data
         write_lammps_data(scene, workdir / "cloud.data")
         files["data_file"] = "cloud.data"
     deck = render_deck(scene["engine"], "pack", scene, mesh_file=_rel(mesh_file, workdir),
@@ -99,15 +96,14 @@ def transfer_bed(scene: Mapping, mesh_file: str | Path | None, bed_dump: str | P
                  restart_out: str | Path, ranks: int | None = None,
                  launcher: str | None = None) -> dict:
     """The pack stage of a data-file engine (LAMMPS, YADE) started from another engine's settled
-    bed instead of a cloud: the grains of ``bed_dump``'s last frame (ids, types, radii,
-    positions; velocities dropped) placed as they lie, then a twentieth of the pack's steps
-    (its report interval). The relaxation (:func:`relax`) then settles them in this engine: the engines
-    shake one settled bed. Raises ValueError, before the engine starts, if the bed is not this
+    bed instead of a cloud: the grains of ``bed_dump``'s last frame (ids, types, radii, positions;
+    velocities dropped) placed as they lie, then a twentieth of the pack's steps (its report
+    interval). The relaxation (:func:`relax`) then settles them in this engine: the engines shake
+    one settled bed. Raises ValueError, before the engine starts, if the bed is not this
     scene's (its families' counts, the container)."""
     if scene["engine"] not in ("lammps", "yade"):
         raise ValueError(f"engine {scene['engine']!r}: a bed is transferred to LAMMPS or YADE "
                          f"(LIGGGHTS shakes its own restart files)")
-    from nutshake.derive.placement import settled_grains, write_lammps_data
     grains = settled_grains(readers.DumpReader(bed_dump)[-1], scene)
     workdir = Path(restart_out).parent
     workdir.mkdir(parents=True, exist_ok=True)
@@ -165,8 +161,9 @@ def relax(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
     return summary
 
 
-SURFACE_RECORD = "surface.dump"
-EARLY_STOP_PLAN = "early_stop.plan.json"
+SURFACE_RECORD = layout.SURFACE_RECORD
+SNAPSHOT_RECORD = layout.SNAPSHOT_RECORD
+EARLY_STOP_PLAN = layout.EARLY_STOP_PLAN
 
 
 def early_stop_plan(scene: Mapping, resume: int | None) -> dict | None:
@@ -213,22 +210,13 @@ def _write_early_stop_plan(scene: Mapping, workdir: Path, bed_summary: Mapping |
                            series_part: str, es: Mapping) -> None:
     """The early-stop check's inputs; its state (surfaces already computed) starts afresh,
     also on a resume (the record was cut back to the checkpoint)."""
-    (workdir / "early_stop.state.json").unlink(missing_ok=True)
-    (workdir / "early_stop.log").unlink(missing_ok=True)
+    (workdir / layout.EARLY_STOP_STATE).unlink(missing_ok=True)
+    (workdir / layout.EARLY_STOP_LOG).unlink(missing_ok=True)
     atomic_write_json(workdir / EARLY_STOP_PLAN, {
         "scene": dict(scene), "bed": bed_summary,
         "files": {"series": series_part, "record": SURFACE_RECORD + PART,
-                  "state": "early_stop.state.json", "verdict": es["verdict"],
-                  "log": "early_stop.log"}})
-
-
-def hand_stop(shake_dir: str | Path) -> str | None:
-    """The reason given for a stop asked by hand in a shake's folder (``nutshake stop``), or
-    None when none was asked."""
-    path = Path(shake_dir) / HAND_STOP
-    if not path.exists():
-        return None
-    return path.read_text().strip() or "no reason given"
+                  "state": layout.EARLY_STOP_STATE, "verdict": es["verdict"],
+                  "log": layout.EARLY_STOP_LOG}})
 
 
 def request_hand_stop(shake_dir: str | Path, reason: str) -> Path:
@@ -236,13 +224,13 @@ def request_hand_stop(shake_dir: str | Path, reason: str) -> Path:
     has computed. Raises ValueError, naming why, where no such stop can be made: no shake under
     way there, one already finished, or a deck without a check a period."""
     shake_dir = Path(shake_dir)
-    if (shake_dir / "shake").is_dir():
-        shake_dir = shake_dir / "shake"
-    if not (shake_dir / "progress.json").exists():
-        raise ValueError(f"{shake_dir}: no shake here (no progress.json); give a run's "
+    if (shake_dir / layout.SHAKE).is_dir():
+        shake_dir = shake_dir / layout.SHAKE
+    if not (shake_dir / layout.PROGRESS).exists():
+        raise ValueError(f"{shake_dir}: no shake here (no {layout.PROGRESS}); give a run's "
                          f"directory, results/<experiment>/runs/<run>, or its shake/ folder")
-    if (shake_dir / "series.dat").exists():
-        raise ValueError(f"{shake_dir}: this shake has finished (series.dat is written)")
+    if (shake_dir.parent / layout.SERIES).exists():
+        raise ValueError(f"{shake_dir}: this shake has finished (its series is written)")
     if not (shake_dir / EARLY_STOP_PLAN).exists():
         raise ValueError(f"{shake_dir}: this shake's deck has no check a period "
                          f"(shake.early_stop is off and checks.escapes is not remove), so it "
@@ -286,7 +274,7 @@ def _checked_shake(scene: Mapping, workdir: Path, names: list[str], result: dict
             log.info("early stop at %.3f periods of %d: %s",
                      end / scene["shake"]["steps_per_period"], scene["shake"]["periods"], why)
         if tracer and not (workdir / (SURFACE_RECORD + PART)).exists():
-            raise PhysicsError("the engine wrote no upper-layer record (surface.dump)")
+            raise PhysicsError(f"the engine wrote no upper-layer record ({SURFACE_RECORD})")
     except Exception:
         # Not outputs (snakemake must not take a failed run for a finished one), but kept for
         # a look at what went wrong: the series and the record as <name>.failed.
@@ -316,24 +304,24 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         raise ValueError("a tracer shake, or one that stops early, needs the settled bed "
                          "(bed_file)")
     if tracer and surface_out is None:
-        surface_out = workdir / (SURFACE_RECORD + ".gz")
+        surface_out = workdir / Path(layout.SURFACE).name
     record_part = workdir / (SURFACE_RECORD + PART)
     names = [Path(series_out).name, Path(final_dump).name, Path(restart_out).name]
     series_part = workdir / (names[0] + PART)
     resume = resuming.prepare(scene, workdir, restart_in, series_part,
-                              [workdir / ("snapshots.dump" + PART), record_part])
+                              [workdir / (SNAPSHOT_RECORD + PART), record_part])
     if resume is None:      # a stop asked of an earlier try is not this one's
         (workdir / HAND_STOP).unlink(missing_ok=True)
     if resume is None:
         start_file = _rel(restart_in, workdir)
     else:
-        start_file = f"checkpoint.{resume}.restart"
+        start_file = layout.checkpoint_name(resume)
         log.info("resuming the shake from its checkpoint at step %d (%.2f periods)", resume,
                  resume / scene["shake"]["steps_per_period"])
     files = dict(mesh_file=_rel(mesh_file, workdir), restart_in=start_file,
                  series_out=names[0] + PART, final_dump=names[1] + PART,
                  restart_out=names[2] + PART, checkpoint=resuming.CHECKPOINT, resume_step=resume,
-                 snapshots="snapshots.dump" + PART)
+                 snapshots=SNAPSHOT_RECORD + PART)
     if scene["shake"]["mesh_dump_every"]:
         mdir = Path(mesh_dump_dir or workdir / "mesh")
         mdir.mkdir(parents=True, exist_ok=True)
@@ -349,8 +337,8 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
             outputs=names + ([SURFACE_RECORD] if tracer else []),
             total_steps=scene["shake"]["steps"],
             steps_per_period=scene["shake"]["steps_per_period"], ranks=_ranks(scene, ranks),
-            launcher=launcher, keep_partial=[names[0], "snapshots.dump", SURFACE_RECORD],
-            optional=["snapshots.dump"] if scene["shake"]["snapshot_every"] else [],
+            launcher=launcher, keep_partial=[names[0], SNAPSHOT_RECORD, SURFACE_RECORD],
+            optional=[SNAPSHOT_RECORD] if scene["shake"]["snapshot_every"] else [],
             on_poll=lambda step: resuming.record_checkpoints(workdir, max(
                 step, resuming.series_step(series_part, scene["shake"]["timestep"]))),
             poll=0.5,
@@ -363,12 +351,12 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
         raise
     report = _checked_shake(scene, workdir, names, result)
     if report["failed_checks"]:
-        failed_log = workdir / "early_stop.log"
+        failed_log = workdir / layout.EARLY_STOP_LOG
         log.warning("%d early-stop checks failed (the run went on): %s", report["failed_checks"],
                     failed_log.read_text()[-2000:] if failed_log.exists() else "no log")
     # LIGGGHTS 3.8 from Debian has no dump custom/gz: compressed here, from the partial files,
     # which stay with the checkpoints until post releases them (nutshake.run.resume.finish).
-    compressed = {"snapshots.dump": workdir / "snapshots.dump.gz"}
+    compressed = {SNAPSHOT_RECORD: workdir / Path(layout.SNAPSHOTS).name}
     if tracer:
         compressed[SURFACE_RECORD] = Path(surface_out)
         result["surface_record_bytes"] = (workdir / (SURFACE_RECORD + PART)).stat().st_size
@@ -379,67 +367,10 @@ def shake(scene: Mapping, mesh_file: str | Path | None, restart_in: str | Path,
     return result
 
 
-def post(scene: Mapping, series_file: str | Path, bed_file: str | Path,
-         table_out: str | Path, result_out: str | Path,
-         final_dump: str | Path | None = None, surface_file: str | Path | None = None,
-         flights_out: str | Path | None = None) -> dict:
-    """The trajectory table (heights from the floor) and the one-row segregation result: the
-    tracer's rise times (both definitions, from the rest samples and the free surface of the
-    upper-layer record ``surface_file``), or the families' crossing time and final separation,
-    with the bed's state (:mod:`nutshake.measure.state`; its per-period flights in
-    ``flights_out``)."""
-    import pandas as pd
-    # The shake is recorded as finished: its resume kit is no longer needed.
-    gone = resuming.release(Path(series_file).parent)
+def release_shake_kit(shake_dir: str | Path) -> list[Path]:
+    """The shake is recorded as finished (its post has run): its resume kit (checkpoints and
+    their manifest) is no longer needed and is removed; returns the files removed."""
+    gone = resuming.release(Path(shake_dir))
     if gone:
         log.info("released the shake's resume kit: %d files", len(gone))
-    series = readers.read_series(series_file)
-    bed = json.loads(Path(bed_file).read_text())
-    if scene["scene"] == "tracer":
-        if surface_file is None:
-            surface_file = Path(series_file).with_name(SURFACE_RECORD + ".gz")
-        surfaces = analysis.rest_surfaces(surface_file, series, scene, bed)
-        table = analysis.tracer_table(series, scene, bed, surfaces)
-        result = analysis.rise_time(table, scene)
-    else:
-        table = analysis.family_table(series, scene, bed)
-        result = analysis.crossing(table, scene, bed)
-    if "n_outside" in series:
-        result["escaped_grains"] = int(sampling.escaped_grains(series, scene).max()) \
-            if len(series) else 0
-    flights, bed_state = state.of_run(series, scene, bed)
-    result.update(bed_state)
-    flight = flight_report(series, scene, bed)
-    result.update(flight)
-    if flight_words(flight, scene):
-        result["result"] += "; " + flight_words(flight, scene)
-    hand = hand_stop(Path(series_file).parent)
-    result["stopped_by_hand"] = bool(
-        hand is not None and result["periods_run"] < scene["shake"]["periods"] - 1e-6)
-    if result["stopped_by_hand"]:
-        result["result"] += f"; stopped by hand at {result['periods_run']:g} periods ({hand})"
-    lost = escape_stop(series, scene)
-    result["escape_stop"] = lost is not None
-    if lost:
-        result["result"] += (f"; stopped: {lost['grains']} grains left the container, more "
-                             f"than checks.max_escapes ({scene['checks']['max_escapes']}), "
-                             f"from {lost['period']:.1f} periods on")
-    result["scene_hash"] = scene.get("scene_hash")
-    result.update(bed_height_before=bed["bed_height"],
-                  packing_fraction_before=bed["packing_fraction"],
-                  packing_fraction_bulk_before=bed["packing_fraction_bulk"])
-    if final_dump is not None:
-        after = analysis.bed_summary(readers.DumpReader(final_dump)[-1], scene)
-        result.update(bed_height_after=after["bed_height"],
-                      packing_fraction_after=after["packing_fraction"],
-                      packing_fraction_bulk_after=after["packing_fraction_bulk"])
-    # Every table knows the scene it came from: the hash in a column of each.
-    table = table.assign(scene_hash=result["scene_hash"])
-    outputs = [(table, table_out), (pd.DataFrame([result]), result_out)]
-    if flights_out is not None:
-        outputs.append((flights.assign(scene_hash=result["scene_hash"]), flights_out))
-    for df, out in outputs:
-        with atomic_path(out) as tmp:
-            df.to_csv(tmp, index=False, float_format="%.6g")
-    log.info("segregation: %s", result["result"])
-    return result
+    return gone

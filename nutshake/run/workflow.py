@@ -12,6 +12,7 @@ from typing import Iterable, Mapping
 
 from nutshake.derive.config import ConfigError, load_yaml, resolve_config, validate_resolved
 from nutshake.derive.experiments import Experiment, expand
+from nutshake.io import layout
 
 
 @dataclass
@@ -74,15 +75,15 @@ def tradeoff_runs(experiment: Experiment, results: str = "results") -> list[dict
     knobs' values."""
     out = []
     for r in experiment.runs:
-        bed = f"{results}/{experiment.name}/beds/{r.bed}"
-        run = f"{results}/{experiment.name}/runs/{r.name}"
+        bed = layout.bed_dir(experiment.name, r.bed, results)
+        run = layout.run_dir(experiment.name, r.name, results)
         stages = {"pack": bed, "relax": bed, "shake": run}
         out.append({
             "run": r.name, "variant": r.values["variant"], "seed": r.values.get("seed"),
-            "scene": r.scene["scene"], "result": f"{run}/post/segregation.csv",
-            "series": f"{run}/shake/series.dat", "bed": f"{bed}/relax/bed.json",
-            "progress": {s: f"{d}/{s}/progress.json" for s, d in stages.items()},
-            "benchmarks": {s: f"{d}/{s}/benchmark.tsv" for s, d in stages.items()},
+            "scene": r.scene["scene"], "result": layout.join(run, layout.SEGREGATION),
+            "series": layout.join(run, layout.SERIES), "bed": layout.join(bed, layout.BED_SUMMARY),
+            "progress": {s: layout.stage_progress(d, s) for s, d in stages.items()},
+            "benchmarks": {s: layout.stage_benchmark(d, s) for s, d in stages.items()},
             "settings": {col: r.scene[section][key]
                          for col, (section, key) in TRADEOFF_SETTINGS.items()},
         })

@@ -33,7 +33,8 @@ def read_table(paths) -> pd.DataFrame:
             raise ValueError(f"{path}: the answer table lacks the columns {', '.join(missing)}")
         bad = sorted(set(df["role"]) - {"fit", "check"})
         if bad:
-            raise ValueError(f"{path}: role must be 'fit' or 'check', not {', '.join(map(str, bad))}")
+            raise ValueError(f"{path}: role must be 'fit' or 'check', "
+                             f"not {', '.join(map(str, bad))}")
         frames.append(df)
     return pd.concat(frames, ignore_index=True)
 

@@ -1,9 +1,10 @@
 """The extremes matrix: small real scenes at the edges of the parameter space.
 
 Each case either runs clean (no lost or escaped grain, overlaps within the bound, kinetic energy
-bounded, the tracer and the wall doing what the physics says), or is refused before anything
-runs, or, where no up-front estimate is reliable (grains thrown over an open rim, collective
-impact overlaps of soft contacts), is stopped by the run's own checks with a clear message. ``python -m nutshake extremes`` runs them all and prints the table of docs/tradeoff.md.
+bounded, the tracer and the wall doing what the physics says), or is refused before anything runs,
+or, where no up-front estimate is reliable (grains thrown over an open rim, collective impact
+overlaps of soft contacts), is stopped by the run's own checks with a clear message. ``python -m
+nutshake extremes`` runs them all and prints the table of docs/tradeoff.md.
 """
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from nutshake.derive.config import ConfigError, deep_merge, resolve_config
+from nutshake.io import layout
 from nutshake.io.readers import read_series
 from nutshake.derive.scene import derive_scene
 from nutshake.derive.vibration import wall_height
@@ -119,7 +121,7 @@ def run_case(name: str, workdir: str | Path, beds: str | Path | None = None) -> 
                                                      str(exc).splitlines()[:2]),
                    wall_time=time.time() - start)
         return row
-    series = read_series(Path(workdir) / "shake" / "series.dat")
+    series = read_series(Path(workdir) / layout.SERIES)
     problems = physics_checks(scene, series)
     ke_scale = 0.5 * ((v := scene["vibration"])["amplitude"] * v["omega"]) ** 2
     row.update(
@@ -138,7 +140,8 @@ def run_case(name: str, workdir: str | Path, beds: str | Path | None = None) -> 
 
 
 def table(rows: list[dict]) -> str:
-    lines = ["| case | expected | outcome | dt / t_c | max overlap (d) | max KE per mass / ((A w)^2 / 2) "
+    lines = ["| case | expected | outcome | dt / t_c | max overlap (d) "
+             "| max KE per mass / ((A w)^2 / 2) "
              "| escaped | bulk packing | tracer lift (d) | wall time (s) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

@@ -21,6 +21,7 @@ what the plan would have planned for it.
 """
 from __future__ import annotations
 
+import csv
 import heapq
 import json
 import math
@@ -28,8 +29,14 @@ from pathlib import Path
 from typing import Mapping
 
 import numpy as np
+import yaml
 
+from nutshake.derive.config import resolve_config
+from nutshake.derive.experiments import same_runs
+from nutshake.derive.scene import derive_scene
+from nutshake.io import layout
 from nutshake.measure.after_arrival import arrival_stop_period
+from nutshake.run.local import run_scene
 
 CALIBRATION = Path(__file__).resolve().parent / "data" / "calibration.yaml"
 CALIBRATION_SCENE = CALIBRATION.with_name("calibration_scene.yaml")
@@ -38,7 +45,6 @@ CALIBRATION_SCENE = CALIBRATION.with_name("calibration_scene.yaml")
 
 
 def _load_project_calibration(path: Path = CALIBRATION) -> dict:
-    import yaml
     return yaml.safe_load(path.read_text())
 
 
@@ -64,7 +70,7 @@ for _law in ("tracer", "bidisperse"):
     ANSWER_MODEL[_law]["times"] = {float(k): float(v)
                                    for k, v in ANSWER_MODEL[_law]["times"].items()}
 REST_FRACTION = tuple(tuple(map(float, pair)) for pair in _CAL["rest_fraction"])
-CALIBRATION_FILE = Path("results") / "calibration.json"
+CALIBRATION_FILE = Path(layout.CALIBRATION)
 
 
 def rates(calibration: Mapping | None = None) -> dict:
@@ -302,8 +308,8 @@ def schedule(jobs: list[tuple[str, float, str | None]], workers: int) -> float:
 def recorded_scene(stage_dir: Path) -> dict | None:
     """The scene a finished simulation ran: its run's ``scene.json``, or the scene its shake's
     early stop was given; None if neither is there."""
-    for recorded, key in ((Path(stage_dir).parent / "scene.json", None),
-                          (Path(stage_dir) / "early_stop.plan.json", "scene")):
+    for recorded, key in ((Path(stage_dir).parent / layout.SCENE, None),
+                          (Path(stage_dir) / layout.EARLY_STOP_PLAN, "scene")):
         try:
             other = json.loads(recorded.read_text())
         except (OSError, ValueError):
@@ -327,7 +333,7 @@ def measured(stage_dir: Path, scene: Mapping | None = None) -> dict | None:
     or if the run's recorded scene (:func:`recorded_scene`) is not that of ``scene`` in its
     steps, bed, time step, frame, walls or engine (another config's run of the same name:
     thesis and thesis-mini share their experiments' names)."""
-    progress = stage_dir / "progress.json"
+    progress = stage_dir / layout.PROGRESS
     if not progress.exists():
         return None
     if scene is not None:
@@ -348,9 +354,8 @@ def measured(stage_dir: Path, scene: Mapping | None = None) -> dict | None:
     out = {"cpu_s": float(p["cpu_time"])}
     if p.get("steps_per_period"):
         out["periods"] = min(p["step"], p["total_steps"]) / p["steps_per_period"]
-        row = stage_dir.parent / "post" / "segregation.csv"
+        row = stage_dir.parent / layout.SEGREGATION
         if row.exists():
-            import csv
             with open(row) as fh:
                 first = next(csv.DictReader(fh), None)
             if first and first.get("periods_run"):
@@ -371,7 +376,6 @@ def plan(experiments: Mapping, table: Mapping | None = None,
     def done(*parts, scene=None) -> dict | None:
         return measured(results.joinpath(*parts), scene) if results is not None else None
 
-    from nutshake.derive.experiments import same_runs
     same = same_runs(experiments)
     for exp in experiments.values():
         simulated = {r.bed for r in exp.runs if (exp.name, r.name) not in same}
@@ -455,18 +459,14 @@ def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
     """Measure the rest and shaken rates of LIGGGHTS with analytic walls for a small bed here: a
     600-grain thesis-mini bed settled, then shaken for 3 periods at Gamma 3 (about a minute).
     The large-bed rates stay the project's (measuring them takes a full-size run)."""
-    import yaml
 
-    from nutshake.derive.config import resolve_config
-    from nutshake.derive.scene import derive_scene
-    from nutshake.run.local import run_scene
     cfg = yaml.safe_load(CALIBRATION_SCENE.read_text())
     scene = derive_scene(resolve_config(cfg), resolved=True)
     run_scene(scene, work)
     work = Path(work)
     grains = n_atoms(scene)
-    relax = json.loads((work / "relax" / "progress.json").read_text())
-    shake = json.loads((work / "shake" / "progress.json").read_text())
+    relax = json.loads(layout.stage_progress(work, layout.RELAX).read_text())
+    shake = json.loads(layout.stage_progress(work, layout.SHAKE).read_text())
     result = {"liggghts/analytic/small": {
         "rest": relax["step"] * grains / relax["cpu_time"],
         "shaken": shake["step"] * grains / shake["cpu_time"]}}

@@ -1,13 +1,13 @@
 """Resources of the simulation jobs for Snakemake executors (local or SLURM).
 
-The runtime of a stage is the plan's upper bound (:mod:`nutshake.studies.plan`: the stage's steps and
-grains at the throughput measured on this project's machine, for its engine, walls and state,
-with 0.9 parallel efficiency per doubling of the MPI ranks; the relaxation up to
-run.relax_max_time, the shake to its last period). Estimates are doubled, plus 10 minutes, so
-that a job is not killed for running a little slow; ``NUTSHAKE_RUNTIME_SCALE`` (default 1)
-multiplies them for a site whose cores are slower or faster than this project's. A job that
-SLURM kills for its time limit is retried (the profile's ``retries``) with 4 times the runtime,
-and its shake resumes from its last checkpoint.
+The runtime of a stage is the plan's upper bound (:mod:`nutshake.studies.plan`: the stage's steps
+and grains at the throughput measured on this project's machine, for its engine, walls and state,
+with 0.9 parallel efficiency per doubling of the MPI ranks; the relaxation up to run.relax_max_time,
+the shake to its last period). Estimates are doubled, plus 10 minutes, so that a job is not killed
+for running a little slow; ``NUTSHAKE_RUNTIME_SCALE`` (default 1) multiplies them for a site whose
+cores are slower or faster than this project's. A job that SLURM kills for its time limit is retried
+(the profile's ``retries``) with 4 times the runtime, and its shake resumes from its last
+checkpoint.
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import os
 from typing import Mapping
 
 from nutshake.studies import plan as _plan
-from nutshake.studies.plan import n_atoms, stage_steps  # noqa: F401  (re-exported for the rules)
+from nutshake.studies.plan import n_atoms
 
 
 RETRY_RUNTIME_FACTOR = 4

@@ -1,17 +1,18 @@
 """The speed-accuracy trade: cost and error of each setting against the reference setting.
 
-A trade-off experiment (``config/tradeoff.yaml``) runs the same scene under several
-``variants``, one knob changed at a time, each with several seeds. Per run we read the CPU time
-of its three simulations (pack and relax of its bed, its shake: the engine's CPU seconds from
-its ``progress.json``, the wall time from Snakemake's ``benchmark:`` files), the settled bed (packing fraction) and the segregation result (rise or crossing time).
-Per variant we report the mean cost and its ratio to the reference, the mean result, its error
-against the reference's mean, and the reference's seed-to-seed spread (standard deviation) that
-the error is set beside. A variant is *inside the spread* when every seed gave an answer and
-the error in the segregation time is no larger than the reference's spread; the error in the
-settled packing fraction (bulk estimate for tracer beds, whole bed otherwise) is reported with
-its own flag beside it (with three seeds its spread is as noisy as the errors: settings that
-cannot change the physics, such as the neighbour skin, show errors of that size). The
-recommended fast setting is the cheapest variant inside the spread.
+A trade-off experiment (``config/tradeoff.yaml``) runs the same scene under several ``variants``,
+one knob changed at a time, each with several seeds. Per run we read the CPU time of its three
+simulations (pack and relax of its bed, its shake: the engine's CPU seconds from its
+``progress.json``, the wall time from Snakemake's ``benchmark:`` files), the settled bed (packing
+fraction) and the segregation result (rise or crossing time). Per variant we report the mean cost
+and its ratio to the reference, the mean result, its error against the reference's mean, and the
+reference's seed-to-seed spread (standard deviation) that the error is set beside. A variant is
+*inside the spread* when every seed gave an answer and the error in the segregation time is no
+larger than the reference's spread; the error in the settled packing fraction (bulk estimate for
+tracer beds, whole bed otherwise) is reported with its own flag beside it (with three seeds its
+spread is as noisy as the errors: settings that cannot change the physics, such as the neighbour
+skin, show errors of that size). The recommended fast setting is the cheapest variant inside the
+spread.
 """
 from __future__ import annotations
 
@@ -25,6 +26,8 @@ import pandas as pd
 
 from nutshake.figures.tradeoff import pareto_figure
 from nutshake.io.files import atomic_path, atomic_write_text
+from nutshake.io.readers import read_series
+from nutshake.measure.rules import CROSSING_RULE, RISE_RULES, is_tracer
 
 STAGES = ("pack", "relax", "shake")
 
@@ -59,17 +62,11 @@ def run_rows(runs: Sequence[Mapping]) -> pd.DataFrame:
         row["packing_fraction"] = bed["packing_fraction"]
         row["packing_fraction_bulk"] = bed["packing_fraction_bulk"]
         row["bed_height"] = bed["bed_height"]
-        if "rise_time_surface_periods" in result:
-            row["answered"] = bool(result["arrived_surface"])
-            row["time_periods"] = (float(result["rise_time_surface_periods"]) if row["answered"]
-                                   else math.nan)
-        else:
-            row["answered"] = bool(result["crossed"])
-            row["time_periods"] = (float(result["crossing_time_periods"]) if row["answered"]
-                                   else math.nan)
+        rule = RISE_RULES[0] if is_tracer(result) else CROSSING_RULE
+        row["answered"] = bool(result[rule.answered])
+        row["time_periods"] = float(result[rule.measure]) if row["answered"] else math.nan
         row["periods_run"] = int(result["periods_run"])
         if r.get("series"):
-            from nutshake.io.readers import read_series
             series = read_series(r["series"])
             cols = [c for c in ("pair_overlap", "wall_overlap") if c in series]
             row["max_overlap"] = float(series[cols].max().max()) if cols else math.nan
