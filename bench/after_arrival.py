@@ -37,6 +37,7 @@ import pandas as pd
 from nutshake.derive.config import load_yaml, resolve_config
 from nutshake.derive.experiments import expand
 from nutshake.io import layout
+from nutshake.io.readers import read_table  # noqa: E402
 from nutshake.measure import after_arrival as aa
 from nutshake.measure.sampling import first_streak
 
@@ -145,7 +146,7 @@ def _read_config(results: list[Path], config: Path, windows):
             if folder is None:
                 continue
             row = pd.read_csv(folder / layout.SEGREGATION).iloc[0].to_dict()
-            traj = pd.read_csv(folder / layout.TRAJECTORY)
+            traj = read_table(folder / layout.TRAJECTORY)
             samples = rest_samples(traj)
             last = float(row["periods_run"])
             key = f"{exp}/{name}"

@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 from nutshake.io import layout  # noqa: E402
+from nutshake.io.readers import read_table  # noqa: E402
 
 
 def channel(trajectory: pd.DataFrame, rise_periods: float, reach: float) -> dict:
@@ -65,10 +66,10 @@ def runs(results: Path, experiments=None, scenes=None):
         traj = run_dir / layout.TRAJECTORY
         scene = (json.loads(scene_file.read_text()) if scene_file.exists()
                  else (scenes or {}).get((exp, run_dir.name)))
-        if scene is None or not traj.exists():
+        if scene is None or not layout.stored(traj).exists():
             yield exp, run_dir.name, row, None, None        # counted, left out
             continue
-        yield exp, run_dir.name, row, pd.read_csv(traj), scene
+        yield exp, run_dir.name, row, read_table(traj), scene
 
 
 def main(argv=None) -> int:

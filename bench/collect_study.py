@@ -26,10 +26,10 @@ cell, and the next ``--tables`` rebuilds it (the whole table once every run is t
 from __future__ import annotations
 
 import argparse
-import shutil
 import sys
 from pathlib import Path
 from nutshake.io import layout
+from nutshake.io.files import copy_study_file  # noqa: E402
 
 SMALL = tuple(layout.name(f) for f in (
     layout.SEGREGATION, layout.EXPERIMENT_SUMMARY, layout.TRAJECTORY, layout.SERIES,
@@ -54,13 +54,14 @@ def _copy_tree(results: Path, top: Path, out: Path) -> None:
         copy = out / folder.relative_to(results)
         if copy.is_dir():
             for stale in copy.iterdir():
-                if (stale.is_file() and (stale.name in SMALL or stale.suffix in FIGURES)
-                        and not (folder / stale.name).exists()):
+                source = folder / stale.name.removesuffix(".gz")
+                if (stale.is_file() and (source.name in SMALL or stale.suffix in FIGURES)
+                        and not source.exists()):
                     stale.unlink()
     for path in sorted(p for p in top.rglob("*") if p.is_file() and small(p)):
         dest = out / path.relative_to(results)
         dest.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(path, dest)
+        copy_study_file(path, dest)
 
 
 def collect(results: Path, out: Path, experiments=None) -> list[str]:

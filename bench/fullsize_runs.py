@@ -26,6 +26,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parent.parent
 
 from nutshake.io import layout
+from nutshake.io.files import copy_study_file  # noqa: E402
 from nutshake.studies import plan as planning
 from nutshake.figures import trajectory as run_figure  # noqa: E402
 from nutshake.derive.config import load_yaml  # noqa: E402
@@ -50,7 +51,7 @@ def collect(results: list[Path], out: Path, config: Path) -> pd.DataFrame:
                 dest.mkdir(parents=True, exist_ok=True)
                 for rel in SMALL:
                     if (run_dir / rel).exists():
-                        shutil.copy2(run_dir / rel, dest / Path(rel).name)
+                        copy_study_file(run_dir / rel, dest / Path(rel).name)
                 shutil.copy2(run_dir / layout.SHAKE / layout.PROGRESS,
                              dest / f"{layout.SHAKE}_{layout.PROGRESS}")
                 if not (dest / layout.name(layout.TRAJECTORY_FIGURE)).exists():

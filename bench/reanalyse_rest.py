@@ -56,7 +56,7 @@ def collected_runs(folders, known: dict, config):
     """(folder, run folder, scene, bed name) of every collected run (a folder with a series)
     that the config knows; the others are named on stderr and left out."""
     for folder in folders:
-        for run_dir in sorted(p for p in folder.iterdir() if (p / layout.name(layout.SERIES)).exists()):
+        for run_dir in sorted(p for p in folder.iterdir() if layout.stored(p / layout.name(layout.SERIES)).exists()):
             if run_dir.name not in known:
                 print(f"{run_dir.name}: no such run in {config}", file=sys.stderr)
                 continue
@@ -73,7 +73,7 @@ def reanalyse(run_dir: Path, scene, bed_name: str) -> dict:
     before = pd.read_csv(run_dir / layout.name(layout.SEGREGATION)).iloc[0].to_dict()
     r_max = scene["bed"]["max_diameter"] / 2.0
     if scene["scene"] == "tracer":
-        traj = pd.read_csv(run_dir / layout.name(layout.TRAJECTORY))
+        traj = readers.read_table(run_dir / layout.name(layout.TRAJECTORY))
         table = analysis.tracer_table(series, scene, bed, surfaces_of(traj, series, scene))
         after = analysis.rise_time(table, scene)
     else:

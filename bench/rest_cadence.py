@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import collections
 import json
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +23,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parent.parent
 
 from nutshake.io import layout
+from nutshake.io.files import copy_study_file  # noqa: E402
 from nutshake.io.readers import read_series  # noqa: E402
 from nutshake.measure import analysis, sampling  # noqa: E402
 
@@ -81,7 +81,7 @@ def main(argv=None) -> int:
         dest.mkdir(parents=True, exist_ok=True)
         for rel in (layout.SERIES, layout.TRAJECTORY, layout.SEGREGATION):
             if (run / rel).exists():
-                shutil.copy2(run / rel, dest / Path(rel).name)
+                copy_study_file(run / rel, dest / Path(rel).name)
     table = pd.DataFrame(rows)
     args.out.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.out / "cadence.csv", index=False, float_format="%.4g")

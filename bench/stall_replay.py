@@ -14,13 +14,13 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
 
 from nutshake.derive.config import load_yaml  # noqa: E402
 from nutshake.derive.experiments import expand  # noqa: E402
 from nutshake.io import layout  # noqa: E402
+from nutshake.io.readers import read_table  # noqa: E402
 from stop_streak import stall_period  # noqa: E402
 
 
@@ -34,11 +34,11 @@ def main(argv=None) -> int:
     print("| folder | experiment | run | first crossing (T) | the stall test stops it at (T) |")
     print("|---|---|---|---|---|")
     for folder in args.folders:
-        for table in sorted(folder.glob(f"*/{layout.RUNS}/*/{layout.TRAJECTORY}")):
+        for table in layout.stored_glob(folder, f"*/{layout.RUNS}/*/{layout.TRAJECTORY}"):
             exp, run = table.parts[-5], table.parts[-3]
             if (exp, run) not in scenes:
                 continue
-            t = pd.read_csv(table)
+            t = read_table(table)
             rest = t[t["rest_sample"].astype(bool)]
             crossed = rest["time_periods"][rest["large_zcm"] > rest["small_zcm"]]
             scene = scenes[(exp, run)]

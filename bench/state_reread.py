@@ -68,7 +68,7 @@ def reread_folder(folder: Path, config: dict) -> list[dict]:
         for run in exp.runs:
             run_dir = folder / name / layout.RUNS / run.name
             bed_file = folder / name / layout.BEDS / run.bed / layout.BED_SUMMARY
-            if not (run_dir / layout.SERIES).exists() or not bed_file.exists():
+            if not layout.stored(run_dir / layout.SERIES).exists() or not bed_file.exists():
                 continue
             flights, run_state = state.of_run(read_series(run_dir / layout.SERIES),
                                               run.scene, json.loads(bed_file.read_text()))

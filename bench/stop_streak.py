@@ -55,7 +55,7 @@ def streak_rows(run_dir: Path, scene, bed_name: str) -> list[dict]:
     series = readers.read_series(run_dir / layout.name(layout.SERIES))
     bed = json.loads((run_dir.parent / layout.BEDS / bed_name / layout.name(layout.BED_SUMMARY)).read_text())
     if scene["scene"] == "tracer":
-        traj = pd.read_csv(run_dir / layout.name(layout.TRAJECTORY))
+        traj = readers.read_table(run_dir / layout.name(layout.TRAJECTORY))
         table = analysis.tracer_table(series, scene, bed,
                                       reanalyse_rest.surfaces_of(traj, series, scene))
         rest = table[table["rest_sample"] & ~table["tracer_in_flight"]]

@@ -3,6 +3,7 @@ that lost the earlier batches' results folder) gets its experiments' tables from
 own results, the same tables the pipeline's rule writes. Checked against the two tables of
 docs/study/thesis-fast-seed1 that Snakemake wrote (tracer_gamma: 18 runs; the wall sweep of
 the bidisperse bed, three of whose runs are another experiment's simulation)."""
+import gzip
 import shutil
 import subprocess
 import sys
@@ -123,5 +124,14 @@ def test_a_run_collected_again_loses_the_files_its_new_run_has_not(tmp_path):
     (shake / "series.dat").write_text("# time z\n0 1\n1 2\n")
     assert subprocess.run(run, capture_output=True, text=True).returncode == 0
     assert not (copy / "stop_by_hand").exists()
-    assert (copy / "series.dat").read_text().endswith("1 2\n")
+    # The series is kept gzipped, the same bytes from the same file (no time in its header).
+    packed = (copy / "series.dat.gz").read_bytes()
+    assert gzip.decompress(packed).decode().endswith("1 2\n")
+    assert not (copy / "series.dat").exists()
     assert (copy / "STOPPED.md").exists()
+    (shake / "series.dat").write_text("# time z\n0 1\n1 2\n")     # written again, the same
+    assert subprocess.run(run, capture_output=True, text=True).returncode == 0
+    assert (copy / "series.dat.gz").read_bytes() == packed
+    (shake / "series.dat").unlink()                   # gone from the source: gone from the copy
+    assert subprocess.run(run, capture_output=True, text=True).returncode == 0
+    assert not (copy / "series.dat.gz").exists()

@@ -8,13 +8,12 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
 from nutshake.derive.config import load_yaml
 from nutshake.derive.experiments import expand
-from nutshake.io.readers import read_series
+from nutshake.io.readers import read_series, read_table
 from nutshake.measure import sampling
 
 from conftest import ROOT
@@ -29,7 +28,7 @@ def real():
     run = next(r for r in expand(cfg)["tracer_gamma"].runs if r.name == "tracer2_gamma3")
     series = read_series(RUN / "runs" / run.name / "shake" / "series.dat")
     bed = json.loads((RUN / "beds" / run.bed / "relax" / "bed.json").read_text())
-    table = pd.read_csv(RUN / "runs" / run.name / "post" / "trajectory.csv")
+    table = read_table(RUN / "runs" / run.name / "post" / "trajectory.csv")
     return run.scene, series, bed, table
 
 

@@ -8,13 +8,14 @@ from typing import Mapping
 import pandas as pd
 
 from nutshake.figures.style import plt, scene_metadata
+from nutshake.io.readers import read_table
 from nutshake.measure.rules import CROSSING_RULE, RISE_RULES, is_tracer
 from nutshake.measure.tables import table_keys, tables_over_folders
 
 
 def _runs_frame(table_file, trajectory_files, experiment):
     table = pd.read_csv(table_file)
-    trajectories = {name: pd.read_csv(p) for name, p in zip(experiment["runs"],
+    trajectories = {name: read_table(p) for name, p in zip(experiment["runs"],
                                                           trajectory_files)}
     return table, trajectories
 

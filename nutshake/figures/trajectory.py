@@ -11,6 +11,7 @@ import pandas as pd
 
 from nutshake.figures.style import plt, scene_metadata
 from nutshake.io.files import atomic_path
+from nutshake.io.readers import read_table
 from nutshake.measure.rules import CROSSING_RULE, RISE_RULES
 
 
@@ -148,7 +149,7 @@ def figure(scene: Mapping, table_file: str | Path, result_file: str | Path,
            out: str | Path, flights_file: str | Path | None = None) -> None:
     """z(t) of the tracer with the surface, or of both families' centres of mass, over the
     strip of the bed's state (``flights_file``: the run's post/flights.csv)."""
-    table = pd.read_csv(table_file)
+    table = read_table(table_file)
     result = pd.read_csv(result_file).iloc[0].to_dict()
     flights = pd.read_csv(flights_file) if flights_file is not None else None
     with atomic_path(out, keep_suffix=True) as tmp:

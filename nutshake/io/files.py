@@ -7,11 +7,15 @@ only when it is whole: a failed or interrupted write leaves the previous file, o
 from __future__ import annotations
 
 import contextlib
+import gzip
 import hashlib
 import json
 import os
+import shutil
 from pathlib import Path
 from typing import Any, Iterator, Mapping
+
+from nutshake.io import layout
 
 PART = ".part"
 # What a stage that failed its checks leaves of its outputs, for a look (never an input).
@@ -39,6 +43,30 @@ def atomic_path(path: str | Path, keep_suffix: bool = False) -> Iterator[Path]:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def copy_gzipped(src: str | Path, dest: str | Path) -> Path:
+    """Copy ``src`` to ``dest`` + ``.gz``, compressed without the header's time and name (the
+    same file gives the same bytes, so a study collected again does not change its commit);
+    returns the written path."""
+    out = Path(str(dest) + ".gz")
+    with open(src, "rb") as fh, atomic_path(out) as tmp:
+        with open(tmp, "wb") as raw, gzip.GzipFile(fileobj=raw, mode="wb", filename="",
+                                                   mtime=0) as gz:
+            shutil.copyfileobj(fh, gz)
+    shutil.copystat(src, out)
+    return out
+
+
+def copy_study_file(src: str | Path, dest: str | Path) -> Path:
+    """Copy a run's file into a committed study's folder: gzipped (``copy_gzipped``) where the
+    study keeps it so (its series and trajectory, ``nutshake.io.layout.PACKED``), else as it is
+    (a plain copy left by an earlier collection is replaced)."""
+    if Path(src).name in layout.PACKED:
+        Path(dest).unlink(missing_ok=True)
+        return copy_gzipped(src, dest)
+    shutil.copy2(src, dest)
+    return Path(dest)
 
 
 def atomic_write_text(path: str | Path, text: str) -> None:

@@ -189,3 +189,27 @@ def name(path: str) -> str:
     """A file's name without its stage folder: inside the stage's work folder, or in a study's
     collected folder (``docs/study/<study>/<run>/``), where a run's small files lie flat."""
     return Path(path).name
+
+
+# The files a committed study keeps gzipped (docs/study): a run's series and trajectory, the
+# bulk of its size; read through stored() and nutshake.io.readers.
+PACKED = (name(SERIES), name(TRAJECTORY))
+
+
+def stored(path: Folder) -> Path:
+    """A file as a committed study keeps it: ``path``, or ``path.gz`` where the study stores it
+    compressed (docs/study keeps a run's series and trajectory gzipped); ``path`` when neither
+    is there (the reader then names it)."""
+    path = Path(path)
+    if path.exists() or path.suffix == ".gz":
+        return path
+    packed = path.with_name(path.name + ".gz")
+    return packed if packed.exists() else path
+
+
+def stored_glob(folder: Folder, pattern: str) -> list[Path]:
+    """The files matching ``pattern`` under ``folder``, plain or gzipped, named as plain."""
+    folder = Path(folder)
+    found = set(folder.glob(pattern))
+    found |= {p.with_name(p.name[: -len(".gz")]) for p in folder.glob(pattern + ".gz")}
+    return sorted(found)

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from nutshake.io import layout
+
 
 @dataclass
 class Frame:
@@ -219,6 +221,12 @@ def read_series(path: str | Path):
     return pd.DataFrame(read_series_arrays(path))
 
 
+def read_table(path: str | Path):
+    """A table (CSV) as pandas reads it, plain or stored gzipped (``trajectory.csv.gz``)."""
+    import pandas as pd
+    return pd.read_csv(layout.stored(path))
+
+
 def read_series_arrays(path: str | Path) -> dict[str, np.ndarray]:
     """A series written by ``fix print``: one row per output, as a column -> array mapping
     (numpy only: the early-stop check, which runs once a period inside the engine, imports no
@@ -227,10 +235,11 @@ def read_series_arrays(path: str | Path) -> dict[str, np.ndarray]:
     The columns are mapped from the title line (``# time x y z ...``) when the file has one,
     else they are :data:`SERIES_COLUMNS`. Rows are sorted by time; rows repeated by a resumed
     run (same time) keep the last copy. A row that is short, holds a word or a value that is
-    not finite (nan, inf) is refused by file, line and column."""
-    path = Path(path)
+    not finite (nan, inf) is refused by file, line and column. A series stored gzipped
+    (``series.dat.gz``, as a committed study keeps it) is read as well."""
+    path = layout.stored(path)
     rows, columns = [], None
-    with open(path) as fh:
+    with (gzip.open(path, "rt") if path.suffix == ".gz" else open(path)) as fh:
         for lineno, line in enumerate(fh, 1):
             if not line.strip():
                 continue
