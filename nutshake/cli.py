@@ -244,6 +244,72 @@ def hours(h: float) -> str:
     return f"{60 * h:.0f} min" if h < 1.0 else f"{h:.1f} h"
 
 
+def _workflow_root(command: str) -> Path | None:
+    """The folder of the Snakefile: the checkout this package is in, else the current one;
+    None (with a line saying what is needed) where there is none."""
+    root = Path(__file__).resolve().parent.parent
+    if not (root / "Snakefile").exists():
+        # An installed package carries no workflow: the checkout's, where it is run from.
+        root = Path.cwd()
+        if not (root / "Snakefile").exists():
+            print(f"nutshake {command}: no Snakefile here nor beside the installed package: run "
+                  f"it from a clone of the nutshake repository (its Snakefile, rules/, "
+                  f"templates/ and config/), or call snakemake there", file=sys.stderr)
+            return None
+    return root
+
+
+def cmd_seeds(args) -> int:
+    """Run a config's settings seed by seed until each answer's 95 % interval meets the
+    config's seeds.target (nutshake.studies.seeds)."""
+    import subprocess
+
+    from nutshake.derive.config import load_yaml, resolve_config
+    from nutshake.derive.experiments import expand
+    from nutshake.io.readers import read_seed_counts
+    from nutshake.studies import seeds as seeded
+    raw = load_yaml(args.config)
+    seeding = resolve_config({k: v for k, v in raw.items() if k != "experiments"})["seeds"]
+    if seeding["min"] is None:
+        print(f"nutshake seeds: {args.config} sets no seeds.min, so its runs are the seeds its "
+              f"experiments sweep: give seeds: {{min: 3, max: 10, target: 5.0}} (docs/config.md)",
+              file=sys.stderr)
+        return 2
+    results = layout.RESULTS
+    if args.report:
+        from nutshake.studies import plan as planning
+        counts = read_seed_counts(results)
+        now = expand(raw, counts)
+        rows, wanted = [], {}
+        for name, exp in now.items():
+            wanted[name], exp_rows = seeded.decide(exp, seeded.read_table(results, name),
+                                                   seeding, counts.get(name, {}))
+            rows += exp_rows
+        print(seeded.round_table(rows))
+        after = expand(raw, wanted)
+        added = sum(len(e.runs) for e in after.values()) - sum(len(e.runs) for e in now.values())
+        cost = (planning.plan(after, results=results)["cpu_h"]
+                - planning.plan(now, results=results)["cpu_h"])
+        print(f"\nThe seeds these intervals ask for next: {added} run(s), about {cost:.2f} CPU h "
+              f"(nutshake plan; the runs already finished count at their measured CPU time).")
+        return 0
+    root = _workflow_root("seeds")
+    if root is None:
+        return 2
+
+    def run_round(experiments) -> int:
+        targets = [layout.experiment_table(name, results) for name in experiments]
+        cmd = [sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-j",
+               str(args.jobs), *targets, "--configfile", str(Path(args.config).resolve())]
+        return subprocess.call(cmd)
+
+    rows = seeded.run_rounds(lambda counts: expand(raw, counts), seeding, run_round, results,
+                             rounds=args.rounds,
+                             say=lambda line: print(line, file=sys.stderr))
+    print(seeded.round_table(rows))
+    return 0
+
+
 def cmd_run(args, extra: list[str]) -> int:
     """Validate the config, then run the pipeline with Snakemake (extra arguments passed on)."""
     import subprocess
@@ -255,15 +321,9 @@ def cmd_run(args, extra: list[str]) -> int:
     print(f"nutshake: {args.config}: {runs} run{'s' if runs != 1 else ''} in "
           f"{len(experiments)} experiment{'s' if len(experiments) != 1 else ''}; starting "
           f"snakemake -j{args.jobs}", file=sys.stderr)
-    root = Path(__file__).resolve().parent.parent
-    if not (root / "Snakefile").exists():
-        # An installed package carries no workflow: the checkout's, where it is run from.
-        root = Path.cwd()
-        if not (root / "Snakefile").exists():
-            print("nutshake run: no Snakefile here nor beside the installed package: run it "
-                  "from a clone of the nutshake repository (its Snakefile, rules/, templates/ "
-                  "and config/), or call snakemake there", file=sys.stderr)
-            return 2
+    root = _workflow_root("run")
+    if root is None:
+        return 2
     cmd = [sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-j",
            str(args.jobs), "--configfile", str(Path(args.config).resolve()), *extra]
     return subprocess.call(cmd)
@@ -431,40 +491,8 @@ def _dispatch(args, extra) -> int:
         return 0
 
 
-def main(argv=None) -> int:
-    from nutshake import __version__
-    parser = argparse.ArgumentParser(prog="nutshake", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("-V", "--version", action="version", version=f"nutshake {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-
-    def command(name, help_, func, config=False):
-        p = sub.add_parser(name, help=help_, description=help_[0].upper() + help_[1:] + ".")
-        if config:
-            p.add_argument("config", nargs="?", default="config/params.yaml", help=CONFIG_HELP)
-        p.set_defaults(func=func)
-        return p
-
-    p = command("run", "validate a config, then run the pipeline with Snakemake "
-                "(further arguments go to Snakemake)", cmd_run, config=True)
-    p.add_argument("-j", "--jobs", type=int, default=2, help="jobs at once (default: 2)")
-    p = command("status", "list every simulation under results/ with its progress", cmd_status)
-    p.add_argument("--results", default="results", help="the results folder (default: results)")
-    p = command("stop", "stop a shake under way at its next period, keeping its outputs",
-                cmd_stop)
-    p.add_argument("run", help="results/<experiment>/runs/<run>, or its shake/ folder")
-    p.add_argument("--reason", required=True, help="why (written into the run's result)")
-    p = command("scene", "print the derived scene of a config as JSON", cmd_scene, config=True)
-    p.add_argument("--run", help="EXPERIMENT/RUN: that run's scene (default: the base scene)")
-    p = sub.add_parser("render", help="print one stage's deck for a config",
-                       description="Print one stage's deck for a config, as it would run.")
-    p.add_argument("stage", choices=STAGES, help="the stage")
-    p.add_argument("config", nargs="?", default="config/params.yaml", help=CONFIG_HELP)
-    p.add_argument("--run", help="EXPERIMENT/RUN: that run's deck (default: the base scene)")
-    p.set_defaults(func=cmd_render)
-    command("schema", "list every config key with its default, unit and meaning", cmd_schema)
-    command("extremes", "run the engine on the stability matrix of small scenes and print its "
-            "table (runs LIGGGHTS, about 15 minutes on 2 cores)", cmd_extremes)
+def _study_commands(command) -> None:
+    """The commands that read or plan whole studies: tables, figures, plan, twobody."""
     p = command("tables", "print every experiment's rise or crossing times as markdown",
                 cmd_tables)
     p.add_argument("results_folder", nargs="?", help=argparse.SUPPRESS)   # the old positional form
@@ -501,6 +529,52 @@ def main(argv=None) -> int:
     command("twobody", "measure one collision per pair type in the engine against the derived "
             "restitution and collision time (runs the engine, seconds)", cmd_twobody,
             config=True)
+
+
+def main(argv=None) -> int:
+    from nutshake import __version__
+    parser = argparse.ArgumentParser(prog="nutshake", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("-V", "--version", action="version", version=f"nutshake {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def command(name, help_, func, config=False):
+        words = help_.replace("%%", "%")        # argparse formats help, not descriptions
+        p = sub.add_parser(name, help=help_, description=words[0].upper() + words[1:] + ".")
+        if config:
+            p.add_argument("config", nargs="?", default="config/params.yaml", help=CONFIG_HELP)
+        p.set_defaults(func=func)
+        return p
+
+    p = command("run", "validate a config, then run the pipeline with Snakemake "
+                "(further arguments go to Snakemake)", cmd_run, config=True)
+    p.add_argument("-j", "--jobs", type=int, default=2, help="jobs at once (default: 2)")
+    p = command("seeds", "run a config's settings seed by seed until each answer's 95 %% "
+                "interval meets its seeds.target (resumes where it stopped)", cmd_seeds,
+                config=True)
+    p.add_argument("-j", "--jobs", type=int, default=2, help="jobs at once (default: 2)")
+    p.add_argument("--rounds", type=int, default=20, help="most rounds (default: 20)")
+    p.add_argument("--report", action="store_true",
+                   help="print each setting's interval and decision from the results so far; "
+                        "run nothing, record nothing")
+    p = command("status", "list every simulation under results/ with its progress", cmd_status)
+    p.add_argument("--results", default="results", help="the results folder (default: results)")
+    p = command("stop", "stop a shake under way at its next period, keeping its outputs",
+                cmd_stop)
+    p.add_argument("run", help="results/<experiment>/runs/<run>, or its shake/ folder")
+    p.add_argument("--reason", required=True, help="why (written into the run's result)")
+    p = command("scene", "print the derived scene of a config as JSON", cmd_scene, config=True)
+    p.add_argument("--run", help="EXPERIMENT/RUN: that run's scene (default: the base scene)")
+    p = sub.add_parser("render", help="print one stage's deck for a config",
+                       description="Print one stage's deck for a config, as it would run.")
+    p.add_argument("stage", choices=STAGES, help="the stage")
+    p.add_argument("config", nargs="?", default="config/params.yaml", help=CONFIG_HELP)
+    p.add_argument("--run", help="EXPERIMENT/RUN: that run's deck (default: the base scene)")
+    p.set_defaults(func=cmd_render)
+    command("schema", "list every config key with its default, unit and meaning", cmd_schema)
+    command("extremes", "run the engine on the stability matrix of small scenes and print its "
+            "table (runs LIGGGHTS, about 15 minutes on 2 cores)", cmd_extremes)
+    _study_commands(command)
     if not (sys.argv[1:] if argv is None else argv):
         parser.print_help()            # `nutshake` alone: the commands, not an error
         return 0

@@ -240,11 +240,23 @@ def _overrides_of(exp_name: str, spec: Mapping, sweep: Mapping) -> list[tuple[di
     return out
 
 
+def run_name_of(values: Mapping) -> str:
+    """A run's name, made of its swept values (``tracer3_gamma2_seed1``; ``base`` for none)."""
+    return "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
+                    for k, v in values.items()) or "base"
+
+
+def setting_of(run: Run) -> str:
+    """The setting a run is a seed of: its name without the seed (``tracer3_gamma2``)."""
+    return run_name_of({k: v for k, v in run.values.items() if k != "seed"})
+
+
 def _resolve_runs(exp_name: str, start: Mapping, sweep: Mapping,
                   variants: Mapping | None,
-                  overrides: list[tuple[dict, dict]] = ()) -> list[tuple[str, dict, dict]]:
-    """(name, swept values, resolved config) of every combination of the sweep, with names
-    that are distinct and usable as folders."""
+                  overrides: list[tuple[dict, dict]] = (),
+                  keep=None) -> list[tuple[str, dict, dict]]:
+    """(name, swept values, resolved config) of every combination of the sweep (those ``keep``
+    accepts, when given), with names that are distinct and usable as folders."""
     keys = list(sweep)
     combos = list(itertools.product(*(sweep[k] for k in keys))) or [()]
     resolved = []
@@ -252,6 +264,8 @@ def _resolve_runs(exp_name: str, start: Mapping, sweep: Mapping,
     for combo in combos:
         cfg = copy.deepcopy(start)
         values = dict(zip(keys, combo))
+        if keep is not None and not keep(values):
+            continue
         for k, v in values.items():
             if k == "variant":
                 cfg = deep_merge(cfg, variants[v] or {})
@@ -260,8 +274,7 @@ def _resolve_runs(exp_name: str, start: Mapping, sweep: Mapping,
         for when, values_set in overrides:
             if all(_fmt(values[k]) == _fmt(v) for k, v in when.items()):
                 cfg = deep_merge(cfg, values_set)
-        run_name = "_".join(_fmt(v) if k == "variant" else f"{short_name(k)}{_fmt(v)}"
-                            for k, v in values.items()) or "base"
+        run_name = run_name_of(values)
         if run_name in names:
             differ = next((k for k in keys if names[run_name][k] != values[k]
                            or type(names[run_name][k]) is not type(values[k])), None)
@@ -294,9 +307,39 @@ def _envelope(exp_name: str, resolved) -> tuple[float, float]:
     return min(lows), max(highs)
 
 
-def _add_runs_on_beds(exp: Experiment, resolved, keys, envelope) -> None:
+def _bed_names(groups: Mapping[str, list], scenes: Mapping, keys: list, n_runs: int,
+               adaptive: bool) -> list[str]:
+    """Each bed named by the swept values constant over its runs. With adaptive seeds a bed's
+    runs grow as seeds are added, so its name is read off seed 1 (which every setting runs):
+    the values constant over the settings that share the bed there, and its own seed; a bed
+    keeps its name (and its folder) whatever seeds are added later."""
+    def values(m):
+        return scenes[m][0]
+    if not adaptive:
+        return ["_".join(_fmt(values(members[0])[k]) if k == "variant" else
+                         f"{short_name(k)}{_fmt(values(members[0])[k])}" for k in keys
+                         if len({_fmt(values(m)[k]) for m in members}) == 1
+                         and len(members) < n_runs) or "base" for members in groups.values()]
+    def setting(m):
+        return run_name_of({k: v for k, v in values(m).items() if k != "seed"})
+    at_seed1 = {}
+    for members in groups.values():
+        if values(members[0])["seed"] == 1:
+            for m in members:
+                at_seed1[setting(m)] = [values(o) for o in members]
+    names = []
+    for members in groups.values():
+        first = values(members[0])
+        like = at_seed1.get(setting(members[0]), [first])
+        constant = [k for k in keys if k == "seed" or len({_fmt(v[k]) for v in like}) == 1]
+        names.append("_".join(_fmt(first[k]) if k == "variant" else
+                              f"{short_name(k)}{_fmt(first[k])}" for k in constant))
+    return names
+
+
+def _add_runs_on_beds(exp: Experiment, resolved, keys, envelope, adaptive: bool = False) -> None:
     """The experiment's runs, grouped onto the beds they share (identical pack and relax),
-    each bed named by the swept values constant over its runs."""
+    each bed named by the swept values constant over its runs (:func:`_bed_names`)."""
     groups: dict[str, list] = {}
     scenes = {}
     for run_name, values, cfg in resolved:
@@ -304,13 +347,8 @@ def _add_runs_on_beds(exp: Experiment, resolved, keys, envelope) -> None:
             scene = derive_scene(cfg, resolved=True, envelope=envelope)
         scenes[run_name] = (values, scene)
         groups.setdefault(bed_key(scene), []).append(run_name)
-    for members in groups.values():
-        constant = [k for k in keys
-                    if len({_fmt(scenes[m][0][k]) for m in members}) == 1 and len(members)
-                    < len(resolved)]
-        first = scenes[members[0]][0]
-        bed_name = "_".join(_fmt(first[k]) if k == "variant" else
-                            f"{short_name(k)}{_fmt(first[k])}" for k in constant) or "base"
+    for bed_name, members in zip(_bed_names(groups, scenes, keys, len(resolved), adaptive),
+                                 groups.values()):
         if bed_name in exp.beds:      # two groups with the same constant values
             bed_name = f"{bed_name}_{len(exp.beds)}"
         bed_scene = copy.deepcopy(scenes[members[0]][1])
@@ -357,8 +395,31 @@ def _check_targets(base: Mapping, out: Mapping[str, Experiment]) -> None:
                               "the figure is of a tracer's rise: a tracer experiment only")
 
 
-def expand(config: Mapping) -> dict[str, Experiment]:
-    """Every experiment of a raw config with its runs and beds (derived scenes)."""
+def _seed_filter(exp_name: str, sweep: Mapping, seeding: Mapping,
+                 counts: Mapping[str, int] | None):
+    """With adaptive seeds (config ``seeds.min``): the sweep with the seeds 1 ... max added, and
+    the filter that keeps each setting's first ``counts[setting]`` seeds (``min`` for a
+    setting not counted yet). An experiment sweeping ``seed`` itself keeps its own."""
+    if seeding["min"] is None or "seed" in sweep:
+        return sweep, None
+    if seeding["min"] > seeding["max"]:
+        raise ConfigError("seeds.min", seeding["min"],
+                          f"more than seeds.max ({seeding['max']}): a setting runs at least "
+                          f"min seeds and at most max")
+    counts = dict(counts or {})
+
+    def keep(values: Mapping) -> bool:
+        setting = run_name_of({k: v for k, v in values.items() if k != "seed"})
+        n = min(max(int(counts.get(setting, seeding["min"])), seeding["min"]), seeding["max"])
+        return values["seed"] <= n
+    return {**sweep, "seed": list(range(1, seeding["max"] + 1))}, keep
+
+
+def expand(config: Mapping,
+           seed_counts: Mapping[str, Mapping[str, int]] | None = None) -> dict[str, Experiment]:
+    """Every experiment of a raw config with its runs and beds (derived scenes). With adaptive
+    seeds (``seeds.min``), ``seed_counts`` (experiment -> setting -> seeds, the record
+    ``nutshake seeds`` keeps) says how many seeds each setting has been given."""
     if not isinstance(config, Mapping):
         raise ConfigError("<root>", type(config).__name__, "a config is a mapping of keys")
     raw = copy.deepcopy(dict(config))
@@ -371,13 +432,16 @@ def expand(config: Mapping) -> dict[str, Experiment]:
     out = {}
     for exp_name, spec in specs.items():
         sweep, variants, reference = _sweep_of(exp_name, spec)
+        overrides = _overrides_of(exp_name, spec, sweep)
+        sweep, keep = _seed_filter(exp_name, sweep, base["seeds"],
+                                   (seed_counts or {}).get(exp_name))
         keys = list(sweep)
         resolved = _resolve_runs(exp_name, deep_merge(raw, spec.get("set") or {}), sweep,
-                                 variants, _overrides_of(exp_name, spec, sweep))
+                                 variants, overrides, keep)
         exp = Experiment(name=exp_name, description=spec.get("description", ""),
                          scene_kind=resolved[0][2]["scene"], swept=keys, reference=reference,
                          figure=spec.get("figure"))
-        _add_runs_on_beds(exp, resolved, keys, _envelope(exp_name, resolved))
+        _add_runs_on_beds(exp, resolved, keys, _envelope(exp_name, resolved), keep is not None)
         order = {v: i for i, v in enumerate(variants or [])}
         exp.runs.sort(key=lambda r: [f"{order[r.values[k]]:06d}" if k == "variant" else
                                      str(type(r.values[k])) + _fmt(r.values[k]).zfill(12)

@@ -94,6 +94,8 @@ CALIBRATION = f"{RESULTS}/calibration.json"
 # The files of an experiment folder.
 EXPERIMENT_TABLE = "segregation.csv"
 EXPERIMENT_SUMMARY = "summary.csv"
+# The seeds each setting has been given (config seeds; nutshake.studies.seeds).
+SEED_RECORD = "seeds.json"
 TRADEOFF_FILES = {"runs": "tradeoff_runs.csv", "table": "tradeoff.csv", "figure": "pareto.png",
                   "summary": "recommended.txt"}
 COLLAPSE_FILES = {"table": "collapse.csv", "fits": "collapse_fits.csv",

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import gzip
 import io
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -275,3 +276,20 @@ def read_series_arrays(path: str | Path) -> dict[str, np.ndarray]:
         # the series starts at the first output after the start, whatever the engine.
         data = data[data[:, names.index("time")] > 0]
     return {name: data[:, i].copy() for i, name in enumerate(names)}
+
+
+def read_seed_counts(results: str | Path) -> dict[str, dict[str, int]]:
+    """The seeds each setting has been given, per experiment, from the records under
+    ``results`` (an experiment without a record: none given yet). A damaged record is refused,
+    naming it."""
+    out = {}
+    for path in sorted(Path(results).glob(f"*/{layout.SEED_RECORD}")):
+        try:
+            record = json.loads(path.read_text())
+            counts = {str(k): int(v) for k, v in record["seeds"].items()}
+        except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
+            raise ValueError(f"{path}: the record of the seeds given is unreadable ({exc}); "
+                             f"restore it, or remove it to start again from seeds.min (no "
+                             f"finished seed is lost: they are results)") from None
+        out[path.parent.name] = counts
+    return out

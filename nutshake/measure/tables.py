@@ -10,6 +10,7 @@ import pandas as pd
 from nutshake.derive.experiments import GROUP_KEYS
 from nutshake.io import layout
 from nutshake.io.files import atomic_path
+from nutshake.measure.intervals import answer_interval
 from nutshake.measure.rules import CROSSING_RULE, DEFINITIONS, RULES_BY_NAME, is_tracer
 from nutshake.measure.survival import median_answer
 
@@ -71,6 +72,9 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
                         f"{measure}_km_low": km["median_low"],
                         f"{measure}_km_high": km["median_high"],
                         f"{measure}_censored": km["censored"]})
+            # The 95 % interval over the seeds (Student's, or the Kaplan-Meier band where some
+            # are censored: nutshake.measure.intervals), and per bed state where seeds split.
+            row.update(_interval_columns(g, arrived, measure))
             n_out = len(g) - len(done)
             words.append(f"{measure.replace('_periods', '')}: {len(done)}/{len(g)} within "
                          f"{row['periods_run']} periods"
@@ -93,6 +97,28 @@ def summarise(table: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
             row["stays"] = int(g["stays"].astype(bool).sum())
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _interval_of(g: pd.DataFrame, arrived: str, measure: str) -> dict:
+    done = g[arrived].astype(bool)
+    return answer_interval(g[measure].where(done, g["periods_run"]).astype(float).to_numpy(),
+                           done.to_numpy())
+
+
+def _interval_columns(g: pd.DataFrame, arrived: str, measure: str) -> dict:
+    iv = _interval_of(g, arrived, measure)
+    out = {f"{measure}_interval_low": iv["low"], f"{measure}_interval_high": iv["high"],
+           f"{measure}_interval_half_width": iv["half_width"],
+           f"{measure}_interval_method": iv["method"]}
+    if "state" in g and g["state"].nunique() > 1:
+        parts = []
+        for state, sub in _by_state(g):
+            s = _interval_of(sub, arrived, measure)
+            parts.append(f"{state}: n={s['n']}" + (f", {s['low']:.1f}-{s['high']:.1f} T"
+                                                    if np.isfinite(s["half_width"]) else
+                                                    ", no interval"))
+        out[f"{measure}_interval_by_state"] = "; ".join(parts)
+    return out
 
 
 STATE_TAGS = {"no flight": "rest", "period-1": "P1", "period-2": "P2", "period-3": "P3",

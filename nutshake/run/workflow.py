@@ -13,6 +13,7 @@ from typing import Iterable, Mapping
 from nutshake.derive.config import ConfigError, load_yaml, resolve_config, validate_resolved
 from nutshake.derive.experiments import Experiment, expand
 from nutshake.io import layout
+from nutshake.io.readers import read_seed_counts
 
 
 @dataclass
@@ -26,17 +27,25 @@ class Experiments:
 
 
 def load_experiments(config: Mapping, configfiles: Iterable[str | Path] = (),
-                     tradeoff_config: str | Path | None = None) -> Experiments:
+                     tradeoff_config: str | Path | None = None,
+                     results: str | Path = layout.RESULTS) -> Experiments:
     """The experiments of the workflow's config and of the trade-off study's own config.
 
     ``configfiles`` (the files Snakemake read ``config`` from, keeping the last of a key given
     twice) are read again with nutshake's loader, which refuses a duplicate key and names its
     line. The base scene is validated against the JSON schema as well. An experiment named in
-    both configs must be the same experiment. Raises :class:`ConfigError`."""
+    both configs must be the same experiment. With adaptive seeds (``seeds.min``), each
+    setting runs the seeds its record under ``results`` holds (``nutshake seeds``). Raises
+    :class:`ConfigError`."""
     for path in configfiles:
         load_yaml(path)
     validate_resolved(resolve_config({k: v for k, v in config.items() if k != "experiments"}))
-    main = expand(config)
+    seeding = (config.get("seeds") or {}) if isinstance(config, Mapping) else {}
+    try:
+        counts = read_seed_counts(results) if seeding.get("min") is not None else None
+    except ValueError as exc:
+        raise ConfigError("seeds", str(results), str(exc)) from None
+    main = expand(config, counts)
     tradeoff: dict[str, Experiment] = {}
     if tradeoff_config is not None and Path(tradeoff_config).exists():
         try:

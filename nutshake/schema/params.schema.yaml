@@ -839,3 +839,53 @@ properties:
     minimum: 0
     maximum: 100000
     default: 1
+
+  seeds:
+    description: >
+      Seeds added where an answer is not yet decided (docs/config.md, "Seeds until the answer
+      is decided"): `nutshake seeds CONFIG` runs `min` seeds of every setting (each experiment's
+      runs without their seed), then adds seeds to the settings whose answer's 95 % interval is
+      wider than `target`, up to `max`, round by round, and resumes where it stopped. Null `min`:
+      off (the seeds an experiment sweeps are its runs). Settles no physics: no stage reads it.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      min:
+        description: >
+          Seeds every setting runs first (1, 2, ... min), null for no adaptive seeding. An
+          experiment that sweeps `seed` itself keeps its own seeds.
+        unit: seeds
+        type: [integer, "null"]
+        minimum: 2
+        maximum: 100
+        default: null
+      max:
+        description: Most seeds a setting is given, however wide its interval stays.
+        unit: seeds
+        type: integer
+        minimum: 2
+        maximum: 100
+        default: 10
+      target:
+        description: >
+          The half-width of the answer's 95 % interval a setting is run to: in periods, or a
+          fraction of the answer (`target_unit`).
+        unit: T or 1
+        type: number
+        exclusiveMinimum: 0
+        default: 5.0
+      target_unit:
+        description: "'periods': `target` in T; 'relative': a fraction of the answer time."
+        unit: "-"
+        type: string
+        enum: [periods, relative]
+        default: periods
+      answer:
+        description: >
+          The answer the interval is of: a tracer's rise rule ('surface', 'fixed_height',
+          'study_rule'); a bidisperse bed is always judged by its crossing time.
+        unit: "-"
+        type: string
+        enum: [surface, fixed_height, study_rule]
+        default: surface
