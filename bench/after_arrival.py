@@ -283,7 +283,8 @@ def over_seeds(runs: pd.DataFrame) -> str:
                              f"{np.std(heights, ddof=1) if len(heights) > 1 else float('nan'):.2f} d")
         out.append(f"| {case} | {len(rs)} | " + "; ".join(cells) + " |")
     pairs = [(a, b) for a in plateaus for b in plateaus if a != b and a.split("/")[0] ==
-             b.split("/")[0] and a.split("/")[1] > b.split("/")[1]]
+             b.split("/")[0] and a.split("/")[1] > b.split("/")[1]
+             and a.split("/")[1].startswith("large")]
     if pairs:
         out += ["", "| larger ratio | smaller ratio | plateau difference (d) | p (one-sided, "
                 "exact permutation) | splits |", "|---|---|---|---|---|"]
@@ -291,7 +292,54 @@ def over_seeds(runs: pd.DataFrame) -> str:
             t = permutation_p(plateaus[a], plateaus[b])
             out.append(f"| {a} ({len(plateaus[a])}) | {b} ({len(plateaus[b])}) | "
                        f"{t['difference']:+.2f} | {t['p']:.3f} | {t['splits']} |")
-    return "\n".join(out) + "\n"
+    return "\n".join(out + friction_rows(cases)) + "\n"
+
+
+# The size-ratio-4 bed at Gamma 3 of the ratio sweep is the friction sweep's 0.5 (the config's
+# grain-grain friction): the same scene, followed 80 periods.
+FRICTION_BASE = ("bidisperse_gamma3/large4", 0.5)
+FRICTION_CASE = "bidisperse_grain_friction/mu_gg"
+
+
+def friction_rows(cases: dict[str, list[dict]]) -> list[str]:
+    """Grain-grain friction against the crossing and the plateau (row 16: "higher friction
+    inverts faster and further"): per friction, each seed's crossing and plateau; between
+    neighbouring frictions, the exact one-sided permutation tests of "crosses sooner" and of
+    "separates further" at the higher one."""
+    from nutshake.measure.survival import permutation_p
+    by_mu = {float(c[len(FRICTION_CASE):]): rs for c, rs in cases.items()
+             if c.startswith(FRICTION_CASE)}
+    if not by_mu:
+        return []
+    if FRICTION_BASE[0] in cases:
+        by_mu[FRICTION_BASE[1]] = cases[FRICTION_BASE[0]]
+    out = ["", "| grain-grain friction | seeds | crossing (T), seed by seed | plateau (d) at "
+           "(T), seed by seed |", "|---|---|---|---|"]
+    cross, plat = {}, {}
+    for mu in sorted(by_mu):
+        rs = sorted(by_mu[mu], key=lambda r: int(r["seed"]))
+        cross[mu] = [float(r["arrival_periods"]) for r in rs
+                     if np.isfinite(float(r["arrival_periods"]))]
+        plat[mu] = [float(r["plateau_separation"]) for r in rs
+                    if str(r["plateau_reached"]) == "True"]
+        out.append(f"| {mu:g} | {len(rs)} | "
+                   + ", ".join(f"{x:.1f}" for x in cross[mu])
+                   + f" (mean {np.mean(cross[mu]):.1f}) | "
+                   + ", ".join(f"{float(r['plateau_separation']):.1f} at "
+                               f"{float(r['plateau_time_periods']):.0f}"
+                               if str(r["plateau_reached"]) == "True" else "none"
+                               for r in rs)
+                   + (f" (mean {np.mean(plat[mu]):.2f})" if plat[mu] else "") + " |")
+    out += ["", "| lower | higher | crossing later at the lower by (T) | p | plateau higher at "
+            "the higher by (d) | p |", "|---|---|---|---|---|---|"]
+    mus = sorted(by_mu)
+    for lo, hi in zip(mus, mus[1:]):
+        c = permutation_p(cross[lo], cross[hi]) if cross[lo] and cross[hi] else None
+        h = permutation_p(plat[hi], plat[lo]) if plat[lo] and plat[hi] else None
+        out.append(f"| {lo:g} | {hi:g} | "
+                   + (f"{c['difference']:+.2f} | {c['p']:.3f}" if c else "– | –") + " | "
+                   + (f"{h['difference']:+.2f} | {h['p']:.3f}" if h else "– | –") + " |")
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:

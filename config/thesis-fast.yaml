@@ -76,7 +76,7 @@ seed: 1
 # the long runs' verdict and stay fraction (docs/study/after-arrival); the bidisperse
 # experiments follow the separation to its plateau, 64 periods after the crossing.
 analysis:
-  after_arrival_periods: 56
+  after_arrival_periods: 64
 
 # The tracer rise times of experiments 1 and 2 against the vibration velocity A omega and
 # against Gamma, in periods and in time units, each tracer size fitted alone as well
