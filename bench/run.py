@@ -171,6 +171,9 @@ def parser() -> argparse.ArgumentParser:
                     help="periods of the shakes of section 5")
     ap.add_argument("--no-record", action="store_true", help="skip section 5")
     ap.add_argument("--only-record", action="store_true", help="run sections 5 and 6 only")
+    ap.add_argument("--only-planning", action="store_true", help="run section 6 only")
+    ap.add_argument("--planning-sizes", type=int, nargs="+", default=[100, 1000, 10000],
+                    help="the sweeps' runs in section 6 (default: 100 1000 10000)")
     ap.add_argument("--fullsize-bed", type=Path,
                     help="bed folder of bench/fullsize_validation.py (section 7)")
     ap.add_argument("--only-ranks", action="store_true", help="run section 7 only")
@@ -288,9 +291,12 @@ def benchmark() -> None:
     work = args.work or Path(tempfile.mkdtemp(prefix="nutshake-bench-"))
     print(f"# nutshake benchmark: {args.grains} grains, shake of about {args.steps} steps; "
           f"work in {work}")
+    if args.only_planning:
+        expansion_speed(work, args.planning_sizes)
+        return
     if args.only_record:
         record_overhead(work, args.record_periods)
-        expansion_speed(work)
+        expansion_speed(work, args.planning_sizes)
         return
     if args.only_ranks:
         ranks_against_jobs(work, args.fullsize_bed)
@@ -317,7 +323,7 @@ def benchmark() -> None:
         pipeline_overhead(work, args.pipeline_periods)
     if not args.no_record:
         record_overhead(work, args.record_periods)
-    expansion_speed(work)
+    expansion_speed(work, args.planning_sizes)
     if args.fullsize_bed:
         ranks_against_jobs(work, args.fullsize_bed)
         skin_sweep(work, args.fullsize_bed)
@@ -508,31 +514,53 @@ def engines_at_full_size(work: Path, periods: int, engines, grains: int = 6400,
     print("(YADE's row: the shake stage's CPU seconds, start-up and the cut settling included.)")
 
 
-def expansion_speed(work: Path, runs: int = 1000) -> None:
-    """Section 6: expanding a 1000-run sweep, in nutshake and in a Snakemake dry run."""
+def expansion_speed(work: Path, sizes=(100, 1000, 10000)) -> None:
+    """Section 6: planning a sweep of 100, 1000 and 10 000 runs, side by side: nutshake's
+    expansion alone, and Snakemake's dry run of `all` (the whole planning a user waits for)."""
     import subprocess
     import sys
 
+    import os
+    import shutil as sh
+
     from nutshake.derive.experiments import expand
-    cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
-    cfg["experiments"] = {"big": {"sweep": {
-        "vibration.gamma": [2.0 + 0.01 * i for i in range(runs // 10)],
-        "seed": list(range(1, 11))}}}
-    t = time.perf_counter()
-    n = len(expand(cfg)["big"].runs)
-    t_expand = time.perf_counter() - t
+    print("\n## 6. Planning a sweep (the default scene, Gamma x 10 seeds)")
     work.mkdir(parents=True, exist_ok=True)
-    path = work / "sweep1000.yaml"
-    path.write_text(yaml.safe_dump(cfg))
-    t = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
-                           "-d", str(work / "sweep1000"), "-n", "-q", "all", "--configfile",
-                           str(path)], capture_output=True, text=True)
-    t_dry = time.perf_counter() - t
-    print(f"\n## 6. Config expansion ({n} runs)")
-    print("| what | seconds |\n|---|---|")
-    print(f"| nutshake.derive.experiments.expand | {t_expand:.1f} |")
-    print(f"| snakemake -n all (exit {proc.returncode}) | {t_dry:.1f} |")
+    env = dict(os.environ)
+    if sh.which("scontrol"):
+        # Snakemake's SLURM executor plugin asks `scontrol show config` when it loads, at
+        # every start: where SLURM's client has no controller to ask that waits for the
+        # client's timeout. Measured here, then kept out of the planning's figures (a conf
+        # that answers at once: the plugin's question is the site's, not the planning's).
+        t = time.perf_counter()
+        subprocess.run(["scontrol", "show", "config"], capture_output=True, timeout=60)
+        print(f"(`scontrol show config` on this machine: {time.perf_counter() - t:.1f} s, "
+              f"paid by every Snakemake start; left out below)")
+        conf = work / "slurm-none.conf"
+        conf.write_text("ClusterName=none\nSlurmctldHost=localhost\nMessageTimeout=1\n")
+        env["SLURM_CONF"] = str(conf)
+    print("| runs | nutshake.derive.experiments.expand (s) | snakemake -n all (s) | jobs "
+          "planned |\n|---|---|---|---|")
+    for runs in sizes:
+        cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
+        cfg["experiments"] = {"big": {"sweep": {
+            "vibration.gamma": [2.0 + 0.001 * i for i in range(runs // 10)],
+            "seed": list(range(1, 11))}}}
+        cfg.setdefault("limits", {})["max_runs"] = max(runs, 1000)
+        t = time.perf_counter()
+        n = len(expand(cfg)["big"].runs)
+        t_expand = time.perf_counter() - t
+        path = work / f"sweep{runs}.yaml"
+        path.write_text(yaml.safe_dump(cfg))
+        t = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
+                               "-d", str(work / f"sweep{runs}"), "-n", "all", "--configfile",
+                               str(path)], capture_output=True, text=True, env=env)
+        t_dry = time.perf_counter() - t
+        total = [line.split()[-1] for line in proc.stdout.splitlines()
+                 if line.startswith("total")]
+        print(f"| {n} | {t_expand:.1f} | {t_dry:.1f} (exit {proc.returncode}) | "
+              f"{total[-1] if total else '?'} |", flush=True)
 
 
 def record_overhead(work: Path, periods: int) -> None:

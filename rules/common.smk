@@ -126,17 +126,27 @@ def run_scene(wildcards):
     return RUNS[(wildcards.exp, wildcards.run)].scene
 
 
+@functools.lru_cache(maxsize=None)
+def _bed_view(exp, bed, stage):
+    return stage_view(BEDS[(exp, bed)], stage)
+
+
+@functools.lru_cache(maxsize=None)
+def _run_view(exp, run, stage):
+    return stage_view(RUNS[(exp, run)].scene, stage)
+
+
 def bed_params(stage):
     """params: the stage's view of the bed's scene (every physical value the stage uses)."""
     def params(wildcards):
-        return stage_view(bed_scene(wildcards), stage)
+        return _bed_view(wildcards.exp, wildcards.bed, stage)
     return params
 
 
 def run_params(stage):
     """params: the stage's view of the run's scene."""
     def params(wildcards):
-        return stage_view(run_scene(wildcards), stage)
+        return _run_view(wildcards.exp, wildcards.run, stage)
     return params
 
 
@@ -185,10 +195,28 @@ def view_record(stage):
     inputs: a fresh clone's template files are newer than a results folder restored into it,
     and their modification time says nothing about what the decks print."""
     def path(wildcards):
-        scene, folder = _stage_scene(wildcards, stage)
-        key = replaced.view_key(stage_view(scene, stage), _template_digest(scene, stage))
-        return layout.view_file(folder, stage, key)
+        return _view_record_of(_stage_key(wildcards, stage), stage)
     return path
+
+
+def _stage_key(wildcards, stage):
+    """(experiment, "bed" or "run", its name): what a stage's view is of."""
+    if stage in ("pack", "relax"):
+        return (wildcards.exp, "bed", wildcards.bed)
+    return (wildcards.exp, "run", wildcards.run)
+
+
+@functools.lru_cache(maxsize=None)
+def _view_record_of(of, stage):
+    exp, kind, name = of
+    if kind == "bed":
+        scene, view = BEDS[(exp, name)], _bed_view(exp, name, stage)
+        folder = layout.bed_dir(exp, name, RESULTS)
+    else:
+        scene, view = RUNS[(exp, name)].scene, _run_view(exp, name, stage)
+        folder = layout.run_dir(exp, name, RESULTS)
+    key = replaced.view_key(view, _template_digest(scene, stage))
+    return layout.view_file(folder, stage, key)
 
 
 # The stages' outputs already on disk whose view the config now changes get the record of the
@@ -211,9 +239,11 @@ if workflow.is_main_process and Path(RESULTS).is_dir():
 
 def view_params(wildcards):
     """params of a view record: the view and the templates' digest its key is made of."""
-    scene, _ = _stage_scene(wildcards, wildcards.stage)
-    return {"view": stage_view(scene, wildcards.stage),
-            "templates": _template_digest(scene, wildcards.stage)}
+    stage = wildcards.stage
+    scene, _ = _stage_scene(wildcards, stage)
+    view = (_bed_view(wildcards.exp, wildcards.bed, stage) if stage in ("pack", "relax")
+            else _run_view(wildcards.exp, wildcards.run, stage))
+    return {"view": view, "templates": _template_digest(scene, stage)}
 
 
 def bed_ranks(wildcards):

@@ -133,6 +133,34 @@ def _validator() -> jsonschema.Draft202012Validator:
     return jsonschema.Draft202012Validator(_schema_cached())
 
 
+@functools.lru_cache(maxsize=None)
+def _section_validator(key: str) -> jsonschema.Draft202012Validator:
+    return jsonschema.Draft202012Validator(_schema_cached()["properties"][key])
+
+
+@functools.lru_cache(maxsize=16384)
+def _section_valid(key: str, blob: str) -> bool:
+    return _section_validator(key).is_valid(json.loads(blob))
+
+
+def _sections_valid(raw: Mapping, schema: Mapping) -> bool:
+    """Whether every top-level section of ``raw`` is valid, each judged once per distinct value
+    (a sweep's runs repeat most sections): the schema has no rule across sections and no
+    reference between them, so the sections' validity is the config's. False sends the config
+    to the whole schema's validation, which names the first error."""
+    known = schema["properties"]
+    for key, value in raw.items():
+        if key not in known:
+            return False
+        try:
+            blob = json.dumps(value, sort_keys=True, allow_nan=False)
+        except (TypeError, ValueError):
+            return False
+        if not _section_valid(key, blob):
+            return False
+    return True
+
+
 def load_yaml(path: str | Path) -> dict:
     """A YAML config file as a mapping; every way a file can be unreadable is a ConfigError
     naming the file (missing, a folder, not UTF-8, not YAML, a key given twice, a tag that
@@ -230,10 +258,12 @@ def resolve_config(raw: Mapping | None) -> dict:
         if not isinstance(k, str):
             raise ConfigError(str(k), raw[k], "a config key must be a name, not a "
                               f"{type(k).__name__}")
-    validator = _validator()
-    errors = sorted(validator.iter_errors(raw), key=lambda e: (len(e.absolute_path), e.path))
-    if errors:
-        raise _schema_error(errors[0])
+    if not _sections_valid(raw, schema):
+        validator = _validator()
+        errors = sorted(validator.iter_errors(raw),
+                        key=lambda e: (len(e.absolute_path), e.path))
+        if errors:
+            raise _schema_error(errors[0])
 
     config = _merge(_defaults_cached(), raw)
     for section, keys, count in ALTERNATIVES:

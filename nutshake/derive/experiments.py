@@ -472,7 +472,9 @@ def run_fingerprint(exp: Experiment, run: Run) -> str:
     the stage views (every physical value a stage's params carry) without names."""
     bed = exp.beds[run.bed]
     views = {"pack": stage_view(bed, "pack"), "relax": stage_view(bed, "relax"),
-             "shake": stage_view(run.scene, "shake"), "post": stage_view(run.scene, "post")}
+             "shake": stage_view(run.scene, "shake"),
+             # Without the scene's hash, a name (descriptive): the same physics, the same key.
+             "post": stage_view(run.scene, "post", with_hash=False)}
     return json.dumps(_physics(views), sort_keys=True, default=str)
 
 
