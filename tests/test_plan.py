@@ -40,8 +40,9 @@ def test_cost_follows_steps_grains_and_state():
     # period in flight. On the large bed with its moving mesh at t_c/10 the bed at Gamma 1 costs
     # more per particle-step (measured: 4.9e6 against 6.3e6 particle-steps/s); on the small,
     # shallow one with analytic walls too (7.6e6 against 1.4e7): the measured rates.
-    def per_step(s):
-        return planning.stage_seconds(s, "shake", bound=True) / planning.stage_steps(s, "shake")
+    def per_step(s):          # without the fixed cost of a shake (its start, its checks)
+        return ((planning.stage_seconds(s, "shake", bound=True) - planning.SHAKE_FIXED_CPU_S)
+                / planning.stage_steps(s, "shake"))
     assert per_step(g1) > 1.2 * per_step(g3)
     assert planning.n_atoms(g3) == 6401
     mini = {r.name: r.scene for r in
@@ -66,34 +67,37 @@ def test_cost_model_known_answers():
     ratio = small["tracer"]["diameter"] / small["bed"]["mean_diameter"]
     assert planning.cost_particles(small) == pytest.approx(
         small["bed"]["grain_count"] + 1 + 1.69 * ratio ** 2)
-    # The large moving-mesh rate, 6.3e6 particle-steps/s at t_c/10, scaled by the step cost
-    # 5.6 per unit of dt / t_c: (1 + 5.6 x 0.1) / (1 + 5.6 f).
+    # The large moving-mesh rate, 5.47e6 particle-steps/s at t_c/10 (6.3e6 measured by the
+    # validation, refitted by 1/1.152 on the 138 finished full-size shakes: docs/study/
+    # plan-refit), scaled by the step cost 5.6 per unit of dt / t_c: (1 + 5.6 x 0.1) / (1 + 5.6 f).
     f = g3["numerics"]["timestep_over_min_collision_time"]
-    rate = 6.3e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f)
+    rate = 5.47e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f)
     assert planning.speed(g3, "shaken", ranks=1) == pytest.approx(rate)
     # Two ranks: 2 x 0.9 (the efficiency per doubling); four: 4 x 0.81.
     assert planning.speed(g3, "shaken", ranks=2) == pytest.approx(2 * 0.9 * rate)
     assert planning.speed(g3, "shaken", ranks=4) == pytest.approx(4 * 0.81 * rate)
-    # At rest the large mesh bed runs at 1.3e7 with no step cost; at Gamma 1 at 4.9e6 (t_c/10).
+    # At rest the large mesh bed runs at 1.3e7 with no step cost; at Gamma 1 at 4.25e6 (t_c/10).
     assert planning.speed(g3, "rest", ranks=1) == pytest.approx(1.3e7)
     g1 = runs["tracer4_gamma1"]
     assert planning.speed(g1, "unlifted", ranks=1) == pytest.approx(
-        4.9e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
-    # 24 periods of the shake, and the settling after it (a sixteenth of its check budget).
+        4.25e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
+    # 24 periods of the shake, the settling after it (a sixteenth of its check budget) and the
+    # fixed 31 CPU s a shake costs beyond its steps.
     steps = 24 * g3["shake"]["steps_per_period"]
     settle = g3["shake"]["settle_checks"] * g3["relax"]["check_steps"] // 16
+    assert planning.SHAKE_FIXED_CPU_S == 31.0
     assert planning.stage_seconds(g3, "shake", periods=24) == pytest.approx(
-        steps * 6401 * 1.05 / rate + settle * 6401 * 1.05 / 1.3e7)
-    # thesis-fast itself (the co-moving frame, the exact cylinder): 7.9e6 shaken, 1.5e7 at
-    # rest, 6.1e6 riding the floor (the mesh's 4.9e6 scaled by 7.9 / 6.3, not measured).
+        steps * 6401 * 1.05 / rate + settle * 6401 * 1.05 / 1.3e7 + 31.0)
+    # thesis-fast itself (the co-moving frame, the exact cylinder): 6.86e6 shaken, 1.5e7 at
+    # rest, 5.30e6 riding the floor (refitted as above).
     fast = {r.name: r.scene for r in
             expand(load_yaml(ROOT / "config" / "thesis-fast.yaml"))["tracer_gamma"].runs}
     assert fast["tracer4_gamma3"]["container"]["walls"] == "analytic"
     assert planning.speed(fast["tracer4_gamma3"], "shaken", ranks=1) == pytest.approx(
-        7.9e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
+        6.86e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
     assert planning.speed(fast["tracer4_gamma3"], "rest", ranks=1) == pytest.approx(1.5e7)
     assert planning.speed(fast["tracer4_gamma1"], "unlifted", ranks=1) == pytest.approx(
-        6.1e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
+        5.30e6 * (1 + 5.6 * 0.1) / (1 + 5.6 * f))
 
 
 # The study's full-size runs committed in the results layout (bench/collect_study.py), each
@@ -265,10 +269,12 @@ def test_plan_command_prints_the_totals(tmp_path):
     assert "wall time with the SLURM profile" in proc.stdout
 
 
-def test_a_stored_calibration_is_used(tmp_path):
+def test_a_stored_calibration_is_used(tmp_path, monkeypatch):
+    # Rates ten times slower, the shakes' fixed cost left out: ten times the CPU.
+    monkeypatch.setattr(planning, "SHAKE_FIXED_CPU_S", 0.0)
     cal = tmp_path / "cal.json"
-    cal.write_text(json.dumps({"liggghts/mesh/large": {"rest": 1.3e6, "shaken": 6.3e5,
-                                                     "unlifted": 4.9e5}}))
+    cal.write_text(json.dumps({"liggghts/mesh/large": {"rest": 1.3e6, "shaken": 5.47e5,
+                                                     "unlifted": 4.25e5}}))
     exps = expand(_thesis_fast_lab())
     slow = planning.plan(exps, planning.rates(planning.load_calibration(cal)))
     base = planning.plan(exps)

@@ -52,6 +52,7 @@ _CAL = _load_project_calibration()
 RATES = {tuple(key.split("/")): {k: v for k, v in entry.items() if k != "provenance"}
          for key, entry in _CAL["rates"].items()}
 LARGE_BED = int(_CAL["large_bed"])
+SHAKE_FIXED_CPU_S = float(_CAL.get("shake_fixed_cpu_s", 0.0))
 STEP_COST = float(_CAL["step_cost"])
 EFFICIENCY_PER_DOUBLING = float(_CAL["efficiency_per_doubling"])
 RELAX_TIME_EXPECTED = float(_CAL["relax_time_expected"])
@@ -281,6 +282,7 @@ def stage_seconds(scene: Mapping, stage: str, table: Mapping | None = None,
     if stage == "shake":
         seconds += stage_steps(scene, "settle") * cost_particles(scene) / speed(
             scene, "rest", ranks, table)
+        seconds += SHAKE_FIXED_CPU_S / int(ranks or scene["numerics"]["mpi_ranks"])
     return seconds
 
 

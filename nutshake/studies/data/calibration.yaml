@@ -16,12 +16,14 @@ rates:
     provenance: "the 15 thesis-mini tracer_gamma runs (600 grains, t_c/25): 1.3-1.6e7 shaken (Gamma 2-9), 7.6e6 at Gamma 1"
   liggghts/analytic/large:
     rest: 1.5e+7
-    shaken: 7.9e+6
+    # Refitted (2026-12-24, bench/plan_refit.py, docs/study/plan-refit): 7.9e6 and 6.1e6 over
+    # 1.152, the shakes of seeds 1-2 of config/thesis-fast.yaml measuring 1.152 x the plan's.
+    shaken: 6.86e+6
     shaken_at: 0.1
     # Not measured: the moving mesh's Gamma 1 rate (4.9e6) times this walls' shaken rate over
     # the mesh's (7.9e6 / 6.3e6); without it a shake riding the floor would count at the rest
     # rate, 3 times cheaper than the mesh measured it.
-    unlifted: 6.1e+6
+    unlifted: 5.30e+6
     unlifted_at: 0.1
     provenance: "the full-size validation's co-moving runs (6400 grains, t_c/10, Gamma 3, three seeds) over the shake and its settling; at rest the relaxation of a 6400-grain bed at t_c/10 (docs/study/fullsize-validation)"
   liggghts/mesh/small:
@@ -31,9 +33,10 @@ rates:
     provenance: "the trade-off study (docs/tradeoff.md): the co-moving frame 1.6-1.8x cheaper than the mesh"
   liggghts/mesh/large:
     rest: 1.3e+7
-    shaken: 6.3e+6
+    # Refitted as the analytic walls' (6.3e6 and 4.9e6 over 1.152).
+    shaken: 5.47e+6
     shaken_at: 0.1
-    unlifted: 4.9e+6
+    unlifted: 4.25e+6
     unlifted_at: 0.1
     provenance: "the validation's runs at t_c/10 (6.3e6; at 1e-4 = t_c/54 8.9e6, which sets step_cost); at rest the relaxation at 1e-4; unlifted (Gamma <= 1, the bed riding the floor): experiment 1's Gamma 1 runs at full size, 1358 and 1391 CPU s (docs/study/fullsize-thesis-fast)"
   lammps/analytic/small:
@@ -58,6 +61,10 @@ rates:
     provenance: "measured when the project was sized: 6400 grains at rest 180 steps/s; 1500 grains shaken 1020 steps/s at dt 1e-4 = t_c/54"
 
 large_bed: 2000              # atoms: from here on a bed is "large"
+# CPU seconds a shake costs beyond its steps (the engine's start, the checkpoints, the early
+# stop's checks, the compression of its records): 31 s fitted on the 99 shakes of seeds 1-2 of
+# config/thesis-fast.yaml (bench/plan_refit.py; docs/study/plan-refit).
+shake_fixed_cpu_s: 31
 step_cost: 5.6               # per unit of dt / t_c (the mesh at t_c/10 against t_c/54)
 efficiency_per_doubling: 0.9 # MPI: 2 ranks 1.8x (measured 1.68-1.87x)
 relax_time_expected: 30.0    # time units of relaxation counted (beds settled within 8-30)
