@@ -503,8 +503,8 @@ def _study_commands(command) -> None:
                    help="mark the rows made from a scene other than the one this config "
                         "derives now (their scene_hash)")
     p = command("figures", "draw every experiment's rise or crossing time against its swept "
-                "value over several results folders (seeds: the mean, the sd and every run)",
-                cmd_figures)
+                "value over several results folders (seeds: the answer, its 95 %% interval "
+                "and every run)", cmd_figures)
     p.add_argument("--results", nargs="+", required=True,
                    help="results folders; an experiment's tables in several are read as one")
     p.add_argument("--out", required=True, help="folder of the figures (written if missing)")

@@ -80,8 +80,10 @@ def test_figure_marks_every_censored_seed_at_the_period_its_run_ended(tmp_path):
                                           tmp_path / "figures")
     (path, lines), = drawn.items()
     surface = next(l for l in lines if "surface rule" in l["label"])
-    # The mean is over the run that arrived; each censored seed keeps its own triangle.
-    assert surface["mean"] == [50.0] and surface["points"] == [(3.0, 50.0)]
+    # Two seeds of three censored: not "the mean of the one that arrived" but no answer yet
+    # (the Kaplan-Meier median is not reached), so no marker; the run that arrived keeps its
+    # point and each censored seed its own triangle.
+    assert surface["mean"] == [] and surface["points"] == [(3.0, 50.0)]
     assert sorted(surface["censored"]) == [(3.0, 60.0), (3.0, 80.0)]
 
 

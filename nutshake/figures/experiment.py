@@ -5,10 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Mapping
 
+import numpy as np
 import pandas as pd
 
 from nutshake.figures.style import plt, scene_metadata
 from nutshake.io.readers import read_table
+from nutshake.measure.intervals import answer_interval
 from nutshake.measure.rules import CROSSING_RULE, RISE_RULES, is_tracer
 from nutshake.measure.tables import table_keys, tables_over_folders
 
@@ -47,13 +49,57 @@ def _label(key: str | None, value) -> str:
     return f"{_name(key)} {value:g}{unit}"
 
 
+def _group_line(ax, sub, xkey, measure, done_col, colour, offset, top, group, rule) -> dict:
+    """One group's line of the segregation-time figure: the answer over each value's seeds
+    with its 95 % interval (an arrow where it is open above), every run's point and every
+    censored run's triangle beside it (``offset``)."""
+    xs, means, stds, points, censored = [], [], [], [], []
+    lows, highs, seeds_n = [], [], []
+    for x, grp in sub.groupby(xkey):
+        arrived = grp[done_col].astype(bool)
+        done = grp[arrived]
+        iv = answer_interval(grp[measure].where(arrived, grp["periods_run"])
+                             .astype(float).to_numpy(), arrived.to_numpy())
+        if len(done) and np.isfinite(iv["estimate"]):
+            xs.append(x)
+            means.append(iv["estimate"])
+            stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
+            lows.append(iv["low"] if np.isfinite(iv["low"]) else iv["estimate"])
+            highs.append(iv["high"])
+            seeds_n.append(iv["n"])
+        beside = x + offset
+        if len(grp) > 1:     # seeds: every run as a small point beside the answer
+            ax.plot([beside] * len(done), done[measure], marker="o", ms=3, mfc="none",
+                    mew=0.8, color=colour, alpha=0.8, ls="none")
+        points += [(x, float(v)) for v in done[measure]]
+        # Censored: not within the run; each seed at the period its own run ended.
+        last = grp.loc[~arrived, "periods_run"]
+        if len(last):
+            ax.plot([beside] * len(last), last, marker="^", mfc="none", color=colour,
+                    ls="none")
+        censored += [(x, float(v)) for v in last]
+    below = [m - lo for m, lo in zip(means, lows)]
+    above = [(h if np.isfinite(h) else top) - m for m, h in zip(means, highs)]
+    ax.errorbar(xs, means, yerr=[below, above], marker="o", capsize=3, color=colour,
+                label=group)
+    for x, m, h in zip(xs, means, highs):
+        if not np.isfinite(h):      # the band open above: undecided by these seeds
+            ax.annotate("", (x, top), (x, m),
+                        arrowprops={"arrowstyle": "->", "color": colour, "lw": 0.8})
+    return {"label": ", ".join(x for x in (group, rule) if x), "panel": rule, "x": xs,
+            "mean": means, "sd": stds, "low": lows, "high": highs, "seeds": seeds_n,
+            "points": points, "censored": censored}
+
+
 def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[dict]:
     """The rise (or crossing) time against the swept value: for a tracer experiment one panel
     per rule (surface, fixed height at rest, the study's), sharing their axis of time. In each,
-    a line per group through the mean over the seeds (error bars: their sd), every seed's run a
-    small point; each run that did not arrive within its run as an open triangle at its own
-    last period. Returns each line drawn: its label, panel, x values, means, sds, every run's
-    point and every censored run's (x, last period)."""
+    a line per group through the answer over the seeds with its 95 % interval (error bars:
+    Student's about the mean where every seed answered, the Kaplan-Meier median's band where
+    some did not, nutshake.measure.intervals), every seed's run a small point; each run that
+    did not arrive within its run as an open triangle at its own last period. Returns each line
+    drawn: its label, panel, x values, estimates ("mean"), the seeds' sds, the intervals' ends,
+    the seeds a value, every run's point and every censored run's (x, last period)."""
     gkey, xkey = experiment["group"], experiment["x"]
     lines = []
     tracer = experiment["kind"] == "tracer"
@@ -70,32 +116,9 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
             sub = table if g is None else table[table[gkey] == g]
             if done_col not in sub:
                 continue
-            colour = plt.cm.tab10(gi)
-            xs, means, stds, points, censored = [], [], [], [], []
-            for x, grp in sub.groupby(xkey):
-                arrived = grp[done_col].astype(bool)
-                done = grp[arrived]
-                if len(done):
-                    xs.append(x)
-                    means.append(done[measure].mean())
-                    stds.append(done[measure].std(ddof=1) if len(done) > 1 else 0.0)
-                beside = x + step * (1.5 + gi)
-                if len(grp) > 1:     # seeds: every run as a small point beside the mean
-                    ax.plot([beside] * len(done), done[measure], marker="o", ms=3, mfc="none",
-                            mew=0.8, color=colour, alpha=0.8, ls="none")
-                points += [(x, float(v)) for v in done[measure]]
-                # Censored: not within the run; each seed at the period its own run ended.
-                last = grp.loc[~arrived, "periods_run"]
-                if len(last):
-                    ax.plot([beside] * len(last), last, marker="^", mfc="none",
-                            color=colour, ls="none")
-                censored += [(x, float(v)) for v in last]
-            group = _label(gkey, g) if g is not None else None
-            ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, color=colour,
-                        label=group)
-            name = ", ".join(x for x in (group, rule) if x)
-            lines.append({"label": name, "panel": rule, "x": xs, "mean": means, "sd": stds,
-                          "points": points, "censored": censored})
+            lines.append(_group_line(ax, sub, xkey, measure, done_col, plt.cm.tab10(gi),
+                                     step * (1.5 + gi), float(table["periods_run"].max()),
+                                     _label(gkey, g) if g is not None else None, rule))
         longest = float(table["periods_run"].max())
         ax.axhline(longest, color="0.6", ls=":", lw=0.8)
         ax.annotate(f"longest run: {longest:g} T", (1.0, longest), xycoords=("axes fraction",
@@ -110,11 +133,12 @@ def _segregation_time_figure(table, experiment: Mapping, groups, out) -> list[di
         axes[0][0].legend(fontsize=7)
     seeds = int(table.groupby([c for c in (gkey, xkey) if c]).size().max()) if xkey else 1
     marked = experiment.get("stale") or []
+    seeded = (f"the answer over up to {seeds} seeds and its 95 % interval\n(the mean; the "
+              "median where seeds are censored; an arrow: open above)\nsmall circles: each "
+              "run; " if seeds > 1 else "")
     fig.suptitle(("STALE: " + "; ".join(marked)[:160] + "\n" if marked else "")
-                 + f"{experiment['name']}\n" + ("mean ± sd over the seeds; small circles: each "
-                 "run" + ("; " if len(measures) > 1 else "\n")
-                 if seeds > 1 else "") + "open triangles: a run that did not arrive (at the "
-                 "period it ended)", fontsize=8)
+                 + f"{experiment['name']}\n" + seeded + "open triangles: a run that did not "
+                 "arrive (at the period it ended)", fontsize=8)
     fig.savefig(out, dpi=130, metadata={**_scenes(table),
                                         **({"Stale": "; ".join(marked)} if marked else {})})
     plt.close(fig)
