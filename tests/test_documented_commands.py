@@ -32,7 +32,9 @@ NOT_RUN = {
 }
 ENGINE_SUBCOMMANDS = {"twobody": "runs one collision in the engine",
                       "extremes": "runs the stability matrix in the engine (minutes)",
-                      "stop": "acts on a shake under way (tests/test_hand_stop.py stops one)"}
+                      "stop": "acts on a shake under way (tests/test_hand_stop.py stops one)",
+                      "seeds": "runs the pipeline round by round (tests/test_seeds.py runs it "
+                               "on the tiny scene)"}
 
 
 def documented_commands() -> list[tuple[str, str]]:
