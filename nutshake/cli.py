@@ -264,12 +264,11 @@ def cmd_seeds(args) -> int:
     config's seeds.target (nutshake.studies.seeds)."""
     import subprocess
 
-    from nutshake.derive.config import load_yaml, resolve_config
+    from nutshake.derive.config import load_yaml
     from nutshake.derive.experiments import expand
-    from nutshake.io.readers import read_seed_counts
     from nutshake.studies import seeds as seeded
     raw = load_yaml(args.config)
-    seeding = resolve_config({k: v for k, v in raw.items() if k != "experiments"})["seeds"]
+    seeding = _seeding_of(raw)
     if seeding["min"] is None:
         print(f"nutshake seeds: {args.config} sets no seeds.min, so its runs are the seeds its "
               f"experiments sweep: give seeds: {{min: 3, max: 10, target: 5.0}} (docs/config.md)",
@@ -277,19 +276,8 @@ def cmd_seeds(args) -> int:
         return 2
     results = layout.RESULTS
     if args.report:
-        from nutshake.studies import plan as planning
-        counts = read_seed_counts(results)
-        now = expand(raw, counts)
-        rows, wanted = [], {}
-        for name, exp in now.items():
-            wanted[name], exp_rows = seeded.decide(exp, seeded.read_table(results, name),
-                                                   seeding, counts.get(name, {}))
-            rows += exp_rows
+        added, cost, rows = _seeds_ahead(raw, seeding)
         print(seeded.round_table(rows))
-        after = expand(raw, wanted)
-        added = sum(len(e.runs) for e in after.values()) - sum(len(e.runs) for e in now.values())
-        cost = (planning.plan(after, results=results)["cpu_h"]
-                - planning.plan(now, results=results)["cpu_h"])
         print(f"\nThe seeds these intervals ask for next: {added} run(s), about {cost:.2f} CPU h "
               f"(nutshake plan; the runs already finished count at their measured CPU time).")
         return 0
@@ -391,7 +379,9 @@ def cmd_plan(args) -> int:
     from nutshake.derive.config import load_yaml
     from nutshake.derive.experiments import expand
     from nutshake.studies import plan as planning
-    experiments = expand(load_yaml(args.config))
+    raw = load_yaml(args.config)
+    seeding = _seeding_of(raw)
+    experiments = expand(raw, _seed_counts(seeding))
     if args.calibrate:
         with tempfile.TemporaryDirectory() as tmp:
             cal = planning.calibrate(tmp, args.calibration)
@@ -444,7 +434,46 @@ def cmd_plan(args) -> int:
     print(f"wall time with the SLURM profile (200 jobs at once, no queue wait): "
           f"{hours(planning.cluster_hours(result))} as expected, "
           f"{hours(planning.cluster_hours(result, bound=True))} at most")
+    if seeding["min"] is not None:
+        added, cost, _ = _seeds_ahead(raw, seeding)
+        print(f"seeds: {seeding['min']} to {seeding['max']} a setting, to a 95 % interval of "
+              f"{seeding['target']:g} {seeding['target_unit']}; this plan counts the seeds given "
+              f"so far ({layout.RESULTS}/<experiment>/{layout.SEED_RECORD}); the spreads "
+              f"measured so far ask for {added} run(s) more, about {cost:.2f} CPU h "
+              f"(`nutshake seeds {args.config} --report` names them)")
     return 0
+
+
+def _seeding_of(raw) -> dict:
+    """A raw config's ``seeds`` section, resolved."""
+    from nutshake.derive.config import resolve_config
+    return resolve_config({k: v for k, v in raw.items() if k != "experiments"})["seeds"]
+
+
+def _seed_counts(seeding) -> dict | None:
+    """The seeds given so far, where the config seeds adaptively."""
+    from nutshake.io.readers import read_seed_counts
+    return read_seed_counts(layout.RESULTS) if seeding["min"] is not None else None
+
+
+def _seeds_ahead(raw, seeding) -> tuple[int, float, list[dict]]:
+    """The rounds' next step from the results so far: the runs the intervals ask for, their
+    CPU hours (the plan; finished runs at their measured CPU) and each setting's row."""
+    from nutshake.derive.experiments import expand
+    from nutshake.studies import plan as planning
+    from nutshake.studies import seeds as seeded
+    counts = _seed_counts(seeding) or {}
+    now = expand(raw, counts)
+    wanted, rows = {}, []
+    for name, exp in now.items():
+        wanted[name], exp_rows = seeded.decide(exp, seeded.read_table(layout.RESULTS, name),
+                                               seeding, counts.get(name, {}))
+        rows += exp_rows
+    after = expand(raw, wanted)
+    added = sum(len(e.runs) for e in after.values()) - sum(len(e.runs) for e in now.values())
+    cost = (planning.plan(after, results=layout.RESULTS)["cpu_h"]
+            - planning.plan(now, results=layout.RESULTS)["cpu_h"])
+    return added, cost, rows
 
 
 def cmd_twobody(args) -> int:

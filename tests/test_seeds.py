@@ -226,3 +226,25 @@ def test_the_loop_end_to_end_on_the_tiny_scene(tmp_path, tiny_config):
     report = subprocess.run([sys.executable, "-m", "nutshake", "seeds", "seeds.yaml",
                              "--report"], cwd=tmp_path, capture_output=True, text=True, env=env)
     assert "| tiny_seeds | gamma3 |  | 3 |" in report.stdout
+
+
+def test_the_plan_of_a_seeded_config_counts_the_seeds_given(tmp_path, tiny_config):
+    """`nutshake plan` on a config with seeds: the runs of the seeds recorded so far (min where
+    none is), and a line saying what the measured spreads ask for next."""
+    import yaml
+    cfg = tiny_config(seeds={"min": 2, "max": 4})
+    cfg["experiments"] = {"s": {"sweep": {"vibration.gamma": [3.0, 4.0]}}}
+    (tmp_path / "seeded.yaml").write_text(yaml.safe_dump(cfg))
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+
+    def plan():
+        proc = subprocess.run([sys.executable, "-m", "nutshake", "plan", "seeded.yaml",
+                               "--calibration", str(tmp_path / "none.json")], cwd=tmp_path,
+                              capture_output=True, text=True, env=env)
+        assert proc.returncode == 0, proc.stderr
+        return proc.stdout
+    out = plan()
+    assert "# plan for seeded.yaml: 4 runs" in out
+    assert "seeds: 2 to 4 a setting" in out and "ask for 0 run(s) more" in out
+    seeded.write_counts(tmp_path / "results", "s", {"gamma3": 4})
+    assert "# plan for seeded.yaml: 6 runs" in plan()
