@@ -31,7 +31,8 @@ SAMPLING = Path("nutshake") / "measure" / "sampling.py"
 ANALYSIS = Path("nutshake") / "measure" / "analysis.py"
 STATE = Path("nutshake") / "measure" / "state.py"
 CONTACT = Path("nutshake") / "derive" / "contact.py"
-SCENE = Path("nutshake") / "derive" / "scene.py"
+CONTACT = Path("nutshake") / "derive" / "contact.py"
+GRAINS = Path("nutshake") / "derive" / "grains.py"
 CONFIG = Path("nutshake") / "derive" / "config.py"
 PLAN = Path("nutshake") / "studies" / "plan.py"
 HEALTH = Path("nutshake") / "measure" / "health.py"
@@ -80,16 +81,16 @@ MUTANTS = [
      "    if m2 is None:\n        return m1\n", "    if m2 is None:\n        return m1 / 2.0\n"),
     ("mass_scaled", "contact: mass-scaled damping times the reduced mass", CONTACT,
      "c = damping if absolute else damping * m_eff", "c = damping"),
-    ("friction_rule", "contact: the smaller friction under materials_min", SCENE,
+    ("friction_rule", "contact: the smaller friction under materials_min", CONTACT,
      "        mu_gw = min(mu_gg, mu_gw)", "        mu_gw = mu_gw"),
-    ("timestep_pair", "time step: bounded by the smallest grains", SCENE,
+    ("timestep_pair", "time step: bounded by the smallest grains", CONTACT,
      'pair("smallest grain-grain", (BED, BED), m_min, m_min),',
      'pair("smallest grain-grain", (BED, BED), m_mean, m_mean),'),
     ("plan_amplitude", "plan: a larger amplitude is no slower", PLAN,
      '** -law["amplitude_exponent"]', '** law["amplitude_exponent"]'),
     ("vibration_omega", "vibration: omega from Gamma and A", BALL,
      "omega = math.sqrt(gamma * GRAVITY / amp)", "omega = math.sqrt(gamma * GRAVITY / amp / 2.0)"),
-    ("config_tolerance", "config: the surface tolerance's bound (constant)", SCENE,
+    ("config_tolerance", "config: the surface tolerance's bound (constant)", GRAINS,
      'if ana["surface_tolerance"] > 2.0 * d_mean:', 'if ana["surface_tolerance"] > 2.1 * d_mean:'),
     ("config_finite", "config: a non-finite value refused", CONFIG,
      "    if isinstance(value, float) and not math.isfinite(value):",
