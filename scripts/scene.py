@@ -1,5 +1,0 @@
-from nutshake.run import stages
-from nutshake.run.workflow import rule_logging
-
-with rule_logging(snakemake.log[0]):
-    stages.write_scene(snakemake.params.scene, snakemake.output.scene)
