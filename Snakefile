@@ -15,7 +15,6 @@ report: "report/workflow.rst"
 
 
 include: "rules/common.smk"
-include: "rules/views.smk"
 include: "rules/pack.smk"
 include: "rules/relax.smk"
 include: "rules/shake.smk"
@@ -28,17 +27,13 @@ include: "rules/tradeoff.smk"
 # (pack, relax, shake) go to the scheduler.
 localrules:
     all,
-    bed_view,
-    run_view,
     vtk,
     tradeoff,
     tradeoff_report,
     container_mesh,
-    run_scene,
     post,
     experiment_table,
-    plot_trajectory,
-    plot_slice,
+    plot_run,
     experiment_trajectories,
     experiment_segregation_time,
     experiment_paths,

@@ -26,6 +26,7 @@ from nutshake.derive.experiments import run_files, same_runs  # noqa: E402
 from nutshake.run.workflow import load_experiments  # noqa: E402
 from nutshake.io import layout  # noqa: E402
 from nutshake.studies import collapse  # noqa: E402
+from nutshake.derive.vibration import run_vibration  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -52,7 +53,7 @@ def main(argv=None) -> int:
                 continue
             tables[name] = Path(tmp) / f"{name}.csv"
             pd.concat(rows, ignore_index=True).to_csv(tables[name], index=False)
-            vibrations[name] = {r.name: collapse.run_vibration(r.scene) for r in ex[name].runs}
+            vibrations[name] = {r.name: run_vibration(r.scene) for r in ex[name].runs}
             print(f"{name}: {len(rows)} of {len(ex[name].runs)} runs finished")
         if not tables:
             raise SystemExit("no finished run of " + ", ".join(names))

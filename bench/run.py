@@ -539,8 +539,8 @@ def expansion_speed(work: Path, sizes=(100, 1000, 10000)) -> None:
         conf = work / "slurm-none.conf"
         conf.write_text("ClusterName=none\nSlurmctldHost=localhost\nMessageTimeout=1\n")
         env["SLURM_CONF"] = str(conf)
-    print("| runs | nutshake.derive.experiments.expand (s) | snakemake -n all (s) | jobs "
-          "planned |\n|---|---|---|---|")
+    print("| runs | nutshake.derive.experiments.expand (s) | snakemake -n all (s) | again, the "
+          "view records written (s) | jobs planned |\n|---|---|---|---|---|")
     for runs in sizes:
         cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
         cfg["experiments"] = {"big": {"sweep": {
@@ -552,14 +552,18 @@ def expansion_speed(work: Path, sizes=(100, 1000, 10000)) -> None:
         t_expand = time.perf_counter() - t
         path = work / f"sweep{runs}.yaml"
         path.write_text(yaml.safe_dump(cfg))
-        t = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
-                               "-d", str(work / f"sweep{runs}"), "-n", "all", "--configfile",
-                               str(path)], capture_output=True, text=True, env=env)
-        t_dry = time.perf_counter() - t
+        shutil.rmtree(work / f"sweep{runs}", ignore_errors=True)
+        times = []
+        for _ in range(2):          # a fresh folder, then with the stages' view records there
+            t = time.perf_counter()
+            proc = subprocess.run([sys.executable, "-m", "snakemake", "-s",
+                                   str(ROOT / "Snakefile"), "-d", str(work / f"sweep{runs}"),
+                                   "-n", "all", "--configfile", str(path)],
+                                  capture_output=True, text=True, env=env)
+            times.append(f"{time.perf_counter() - t:.1f} (exit {proc.returncode})")
         total = [line.split()[-1] for line in proc.stdout.splitlines()
                  if line.startswith("total")]
-        print(f"| {n} | {t_expand:.1f} | {t_dry:.1f} (exit {proc.returncode}) | "
+        print(f"| {n} | {t_expand:.1f} | {times[0]} | {times[1]} | "
               f"{total[-1] if total else '?'} |", flush=True)
 
 

@@ -379,12 +379,13 @@ def cmd_plan(args) -> int:
     from nutshake.derive.config import load_yaml
     from nutshake.derive.experiments import expand
     from nutshake.studies import plan as planning
+    from nutshake.studies.calibration import calibrate
     raw = load_yaml(args.config)
     seeding = _seeding_of(raw)
     experiments = expand(raw, _seed_counts(seeding))
     if args.calibrate:
         with tempfile.TemporaryDirectory() as tmp:
-            cal = planning.calibrate(tmp, args.calibration)
+            cal = calibrate(tmp, args.calibration)
         print(f"calibrated on this machine: {json.dumps(cal)} (written to {args.calibration})")
     if args.calibrate_answers:
         _refit_answers(args.calibrate_answers, args.calibration)

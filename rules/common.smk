@@ -15,7 +15,7 @@ from nutshake.run.render import template_files
 from nutshake.run.settled import DamagedBed, check_results as check_settled_beds
 from nutshake.derive.scene import stage_view
 from nutshake.derive.experiments import run_files, same_runs, table_rows
-from nutshake.studies.collapse import run_vibration
+from nutshake.derive.vibration import run_vibration
 from nutshake.run import replaced
 from nutshake.run.workflow import load_experiments, tradeoff_runs as _tradeoff_runs
 
@@ -68,7 +68,7 @@ if Path(RESULTS).exists() and not Path(RESULTS).is_dir():
 # Finished results made from another scene than the config's now (an edit under the same
 # name), read from the results folder itself: named at the start (a dry run too) and moved
 # under <experiment>/earlier/ when a run that remakes them starts, before any job removes an
-# output. (The stages re-run through their view records: `stage_view_record` below.)
+# output. (The stages re-run through their view records: `view_record` below.)
 _REPLACED = (replaced.find_replaced(MAIN_EXPERIMENTS, RESULTS, SAME)
              if workflow.is_main_process else [])
 if _REPLACED:
@@ -136,18 +136,13 @@ def _run_view(exp, run, stage):
     return stage_view(RUNS[(exp, run)].scene, stage)
 
 
-def bed_params(stage):
-    """params: the stage's view of the bed's scene (every physical value the stage uses)."""
-    def params(wildcards):
-        return _bed_view(wildcards.exp, wildcards.bed, stage)
-    return params
-
-
-def run_params(stage):
-    """params: the stage's view of the run's scene."""
-    def params(wildcards):
-        return _run_view(wildcards.exp, wildcards.run, stage)
-    return params
+def view_key(stage):
+    """params: the key of the stage's view of the scene (every physical value the stage uses),
+    the name of the record it reads its view from (`view_record`): Snakemake's params trigger
+    sees an edit in 12 characters, not in the whole view."""
+    def key(wildcards):
+        return Path(view_record(stage)(wildcards)).name.split(".")[1]
+    return key
 
 
 def bed_of(wildcards):
@@ -179,21 +174,15 @@ def _template_digest(scene, stage):
     return {} if stage == "post" else dict(_digest_of(scene["engine"], stage))
 
 
-def _stage_scene(wildcards, stage):
-    if stage in ("pack", "relax"):
-        return (BEDS[(wildcards.exp, wildcards.bed)],
-                layout.bed_dir(wildcards.exp, wildcards.bed, RESULTS))
-    return (RUNS[(wildcards.exp, wildcards.run)].scene,
-            layout.run_dir(wildcards.exp, wildcards.run, RESULTS))
-
-
 def view_record(stage):
     """input: the record of the stage's view of the scene and of its deck templates' content,
     named by their key (nutshake.run.replaced): a config or template edit names another record,
     written at the workflow's start newer than the stage's outputs, so the stage runs again,
-    judged from the results folder alone (no Snakemake record needed). The templates are not
-    inputs: a fresh clone's template files are newer than a results folder restored into it,
-    and their modification time says nothing about what the decks print."""
+    judged from the results folder alone (no Snakemake record needed). A stage that has no
+    output yet gets its record where the plan first asks for it (no job of its own: a sweep
+    plans as many jobs as it simulates and figures). The templates are not inputs: a fresh
+    clone's template files are newer than a results folder restored into it, and their
+    modification time says nothing about what the decks print."""
     def path(wildcards):
         return _view_record_of(_stage_key(wildcards, stage), stage)
     return path
@@ -206,8 +195,14 @@ def _stage_key(wildcards, stage):
     return (wildcards.exp, "run", wildcards.run)
 
 
+def _kept_scene(of, stage):
+    """The whole scene a stage's record keeps: the post's (its run's scene.json), else none."""
+    return RUNS[(of[0], of[2])].scene if stage == "post" else None
+
+
 @functools.lru_cache(maxsize=None)
-def _view_record_of(of, stage):
+def _view_of(of, stage):
+    """(the view, its templates' digest, the folder, the record's path) of a stage."""
     exp, kind, name = of
     if kind == "bed":
         scene, view = BEDS[(exp, name)], _bed_view(exp, name, stage)
@@ -215,43 +210,62 @@ def _view_record_of(of, stage):
     else:
         scene, view = RUNS[(exp, name)].scene, _run_view(exp, name, stage)
         folder = layout.run_dir(exp, name, RESULTS)
-    key = replaced.view_key(view, _template_digest(scene, stage))
-    return layout.view_file(folder, stage, key)
+    digest = _template_digest(scene, stage)
+    return view, digest, folder, layout.view_file(folder, stage, replaced.view_key(view, digest))
+
+
+@functools.lru_cache(maxsize=None)
+def _view_record_of(of, stage):
+    view, digest, _, record = _view_of(of, stage)
+    if workflow.is_main_process and not Path(record).exists():
+        # A stage with no output yet (its outputs on disk were given their record at the
+        # start, below): written where the plan first asks for it, by the main process alone.
+        replaced.write_view(view, digest, record, _kept_scene(of, stage))
+    elif workflow.is_main_process and stage == "post":
+        replaced.add_scene(record, _kept_scene(of, stage))
+    return record
 
 
 # The stages' outputs already on disk whose view the config now changes get the record of the
 # new view here, newer than them (nutshake.run.replaced.ensure_view): Snakemake plans them by
 # modification time, with or without its own record of the earlier run.
 if workflow.is_main_process and Path(RESULTS).is_dir():
-    _stage_folders = [(s, BEDS[k], layout.bed_dir(*k, RESULTS)) for k in BEDS
-                      for s in ("pack", "relax")]
-    _stage_folders += [(s, RUNS[k].scene, layout.run_dir(*k, RESULTS)) for k in RUNS
-                       if k not in SAME for s in ("shake", "post")]
+    _stages = [((*k[:1], "bed", k[1]), s) for k in BEDS for s in ("pack", "relax")]
+    _stages += [((*k[:1], "run", k[1]), s) for k in RUNS if k not in SAME
+                for s in ("shake", "post")]
     _renew = {(r.start_folder.as_posix(), r.first_stage) for r in _REPLACED}
-    for _stage, _scene, _folder in _stage_folders:
+    for _of, _stage in _stages:
+        _view, _digest, _folder, _record = _view_of(_of, _stage)
         if Path(_folder).is_dir():
-            _view, _digest = stage_view(_scene, _stage), _template_digest(_scene, _stage)
-            replaced.ensure_view(
-                layout.view_file(_folder, _stage, replaced.view_key(_view, _digest)),
-                _view, _digest, layout.join(_folder, layout.FIRST_OUTPUT[_stage]),
-                renew=(Path(_folder).as_posix(), _stage) in _renew)
+            replaced.ensure_view(_record, _view, _digest,
+                                 layout.join(_folder, layout.FIRST_OUTPUT[_stage]),
+                                 renew=(Path(_folder).as_posix(), _stage) in _renew,
+                                 scene=_kept_scene(_of, _stage))
 
 
-def view_params(wildcards):
-    """params of a view record: the view and the templates' digest its key is made of."""
-    stage = wildcards.stage
-    scene, _ = _stage_scene(wildcards, stage)
-    view = (_bed_view(wildcards.exp, wildcards.bed, stage) if stage in ("pack", "relax")
-            else _run_view(wildcards.exp, wildcards.run, stage))
-    return {"view": view, "templates": _template_digest(scene, stage)}
+def _per_bed(value_of):
+    """A pack's or relax's threads or resource: one value where every bed gives the same (as a
+    sweep's do: nothing to evaluate job by job while planning), else a function of the job."""
+    values = {value_of(scene) for scene in BEDS.values()}
+    if len(values) == 1:
+        return values.pop()
+    return lambda wildcards: value_of(BEDS[(wildcards.exp, wildcards.bed)])
 
 
-def bed_ranks(wildcards):
-    return BEDS[(wildcards.exp, wildcards.bed)]["numerics"]["mpi_ranks"]
+def _per_run(value_of):
+    """A shake's threads or resource: one value where every run gives the same, else a function
+    of the job."""
+    values = {value_of(run.scene) for run in RUNS.values()}
+    if len(values) == 1:
+        return values.pop()
+    return lambda wildcards: value_of(RUNS[(wildcards.exp, wildcards.run)].scene)
 
 
-def run_ranks(wildcards):
-    return RUNS[(wildcards.exp, wildcards.run)].scene["numerics"]["mpi_ranks"]
+def _ranks(scene):
+    return scene["numerics"]["mpi_ranks"]
+
+
+bed_ranks, run_ranks = _per_bed(_ranks), _per_run(_ranks)
 
 
 def experiment_runs(name, pattern):
@@ -324,20 +338,8 @@ def bed_container(wildcards):
     return {"container": bed_scene(wildcards)["container"]}
 
 
-def bed_mpi(wildcards):
-    return mpi_resource(bed_scene(wildcards))
-
-
-def run_mpi(wildcards):
-    return mpi_resource(run_scene(wildcards))
-
-
-def bed_mem_mb(wildcards):
-    return mem_mb(bed_scene(wildcards))
-
-
-def run_mem_mb(wildcards):
-    return mem_mb(run_scene(wildcards))
+bed_mpi, run_mpi = _per_bed(mpi_resource), _per_run(mpi_resource)
+bed_mem_mb, run_mem_mb = _per_bed(mem_mb), _per_run(mem_mb)
 
 
 def runtime_of(stage):

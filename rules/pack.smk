@@ -23,7 +23,7 @@ rule pack:
     output:
         restart=bed_path(layout.PACK_RESTART),
     params:
-        scene=bed_params("pack"),
+        view=view_key("pack"),
     threads: bed_ranks
     resources:
         tasks=bed_ranks,
@@ -37,18 +37,3 @@ rule pack:
     script:
         "../scripts/pack.py"
 
-
-rule run_scene:
-    """The run's derived scene (every value the decks print), as its scene file beside its outputs.
-    """
-    input:
-        # The post's view carries the whole scene's hash: any edit re-writes the scene file.
-        view=view_record("post"),
-    output:
-        scene=run_path(layout.SCENE),
-    params:
-        scene=run_scene,
-    log:
-        run_path("scene.log"),
-    script:
-        "../scripts/scene.py"

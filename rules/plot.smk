@@ -1,38 +1,28 @@
 # Stage 5: figures of each run and of each experiment.
 
 
-rule plot_trajectory:
-    """The run's figure: the tracer's height with the free surface and the three rules, or the
-    families, over a strip of the bed's state."""
+rule plot_run:
+    """The run's figures: the tracer's height with the free surface and the three rules, or the
+    families, over a strip of the bed's state; and the bed cut through the container's axis,
+    before and after shaking."""
     input:
+        view=view_record("post"),
         table=rules.post.output.table,
         result=rules.post.output.result,
         flights=rules.post.output.flights,
-    output:
-        figure=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
-                      category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
-    params:
-        scene=run_params("post"),
-    log:
-        run_path("plots/trajectory.log"),
-    script:
-        "../scripts/plot.py"
-
-
-rule plot_slice:
-    """The bed cut through the container's axis, before and after shaking."""
-    input:
         before=settled_file(layout.BED_DUMP),
         after=rules.shake.output.final_dump,
     output:
-        figure=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
-                      category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
+        trajectory=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
+                          category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
+        slice=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
+                     category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
     params:
-        scene=run_params("post"),
+        view=view_key("post"),
     log:
-        run_path("plots/slice.log"),
+        run_path("plots/figures.log"),
     script:
-        "../scripts/slice.py"
+        "../scripts/plot.py"
 
 
 rule experiment_trajectories:
@@ -103,13 +93,14 @@ rule dump_to_vtk:
 rule snapshots_to_pvd:
     """The shake's snapshots (run.snapshot_interval) as a ParaView time series."""
     input:
+        view=view_record("post"),
         series=rules.shake.output.series,
     output:
         pvd=run_path(layout.SNAPSHOT_SERIES),
         frames=directory(run_path(layout.SNAPSHOT_FRAMES)),
     params:
         snapshots=run_snapshots,
-        scene=run_params("post"),
+        view=view_key("post"),
     log:
         run_path(layout.SNAPSHOT_SERIES + ".log"),
     script:

@@ -4,7 +4,8 @@
 
 rule post:
     """The trajectory table (heights from the floor, rest samples), the run's rise or crossing time
-    and its bed state, and the bed's flight period by period."""
+    and its bed state, the bed's flight period by period, and the run's derived scene (every
+    value the decks print) as its scene file."""
     input:
         view=view_record("post"),
         series=rules.shake.output.series,
@@ -15,8 +16,11 @@ rule post:
         table=run_path(layout.TRAJECTORY),
         result=run_path(layout.SEGREGATION),
         flights=run_path(layout.FLIGHTS),
+        scene=run_path(layout.SCENE),
     params:
-        scene=run_params("post"),
+        # The post's view carries the whole scene's hash (its record keeps the scene): any
+        # edit re-writes the scene file.
+        view=view_key("post"),
     log:
         layout.stage_log(RUN_DIR, "post"),
     script:

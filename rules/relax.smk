@@ -13,7 +13,7 @@ rule relax:
         bed_dump=bed_path(layout.BED_DUMP),
         bed=bed_path(layout.BED_SUMMARY),
     params:
-        scene=bed_params("relax"),
+        view=view_key("relax"),
     threads: bed_ranks
     resources:
         tasks=bed_ranks,

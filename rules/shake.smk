@@ -15,7 +15,7 @@ rule shake:
         final_dump=run_path(layout.FINAL_DUMP),
         restart=run_path(layout.SHAKE_RESTART),
     params:
-        scene=run_params("shake"),
+        view=view_key("shake"),
     wildcard_constraints:
         exp=BIDISPERSE_EXPERIMENTS,
     threads: run_ranks

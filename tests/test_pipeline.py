@@ -244,8 +244,7 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
         proc.stderr and "tiny/base (made from scene " in proc.stderr, proc.stderr[-2000:]
     assert "from shake on; kept in results/tiny/earlier/runs/base." in proc.stderr
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
-    assert jobs == {"shake_tracer", "post", "plot_trajectory", "plot_slice", "run_scene",
-                    "experiment_table", "experiment_trajectories", "experiment_paths",
+    assert jobs == {"shake_tracer", "post", "plot_run", "experiment_table", "experiment_trajectories", "experiment_paths",
                     "snapshots_to_pvd", "all"}, proc.stdout[-2000:]
 
 
@@ -520,7 +519,7 @@ def test_a_results_folder_restored_into_a_fresh_clone_is_its_own_record(pipeline
     proc = _clone_snakemake(clone, "-n", "all")
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
-    assert {"shake_tracer", "post", "run_scene", "experiment_table"} <= jobs, proc.stdout[-3000:]
+    assert {"shake_tracer", "post", "experiment_table"} <= jobs, proc.stdout[-3000:]
     assert not jobs & {"pack", "relax", "container_mesh"}, jobs
     assert "1 finished result(s) were made from another scene" in proc.stderr
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from nutshake.studies import calibration
 from nutshake.studies import plan as planning
 from nutshake.derive.config import load_yaml
 from nutshake.derive.experiments import expand
@@ -283,7 +284,7 @@ def test_a_stored_calibration_is_used(tmp_path, monkeypatch):
 
 @pytest.mark.engine
 def test_calibration_measures_this_machine(tmp_path):
-    out = planning.calibrate(tmp_path / "work", tmp_path / "cal.json")
+    out = calibration.calibrate(tmp_path / "work", tmp_path / "cal.json")
     rates = out["liggghts/analytic/small"]
     # Within a factor of three of the rates measured for the project (a loaded machine is
     # slower, a faster one quicker).

@@ -190,3 +190,38 @@ def test_a_run_drops_the_records_of_other_views(tmp_path):
     assert sorted(p.name for p in gone) == ["shake.bbbbbbbbbbbb.json", "shake.bbbbbbbbbbbb.log"]
     assert sorted(p.name for p in views.iterdir()) == [
         "post.cccccccccccc.json", "shake.aaaaaaaaaaaa.json", "shake.aaaaaaaaaaaa.log"]
+
+
+def test_a_stage_reads_its_view_and_the_post_its_scene_from_the_record(tmp_path, scene):
+    """The stages run from their records (their params carry only the key): the view and, in
+    the post's record, the whole scene come back as derived, JSON's round trip exact; a record
+    edited since it was written, or one keeping another scene, is refused with its path."""
+    for stage in ("pack", "relax", "shake"):
+        view = stage_view(scene, stage)
+        rec = layout.view_file(tmp_path, stage, replaced.view_key(view, {"t": "x"}))
+        replaced.write_view(view, {"t": "x"}, rec)
+        assert replaced.read_view(rec) == view
+    view = stage_view(scene, "post")
+    rec = layout.view_file(tmp_path, "post", replaced.view_key(view, {}))
+    replaced.write_view(view, {}, rec, scene)
+    assert replaced.read_view(rec) == view and replaced.read_scene(rec) == scene
+    data = json.loads(open(rec).read())
+    data["view"]["scene_hash"] = "0" * 12
+    open(rec, "w").write(json.dumps(data))
+    with pytest.raises(ValueError, match=r"post\.[0-9a-f]{12}\.json: its view's key"):
+        replaced.read_view(rec)
+    other = _edited(scene=None, section="vibration", key="gamma", value=2.5)
+    replaced.write_view(view, {}, rec, other)
+    with pytest.raises(ValueError, match="keeps no scene of its view's hash"):
+        replaced.read_scene(rec)
+
+
+def test_a_post_record_made_without_the_scene_gets_it_and_keeps_its_time(tmp_path, scene):
+    view = stage_view(scene, "post")
+    rec = layout.view_file(tmp_path, "post", replaced.view_key(view, {}))
+    replaced.write_view(view, {}, rec)
+    os.utime(rec, (1.0e9, 1.0e9))
+    with pytest.raises(ValueError, match="keeps no scene"):
+        replaced.read_scene(rec)
+    assert replaced.add_scene(rec, scene) and not replaced.add_scene(rec, scene)
+    assert os.stat(rec).st_mtime == 1.0e9 and replaced.read_scene(rec) == scene

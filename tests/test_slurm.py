@@ -141,12 +141,29 @@ def submitted(log: str) -> dict[str, list[str]]:
     return jobs
 
 
+def failed_attempts(work: Path, log: str) -> str:
+    """The SLURM jobs of the run that failed, each with the tail of its SLURM log and of its
+    stage's rule log: what a failed assertion shows."""
+    out = []
+    for rule, ids in submitted(log).items():
+        for job in ids:
+            if scontrol(job).get("JobState") not in ("FAILED", "TIMEOUT", "OUT_OF_MEMORY"):
+                continue
+            logs = sorted(work.glob(f"slurm-logs/**/{job}.log"))
+            logs += sorted(work.glob(f"results/**/{rule.removesuffix('_tracer')}/rule.log"))
+            out.append(f"{rule}, SLURM job {job} ({scontrol(job).get('JobState')}):\n"
+                       + "\n".join(f"--- {p}\n{p.read_text()[-3000:]}" for p in logs))
+    return "\n".join(out)
+
+
 def test_every_simulation_is_a_slurm_job_and_the_light_jobs_are_not(run):
     work, log, _, _ = run
     jobs = submitted(log)
     assert set(jobs) == {"pack", "relax", "shake_tracer"}, jobs
-    assert len(re.findall(r"has been submitted with SLURM jobid", log)) == 4   # shake twice
-    for rule in ("run_scene", "container_mesh", "post", "plot_trajectory", "experiment_table"):
+    # Four submissions: the shake twice (cancelled once). A job failed otherwise is shown.
+    assert len(re.findall(r"has been submitted with SLURM jobid", log)) == 4, \
+        failed_attempts(work, log) or log[-4000:]
+    for rule in ("container_mesh", "post", "plot_run", "experiment_table"):
         assert re.search(rf"localrule {rule}:", log), rule
     for rule, ids in jobs.items():
         for job in ids:

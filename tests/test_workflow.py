@@ -28,13 +28,13 @@ def test_default_config_dry_run(tmp_path):
     proc = snakemake(tmp_path, "all", "-n", "--configfile", str(ROOT / "config" / "params.yaml"))
     assert proc.returncode == 0, proc.stderr
     jobs = jobs_of(proc.stdout)
-    assert jobs == {"run_scene": 1, "container_mesh": 1, "pack": 1, "relax": 1, "shake_tracer": 1,
-                    "post": 1, "plot_trajectory": 1, "plot_slice": 1, "experiment_table": 1,
-                    "experiment_trajectories": 1, "experiment_paths": 1,
-                    "snapshots_to_pvd": 1, "all": 1,
-                    # the records of each stage's view (nutshake.run.replaced): pack, relax;
-                    # shake, post
-                    "bed_view": 2, "run_view": 2, "total": 17}
+    # The records of each stage's view (nutshake.run.replaced) are no jobs: written where
+    # the plan asks for them.
+    assert jobs == {"container_mesh": 1, "pack": 1, "relax": 1, "shake_tracer": 1, "post": 1,
+                    "plot_run": 1, "experiment_table": 1, "experiment_trajectories": 1,
+                    "experiment_paths": 1, "snapshots_to_pvd": 1, "all": 1, "total": 11}
+    views = sorted(p.name.split(".")[0] for p in tmp_path.glob("results/*/*/*/views/*.json"))
+    assert views == ["pack", "post", "relax", "shake"], views
 
 
 def test_thesis_mini_config_dry_run(tmp_path):

@@ -467,15 +467,23 @@ def _physics(view: Any) -> Any:
     return view
 
 
-def run_fingerprint(exp: Experiment, run: Run) -> str:
+def _bed_fingerprint(bed: Mapping) -> str:
+    views = {"pack": stage_view(bed, "pack"), "relax": stage_view(bed, "relax")}
+    return json.dumps(_physics(views), sort_keys=True, default=str)
+
+
+def run_fingerprint(exp: Experiment, run: Run, beds: dict | None = None) -> str:
     """Everything the engine is given for a run, from the pack of its bed to its analysis:
-    the stage views (every physical value a stage's params carry) without names."""
-    bed = exp.beds[run.bed]
-    views = {"pack": stage_view(bed, "pack"), "relax": stage_view(bed, "relax"),
-             "shake": stage_view(run.scene, "shake"),
+    the stage views (every physical value a stage runs from) without names. ``beds``:
+    the bed's part by (experiment, bed), reused across the runs that shake one bed."""
+    beds = {} if beds is None else beds
+    bed = beds.get((exp.name, run.bed))
+    if bed is None:
+        bed = beds[(exp.name, run.bed)] = _bed_fingerprint(exp.beds[run.bed])
+    views = {"shake": stage_view(run.scene, "shake"),
              # Without the scene's hash, a name (descriptive): the same physics, the same key.
              "post": stage_view(run.scene, "post", with_hash=False)}
-    return json.dumps(_physics(views), sort_keys=True, default=str)
+    return bed + json.dumps(_physics(views), sort_keys=True, default=str)
 
 
 def same_runs(experiments: Mapping[str, Experiment]) -> dict[tuple[str, str], tuple[str, str]]:
@@ -486,9 +494,10 @@ def same_runs(experiments: Mapping[str, Experiment]) -> dict[tuple[str, str], tu
     experiment's table and figures read it."""
     first: dict[str, tuple[str, str]] = {}
     same: dict[tuple[str, str], tuple[str, str]] = {}
+    beds: dict = {}
     for exp in experiments.values():
         for run in exp.runs:
-            key = run_fingerprint(exp, run)
+            key = run_fingerprint(exp, run, beds)
             if key in first:
                 same[(exp.name, run.name)] = first[key]
             else:

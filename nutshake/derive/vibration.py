@@ -182,3 +182,10 @@ def inelastic_ball(vibration: Mapping, periods: float, *, resolution: int = 4000
             out[sel] = z0 + v0 * s - 0.5 * GRAVITY * s ** 2 - wall_height(vibration, times[sel])
         return np.maximum(out, 0.0)
     return {"takeoff": take, "landing": lands, "height": height}
+
+
+def run_vibration(scene: Mapping) -> dict:
+    """What the collapse needs of a run's derived scene: Gamma, A, omega and the tracer's
+    diameter (the collapse rule's params and bench/collapse_runs.py both take it from here)."""
+    return {**{k: scene["vibration"][k] for k in ("gamma", "amplitude", "omega")},
+            "tracer_diameter": scene["tracer"]["diameter"]}

@@ -178,8 +178,6 @@ def view_file(folder: Folder, stage: str, key: str) -> str:
     return f"{folder}/{VIEWS}/{stage}.{key}.json"
 
 
-def view_log(folder: Folder, stage: str, key: str) -> str:
-    return f"{folder}/{VIEWS}/{stage}.{key}.log"
 
 
 # The first output of each stage: present once the stage has run.

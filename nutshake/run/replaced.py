@@ -2,7 +2,7 @@
 a config edit would replace.
 
 Each stage's input includes ``views/<stage>.<key>.json`` beside its outputs: the stage's view
-of the scene (:func:`nutshake.derive.scene.stage_view`, what its params carry) with its deck
+of the scene (:func:`nutshake.derive.scene.stage_view`, what the stage runs from) with its deck
 templates' digest, under a name keyed by their hash (:func:`view_key`). An unchanged view
 names the record the earlier run made, older than the stage's outputs; a changed one names a
 record that the workflow's start writes (:func:`ensure_view`), newer than them, so Snakemake
@@ -48,8 +48,11 @@ def view_key(view: Mapping, templates: Mapping[str, str] | None = None) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
 
-def write_view(view: Mapping, templates: Mapping[str, str] | None, out: str | Path) -> None:
-    """Write a stage's view record (the view and the templates' digest its key is made of)."""
+def write_view(view: Mapping, templates: Mapping[str, str] | None, out: str | Path,
+               scene: Mapping | None = None) -> None:
+    """Write a stage's view record (the view and the templates' digest its key is made of).
+    ``scene``: the whole derived scene, kept in the post's record (its view carries the scene's
+    hash, so its key names the scene; post writes the run's scene.json from it)."""
     out = Path(out)
     stage, key = out.name.split(".")[:2]
     if view_key(view, templates) != key:
@@ -57,12 +60,56 @@ def write_view(view: Mapping, templates: Mapping[str, str] | None, out: str | Pa
     out.parent.mkdir(parents=True, exist_ok=True)
     # The time of writing makes every record's bytes its own: Snakemake, which passes over an
     # input newer than its outputs whose checksum it recorded before, sees a new one.
-    atomic_write_json(out, {"stage": stage, "key": key, "written": time.time(), "view": view,
-                            "templates": dict(templates or {})})
+    record = {"stage": stage, "key": key, "written": time.time(), "view": view,
+              "templates": dict(templates or {})}
+    atomic_write_json(out, {**record, "scene": scene} if scene is not None else record)
+
+
+def add_scene(record: str | Path, scene: Mapping) -> bool:
+    """A post record written without the scene (before records kept it): the scene added, its
+    time kept (the record says what it said). Returns whether it wrote."""
+    record = Path(record)
+    try:
+        data = json.loads(record.read_text())
+    except (OSError, ValueError):
+        return False
+    if "scene" in data:
+        return False
+    stat = record.stat()
+    atomic_write_json(record, {**data, "scene": scene})
+    os.utime(record, (stat.st_atime, stat.st_mtime))
+    return True
+
+
+def read_view(record: str | Path) -> dict:
+    """The view a stage runs from: its record's, checked against the key the record is named
+    by (a record edited or damaged since it was written is refused, naming it)."""
+    record = Path(record)
+    try:
+        data = json.loads(record.read_text())
+        view, templates = data["view"], data.get("templates")
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"{record}: not a view record ({exc}); remove it and run again, the "
+                         f"workflow writes it anew") from None
+    key = record.name.split(".")[1]
+    if view_key(view, templates) != key:
+        raise ValueError(f"{record}: its view's key is {view_key(view, templates)}, not {key} "
+                         f"(edited since it was written); remove it and run again")
+    return view
+
+
+def read_scene(record: str | Path) -> dict:
+    """The whole derived scene a post record keeps, checked against its view's scene hash."""
+    view = read_view(record)
+    scene = json.loads(Path(record).read_text()).get("scene")
+    if not isinstance(scene, dict) or scene_hash(scene) != view.get("scene_hash"):
+        raise ValueError(f"{record}: keeps no scene of its view's hash; remove it and run "
+                         f"again, the workflow writes it anew")
+    return scene
 
 
 def ensure_view(record: str | Path, view: Mapping, templates: Mapping[str, str] | None,
-                made: str | Path, renew: bool = False) -> bool:
+                made: str | Path, renew: bool = False, scene: Mapping | None = None) -> bool:
     """At the workflow's start, where the stage's output ``made`` is on disk but the record of
     the view the config derives now is not: write it. Newer than the output where the stage
     has a record of another view (an edit, or a config edited back), so that Snakemake plans
@@ -75,7 +122,7 @@ def ensure_view(record: str | Path, view: Mapping, templates: Mapping[str, str] 
         return False
     stage = record.name.split(".")[0]
     first = not renew and not any(record.parent.glob(f"{stage}.*.json"))
-    write_view(view, templates, record)
+    write_view(view, templates, record, scene)
     if first:
         older = made.stat().st_mtime - 1.0
         os.utime(record, (older, older))

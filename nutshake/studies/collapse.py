@@ -42,13 +42,6 @@ def power_law_fit(x: Sequence[float], y: Sequence[float]) -> dict:
             "rms_log_residual": rms, "scatter_factor": float(math.exp(rms))}
 
 
-def run_vibration(scene: Mapping) -> dict:
-    """What the collapse needs of a run's derived scene: Gamma, A, omega and the tracer's
-    diameter (the rule's params and bench/collapse_runs.py both take it from here)."""
-    return {**{k: scene["vibration"][k] for k in ("gamma", "amplitude", "omega")},
-            "tracer_diameter": scene["tracer"]["diameter"]}
-
-
 def collapse_table(results: Mapping[str, pd.DataFrame],
                    vibrations: Mapping[str, Mapping[str, Mapping]]) -> pd.DataFrame:
     """One row per run of the named experiments: its Gamma, A, omega, A omega and rise time.

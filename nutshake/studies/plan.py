@@ -31,12 +31,9 @@ from typing import Mapping
 import numpy as np
 import yaml
 
-from nutshake.derive.config import resolve_config
 from nutshake.derive.experiments import same_runs
-from nutshake.derive.scene import derive_scene
 from nutshake.io import layout
 from nutshake.measure.after_arrival import arrival_stop_period
-from nutshake.run.local import run_scene
 
 CALIBRATION = Path(__file__).resolve().parent / "data" / "calibration.yaml"
 CALIBRATION_SCENE = CALIBRATION.with_name("calibration_scene.yaml")
@@ -455,25 +452,3 @@ def cluster_hours(result: Mapping, jobs_limit: int = 200, bound: bool = False) -
     """Wall hours with the SLURM profile: up to ``jobs_limit`` jobs at once, each on its own
     cores (queue waits not counted)."""
     return schedule(result["bound_jobs" if bound else "jobs"], jobs_limit) / 3600
-
-
-def calibrate(work: str | Path, out: str | Path = CALIBRATION_FILE) -> dict:
-    """Measure the rest and shaken rates of LIGGGHTS with analytic walls for a small bed here: a
-    600-grain thesis-mini bed settled, then shaken for 3 periods at Gamma 3 (about a minute).
-    The large-bed rates stay the project's (measuring them takes a full-size run)."""
-
-    cfg = yaml.safe_load(CALIBRATION_SCENE.read_text())
-    scene = derive_scene(resolve_config(cfg), resolved=True)
-    run_scene(scene, work)
-    work = Path(work)
-    grains = n_atoms(scene)
-    relax = json.loads(layout.stage_progress(work, layout.RELAX).read_text())
-    shake = json.loads(layout.stage_progress(work, layout.SHAKE).read_text())
-    result = {"liggghts/analytic/small": {
-        "rest": relax["step"] * grains / relax["cpu_time"],
-        "shaken": shake["step"] * grains / shake["cpu_time"]}}
-    # Over what the file holds (an answer model refitted with --calibrate-answers stays).
-    stored = load_calibration(out) or {}
-    Path(out).parent.mkdir(parents=True, exist_ok=True)
-    Path(out).write_text(json.dumps({**stored, **result}, indent=1) + "\n")
-    return result

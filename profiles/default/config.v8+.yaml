@@ -11,10 +11,11 @@ rerun-incomplete: true
 printshellcmds: true
 # A stage re-runs when its inputs are newer than its outputs (mtime), among them the record of
 # its view of the scene and of its templates' content (views/, docs/outputs.md), or when its
-# params changed (every value its deck or its post-processing reads). Not on Snakemake's `code`
-# trigger (a script under scripts/ newer than the outputs: those are two-line calls into the
-# package, and a fresh clone's scripts are newer than a results folder restored into it) nor its
-# `input` trigger (the set of input files changed: every input path here follows from the
-# scene, which the params carry), so that results made before the view records existed, or
-# restored into a clone, are not re-run for a record's sake (docs/reliability.md).
+# params changed (the key of that view: every value its deck or its post-processing reads).
+# Not on Snakemake's `code` trigger (a script under scripts/ newer than the outputs: those are
+# short calls into the package, and a fresh clone's scripts are newer than a results folder
+# restored into it) nor its `input` trigger (the set of input files changed: every input path
+# here follows from the scene, whose key the params carry), so that results made before the
+# view records existed, or restored into a clone, are not re-run for a record's sake
+# (docs/reliability.md).
 rerun-triggers: [mtime, params, software-env]
