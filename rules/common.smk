@@ -86,6 +86,12 @@ onstart:
         for line in replaced.keep(replaced.planned(_REPLACED, _remade), _read, _remade):
             print(f"nutshake: kept {line}", file=sys.stderr)
         replaced.drop_other_views(_read)
+        for _job in _jobs:
+            if _job.rule.name == "post":
+                # A post record written before records kept the scene: the scene added where
+                # a post is to run (no cost to planning; its time kept).
+                replaced.add_scene(_job.input.view, RUNS[(_job.wildcards.exp,
+                                                          _job.wildcards.run)].scene)
 
 
 # A settled bed damaged or edited since its relax wrote it is named here, before Snakemake
@@ -221,8 +227,6 @@ def _view_record_of(of, stage):
         # A stage with no output yet (its outputs on disk were given their record at the
         # start, below): written where the plan first asks for it, by the main process alone.
         replaced.write_view(view, digest, record, _kept_scene(of, stage))
-    elif workflow.is_main_process and stage == "post":
-        replaced.add_scene(record, _kept_scene(of, stage))
     return record
 
 
@@ -349,6 +353,28 @@ def runtime_of(stage):
         scene = run_scene(wildcards) if stage == "shake" else bed_scene(wildcards)
         return runtime_minutes(scene, stage, attempt)
     return runtime
+
+
+def shake_inputs(wildcards):
+    """input of the shake (one function: a sweep plans a shake a run): its view's record, the
+    container mesh if any, and the settled bed's restart and summary."""
+    return {"view": view_record("shake")(wildcards), "mesh": run_mesh(wildcards),
+            "restart": settled_file(layout.RELAX_RESTART)(wildcards),
+            "bed": settled_file(layout.BED_SUMMARY)(wildcards)}
+
+
+def post_inputs(wildcards):
+    """input of the post besides the shake's outputs: its view's record, the settled bed's
+    summary, and a tracer run's upper-layer record."""
+    return {"view": view_record("post")(wildcards),
+            "bed": settled_file(layout.BED_SUMMARY)(wildcards),
+            "surface": run_surface_record(wildcards)}
+
+
+def plot_inputs(wildcards):
+    """input of a run's figures besides the post's and the shake's outputs."""
+    return {"view": view_record("post")(wildcards),
+            "before": settled_file(layout.BED_DUMP)(wildcards)}
 
 
 def settled_file(name):

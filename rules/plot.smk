@@ -6,11 +6,10 @@ rule plot_run:
     families, over a strip of the bed's state; and the bed cut through the container's axis,
     before and after shaking."""
     input:
-        view=view_record("post"),
+        unpack(plot_inputs),
         table=rules.post.output.table,
         result=rules.post.output.result,
         flights=rules.post.output.flights,
-        before=settled_file(layout.BED_DUMP),
         after=rules.shake.output.final_dump,
     output:
         trajectory=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",

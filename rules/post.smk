@@ -7,11 +7,9 @@ rule post:
     and its bed state, the bed's flight period by period, and the run's derived scene (every
     value the decks print) as its scene file."""
     input:
-        view=view_record("post"),
+        unpack(post_inputs),
         series=rules.shake.output.series,
         final_dump=rules.shake.output.final_dump,
-        bed=settled_file(layout.BED_SUMMARY),
-        surface=run_surface_record,
     output:
         table=run_path(layout.TRAJECTORY),
         result=run_path(layout.SEGREGATION),

@@ -6,10 +6,7 @@ rule shake:
     """The container shaken by the floor law; the series at the output cadence, early stop and
     checkpoints."""
     input:
-        view=view_record("shake"),
-        mesh=run_mesh,
-        restart=settled_file(layout.RELAX_RESTART),
-        bed=settled_file(layout.BED_SUMMARY),
+        unpack(shake_inputs),
     output:
         series=run_path(layout.SERIES),
         final_dump=run_path(layout.FINAL_DUMP),
