@@ -335,7 +335,7 @@ def markdown(claims: pd.DataFrame, rows: pd.DataFrame) -> str:
     lines += ["", "| row | claim | test | p | A | B | verdict | would decide it |",
               "|---|---|---|---|---|---|---|---|"]
     for c in claims.itertuples():
-        p = f"{c.p:.3f}" if math.isfinite(c.p) else ""
+        p = _p(c.p).removeprefix("p = ").removeprefix("p ")
         lines.append(f"| {c.row} | {c.claim} | {c.test} | {p} | {c.a} | {c.b} | {c.verdict} | "
                      f"{c.would_decide} |")
     return "\n".join(lines) + "\n"
@@ -344,8 +344,12 @@ def markdown(claims: pd.DataFrame, rows: pd.DataFrame) -> str:
 BEGIN, END = "<!-- claims: bench/verdicts.py -->", "<!-- /claims -->"
 
 
+def _p(p: float) -> str:
+    return "" if not math.isfinite(p) else "p < 0.001" if p < 0.001 else f"p = {p:.3f}"
+
+
 def _claim_line(c) -> str:
-    p = f", p = {c.p:.3f}" if math.isfinite(c.p) else ""
+    p = f", {_p(c.p)}" if math.isfinite(c.p) else ""
     sides = f": {c.a} against {c.b}" if c.a else ""
     more = f"; would decide it: {c.would_decide}" if c.would_decide else ""
     return f"{c.claim} ({c.test}{p}{sides}){more}"
