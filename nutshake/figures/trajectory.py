@@ -51,6 +51,17 @@ def state_strip(ax, flights: pd.DataFrame, transient: int) -> None:
                   f"(shaded: the first {transient} periods, not counted)", fontsize=7)
 
 
+def _frame(ax, scene: Mapping, what: str, answer: str, ylabel: str, t: pd.Series) -> None:
+    """A run figure's title (what shook, Gamma, A: the answer), labels, and its time axis to
+    the end of the run (an early stop ends it before run.periods)."""
+    v = scene["vibration"]
+    ax.set_title(f"{what}, Γ {v['gamma']:.3g}, A {v['amplitude']:.3g} d: {answer}",
+                 fontsize=8.5)
+    ax.set_xlabel("time (periods)")
+    ax.set_ylabel(ylabel)
+    ax.set_xlim(0, max(float(t.max()) if len(t) else 0.0, 1.0) * 1.02)
+
+
 def _rise_words(rise: Mapping) -> str:
     """One line: each rule's time, or that it did not answer within the run."""
     parts = []
@@ -96,13 +107,8 @@ def tracer_height(table: pd.DataFrame, rise: Mapping, scene: Mapping, out: str |
             ax.annotate(f"{name}\n{value:.1f} T", (value, 0.84), xycoords=("data", "axes fraction"),
                         xytext=(2, -2), textcoords="offset points", va="top", ha="left",
                         fontsize=6.5, rotation=90)
-    v = scene["vibration"]
-    ax.set_title(f"Tracer {scene['tracer']['diameter']:g} d, Γ {v['gamma']:.3g}, "
-                 f"A {v['amplitude']:.3g} d: {_rise_words(rise)}", fontsize=8.5)
-    ax.set_xlabel("time (periods)")
-    ax.set_ylabel("height above the floor (d)")
-    # To the end of the run (an early stop ends it before run.periods).
-    ax.set_xlim(0, max(float(t.max()) if len(t) else 0.0, 1.0) * 1.02)
+    _frame(ax, scene, f"Tracer {scene['tracer']['diameter']:g} d", _rise_words(rise),
+           "height above the floor (d)", t)
     top = np.nanmax([np.nanmax(s["surface_height"]) if len(s) else np.nan,
                      float(table["tracer_top"].max()), h or 0.0])
     ax.set_ylim(0, 1.45 * top if np.isfinite(top) else None)
@@ -130,13 +136,8 @@ def family_heights(table: pd.DataFrame, result: Mapping, scene: Mapping,
     if bool(result.get(CROSSING_RULE.answered)) and np.isfinite(crossing):
         ax.axvline(crossing, color="k", ls=CROSSING_RULE.style, lw=0.8,
                    label=f"{CROSSING_RULE.label} {crossing:.1f} T")
-    v = scene["vibration"]
-    ax.set_title(f"Size ratio {scene['large']['size_ratio']:.3g}, Γ {v['gamma']:.3g}, "
-                 f"A {v['amplitude']:.3g} d: {result['result']}", fontsize=8.5)
-    ax.set_xlabel("time (periods)")
-    ax.set_ylabel("centre of mass above the floor (d)")
-    # To the end of the run (an early stop ends it before run.periods).
-    ax.set_xlim(0, max(float(t.max()) if len(t) else 0.0, 1.0) * 1.02)
+    _frame(ax, scene, f"Size ratio {scene['large']['size_ratio']:.3g}", result["result"],
+           "centre of mass above the floor (d)", t)
     ax.legend(fontsize=7, loc="best")
     if strip is not None:
         ax.set_xlabel("")
