@@ -1,7 +1,15 @@
 # Shared helpers: config validation, the experiments' runs and beds, input/param functions.
 import functools
+import gc
 import sys
 from pathlib import Path
+
+# Planning makes a few hundred thousand objects that live until the end (the runs' scenes,
+# Snakemake's jobs and files), and CPython's cyclic collector walks them all again and again
+# as they grow: a fifth of a 1000-run sweep's plan (docs/benchmarks.md, section 6). It is off
+# while the workflow is parsed and the DAG built, on again where the jobs start (`onstart`
+# below; a dry run ends before).
+gc.disable()
 
 sys.path.insert(0, workflow.basedir)
 
@@ -59,6 +67,13 @@ def _one_of(names):
 # record), so their shake rules are told apart by the experiment wildcard.
 TRACER_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind == "tracer")
 BIDISPERSE_EXPERIMENTS = _one_of(n for n, e in EXPERIMENTS.items() if e.scene_kind != "tracer")
+# Experiments whose every run writes snapshots have them written as a ParaView series by the
+# post (two jobs a run); where only some runs write them, a job of their own does it.
+_SNAPSHOTS = {n: [bool(r.scene["shake"]["snapshot_every"]) for r in e.runs]
+              for n, e in EXPERIMENTS.items()}
+SERIES_EXPERIMENTS = _one_of(n for n, s in _SNAPSHOTS.items() if s and all(s))
+NO_SERIES_EXPERIMENTS = _one_of(n for n, s in _SNAPSHOTS.items() if not (s and all(s)))
+SOME_SERIES_EXPERIMENTS = _one_of(n for n, s in _SNAPSHOTS.items() if any(s) and not all(s))
 
 RESULTS = layout.RESULTS
 if Path(RESULTS).exists() and not Path(RESULTS).is_dir():
@@ -79,6 +94,7 @@ if _REPLACED:
 
 
 onstart:
+    gc.enable()
     if not workflow.touch:
         _jobs = list(workflow.dag.needrun_jobs())
         _read = [str(f) for j in _jobs for f in j.input]
@@ -284,11 +300,13 @@ def simulated_beds(name):
 
 
 def all_targets():
+    """Every experiment's tables and figures: they read every run's post, which writes the
+    run's tables, scene file and figures (and, where every run of the experiment writes
+    snapshots, their series) in one job, so a run's own files are not named one by one (a
+    sweep's target names a few files an experiment, not five a run); the series of an
+    experiment where only some runs write snapshots are named, made by a job of their own."""
     out = []
     for name, exp in MAIN_EXPERIMENTS.items():
-        out += experiment_runs(name, layout.TRAJECTORY_FIGURE)
-        out += experiment_runs(name, layout.SLICE_FIGURE)
-        out += experiment_runs(name, layout.SCENE)
         out += [layout.experiment_table(name, RESULTS), layout.experiment_summary(name, RESULTS),
                 layout.experiment_figure(name, "trajectories", RESULTS)]
         if exp.x_key:
@@ -297,8 +315,9 @@ def all_targets():
             out.append(layout.experiment_figure(name, "paths", RESULTS))
         if exp.figure:
             out.append(layout.experiment_figure(name, exp.figure, RESULTS))
-        # The shake's snapshots as a ParaView time series, where the config asks for them.
-        out += snapshot_series(name, exp)
+        # The shake's snapshots as a ParaView time series, where only some runs write them.
+        if not all(_SNAPSHOTS[name]):
+            out += snapshot_series(name, exp)
     if COLLAPSE:
         out.append(layout.collapse_file("figure", RESULTS))
     return out
@@ -365,16 +384,12 @@ def shake_inputs(wildcards):
 
 def post_inputs(wildcards):
     """input of the post besides the shake's outputs: its view's record, the settled bed's
-    summary, and a tracer run's upper-layer record."""
+    summary and dump (the slice figure's "before"), and a tracer run's upper-layer record."""
+    bed = bed_of(wildcards)
     return {"view": view_record("post")(wildcards),
-            "bed": settled_file(layout.BED_SUMMARY)(wildcards),
+            "bed": layout.join(bed, layout.BED_SUMMARY),
+            "before": layout.join(bed, layout.BED_DUMP),
             "surface": run_surface_record(wildcards)}
-
-
-def plot_inputs(wildcards):
-    """input of a run's figures besides the post's and the shake's outputs."""
-    return {"view": view_record("post")(wildcards),
-            "before": settled_file(layout.BED_DUMP)(wildcards)}
 
 
 def settled_file(name):

@@ -1,27 +1,4 @@
-# Stage 5: figures of each run and of each experiment.
-
-
-rule plot_run:
-    """The run's figures: the tracer's height with the free surface and the three rules, or the
-    families, over a strip of the bed's state; and the bed cut through the container's axis,
-    before and after shaking."""
-    input:
-        unpack(plot_inputs),
-        table=rules.post.output.table,
-        result=rules.post.output.result,
-        flights=rules.post.output.flights,
-        after=rules.shake.output.final_dump,
-    output:
-        trajectory=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
-                          category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
-        slice=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
-                     category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
-    params:
-        view=view_key("post"),
-    log:
-        run_path("plots/figures.log"),
-    script:
-        "../scripts/plot.py"
+# Stage 5: figures of each experiment (a run's own are made by its post), and the ParaView files.
 
 
 rule experiment_trajectories:
@@ -90,7 +67,8 @@ rule dump_to_vtk:
 
 
 rule snapshots_to_pvd:
-    """The shake's snapshots (run.snapshot_interval) as a ParaView time series."""
+    """The shake's snapshots (run.snapshot_interval) as a ParaView time series, for the
+    experiments where only some runs write snapshots (elsewhere the post writes them)."""
     input:
         view=view_record("post"),
         series=rules.shake.output.series,
@@ -100,6 +78,8 @@ rule snapshots_to_pvd:
     params:
         snapshots=run_snapshots,
         view=view_key("post"),
+    wildcard_constraints:
+        exp=SOME_SERIES_EXPERIMENTS,
     log:
         run_path(layout.SNAPSHOT_SERIES + ".log"),
     script:

@@ -1,11 +1,14 @@
-# Stage 4: per run, the trajectory table and the segregation result (rise or crossing time);
-# per experiment, the table of every run and its summary over seeds.
+# Stage 4: per run, the trajectory table, the segregation result (rise or crossing time) and
+# the run's figures; per experiment, the table of every run and its summary over seeds.
 
 
 rule post:
     """The trajectory table (heights from the floor, rest samples), the run's rise or crossing time
-    and its bed state, the bed's flight period by period, and the run's derived scene (every
-    value the decks print) as its scene file."""
+    and its bed state, the bed's flight period by period, the run's derived scene (every value
+    the decks print) as its scene file, and the run's figures: the tracer's height with the free
+    surface and the three rules (or the families) over a strip of the bed's state, and the bed
+    cut through the container's axis before and after shaking. One job a run besides its shake:
+    a sweep plans two jobs a run."""
     input:
         unpack(post_inputs),
         series=rules.shake.output.series,
@@ -15,14 +18,42 @@ rule post:
         result=run_path(layout.SEGREGATION),
         flights=run_path(layout.FLIGHTS),
         scene=run_path(layout.SCENE),
+        trajectory=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
+                          category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
+        slice=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
+                     category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
     params:
         # The post's view carries the whole scene's hash (its record keeps the scene): any
         # edit re-writes the scene file.
         view=view_key("post"),
+    wildcard_constraints:
+        exp=NO_SERIES_EXPERIMENTS,
     log:
         layout.stage_log(RUN_DIR, "post"),
     script:
         "../scripts/post.py"
+
+
+use rule post as post_series with:
+    # The experiments whose every run writes snapshots (run.snapshot_interval): their post also
+    # writes the snapshots as a ParaView time series (an experiment where only some runs do
+    # has them written by `snapshots_to_pvd`).
+    output:
+        table=run_path(layout.TRAJECTORY),
+        result=run_path(layout.SEGREGATION),
+        flights=run_path(layout.FLIGHTS),
+        scene=run_path(layout.SCENE),
+        trajectory=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
+                          category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
+        slice=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
+                     category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
+        pvd=run_path(layout.SNAPSHOT_SERIES),
+        frames=directory(run_path(layout.SNAPSHOT_FRAMES)),
+    params:
+        view=view_key("post"),
+        snapshots=run_snapshots,
+    wildcard_constraints:
+        exp=SERIES_EXPERIMENTS,
 
 
 rule experiment_table:

@@ -115,8 +115,7 @@ def offences_at(path: Path, names: set[str]) -> list[str]:
 @pytest.mark.parametrize("rule_file, chained", [
     ("relax.smk", ["rules.pack.output.restart"]),
     ("post.smk", ["rules.shake.output.series", "rules.shake.output.final_dump"]),
-    ("plot.smk", ["rules.post.output.table", "rules.post.output.flights",
-                  "rules.experiment_table.output.table"]),
+    ("plot.smk", ["rules.experiment_table.output.table", "rules.shake.output.series"]),
 ])
 def test_the_rules_chain_through_their_outputs(rule_file, chained):
     text = (ROOT / "rules" / rule_file).read_text()

@@ -244,8 +244,8 @@ def test_config_edit_reruns_exactly_the_affected_stages(pipeline):
         proc.stderr and "tiny/base (made from scene " in proc.stderr, proc.stderr[-2000:]
     assert "from shake on; kept in results/tiny/earlier/runs/base." in proc.stderr
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
-    assert jobs == {"shake_tracer", "post", "plot_run", "experiment_table", "experiment_trajectories", "experiment_paths",
-                    "snapshots_to_pvd", "all"}, proc.stdout[-2000:]
+    assert jobs == {"shake_tracer", "post_series", "experiment_table", "experiment_trajectories",
+                    "experiment_paths", "all"}, proc.stdout[-2000:]
 
 
 @pytest.mark.parametrize("damage", ["truncated bed.json", "edited relax.restart"])
@@ -290,7 +290,9 @@ def test_a_dry_run_plans_the_stages_the_edit_table_gives(pipeline, tmp_path, key
     edited.write_text(yaml.safe_dump(cfg))
     proc = snakemake(work, "all", "-n", "--configfile", str(edited))
     assert proc.returncode == 0, proc.stderr[-2000:]
-    jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
+    # (The tiny scene writes snapshots: its post is the rule that also writes their series.)
+    jobs = {j.replace("post_series", "post")
+            for j in re.findall(r"^rule (\w+):", proc.stdout, re.M)}
     assert jobs & {"pack", "relax", "shake_tracer", "post"} == stages, proc.stdout[-2000:]
 
 
@@ -519,7 +521,7 @@ def test_a_results_folder_restored_into_a_fresh_clone_is_its_own_record(pipeline
     proc = _clone_snakemake(clone, "-n", "all")
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = set(re.findall(r"^rule (\w+):", proc.stdout, re.M))
-    assert {"shake_tracer", "post", "experiment_table"} <= jobs, proc.stdout[-3000:]
+    assert {"shake_tracer", "post_series", "experiment_table"} <= jobs, proc.stdout[-3000:]
     assert not jobs & {"pack", "relax", "container_mesh"}, jobs
     assert "1 finished result(s) were made from another scene" in proc.stderr
 

@@ -30,11 +30,40 @@ def test_default_config_dry_run(tmp_path):
     jobs = jobs_of(proc.stdout)
     # The records of each stage's view (nutshake.run.replaced) are no jobs: written where
     # the plan asks for them.
-    assert jobs == {"container_mesh": 1, "pack": 1, "relax": 1, "shake_tracer": 1, "post": 1,
-                    "plot_run": 1, "experiment_table": 1, "experiment_trajectories": 1,
-                    "experiment_paths": 1, "snapshots_to_pvd": 1, "all": 1, "total": 11}
+    # Two jobs a run: the shake, and the post, which also makes the run's figures and, where
+    # every run of the experiment writes snapshots, their ParaView series.
+    assert jobs == {"container_mesh": 1, "pack": 1, "relax": 1, "shake_tracer": 1,
+                    "post_series": 1, "experiment_table": 1, "experiment_trajectories": 1,
+                    "experiment_paths": 1, "all": 1, "total": 9}
     views = sorted(p.name.split(".")[0] for p in tmp_path.glob("results/*/*/*/views/*.json"))
     assert views == ["pack", "post", "relax", "shake"], views
+
+
+def test_the_post_writes_the_series_where_every_run_has_snapshots(tmp_path):
+    """Every run of an experiment writes snapshots: its post writes their ParaView series (two
+    jobs a run). Only some do: a job of its own writes each series. None do: no series."""
+    cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
+    cfg["experiments"] = {
+        "every": {"sweep": {"vibration.gamma": [2.0, 3.0]}},
+        # (Gammas of its own: a run that is the very simulation of another experiment's is
+        # read from that one's folder.)
+        "some": {"sweep": {"vibration.gamma": [2.5, 3.5]},
+                 "overrides": [{"when": {"vibration.gamma": 3.5},
+                                "set": {"run": {"snapshot_interval": None}}}]},
+        "none": {"set": {"run": {"snapshot_interval": None}},
+                 "sweep": {"vibration.gamma": [2.0, 3.0]}}}
+    path = tmp_path / "series.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    proc = snakemake(tmp_path, "all", "-n", "--configfile", str(path))
+    assert proc.returncode == 0, proc.stderr
+    jobs = jobs_of(proc.stdout)
+    assert jobs["post_series"] == 2 and jobs["post"] == 4 and jobs["snapshots_to_pvd"] == 1, jobs
+    made = {(m[0], m[1]) for m in re.findall(
+        r"^rule (\w+):\n(?:.*\n)*?\s+output: [^\n]*?results/(\w+)/runs/", proc.stdout, re.M)}
+    assert made >= {("post_series", "every"), ("post", "some"), ("post", "none"),
+                    ("snapshots_to_pvd", "some")}, made
+    series = set(re.findall(r"results/(\w+/runs/[\w.]+)/shake/snapshots\.pvd", proc.stdout))
+    assert series == {"every/runs/gamma2", "every/runs/gamma3", "some/runs/gamma2.5"}, series
 
 
 def test_thesis_mini_config_dry_run(tmp_path):

@@ -459,11 +459,17 @@ def expand(config: Mapping,
 _DESCRIPTIVE = ("name", "friction_wall_material", "scene_hash")
 
 
+_NESTED = (dict, list, tuple, Mapping)
+
+
 def _physics(view: Any) -> Any:
+    # Only the nested values are walked (a view is a few hundred numbers in a few dozen
+    # mappings: a sweep fingerprints every run while the workflow is parsed).
     if isinstance(view, Mapping):
-        return {k: _physics(v) for k, v in view.items() if k not in _DESCRIPTIVE}
+        return {k: _physics(v) if isinstance(v, _NESTED) else v for k, v in view.items()
+                if k not in _DESCRIPTIVE}
     if isinstance(view, (list, tuple)):
-        return [_physics(v) for v in view]
+        return [_physics(v) if isinstance(v, _NESTED) else v for v in view]
     return view
 
 

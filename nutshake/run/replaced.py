@@ -62,7 +62,10 @@ def write_view(view: Mapping, templates: Mapping[str, str] | None, out: str | Pa
     # input newer than its outputs whose checksum it recorded before, sees a new one.
     record = {"stage": stage, "key": key, "written": time.time(), "view": view,
               "templates": dict(templates or {})}
-    atomic_write_json(out, {**record, "scene": scene} if scene is not None else record)
+    # On one line: Python's C encoder (an indented record is encoded in Python, about ten times
+    # slower: a sweep's plan writes a record a stage a run).
+    atomic_write_json(out, {**record, "scene": scene} if scene is not None else record,
+                      indent=None)
 
 
 def add_scene(record: str | Path, scene: Mapping) -> bool:
@@ -202,8 +205,10 @@ def find_replaced(experiments: Mapping, results: str | Path,
                 continue
             run_dir = layout.run_dir(exp.name, run.name, Path(results))
             made = _row_hash(run_dir / layout.SEGREGATION)
+            if made is None:
+                continue
             now = scene_hash(run.scene)
-            if made is None or made == now:
+            if made == now:
                 continue
             found.append(Replaced(exp.name, run.name, made, now,
                                   _first_stage(run_dir / layout.SCENE, made, run.scene),
