@@ -163,7 +163,8 @@ def test_every_simulation_is_a_slurm_job_and_the_light_jobs_are_not(run):
     # Four submissions: the shake twice (cancelled once). A job failed otherwise is shown.
     assert len(re.findall(r"has been submitted with SLURM jobid", log)) == 4, \
         failed_attempts(work, log) or log[-4000:]
-    for rule in ("container_mesh", "post_series", "experiment_table"):
+    # (The scene writes no snapshots: its post is the rule without the ParaView series.)
+    for rule in ("container_mesh", "post", "experiment_table"):
         assert re.search(rf"localrule {rule}:", log), rule
     for rule, ids in jobs.items():
         for job in ids:
