@@ -540,7 +540,7 @@ def expansion_speed(work: Path, sizes=(100, 1000, 10000)) -> None:
         conf.write_text("ClusterName=none\nSlurmctldHost=localhost\nMessageTimeout=1\n")
         env["SLURM_CONF"] = str(conf)
     print("| runs | nutshake.derive.experiments.expand (s) | snakemake -n all (s) | again, the "
-          "view records written (s) | jobs planned |\n|---|---|---|---|---|")
+          "view records written (s) | jobs planned | exit |\n|---|---|---|---|---|---|")
     for runs in sizes:
         cfg = yaml.safe_load((ROOT / "config" / "params.yaml").read_text())
         cfg["experiments"] = {"big": {"sweep": {
@@ -552,19 +552,27 @@ def expansion_speed(work: Path, sizes=(100, 1000, 10000)) -> None:
         t_expand = time.perf_counter() - t
         path = work / f"sweep{runs}.yaml"
         path.write_text(yaml.safe_dump(cfg))
-        shutil.rmtree(work / f"sweep{runs}", ignore_errors=True)
-        times = []
-        for _ in range(2):          # a fresh folder, then with the stages' view records there
-            t = time.perf_counter()
-            proc = subprocess.run([sys.executable, "-m", "snakemake", "-s",
-                                   str(ROOT / "Snakefile"), "-d", str(work / f"sweep{runs}"),
-                                   "-n", "all", "--configfile", str(path)],
-                                  capture_output=True, text=True, env=env)
-            times.append(f"{time.perf_counter() - t:.1f} (exit {proc.returncode})")
+        # A fresh folder, then again with the stages' view records there; three times over
+        # (once for 10 000 runs), the median and the range printed: a dry run of a few
+        # seconds moves by a second or two between two starts on a shared machine.
+        times, codes = ([], []), set()
+        for _ in range(3 if runs <= 1000 else 1):
+            shutil.rmtree(work / f"sweep{runs}", ignore_errors=True)
+            for first_or_again in times:
+                t = time.perf_counter()
+                proc = subprocess.run([sys.executable, "-m", "snakemake", "-s",
+                                       str(ROOT / "Snakefile"), "-d", str(work / f"sweep{runs}"),
+                                       "-n", "all", "--configfile", str(path)],
+                                      capture_output=True, text=True, env=env)
+                first_or_again.append(time.perf_counter() - t)
+                codes.add(proc.returncode)
         total = [line.split()[-1] for line in proc.stdout.splitlines()
                  if line.startswith("total")]
-        print(f"| {n} | {t_expand:.1f} | {times[0]} | {times[1]} | "
-              f"{total[-1] if total else '?'} |", flush=True)
+        cells = [f"{np.median(t):.1f}" + (f" ({min(t):.1f}-{max(t):.1f})" if len(t) > 1 else "")
+                 for t in times]
+        print(f"| {n} | {t_expand:.1f} | {cells[0]} | {cells[1]} | "
+              f"{total[-1] if total else '?'} | {', '.join(map(str, sorted(codes)))} |",
+              flush=True)
 
 
 def record_overhead(work: Path, periods: int) -> None:
