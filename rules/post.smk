@@ -2,6 +2,19 @@
 # the run's figures; per experiment, the table of every run and its summary over seeds.
 
 
+# The post's outputs, named once: rule post's, and post_series's with the snapshots' series.
+POST_OUTPUTS = dict(
+    table=run_path(layout.TRAJECTORY),
+    result=run_path(layout.SEGREGATION),
+    flights=run_path(layout.FLIGHTS),
+    scene=run_path(layout.SCENE),
+    trajectory=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
+                      category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
+    slice=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
+                 category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
+)
+
+
 rule post:
     """The trajectory table (heights from the floor, rest samples), the run's rise or crossing time
     and its bed state, the bed's flight period by period, the run's derived scene (every value
@@ -14,14 +27,7 @@ rule post:
         series=rules.shake.output.series,
         final_dump=rules.shake.output.final_dump,
     output:
-        table=run_path(layout.TRAJECTORY),
-        result=run_path(layout.SEGREGATION),
-        flights=run_path(layout.FLIGHTS),
-        scene=run_path(layout.SCENE),
-        trajectory=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
-                          category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
-        slice=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
-                     category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
+        **POST_OUTPUTS,
     params:
         # The post's view carries the whole scene's hash (its record keeps the scene): any
         # edit re-writes the scene file.
@@ -39,14 +45,7 @@ use rule post as post_series with:
     # writes the snapshots as a ParaView time series (an experiment where only some runs do
     # has them written by `snapshots_to_pvd`).
     output:
-        table=run_path(layout.TRAJECTORY),
-        result=run_path(layout.SEGREGATION),
-        flights=run_path(layout.FLIGHTS),
-        scene=run_path(layout.SCENE),
-        trajectory=report(run_path(layout.TRAJECTORY_FIGURE), caption="../report/trajectory.rst",
-                          category="Runs", subcategory="{exp}", labels={"run": "{run}"}),
-        slice=report(run_path(layout.SLICE_FIGURE), caption="../report/slice.rst",
-                     category="Bed slices", subcategory="{exp}", labels={"run": "{run}"}),
+        **POST_OUTPUTS,
         pvd=run_path(layout.SNAPSHOT_SERIES),
         frames=directory(run_path(layout.SNAPSHOT_FRAMES)),
     params:
